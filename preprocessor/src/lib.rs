@@ -1,0 +1,4 @@
+//! icada preprocessor: turns input descriptions into solver models (meshing, e₀,
+//! boundary conditions, loads, probes).
+
+pub mod beam_mesh;

@@ -1,0 +1,146 @@
+//! Global assembly of elastic forces and tangents over the free coordinates, on a sparsity
+//! pattern fixed once per model (faer symbolic structure and value order), element loops in
+//! parallel (rayon); each element's kept entries land at a fixed offset of the value array.
+
+use crate::model::StructuralModel;
+use faer::sparse::{Argsort, Pair, SparseColMat, SymbolicSparseColMat};
+use rayon::prelude::*;
+
+/// Free-coordinate numbering and the fixed sparsity pattern of the tangent.
+#[derive(Debug)]
+pub struct Assembler {
+    /// Global coordinate → free index.
+    pub free_index: Vec<Option<usize>>,
+    /// Free index → global coordinate.
+    pub free: Vec<usize>,
+    symbolic: SymbolicSparseColMat<usize>,
+    argsort: Argsort<usize>,
+    /// Per element: offset into the value array and the local entries (r·n + c) kept.
+    layout: Vec<(usize, Vec<usize>)>,
+    /// (row, column) of every value slot, in pattern order.
+    slots: Vec<(usize, usize)>,
+    value_count: usize,
+}
+
+impl Assembler {
+    pub fn new(model: &StructuralModel) -> Self {
+        let mut free_index = vec![None; model.coordinate_count()];
+        let mut free = Vec::new();
+        for (i, fixed) in model.fixed.iter().enumerate() {
+            if !fixed {
+                free_index[i] = Some(free.len());
+                free.push(i);
+            }
+        }
+        let mut pairs = Vec::new();
+        let mut layout = Vec::with_capacity(model.elements.len());
+        for rec in &model.elements {
+            let n = rec.coordinates.len();
+            let offset = pairs.len();
+            let mut kept = Vec::new();
+            for (r, &gr) in rec.coordinates.iter().enumerate() {
+                for (c, &gc) in rec.coordinates.iter().enumerate() {
+                    if let (Some(fr), Some(fc)) = (free_index[gr], free_index[gc]) {
+                        pairs.push(Pair { row: fr, col: fc });
+                        kept.push(r * n + c);
+                    }
+                }
+            }
+            layout.push((offset, kept));
+        }
+        let nfree = free.len();
+        let (symbolic, argsort) = SymbolicSparseColMat::try_new_from_indices(nfree, nfree, &pairs)
+            .expect("pattern indices are within the free coordinates");
+        let value_count = pairs.len();
+        let slots = pairs.iter().map(|p| (p.row, p.col)).collect();
+        Assembler {
+            free_index,
+            free,
+            symbolic,
+            argsort,
+            layout,
+            slots,
+            value_count,
+        }
+    }
+
+    pub fn free_count(&self) -> usize {
+        self.free.len()
+    }
+
+    pub fn symbolic(&self) -> &SymbolicSparseColMat<usize> {
+        &self.symbolic
+    }
+
+    /// Internal elastic force at `p` (full length) and, when `values` is given, the tangent
+    /// values in pattern order. Returns the free-coordinate internal force.
+    pub fn internal(
+        &self,
+        model: &StructuralModel,
+        p: &[f64],
+        values: Option<&mut Vec<f64>>,
+    ) -> Vec<f64> {
+        let want_k = values.is_some();
+        let locals: Vec<(Vec<f64>, Vec<f64>)> = model
+            .elements
+            .par_iter()
+            .map(|rec| {
+                let n = rec.coordinates.len();
+                let e: Vec<f64> = rec.coordinates.iter().map(|&i| p[i]).collect();
+                let mut q = vec![0.0; n];
+                let mut k = if want_k { vec![0.0; n * n] } else { Vec::new() };
+                rec.element
+                    .add_elastic(&e, &mut q, want_k.then_some(k.as_mut_slice()));
+                (q, k)
+            })
+            .collect();
+        let mut force = vec![0.0; self.free.len()];
+        for (rec, (q, _)) in model.elements.iter().zip(&locals) {
+            for (qi, &gi) in q.iter().zip(&rec.coordinates) {
+                if let Some(f) = self.free_index[gi] {
+                    force[f] += qi;
+                }
+            }
+        }
+        if let Some(values) = values {
+            values.resize(self.value_count, 0.0);
+            for ((offset, kept), (_, k)) in self.layout.iter().zip(&locals) {
+                for (slot, &local) in kept.iter().enumerate() {
+                    values[offset + slot] = k[local];
+                }
+            }
+        }
+        force
+    }
+
+    /// Symmetric diagonal equilibration d_i = 1/√|K_ii| of the tangent (1 where K_ii = 0),
+    /// applied in place to the values: K̃ = D K D.
+    pub fn equilibrate(&self, values: &mut [f64]) -> Vec<f64> {
+        let mut diag = vec![0.0; self.free.len()];
+        for (&(r, c), v) in self.slots.iter().zip(values.iter()) {
+            if r == c {
+                diag[r] += v;
+            }
+        }
+        let d: Vec<f64> = diag
+            .iter()
+            .map(|&k| {
+                if k.abs() > 0.0 && k.is_finite() {
+                    1.0 / k.abs().sqrt()
+                } else {
+                    1.0
+                }
+            })
+            .collect();
+        for (&(r, c), v) in self.slots.iter().zip(values.iter_mut()) {
+            *v *= d[r] * d[c];
+        }
+        d
+    }
+
+    /// Sparse matrix from values in pattern order (duplicates summed).
+    pub fn matrix(&self, values: &[f64]) -> SparseColMat<usize, f64> {
+        SparseColMat::new_from_argsort(self.symbolic.clone(), &self.argsort, values)
+            .expect("values match the pattern")
+    }
+}

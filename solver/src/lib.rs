@@ -1,0 +1,9 @@
+//! icada solver: element kernels, materials, assembly into sparse matrices and the
+//! nonlinear static solver. It never reads input files: it receives a [`model::StructuralModel`].
+
+pub mod assembly;
+pub mod elements;
+pub mod material;
+pub mod model;
+pub mod quadrature;
+pub mod statics;

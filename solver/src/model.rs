@@ -1,0 +1,104 @@
+//! The solver's structural model: coordinates p (with names), reference configuration e₀,
+//! elements with their global coordinate indices, fixed coordinates, loads and probes.
+//! Built by the preprocessor; the solver only reads it.
+
+use crate::elements::BeamElement;
+
+/// One generalized coordinate: component `component` of vector `vector` at node `node`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Coordinate {
+    pub node: usize,
+    /// Index of the nodal vector (0 = r, then the gradients and curvatures in kind order).
+    pub vector: usize,
+    pub component: usize,
+}
+
+/// A node: its name for reports, the names of its vectors, its first coordinate.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Node {
+    pub name: String,
+    pub vectors: Vec<String>,
+    pub first_coordinate: usize,
+}
+
+/// An element and the global coordinates its local coordinates map to.
+#[derive(Debug, Clone)]
+pub struct ElementRecord {
+    pub name: String,
+    pub element: BeamElement,
+    /// Global coordinate index of each element coordinate (length ndof).
+    pub coordinates: Vec<usize>,
+}
+
+/// A named output point: a material point of an element at physical local coordinates.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Probe {
+    pub name: String,
+    pub element: usize,
+    /// (x, y, z) in the element parameter space (m).
+    pub local: [f64; 3],
+}
+
+/// The assembled structural model.
+#[derive(Debug, Clone)]
+pub struct StructuralModel {
+    pub name: String,
+    /// Dimension of the nodal vectors (2 or 3).
+    pub dimension: usize,
+    pub nodes: Vec<Node>,
+    /// Per coordinate: node, vector, component.
+    pub coordinates: Vec<Coordinate>,
+    /// Reference configuration p₀ (length = number of coordinates; m and –).
+    pub reference: Vec<f64>,
+    pub elements: Vec<ElementRecord>,
+    /// Length ℓ over which each coordinate moves material points (m per unit): 1 for
+    /// positions, l for r_x, half the section for r_y / r_z, h²/8 for r_yy.
+    pub coordinate_scale: Vec<f64>,
+    /// Fixed (clamped) coordinates, per coordinate.
+    pub fixed: Vec<bool>,
+    /// Generalized nodal forces at load factor 1, per coordinate (N).
+    pub nodal_loads: Vec<f64>,
+    /// Uniform gravitational acceleration (m/s²), if any.
+    pub gravity: Option<Vec<f64>>,
+    pub probes: Vec<Probe>,
+}
+
+impl StructuralModel {
+    pub fn coordinate_count(&self) -> usize {
+        self.reference.len()
+    }
+
+    /// Human-readable name of a coordinate, e.g. `beam/3 r_y[1]`.
+    pub fn coordinate_name(&self, i: usize) -> String {
+        let c = &self.coordinates[i];
+        let node = &self.nodes[c.node];
+        format!("{} {}[{}]", node.name, node.vectors[c.vector], c.component)
+    }
+
+    /// External load at factor 1: nodal loads plus ∫ρSᵀg dV₀ of every element.
+    pub fn external_load(&self) -> Vec<f64> {
+        let mut f = self.nodal_loads.clone();
+        if let Some(g) = &self.gravity {
+            for rec in &self.elements {
+                let mut q = vec![0.0; rec.coordinates.len()];
+                rec.element.add_body_force(g, &mut q);
+                for (qi, &gi) in q.iter().zip(&rec.coordinates) {
+                    f[gi] += qi;
+                }
+            }
+        }
+        f
+    }
+
+    /// Total mass of the elements (kg).
+    pub fn mass(&self) -> f64 {
+        self.elements.iter().map(|r| r.element.mass()).sum()
+    }
+
+    /// Position of a probe for global coordinates `p`.
+    pub fn probe_position(&self, probe: &Probe, p: &[f64]) -> Vec<f64> {
+        let rec = &self.elements[probe.element];
+        let e: Vec<f64> = rec.coordinates.iter().map(|&i| p[i]).collect();
+        rec.element.position(&e, probe.local)
+    }
+}
