@@ -1,1 +1,122 @@
-fn main() {}
+//! `icada`: build, inspect, solve and validate flexible multibody models.
+
+use anyhow::Context;
+use clap::{Parser, Subcommand};
+use icada::{run_static, validate};
+use icada_preprocessor::structural::Overrides;
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+#[derive(Parser, Debug)]
+#[command(
+    name = "icada",
+    version,
+    about = "I-CAD-A preprocessor and implicit multibody solver (ANCF, FFR, rigid)"
+)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand, Debug)]
+enum Command {
+    /// Solve the static equilibrium of a model file and report its probes.
+    Static {
+        /// Model file (TOML).
+        model: PathBuf,
+        /// Print one JSON document on stdout.
+        #[arg(long)]
+        json: bool,
+    },
+    /// Run validation cases against the thesis and analytic solutions.
+    Validate {
+        /// Case names (all when none): slender-cantilever, thick-cantilever, curved-cantilever, beam3d-cantilever, beam3d-gravity.
+        cases: Vec<String>,
+        /// Print one JSON document on stdout.
+        #[arg(long)]
+        json: bool,
+    },
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    match run(cli) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("error: {}", format!("{e:#}").replace('\n', " "));
+            ExitCode::FAILURE
+        }
+    }
+}
+
+fn run(cli: Cli) -> anyhow::Result<()> {
+    match cli.command {
+        Command::Static { model, json } => {
+            let (built, solution) = run_static::solve_file(&model, &Overrides::default())?;
+            let report = run_static::report(&built, &solution);
+            if json {
+                println!(
+                    "{}",
+                    serde_json::to_string_pretty(&report).context("serializing report")?
+                );
+            } else {
+                println!(
+                    "{}: converged in {} load step(s), {} Newton iterations ({} coordinates, {} free, {} elements)",
+                    report.model, report.load_steps, report.iterations, report.coordinates, report.free_coordinates, report.elements
+                );
+                for p in &report.probes {
+                    println!(
+                        "  probe {:<12} position {:?}  displacement {:?}",
+                        p.name,
+                        fmt(&p.position),
+                        fmt(&p.displacement)
+                    );
+                }
+            }
+        }
+        Command::Validate { cases, json } => {
+            let report = validate::validate(&cases)?;
+            if json {
+                println!(
+                    "{}",
+                    serde_json::to_string_pretty(&report).context("serializing report")?
+                );
+            } else {
+                for case in &report.cases {
+                    println!(
+                        "{} — {} ({}) — {}",
+                        case.case, case.quantity, case.unit, case.sample
+                    );
+                    for r in &case.results {
+                        let value = r.value.map_or("—".to_string(), |v| format!("{v:.9}"));
+                        let reference = r
+                            .reference
+                            .map_or("held out".to_string(), |v| format!("{v:.9}"));
+                        let extra = match (&r.error, r.relative_error) {
+                            (Some(e), _) => format!("  error: {e}"),
+                            (None, Some(rel)) => format!("  rel.err {rel:.1e}"),
+                            _ => String::new(),
+                        };
+                        println!(
+                            "  {:<6} {:<22} {:<7} {:>4} el  {:<8} {:>14}  ref {:>14}  [{}]{}",
+                            r.formulation,
+                            r.element,
+                            r.plane.as_deref().unwrap_or("-"),
+                            r.elements,
+                            r.quantity.as_deref().unwrap_or(""),
+                            value,
+                            reference,
+                            r.source,
+                            extra
+                        );
+                    }
+                }
+            }
+        }
+    }
+    Ok(())
+}
+
+fn fmt(v: &[f64]) -> Vec<String> {
+    v.iter().map(|x| format!("{x:.9e}")).collect()
+}

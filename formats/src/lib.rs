@@ -1,1 +1,7 @@
-//! placeholder
+//! icada formats: input files and their diagnostics (and, later, packages and results).
+//! Plain data and I/O only; no physics.
+
+pub mod diagnostic;
+pub mod model_file;
+
+pub use diagnostic::{InputError, KeyPath};

@@ -2,3 +2,4 @@
 //! boundary conditions, loads, probes).
 
 pub mod beam_mesh;
+pub mod structural;

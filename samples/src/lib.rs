@@ -1,1 +1,342 @@
-//! placeholder
+//! Bundled samples and the validation cases run by `icada validate`: which sample, which
+//! sweep (element kind, formulation, plane, element count), which probe quantity, and the
+//! published reference value with its source (`None` where the thesis copy holds it out).
+
+use std::path::PathBuf;
+
+/// Directory of the bundled sample inputs.
+pub fn cases_dir() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("cases")
+}
+
+/// One solve of a validation case.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Run {
+    /// Element kind name (input-file spelling).
+    pub element: &'static str,
+    /// Formulation abbreviation (Table 14).
+    pub formulation: &'static str,
+    pub plane: Option<&'static str>,
+    pub elements: usize,
+    /// Published or analytic value, if our copy has it.
+    pub reference: Option<f64>,
+    pub source: &'static str,
+    /// Relative tolerance a test holds the value to, with `reference`.
+    pub tolerance: Option<f64>,
+    /// Quantity label when a case reports several.
+    pub quantity: Option<&'static str>,
+    /// Probe displacement component this run reports.
+    pub component: usize,
+}
+
+/// A validation case.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Case {
+    pub name: &'static str,
+    /// File name inside [`cases_dir`].
+    pub sample: &'static str,
+    pub quantity: &'static str,
+    pub unit: &'static str,
+    pub probe: &'static str,
+    pub runs: Vec<Run>,
+}
+
+const OM_SH: &str = "beam2d-omar-shabana";
+const HOEL: &str = "beam2d-hoel";
+const BEAM3D: &str = "beam3d-yakoub-shabana";
+const COUNTS: [usize; 5] = [5, 10, 20, 50, 100];
+
+/// Printed digits carry up to half a unit in the last place: 7–9 significant digits.
+const TABLE_TOL: f64 = 1e-6;
+
+fn run(
+    element: &'static str,
+    formulation: &'static str,
+    plane: &'static str,
+    elements: usize,
+) -> Run {
+    Run {
+        element,
+        formulation,
+        plane: Some(plane),
+        elements,
+        reference: None,
+        source: "",
+        tolerance: None,
+        quantity: None,
+        component: 1,
+    }
+}
+
+fn table13() -> Vec<Run> {
+    // Thesis Table 13 (GCM; Om-Sh and higher-order element; plane strain and plane stress).
+    let rows: [(usize, [f64; 4]); 4] = [
+        (5, [-0.014690096, -0.017941054, -0.017979431, -0.019726994]),
+        (10, [-0.014817360, -0.018138433, -0.018148212, -0.019936221]),
+        (20, [-0.014845969, -0.018181342, -0.018183872, -0.019979401]),
+        (50, [-0.014853811, -0.018193062, -0.018193509, -0.019991023]),
+    ];
+    let columns = [
+        (OM_SH, "strain"),
+        (HOEL, "strain"),
+        (OM_SH, "stress"),
+        (HOEL, "stress"),
+    ];
+    let mut runs = Vec::new();
+    for (n, values) in rows {
+        for ((element, plane), value) in columns.iter().zip(values) {
+            runs.push(Run {
+                reference: Some(value),
+                source: "thesis Table 13",
+                tolerance: Some(TABLE_TOL),
+                ..run(element, "GCM", plane, n)
+            });
+        }
+    }
+    runs
+}
+
+fn table15() -> Vec<Run> {
+    // Thesis Table 15 (plane stress), rows implemented here; HOEL is the higher-order
+    // element with GCM.
+    let rows: [(&str, &str, [f64; 5]); 6] = [
+        (
+            "GCM",
+            OM_SH,
+            [
+                -0.01797943,
+                -0.01814821,
+                -0.01818387,
+                -0.01819351,
+                -0.018194876,
+            ],
+        ),
+        (
+            "ECM",
+            OM_SH,
+            [
+                -0.01974402,
+                -0.01994094,
+                -0.01998069,
+                -0.01999130,
+                -0.019992806,
+            ],
+        ),
+        (
+            "EAS-1",
+            OM_SH,
+            [
+                -0.01974404,
+                -0.01994095,
+                -0.01998069,
+                -0.01999130,
+                -0.019992806,
+            ],
+        ),
+        (
+            "EAS-2",
+            OM_SH,
+            [
+                -0.01974414,
+                -0.01994097,
+                -0.01998069,
+                -0.01999130,
+                -0.019992806,
+            ],
+        ),
+        (
+            "SSM",
+            OM_SH,
+            [
+                -0.01974403,
+                -0.01994095,
+                -0.01998069,
+                -0.01999130,
+                -0.019992806,
+            ],
+        ),
+        (
+            "HOEL",
+            HOEL,
+            [
+                -0.01972699,
+                -0.01993622,
+                -0.01997940,
+                -0.01999102,
+                -0.019992674,
+            ],
+        ),
+    ];
+    let mut runs = Vec::new();
+    for (name, element, values) in rows {
+        let formulation = if name == "HOEL" { "GCM" } else { name };
+        for (n, value) in COUNTS.into_iter().zip(values) {
+            runs.push(Run {
+                reference: Some(value),
+                source: "thesis Table 15",
+                tolerance: Some(TABLE_TOL),
+                ..run(element, formulation, "stress", n)
+            });
+        }
+    }
+    runs
+}
+
+fn held_out(formulations: &[&'static str], source: &'static str, component: usize) -> Vec<Run> {
+    let mut runs = Vec::new();
+    for &f in formulations {
+        let (element, formulation) = if f == "HOEL" {
+            (HOEL, "GCM")
+        } else {
+            (OM_SH, f)
+        };
+        for n in COUNTS {
+            runs.push(Run {
+                source,
+                component,
+                ..run(element, formulation, "stress", n)
+            });
+        }
+    }
+    runs
+}
+
+/// Beam-theory tip displacements of the spatial cantilever samples.
+pub mod beam_theory {
+    pub const E: f64 = 2.0e11;
+    pub const NU: f64 = 0.3;
+    pub const L: f64 = 1.0;
+    pub const H: f64 = 0.02;
+    pub const W: f64 = 0.01;
+    pub const RHO: f64 = 7850.0;
+    pub const G_ACC: f64 = 9.81;
+    /// Transverse tip force of `beam3d_cantilever.toml` (N).
+    pub const TIP: [f64; 3] = [0.0, -2.0, 1.0];
+    /// Axial tip force of `beam3d_axial.toml` (N).
+    pub const AXIAL: f64 = 1000.0;
+
+    fn shear_compliance() -> f64 {
+        let g = E / (2.0 * (1.0 + NU));
+        let k = 10.0 * (1.0 + NU) / (12.0 + 11.0 * NU);
+        1.0 / (k * g * H * W)
+    }
+
+    /// Timoshenko tip displacement [u_y, u_z] under the transverse tip force `TIP`.
+    pub fn tip_load() -> [f64; 2] {
+        let iz = W * H.powi(3) / 12.0;
+        let iy = H * W.powi(3) / 12.0;
+        [
+            TIP[1] * (L.powi(3) / (3.0 * E * iz) + L * shear_compliance()),
+            TIP[2] * (L.powi(3) / (3.0 * E * iy) + L * shear_compliance()),
+        ]
+    }
+
+    /// Bar elongation F L / (E A) under `AXIAL`.
+    pub fn axial() -> f64 {
+        AXIAL * L / (E * H * W)
+    }
+
+    /// Timoshenko tip sag u_z under gravity −g ẑ, q = ρ g A.
+    pub fn gravity() -> f64 {
+        let q = RHO * G_ACC * H * W;
+        let iy = H * W.powi(3) / 12.0;
+        -(q * L.powi(4) / (8.0 * E * iy) + q * L * L / 2.0 * shear_compliance())
+    }
+}
+
+fn beam3d_sweep(targets: &[(usize, Option<&'static str>, f64)], source: &'static str) -> Vec<Run> {
+    let mut runs = Vec::new();
+    for f in ["GCM", "ECM", "SSM"] {
+        for n in [5, 10, 20, 50] {
+            for &(component, quantity, reference) in targets {
+                runs.push(Run {
+                    element: BEAM3D,
+                    formulation: f,
+                    plane: None,
+                    elements: n,
+                    reference: Some(reference),
+                    source,
+                    tolerance: None,
+                    quantity,
+                    component,
+                });
+            }
+        }
+    }
+    runs
+}
+
+/// All validation cases, in the order `icada validate` runs them.
+pub fn cases() -> Vec<Case> {
+    let mut slender = table13();
+    slender.extend(table15());
+    vec![
+        Case {
+            name: "slender-cantilever",
+            sample: "slender_cantilever.toml",
+            quantity: "tip vertical displacement",
+            unit: "m",
+            probe: "tip",
+            runs: slender,
+        },
+        Case {
+            name: "thick-cantilever",
+            sample: "thick_cantilever.toml",
+            quantity: "tip vertical displacement",
+            unit: "m",
+            probe: "tip",
+            runs: held_out(
+                &["GCM", "ECM", "EAS-1", "EAS-2", "SSM", "HOEL"],
+                "thesis Table 16 [held out]",
+                1,
+            ),
+        },
+        Case {
+            name: "curved-cantilever",
+            sample: "curved_cantilever.toml",
+            quantity: "tip X displacement",
+            unit: "m",
+            probe: "tip",
+            runs: held_out(
+                &[
+                    "GCM", "ECM", "EAS-1", "EAS-2", "SSM", "HOEL", "ECM-L", "SSM-L",
+                ],
+                "thesis Table 17 [held out]",
+                0,
+            ),
+        },
+        Case {
+            name: "beam3d-cantilever",
+            sample: "beam3d_cantilever.toml",
+            quantity: "tip displacement",
+            unit: "m",
+            probe: "tip",
+            runs: beam3d_sweep(
+                &[
+                    (1, Some("tip u_y"), beam_theory::tip_load()[0]),
+                    (2, Some("tip u_z"), beam_theory::tip_load()[1]),
+                ],
+                "Timoshenko beam theory: F L^3/(3 E I) + F L/(k_s G A)",
+            ),
+        },
+        Case {
+            name: "beam3d-axial",
+            sample: "beam3d_axial.toml",
+            quantity: "tip axial displacement",
+            unit: "m",
+            probe: "tip",
+            runs: beam3d_sweep(&[(0, None, beam_theory::axial())], "bar theory: F L/(E A)"),
+        },
+        Case {
+            name: "beam3d-gravity",
+            sample: "beam3d_gravity.toml",
+            quantity: "tip sag under gravity",
+            unit: "m",
+            probe: "tip",
+            runs: beam3d_sweep(
+                &[(2, None, beam_theory::gravity())],
+                "Timoshenko beam theory: q L^4/(8 E I) + q L^2/(2 k_s G A)",
+            ),
+        },
+    ]
+}

@@ -213,7 +213,7 @@ pub enum ElementError {
 enum Kernel {
     Planar6(Law<2, 6, 3>),
     Planar8(Law<2, 8, 3>),
-    Spatial8(Law<3, 8, 6>),
+    Spatial8(Box<Law<3, 8, 6>>),
 }
 
 /// A beam element with its precomputed quadrature data; pure functions of e.
@@ -265,7 +265,7 @@ impl BeamElement {
             ElementKind::Beam2dHigherOrder => {
                 Kernel::Planar8(planar_law(spec, e0, |x| beam2d_ho::shape(l, x[0], x[1]))?)
             }
-            ElementKind::Beam3dYakoubShabana => Kernel::Spatial8(spatial_law(spec, e0)?),
+            ElementKind::Beam3dYakoubShabana => Kernel::Spatial8(Box::new(spatial_law(spec, e0)?)),
         };
         let mut mass_moments = vec![0.0; shape_count(spec.kind)];
         for (x, w) in full_rule(spec) {

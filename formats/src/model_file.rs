@@ -1,0 +1,279 @@
+//! The TOML model file for structural (beam) models: materials, beam meshes, clamps,
+//! loads, probes and static-solver settings. SI units throughout; unknown keys are errors.
+//!
+//! ```toml
+//! name = "slender-cantilever"
+//! [[material]]
+//! name = "steel"
+//! youngs_modulus = 2.0e11   # Pa
+//! poisson_ratio = 0.3       # –
+//! density = 7850.0          # kg/m³
+//! [[beam]]
+//! name = "beam"
+//! element = "beam2d-omar-shabana"   # | beam2d-hoel | beam3d-yakoub-shabana
+//! formulation = "SSM"               # GCM ECM SSM ECM-L SSM-L EAS-1 EAS-2
+//! plane = "stress"                  # | strain (planar elements)
+//! material = "steel"
+//! elements = 10
+//! height = 0.01                     # m, along r_y
+//! width = 0.01                      # m, along r_z / out of plane
+//! line = { start = [0.0, 0.0], end = [1.0, 0.0] }
+//! [[clamp]]
+//! beam = "beam"
+//! node = "first"                    # | "last" | node index
+//! coordinates = ["r", "r_x", "r_y"] # | ["all"] | "r_y[1]" for one component
+//! [[load]]
+//! beam = "beam"
+//! node = "last"
+//! coordinate = "r"
+//! force = [0.0, -10.0]              # N (generalized force on that nodal vector)
+//! [[probe]]
+//! name = "tip"
+//! beam = "beam"
+//! node = "last"
+//! ```
+
+use crate::diagnostic::{InputError, KeyPath, Source};
+use serde::{Deserialize, Serialize};
+use std::path::Path;
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ModelFile {
+    pub name: String,
+    #[serde(default)]
+    pub description: String,
+    /// Uniform gravitational acceleration (m/s²), one component per dimension.
+    #[serde(default)]
+    pub gravity: Option<Vec<f64>>,
+    #[serde(default, rename = "material")]
+    pub materials: Vec<MaterialInput>,
+    #[serde(default, rename = "beam")]
+    pub beams: Vec<BeamInput>,
+    #[serde(default, rename = "clamp")]
+    pub clamps: Vec<ClampInput>,
+    #[serde(default, rename = "load")]
+    pub loads: Vec<LoadInput>,
+    #[serde(default, rename = "probe")]
+    pub probes: Vec<ProbeInput>,
+    #[serde(default, rename = "static")]
+    pub statics: StaticInput,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct MaterialInput {
+    pub name: String,
+    /// E (Pa).
+    pub youngs_modulus: f64,
+    /// ν (–), in (−1, 0.5).
+    pub poisson_ratio: f64,
+    /// ρ (kg/m³).
+    #[serde(default)]
+    pub density: f64,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct BeamInput {
+    pub name: String,
+    pub element: String,
+    pub formulation: String,
+    #[serde(default)]
+    pub plane: Option<String>,
+    pub material: String,
+    pub elements: i64,
+    /// Section height along r_y (m).
+    pub height: f64,
+    /// Section width along r_z, out-of-plane thickness for planar beams (m).
+    pub width: f64,
+    /// k_s on the transverse shear moduli; default per element (§4.6).
+    #[serde(default)]
+    pub shear_correction: Option<f64>,
+    #[serde(default)]
+    pub quadrature: Option<QuadratureInput>,
+    #[serde(default)]
+    pub line: Option<LineInput>,
+    #[serde(default)]
+    pub arc: Option<ArcInput>,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct QuadratureInput {
+    pub length: i64,
+    pub height: i64,
+    #[serde(default = "three")]
+    pub width: i64,
+}
+
+fn three() -> i64 {
+    3
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct LineInput {
+    /// Start point (m), 2 or 3 components.
+    pub start: Vec<f64>,
+    /// End point (m).
+    pub end: Vec<f64>,
+    /// Direction of r_y for spatial beams.
+    #[serde(default)]
+    pub height_direction: Option<Vec<f64>>,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ArcInput {
+    /// Centre of curvature (m).
+    pub center: [f64; 2],
+    /// Radius (m).
+    pub radius: f64,
+    /// Angle of the first node about the centre (degrees).
+    pub start_deg: f64,
+    /// Swept angle, positive counter-clockwise (degrees).
+    pub sweep_deg: f64,
+}
+
+/// A node of a beam: `"first"`, `"last"` or a 0-based index.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(untagged)]
+pub enum NodeRef {
+    Index(i64),
+    Named(String),
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ClampInput {
+    pub beam: String,
+    pub node: NodeRef,
+    pub coordinates: Vec<String>,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct LoadInput {
+    pub beam: String,
+    pub node: NodeRef,
+    /// Nodal vector the generalized force acts on (`r`, `r_x`, …).
+    #[serde(default = "position")]
+    pub coordinate: String,
+    /// Force components (N), one per dimension.
+    pub force: Vec<f64>,
+    /// Multiplier on `force`.
+    #[serde(default = "one")]
+    pub factor: f64,
+}
+
+fn position() -> String {
+    "r".to_string()
+}
+fn one() -> f64 {
+    1.0
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ProbeInput {
+    pub name: String,
+    pub beam: String,
+    /// A node of the beam, or …
+    #[serde(default)]
+    pub node: Option<NodeRef>,
+    /// … an element index with ξ = x/l ∈ [0, 1] along it.
+    #[serde(default)]
+    pub element: Option<i64>,
+    #[serde(default)]
+    pub xi: Option<f64>,
+    /// Offset across the section (m), default 0 (centre line).
+    #[serde(default)]
+    pub y: f64,
+    #[serde(default)]
+    pub z: f64,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct StaticInput {
+    #[serde(default = "one_step")]
+    pub load_steps: i64,
+    #[serde(default = "max_iterations")]
+    pub max_iterations: i64,
+    #[serde(default = "residual_tolerance")]
+    pub residual_tolerance: f64,
+    #[serde(default = "increment_tolerance")]
+    pub increment_tolerance: f64,
+}
+
+fn one_step() -> i64 {
+    1
+}
+fn max_iterations() -> i64 {
+    25
+}
+fn residual_tolerance() -> f64 {
+    1e-9
+}
+fn increment_tolerance() -> f64 {
+    1e-12
+}
+
+impl Default for StaticInput {
+    fn default() -> Self {
+        StaticInput {
+            load_steps: one_step(),
+            max_iterations: max_iterations(),
+            residual_tolerance: residual_tolerance(),
+            increment_tolerance: increment_tolerance(),
+        }
+    }
+}
+
+/// A parsed model file with its source text, so later checks can point at lines.
+#[derive(Debug, Clone)]
+pub struct LoadedModel {
+    pub path: std::path::PathBuf,
+    pub text: String,
+    pub model: ModelFile,
+}
+
+impl LoadedModel {
+    pub fn source(&self) -> Source<'_> {
+        Source {
+            file: &self.path,
+            text: &self.text,
+        }
+    }
+
+    /// An error at key `path` of this file.
+    pub fn error(&self, path: &KeyPath, message: impl Into<String>) -> InputError {
+        self.source().error(path, message)
+    }
+}
+
+/// Reads and parses a model file (syntax, types and unknown keys).
+pub fn read_model(path: &Path) -> Result<LoadedModel, InputError> {
+    let text = std::fs::read_to_string(path).map_err(|e| InputError {
+        file: path.to_path_buf(),
+        position: None,
+        key: String::new(),
+        message: format!("cannot read: {e}"),
+    })?;
+    parse_model(path, text)
+}
+
+/// Parses model text that came from `path`.
+pub fn parse_model(path: &Path, text: String) -> Result<LoadedModel, InputError> {
+    let source = Source {
+        file: path,
+        text: &text,
+    };
+    let model: ModelFile = toml::from_str(&text).map_err(|e| source.from_toml(&e))?;
+    Ok(LoadedModel {
+        path: path.to_path_buf(),
+        text,
+        model,
+    })
+}

@@ -1,0 +1,202 @@
+//! Analytic element tangents against central finite differences of the internal force at
+//! random deformed states, for every element kind × formulation (one macro per pair), on a
+//! straight and on a curved reference configuration.
+
+use icada_solver::elements::{BeamElement, BeamSpec, ElementKind, Formulation, QuadratureOrder};
+use icada_solver::material::{LinearElastic, Plane};
+
+/// Deterministic pseudo-random numbers in [−1, 1] (64-bit LCG).
+struct Lcg(u64);
+impl Lcg {
+    fn next(&mut self) -> f64 {
+        self.0 = self
+            .0
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        ((self.0 >> 11) as f64 / (1u64 << 53) as f64) * 2.0 - 1.0
+    }
+}
+
+/// e₀ of one element on a gently curved arc (radius 3 m) or a straight line, length 0.5 m.
+fn reference(kind: ElementKind, curved: bool) -> Vec<f64> {
+    let l = 0.5;
+    let dim = kind.dimension();
+    let mut e0 = Vec::new();
+    for node in 0..2 {
+        let s = node as f64 * l;
+        let (r, t, n) = if curved {
+            let rad = 3.0;
+            let th = s / rad;
+            (
+                [rad * th.sin(), rad * (1.0 - th.cos())],
+                [th.cos(), th.sin()],
+                [-th.sin(), th.cos()],
+            )
+        } else {
+            ([s, 0.0], [1.0, 0.0], [0.0, 1.0])
+        };
+        for v in kind.vector_names() {
+            let vec2 = match *v {
+                "r" => r,
+                "r_x" => t,
+                "r_y" => n,
+                _ => [0.0, 0.0],
+            };
+            if dim == 2 {
+                e0.extend_from_slice(&vec2);
+            } else {
+                let v3 = match *v {
+                    "r_z" => [0.0, 0.0, 1.0],
+                    _ => [vec2[0], vec2[1], 0.0],
+                };
+                e0.extend_from_slice(&v3);
+            }
+        }
+    }
+    e0
+}
+
+fn check(kind: ElementKind, formulation: Formulation, curved: bool) {
+    let material = LinearElastic {
+        youngs_modulus: 2.0e11,
+        poisson_ratio: 0.3,
+        density: 7800.0,
+    };
+    let spec = BeamSpec {
+        kind,
+        formulation,
+        plane: Plane::Stress,
+        material,
+        shear_correction: kind.default_shear_correction(&material),
+        length: 0.5,
+        height: 0.05,
+        width: 0.04,
+        quadrature: QuadratureOrder::default(),
+    };
+    let e0 = reference(kind, curved);
+    let el = BeamElement::new(&spec, &e0).expect("valid element");
+    let n = el.ndof();
+    let mut rng = Lcg(0x5eed + n as u64 + formulation as u64 * 31 + u64::from(curved));
+    for state in 0..3 {
+        // A large rigid rotation (0.7 rad about z) of a randomly strained state.
+        let dim = kind.dimension();
+        let mut e: Vec<f64> = e0.iter().map(|x| x + 0.01 * rng.next()).collect();
+        let (c, s) = (0.7f64.cos(), 0.7f64.sin());
+        for v in e.chunks_mut(dim) {
+            let (x, y) = (v[0], v[1]);
+            v[0] = c * x - s * y;
+            v[1] = s * x + c * y;
+        }
+        let mut q = vec![0.0; n];
+        let mut k = vec![0.0; n * n];
+        el.add_elastic(&e, &mut q, Some(&mut k));
+        let k_scale = k.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
+        for j in 0..n {
+            let h = 1e-6;
+            let (mut ep, mut em) = (e.clone(), e.clone());
+            ep[j] += h;
+            em[j] -= h;
+            let (mut qp, mut qm) = (vec![0.0; n], vec![0.0; n]);
+            el.add_elastic(&ep, &mut qp, None);
+            el.add_elastic(&em, &mut qm, None);
+            for i in 0..n {
+                let fd = (qp[i] - qm[i]) / (2.0 * h);
+                let an = k[i * n + j];
+                assert!(
+                    (fd - an).abs() <= 1e-6 * k_scale,
+                    "{} {} curved={curved} state {state}: K[{i},{j}] analytic {an:.9e} vs FD {fd:.9e} (scale {k_scale:.3e})",
+                    kind.name(),
+                    formulation.name(),
+                );
+            }
+        }
+    }
+}
+
+macro_rules! tangent_checks {
+    ($($name:ident: $kind:ident, $form:ident;)*) => {
+        $(
+            #[test]
+            fn $name() {
+                check(ElementKind::$kind, Formulation::$form, false);
+                check(ElementKind::$kind, Formulation::$form, true);
+            }
+        )*
+    };
+}
+
+tangent_checks! {
+    tangent_omar_shabana_gcm: Beam2dOmarShabana, Gcm;
+    tangent_omar_shabana_ecm: Beam2dOmarShabana, Ecm;
+    tangent_omar_shabana_ssm: Beam2dOmarShabana, Ssm;
+    tangent_omar_shabana_ecm_local: Beam2dOmarShabana, EcmLocal;
+    tangent_omar_shabana_ssm_local: Beam2dOmarShabana, SsmLocal;
+    tangent_omar_shabana_eas1: Beam2dOmarShabana, Eas1;
+    tangent_omar_shabana_eas2: Beam2dOmarShabana, Eas2;
+    tangent_hoel_gcm: Beam2dHigherOrder, Gcm;
+    tangent_yakoub_shabana_gcm: Beam3dYakoubShabana, Gcm;
+    tangent_yakoub_shabana_ecm: Beam3dYakoubShabana, Ecm;
+    tangent_yakoub_shabana_ssm: Beam3dYakoubShabana, Ssm;
+}
+
+/// Every (kind, formulation) pair the library offers is covered above.
+#[test]
+fn tangent_checks_cover_every_supported_pair() {
+    let covered = 7 + 1 + 3;
+    let offered: usize = ElementKind::ALL
+        .iter()
+        .map(|k| k.formulations().len())
+        .sum();
+    assert_eq!(offered, covered);
+}
+
+/// A rigid rotation and translation of the reference produces no elastic force.
+#[test]
+fn rigid_motion_gives_zero_force_for_every_pair() {
+    for kind in ElementKind::ALL {
+        for &formulation in kind.formulations() {
+            let material = LinearElastic {
+                youngs_modulus: 2.0e11,
+                poisson_ratio: 0.3,
+                density: 7800.0,
+            };
+            let spec = BeamSpec {
+                kind,
+                formulation,
+                plane: Plane::Stress,
+                material,
+                shear_correction: 1.0,
+                length: 0.5,
+                height: 0.05,
+                width: 0.04,
+                quadrature: QuadratureOrder::default(),
+            };
+            let e0 = reference(kind, true);
+            let el = BeamElement::new(&spec, &e0).unwrap();
+            let dim = kind.dimension();
+            let (c, s) = (1.1f64.cos(), 1.1f64.sin());
+            let per_node = kind.vector_names().len();
+            let mut e = e0.clone();
+            for (vi, chunk) in e.chunks_mut(dim).enumerate() {
+                let (x, y) = (chunk[0], chunk[1]);
+                chunk[0] = c * x - s * y;
+                chunk[1] = s * x + c * y;
+                if vi % per_node == 0 {
+                    chunk[0] += 3.0;
+                    chunk[1] -= 1.0;
+                }
+            }
+            let mut q = vec![0.0; el.ndof()];
+            el.add_elastic(&e, &mut q, None);
+            // Unit-strain force scale: E · A.
+            let scale = 2.0e11 * 0.05 * 0.04;
+            let qmax = q.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
+            assert!(
+                qmax <= 1e-10 * scale,
+                "{} {}: |Q| = {qmax:e}",
+                kind.name(),
+                formulation.name()
+            );
+        }
+    }
+}

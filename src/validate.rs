@@ -1,0 +1,134 @@
+//! `icada validate`: runs the bundled validation cases and reports every value next to its
+//! published reference (or null where held out) and source.
+
+use crate::run_static::solve_file;
+use icada_preprocessor::structural::{parse_kind, Overrides};
+use icada_samples::{cases, cases_dir, Case, Run};
+use icada_solver::elements::Formulation;
+use icada_solver::material::Plane;
+use serde::Serialize;
+
+#[derive(Debug, Clone, Serialize)]
+pub struct ResultReport {
+    /// Table 14 name: the formulation, or HOEL for the higher-order element.
+    pub formulation: String,
+    pub element: String,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub plane: Option<String>,
+    pub elements: usize,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub quantity: Option<String>,
+    /// Computed value (null when the solve failed; see `error`).
+    pub value: Option<f64>,
+    pub reference: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub relative_error: Option<f64>,
+    pub source: String,
+    pub iterations: Option<usize>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub error: Option<String>,
+}
+
+#[derive(Debug, Clone, Serialize)]
+pub struct CaseReport {
+    pub case: String,
+    pub sample: String,
+    pub quantity: String,
+    pub unit: String,
+    pub results: Vec<ResultReport>,
+}
+
+#[derive(Debug, Clone, Serialize)]
+pub struct ValidationReport {
+    pub cases: Vec<CaseReport>,
+}
+
+/// Names of all cases.
+pub fn case_names() -> Vec<&'static str> {
+    cases().iter().map(|c| c.name).collect()
+}
+
+/// Runs one solve of a case.
+pub fn run_one(case: &Case, run: &Run) -> ResultReport {
+    let kind = parse_kind(run.element).expect("case names a known element");
+    let formulation = Formulation::parse(run.formulation).expect("case names a known formulation");
+    let plane = run.plane.map(|p| {
+        if p == "strain" {
+            Plane::Strain
+        } else {
+            Plane::Stress
+        }
+    });
+    let overrides = Overrides {
+        kind: Some(kind),
+        elements: Some(run.elements),
+        formulation: Some(formulation),
+        plane,
+    };
+    let path = cases_dir().join(case.sample);
+    let label = if kind.name() == "beam2d-hoel" {
+        "HOEL".to_string()
+    } else {
+        formulation.name().to_string()
+    };
+    let (value, iterations, error) = match solve_file(&path, &overrides) {
+        Ok((built, solution)) => {
+            let probes = crate::run_static::probes(&built, &solution);
+            let probe = probes
+                .iter()
+                .find(|p| p.name == case.probe)
+                .expect("case probe exists in its sample");
+            (
+                Some(probe.displacement[run.component]),
+                Some(solution.iterations),
+                None,
+            )
+        }
+        Err(e) => (None, None, Some(format!("{e:#}"))),
+    };
+    let relative_error = match (value, run.reference) {
+        (Some(v), Some(r)) if r != 0.0 => Some(((v - r) / r).abs()),
+        _ => None,
+    };
+    ResultReport {
+        formulation: label,
+        element: kind.name().to_string(),
+        plane: run.plane.map(str::to_string),
+        elements: run.elements,
+        quantity: run.quantity.map(str::to_string),
+        value,
+        reference: run.reference,
+        relative_error,
+        source: run.source.to_string(),
+        iterations,
+        error,
+    }
+}
+
+/// Runs the named cases (all when empty). Unknown names are an error.
+pub fn validate(names: &[String]) -> anyhow::Result<ValidationReport> {
+    let all = cases();
+    for n in names {
+        if !all.iter().any(|c| c.name == n) {
+            anyhow::bail!(
+                "unknown validation case `{n}` (known: {})",
+                case_names().join(", ")
+            );
+        }
+    }
+    let mut reports = Vec::new();
+    for case in all
+        .iter()
+        .filter(|c| names.is_empty() || names.iter().any(|n| n == c.name))
+    {
+        let results = case.runs.iter().map(|r| run_one(case, r)).collect();
+        reports.push(CaseReport {
+            case: case.name.to_string(),
+            sample: cases_dir().join(case.sample).display().to_string(),
+            quantity: case.quantity.to_string(),
+            unit: case.unit.to_string(),
+            results,
+        });
+    }
+    Ok(ValidationReport { cases: reports })
+}

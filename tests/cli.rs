@@ -1,0 +1,201 @@
+//! End-to-end tests of the `icada` binary: JSON shapes and one-line errors on bad input.
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+fn icada(args: &[&str]) -> (i32, String, String) {
+    let out = Command::new(env!("CARGO_BIN_EXE_icada"))
+        .args(args)
+        .output()
+        .expect("run icada");
+    (
+        out.status.code().unwrap_or(-1),
+        String::from_utf8_lossy(&out.stdout).into_owned(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
+}
+
+fn sample(name: &str) -> PathBuf {
+    icada_samples::cases_dir().join(name)
+}
+
+#[test]
+fn static_json_reports_probe_displacement() {
+    let path = sample("slender_cantilever.toml");
+    let (code, out, err) = icada(&["static", path.to_str().unwrap(), "--json"]);
+    assert_eq!(code, 0, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).expect("stdout is one JSON document");
+    assert_eq!(v["converged"], true);
+    let tip = &v["probes"][0];
+    assert_eq!(tip["name"], "tip");
+    // Table 15, SSM, 10 elements: −0.01994095 m.
+    let uy = tip["displacement"][1].as_f64().unwrap();
+    assert!((uy + 0.01994095).abs() <= 1e-6 * 0.01994095, "{uy}");
+    assert!(v["iterations"].as_u64().unwrap() >= 1);
+}
+
+#[test]
+fn validate_json_has_the_architecture_shape() {
+    let (code, out, err) = icada(&["validate", "slender-cantilever", "--json"]);
+    assert_eq!(code, 0, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    let case = &v["cases"][0];
+    assert_eq!(case["case"], "slender-cantilever");
+    assert!(Path::new(case["sample"].as_str().unwrap()).exists());
+    assert_eq!(case["unit"], "m");
+    let results = case["results"].as_array().unwrap();
+    assert_eq!(results.len(), 16 + 30);
+    for r in results {
+        for key in [
+            "formulation",
+            "plane",
+            "elements",
+            "value",
+            "reference",
+            "source",
+        ] {
+            assert!(r.get(key).is_some(), "missing {key} in {r}");
+        }
+    }
+}
+
+#[test]
+fn validate_reports_held_out_references_as_null() {
+    let (code, out, _) = icada(&["validate", "curved-cantilever", "--json"]);
+    assert_eq!(code, 0);
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    for r in v["cases"][0]["results"].as_array().unwrap() {
+        assert!(r["reference"].is_null());
+        assert!(r["value"].as_f64().unwrap() > 0.0);
+    }
+}
+
+#[test]
+fn unknown_validation_case_is_an_error() {
+    let (code, _, err) = icada(&["validate", "no-such-case"]);
+    assert_ne!(code, 0);
+    assert!(err.contains("no-such-case"), "{err}");
+}
+
+/// Writes a variant of the slender sample with `edit` applied and runs `icada static` on it.
+fn bad_input(tag: &str, edit: impl Fn(String) -> String) -> String {
+    let text = std::fs::read_to_string(sample("slender_cantilever.toml")).unwrap();
+    let dir = std::env::temp_dir().join(format!("icada-bad-{}-{tag}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("model.toml");
+    std::fs::write(&path, edit(text)).unwrap();
+    let (code, out, err) = icada(&["static", path.to_str().unwrap()]);
+    assert_ne!(code, 0, "{tag}: expected failure, got {out}");
+    assert!(out.is_empty(), "{tag}: nothing on stdout");
+    assert_eq!(
+        err.trim_end().lines().count(),
+        1,
+        "{tag}: one-line error, got {err}"
+    );
+    assert!(!err.contains("panicked"), "{tag}: {err}");
+    assert!(
+        err.contains("model.toml"),
+        "{tag}: error names the file: {err}"
+    );
+    err
+}
+
+#[test]
+fn unknown_key_names_file_line_and_key() {
+    let err = bad_input("unknown", |t| {
+        t.replace("height = 0.01", "height = 0.01\nheigth = 0.02")
+    });
+    assert!(err.contains("heigth"), "{err}");
+    assert!(err.contains("model.toml:"), "{err}");
+}
+
+#[test]
+fn negative_height_is_rejected_with_its_line() {
+    let err = bad_input("height", |t| t.replace("height = 0.01", "height = -0.01"));
+    assert!(
+        err.contains("beam[0].height") && err.contains("must be positive"),
+        "{err}"
+    );
+    let line = t_line("height = 0.01");
+    assert!(err.contains(&format!("model.toml:{line}:")), "{err}");
+}
+
+fn t_line(needle: &str) -> usize {
+    let text = std::fs::read_to_string(sample("slender_cantilever.toml")).unwrap();
+    text.lines().position(|l| l.starts_with(needle)).unwrap() + 1
+}
+
+#[test]
+fn zero_width_and_zero_elements_are_rejected() {
+    let err = bad_input("width", |t| t.replace("width = 0.01", "width = 0.0"));
+    assert!(err.contains("beam[0].width"), "{err}");
+    let err = bad_input("elements", |t| t.replace("elements = 10", "elements = 0"));
+    assert!(err.contains("beam[0].elements"), "{err}");
+}
+
+#[test]
+fn poisson_ratio_outside_range_is_rejected() {
+    for (tag, nu) in [("nu-high", "0.5"), ("nu-low", "-1.0")] {
+        let err = bad_input(tag, |t| {
+            t.replace("poisson_ratio = 0.3", &format!("poisson_ratio = {nu}"))
+        });
+        assert!(
+            err.contains("material[0].poisson_ratio") && err.contains("(-1, 0.5)"),
+            "{err}"
+        );
+    }
+}
+
+#[test]
+fn probe_on_missing_node_is_rejected() {
+    let err = bad_input("probe", |t| {
+        t.replace(
+            "[[probe]]\nname = \"tip\"\nbeam = \"beam\"\nnode = \"last\"",
+            "[[probe]]\nname = \"tip\"\nbeam = \"beam\"\nnode = 11",
+        )
+    });
+    assert!(
+        err.contains("probe[0].node") && err.contains("node 11 does not exist"),
+        "{err}"
+    );
+}
+
+#[test]
+fn load_on_missing_coordinate_is_rejected() {
+    let err = bad_input("load", |t| {
+        t.replace("coordinate = \"r\"", "coordinate = \"r_z\"")
+    });
+    assert!(
+        err.contains("load[0].coordinate") && err.contains("r_z"),
+        "{err}"
+    );
+}
+
+#[test]
+fn unconstrained_model_is_reported_as_rigid_body_modes() {
+    let err = bad_input("rigid", |t| {
+        t.replace(
+            "coordinates = [\"r\", \"r_x\", \"r_y\"]",
+            "coordinates = [\"r[1]\"]",
+        )
+    });
+    assert!(err.contains("unconstrained rigid-body mode"), "{err}");
+    assert!(
+        err.contains("translation x") && err.contains("rotation z"),
+        "{err}"
+    );
+}
+
+#[test]
+fn unsupported_formulation_for_element_is_rejected() {
+    let err = bad_input("form", |t| {
+        t.replace(
+            "element = \"beam2d-omar-shabana\"",
+            "element = \"beam2d-hoel\"",
+        )
+    });
+    assert!(
+        err.contains("beam[0].formulation") && err.contains("not available"),
+        "{err}"
+    );
+}
