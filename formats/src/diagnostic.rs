@@ -139,3 +139,35 @@ fn locate(item: &toml_edit::Item, path: &[Seg]) -> Option<usize> {
         None => here,
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn locates_keys_in_arrays_of_tables_and_inline_tables() {
+        let text = "name = \"x\"\n\n[[beam]]\nname = \"a\"\n\n[[beam]]\nname = \"b\"\nheight = -1\nline = { start = [0, 0], end = [1, 0] }\n";
+        let src = Source {
+            file: Path::new("m.toml"),
+            text,
+        };
+        let e = src.error(
+            &KeyPath::default().key("beam").index(1).key("height"),
+            "must be positive",
+        );
+        assert_eq!(e.position, Some((8, 1)));
+        assert_eq!(
+            e.to_string(),
+            "m.toml:8:1: `beam[1].height`: must be positive"
+        );
+        let e = src.error(
+            &KeyPath::default()
+                .key("beam")
+                .index(1)
+                .key("line")
+                .key("end"),
+            "bad",
+        );
+        assert_eq!(e.position.map(|p| p.0), Some(9));
+    }
+}

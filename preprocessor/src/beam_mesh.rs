@@ -188,3 +188,99 @@ pub fn empty_model(name: &str, dimension: usize) -> StructuralModel {
 pub fn dimension_of(kind: ElementKind) -> usize {
     kind.dimension()
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use icada_solver::elements::{Formulation, QuadratureOrder};
+    use icada_solver::material::{LinearElastic, Plane};
+
+    fn spec(kind: ElementKind) -> BeamSpec {
+        let material = LinearElastic {
+            youngs_modulus: 2e11,
+            poisson_ratio: 0.3,
+            density: 1000.0,
+        };
+        BeamSpec {
+            kind,
+            formulation: Formulation::Gcm,
+            plane: Plane::Stress,
+            material,
+            shear_correction: 1.0,
+            length: 1.0,
+            height: 0.05,
+            width: 0.05,
+            quadrature: QuadratureOrder::default(),
+        }
+    }
+
+    #[test]
+    fn quarter_arc_nodes_lie_on_the_circle_with_unit_tangents() {
+        let r = 2.0 / std::f64::consts::PI;
+        let arc = CentreLine::Arc {
+            center: [0.0, r],
+            radius: r,
+            start_deg: -90.0,
+            sweep_deg: 90.0,
+        };
+        assert!((arc.length() - 1.0).abs() < 1e-15);
+        let mut m = empty_model("arc", 2);
+        let nodes = add_beam(&mut m, "b", &arc, 8, &spec(ElementKind::Beam2dOmarShabana)).unwrap();
+        for &n in &nodes {
+            let c = m.nodes[n].first_coordinate;
+            let p = &m.reference[c..c + 6];
+            assert!(((p[0]).hypot(p[1] - r) - r).abs() < 1e-14);
+            assert!((p[2].hypot(p[3]) - 1.0).abs() < 1e-14);
+            assert!((p[2] * p[4] + p[3] * p[5]).abs() < 1e-14);
+        }
+        let first = &m.reference[0..4];
+        for (a, b) in first.iter().zip([0.0, 0.0, 1.0, 0.0]) {
+            assert!((a - b).abs() < 1e-15, "{first:?}");
+        }
+        let last = m.nodes[*nodes.last().unwrap()].first_coordinate;
+        assert!(
+            (m.reference[last + 2]).abs() < 1e-15 && (m.reference[last + 3] - 1.0).abs() < 1e-15
+        );
+    }
+
+    #[test]
+    fn mesh_mass_equals_density_times_volume() {
+        let r = 2.0 / std::f64::consts::PI;
+        let arc = CentreLine::Arc {
+            center: [0.0, r],
+            radius: r,
+            start_deg: -90.0,
+            sweep_deg: 90.0,
+        };
+        let line = CentreLine::Line {
+            start: vec![0.0, 0.0, 0.0],
+            end: vec![1.0, 2.0, 2.0],
+            height_direction: None,
+        };
+        let mut m = empty_model("line", 3);
+        add_beam(
+            &mut m,
+            "b",
+            &line,
+            4,
+            &spec(ElementKind::Beam3dYakoubShabana),
+        )
+        .unwrap();
+        let exact = 1000.0 * 3.0 * 0.05 * 0.05;
+        assert!((m.mass() - exact).abs() <= 1e-12 * exact);
+        // Curved: r_y is interpolated linearly between unit nodal normals, so its length dips
+        // by ≈ Δθ²/8 inside an element and the area converges at second order.
+        let mut errors = Vec::new();
+        for n in [4, 8, 16] {
+            let mut m = empty_model("arc", 2);
+            add_beam(&mut m, "b", &arc, n, &spec(ElementKind::Beam2dOmarShabana)).unwrap();
+            let exact = 1000.0 * 1.0 * 0.05 * 0.05;
+            errors.push((m.mass() - exact).abs() / exact);
+        }
+        assert!(
+            errors[0] / errors[1] > 3.8 && errors[1] / errors[2] > 3.8,
+            "{errors:?}"
+        );
+        assert!(errors[2] < 1e-3, "{errors:?}");
+    }
+}

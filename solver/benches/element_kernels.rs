@@ -1,1 +1,87 @@
-fn main() {}
+//! Internal force and tangent evaluation time per element at a deformed state (divan), with
+//! the default 5 × 3 (× 3) Gauss rule. Not part of CI:
+//! `cargo bench -p icada-solver --bench element_kernels`.
+//! Argument → case: 0 Om-Sh GCM, 1 Om-Sh SSM, 2 Om-Sh EAS-2, 3 HOEL GCM,
+//! 4 Yakoub–Shabana GCM, 5 Yakoub–Shabana SSM.
+
+use icada_solver::elements::{BeamElement, BeamSpec, ElementKind, Formulation, QuadratureOrder};
+use icada_solver::material::{LinearElastic, Plane};
+
+fn main() {
+    divan::main();
+}
+
+fn element(kind: ElementKind, formulation: Formulation) -> (BeamElement, Vec<f64>) {
+    let material = LinearElastic {
+        youngs_modulus: 2.0e11,
+        poisson_ratio: 0.3,
+        density: 7800.0,
+    };
+    let spec = BeamSpec {
+        kind,
+        formulation,
+        plane: Plane::Stress,
+        material,
+        shear_correction: kind.default_shear_correction(&material),
+        length: 0.1,
+        height: 0.01,
+        width: 0.01,
+        quadrature: QuadratureOrder::default(),
+    };
+    let dim = kind.dimension();
+    let mut e0 = Vec::new();
+    for node in 0..2 {
+        for v in kind.vector_names() {
+            let mut vec = vec![0.0; dim];
+            match *v {
+                "r" => vec[0] = 0.1 * node as f64,
+                "r_x" => vec[0] = 1.0,
+                "r_y" => vec[1] = 1.0,
+                "r_z" => vec[2] = 1.0,
+                _ => {}
+            }
+            e0.extend(vec);
+        }
+    }
+    let el = BeamElement::new(&spec, &e0).expect("valid element");
+    let e: Vec<f64> = e0
+        .iter()
+        .enumerate()
+        .map(|(i, x)| x + 1e-3 * ((i * 7 % 5) as f64 - 2.0))
+        .collect();
+    (el, e)
+}
+
+const CASES: [(ElementKind, Formulation); 6] = [
+    (ElementKind::Beam2dOmarShabana, Formulation::Gcm),
+    (ElementKind::Beam2dOmarShabana, Formulation::Ssm),
+    (ElementKind::Beam2dOmarShabana, Formulation::Eas2),
+    (ElementKind::Beam2dHigherOrder, Formulation::Gcm),
+    (ElementKind::Beam3dYakoubShabana, Formulation::Gcm),
+    (ElementKind::Beam3dYakoubShabana, Formulation::Ssm),
+];
+
+#[divan::bench(args = [0, 1, 2, 3, 4, 5], name = "force")]
+fn force(bencher: divan::Bencher, case: usize) {
+    let (el, e) = element(CASES[case].0, CASES[case].1);
+    let mut q = vec![0.0; el.ndof()];
+    bencher.bench_local(|| {
+        q.iter_mut().for_each(|x| *x = 0.0);
+        el.add_elastic(divan::black_box(&e), &mut q, None);
+        divan::black_box(&q);
+    });
+}
+
+#[divan::bench(args = [0, 1, 2, 3, 4, 5], name = "force_and_tangent")]
+fn force_and_tangent(bencher: divan::Bencher, case: usize) {
+    let (el, e) = element(CASES[case].0, CASES[case].1);
+    let n = el.ndof();
+    let mut q = vec![0.0; n];
+    let mut k = vec![0.0; n * n];
+    bencher.bench_local(|| {
+        q.iter_mut().for_each(|x| *x = 0.0);
+        k.iter_mut().for_each(|x| *x = 0.0);
+        el.add_elastic(divan::black_box(&e), &mut q, Some(&mut k));
+        divan::black_box((&q, &k));
+    });
+}
