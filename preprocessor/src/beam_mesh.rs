@@ -3,7 +3,7 @@
 //! tangent, r_y (and r_z) the unit section directions, r_yy = 0 (§2.1, §4.6.3). With unit
 //! gradients the element parameter length l is the arc length of the element.
 
-use icada_solver::elements::{BeamElement, BeamSpec, ElementError, ElementKind};
+use icada_solver::elements::{BeamSpec, Element, ElementError, ElementKind};
 use icada_solver::model::{Coordinate, ElementRecord, Node, StructuralModel};
 use nalgebra::Vector3;
 
@@ -157,7 +157,7 @@ pub fn add_beam(
         let b = model.nodes[node_ids[i + 1]].first_coordinate;
         let coordinates: Vec<usize> = (a..a + per_node).chain(b..b + per_node).collect();
         let e0: Vec<f64> = coordinates.iter().map(|&c| model.reference[c]).collect();
-        let element = BeamElement::new(&spec, &e0)?;
+        let element = Element::beam(&spec, &e0)?;
         model.elements.push(ElementRecord {
             name: format!("{name}[{i}]"),
             element,

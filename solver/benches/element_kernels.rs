@@ -4,14 +4,14 @@
 //! Argument → case: 0 Om-Sh GCM, 1 Om-Sh SSM, 2 Om-Sh EAS-2, 3 HOEL GCM,
 //! 4 Yakoub–Shabana GCM, 5 Yakoub–Shabana SSM.
 
-use icada_solver::elements::{BeamElement, BeamSpec, ElementKind, Formulation, QuadratureOrder};
+use icada_solver::elements::{BeamSpec, Element, ElementKind, Formulation, QuadratureOrder};
 use icada_solver::material::{LinearElastic, Plane};
 
 fn main() {
     divan::main();
 }
 
-fn element(kind: ElementKind, formulation: Formulation) -> (BeamElement, Vec<f64>) {
+fn element(kind: ElementKind, formulation: Formulation) -> (Element, Vec<f64>) {
     let material = LinearElastic {
         youngs_modulus: 2.0e11,
         poisson_ratio: 0.3,
@@ -43,7 +43,7 @@ fn element(kind: ElementKind, formulation: Formulation) -> (BeamElement, Vec<f64
             e0.extend(vec);
         }
     }
-    let el = BeamElement::new(&spec, &e0).expect("valid element");
+    let el = Element::beam(&spec, &e0).expect("valid element");
     let e: Vec<f64> = e0
         .iter()
         .enumerate()

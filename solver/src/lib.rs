@@ -3,6 +3,7 @@
 
 pub mod assembly;
 pub mod elements;
+pub mod hyperelastic;
 pub mod material;
 pub mod model;
 pub mod quadrature;

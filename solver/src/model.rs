@@ -2,7 +2,7 @@
 //! elements with their global coordinate indices, fixed coordinates, loads and probes.
 //! Built by the preprocessor; the solver only reads it.
 
-use crate::elements::BeamElement;
+use crate::elements::Element;
 
 /// One generalized coordinate: component `component` of vector `vector` at node `node`.
 #[derive(Debug, Clone, PartialEq)]
@@ -25,7 +25,7 @@ pub struct Node {
 #[derive(Debug, Clone)]
 pub struct ElementRecord {
     pub name: String,
-    pub element: BeamElement,
+    pub element: Element,
     /// Global coordinate index of each element coordinate (length ndof).
     pub coordinates: Vec<usize>,
 }

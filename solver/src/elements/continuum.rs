@@ -24,6 +24,7 @@
 //!
 //! The kernel is the project's own science, written here by hand.
 
+use crate::hyperelastic::MooneyRivlinPart;
 use nalgebra::{SMatrix, SVector};
 
 /// Most enhanced-strain parameters any formulation uses (EAS-2 has four).
@@ -55,24 +56,55 @@ pub struct EasPoint<const D: usize, const N: usize, const V: usize> {
     pub m: [SVector<f64, V>; MAX_ALPHA],
 }
 
-/// The constitutive treatment of one element, with its quadrature data.
+/// A constitutive law evaluated pointwise: σ(ε) and ∂σ/∂ε.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Constitutive<const V: usize> {
+    /// σ = D ε with one D for every point of the term.
+    Linear(SMatrix<f64, V, V>),
+    /// σ = D_i ε with one D per point (layers in local frames of curved shells).
+    LinearPerPoint(Vec<SMatrix<f64, V, V>>),
+    /// Mooney–Rivlin part (spatial elements only, V = 6).
+    MooneyRivlin(MooneyRivlinPart),
+}
+
+impl<const V: usize> Constitutive<V> {
+    #[inline]
+    fn stress_tangent(
+        &self,
+        point: usize,
+        eps: &SVector<f64, V>,
+    ) -> (SVector<f64, V>, SMatrix<f64, V, V>) {
+        match self {
+            Constitutive::Linear(d) => (d * eps, *d),
+            Constitutive::LinearPerPoint(ds) => (ds[point] * eps, ds[point]),
+            Constitutive::MooneyRivlin(part) => {
+                assert_eq!(V, 6, "Mooney–Rivlin needs a spatial strain");
+                let e6 = SVector::<f64, 6>::from_column_slice(eps.as_slice());
+                let (s, c) = part.stress_tangent(&e6);
+                (
+                    SVector::<f64, V>::from_column_slice(s.as_slice()),
+                    SMatrix::<f64, V, V>::from_column_slice(c.as_slice()),
+                )
+            }
+        }
+    }
+}
+
+/// One additive part of an element's elastic force, with its own points and law.
 #[derive(Debug, Clone)]
-pub enum Law<const D: usize, const N: usize, const V: usize> {
-    Gcm {
+pub enum Term<const D: usize, const N: usize, const V: usize> {
+    /// Q = ∫ Bᵀ σ(ε) dV₀ (GCM, each half of ECM, layers, Mooney–Rivlin parts).
+    Plain {
         points: Vec<Point<D, N>>,
-        d: SMatrix<f64, V, V>,
+        law: Constitutive<V>,
     },
-    Ecm {
-        full: Vec<Point<D, N>>,
-        line: Vec<Point<D, N>>,
-        d0: SMatrix<f64, V, V>,
-        dnu: SMatrix<f64, V, V>,
-    },
-    Ssm {
+    /// Strain split σ = E^c ε^c + E^k ε^k; `ec`, `ek` shared (len 1) or per point.
+    Split {
         points: Vec<SplitPoint<D, N>>,
-        ec: SMatrix<f64, V, V>,
-        ek: SMatrix<f64, V, V>,
+        ec: Vec<SMatrix<f64, V, V>>,
+        ek: Vec<SMatrix<f64, V, V>>,
     },
+    /// Enhanced assumed strain with exact condensation.
     Eas {
         points: Vec<EasPoint<D, N, V>>,
         d: SMatrix<f64, V, V>,
@@ -80,6 +112,12 @@ pub enum Law<const D: usize, const N: usize, const V: usize> {
         /// G⁻¹ (n_alpha × n_alpha in the leading block).
         g_inv: [[f64; MAX_ALPHA]; MAX_ALPHA],
     },
+}
+
+/// The constitutive treatment of one element: a sum of terms.
+#[derive(Debug, Clone)]
+pub struct Law<const D: usize, const N: usize, const V: usize> {
+    pub terms: Vec<Term<D, N, V>>,
 }
 
 const PAIRS_2D: [(usize, usize); 3] = [(0, 0), (1, 1), (0, 1)];
@@ -235,11 +273,12 @@ fn add_geometric<const D: usize, const N: usize>(
     }
 }
 
-/// Force and tangent of σ = D ε at one point.
+/// Force and tangent of σ(ε) at one point.
 #[inline]
 fn plain_point<const D: usize, const N: usize, const V: usize>(
     p: &Point<D, N>,
-    d: &SMatrix<f64, V, V>,
+    law: &Constitutive<V>,
+    index: usize,
     e: &[f64],
     u: &[f64],
     q: &mut [f64],
@@ -247,11 +286,11 @@ fn plain_point<const D: usize, const N: usize, const V: usize>(
 ) {
     let f = deformation(e, &p.g);
     let eps: SVector<f64, V> = green(&deformation(u, &p.g), None);
-    let sigma = d * eps;
+    let (sigma, d) = law.stress_tangent(index, &eps);
     let b = strain_derivative::<D, N, V>(&f, &p.g);
     add_force(q, &b, &sigma, p.w);
     if let Some(kmat) = k.as_deref_mut() {
-        add_material(kmat, &b, &multiply(d, &b), p.w);
+        add_material(kmat, &b, &multiply(&d, &b), p.w);
         add_geometric(kmat, &p.g, &stress_tensor::<D, V>(&sigma), p.w);
     }
 }
@@ -260,59 +299,85 @@ impl<const D: usize, const N: usize, const V: usize> Law<D, N, V> {
     /// Adds the elastic force Q (length D·N) and, if asked, its tangent ∂Q/∂e
     /// (row-major, (D·N)²) at element coordinates `e` with displacement `u = e − e₀`.
     pub fn add_elastic(&self, e: &[f64], u: &[f64], q: &mut [f64], mut k: Option<&mut [f64]>) {
-        match self {
-            Law::Gcm { points, d } => {
-                for p in points {
-                    plain_point(p, d, e, u, q, &mut k);
-                }
-            }
-            Law::Ecm {
-                full,
-                line,
-                d0,
-                dnu,
-            } => {
-                for p in full {
-                    plain_point(p, d0, e, u, q, &mut k);
-                }
-                for p in line {
-                    plain_point(p, dnu, e, u, q, &mut k);
-                }
-            }
-            Law::Ssm { points, ec, ek } => {
-                let dc = ec - ek;
-                for sp in points {
-                    let p = &sp.full;
-                    let f = deformation(e, &p.g);
-                    let fc = deformation(e, &sp.gc);
-                    let eps: SVector<f64, V> = green(&deformation(u, &p.g), None);
-                    let eps_c: SVector<f64, V> = green(&deformation(u, &sp.gc), Some(&sp.f0c));
-                    let sigma = ek * eps + dc * eps_c;
-                    let b = strain_derivative::<D, N, V>(&f, &p.g);
-                    add_force(q, &b, &sigma, p.w);
-                    if let Some(kmat) = k.as_deref_mut() {
-                        let bc = strain_derivative::<D, N, V>(&fc, &sp.gc);
-                        let mut db = multiply(ek, &b);
-                        let dbc = multiply(&dc, &bc);
-                        for kk in 0..N {
-                            for a in 0..D {
-                                db[kk][a] += dbc[kk][a];
-                            }
-                        }
-                        add_material(kmat, &b, &db, p.w);
-                        add_geometric(kmat, &p.g, &stress_tensor::<D, V>(&sigma), p.w);
+        for term in &self.terms {
+            match term {
+                Term::Plain { points, law } => {
+                    for (i, p) in points.iter().enumerate() {
+                        plain_point(p, law, i, e, u, q, &mut k);
                     }
                 }
-            }
-            Law::Eas {
-                points,
-                d,
-                n_alpha,
-                g_inv,
-            } => {
-                eas(points, d, *n_alpha, g_inv, e, u, q, k);
+                Term::Split { points, ec, ek } => {
+                    for (i, sp) in points.iter().enumerate() {
+                        let (ec, ek) = (&ec[i.min(ec.len() - 1)], &ek[i.min(ek.len() - 1)]);
+                        split_point(sp, ec, ek, e, u, q, &mut k);
+                    }
+                }
+                Term::Eas {
+                    points,
+                    d,
+                    n_alpha,
+                    g_inv,
+                } => {
+                    eas(points, d, *n_alpha, g_inv, e, u, q, k.as_deref_mut());
+                }
             }
         }
+    }
+
+    /// det F at every point of the plain and split terms (volume ratio J).
+    pub fn volume_ratios(&self, e: &[f64]) -> Vec<f64> {
+        let mut out = Vec::new();
+        for term in &self.terms {
+            match term {
+                Term::Plain { points, .. } => {
+                    out.extend(points.iter().map(|p| det_inverse(&deformation(e, &p.g)).0))
+                }
+                Term::Split { points, .. } => out.extend(
+                    points
+                        .iter()
+                        .map(|p| det_inverse(&deformation(e, &p.full.g)).0),
+                ),
+                Term::Eas { points, .. } => out.extend(
+                    points
+                        .iter()
+                        .map(|p| det_inverse(&deformation(e, &p.p.g)).0),
+                ),
+            }
+        }
+        out
+    }
+}
+
+#[inline]
+fn split_point<const D: usize, const N: usize, const V: usize>(
+    sp: &SplitPoint<D, N>,
+    ec: &SMatrix<f64, V, V>,
+    ek: &SMatrix<f64, V, V>,
+    e: &[f64],
+    u: &[f64],
+    q: &mut [f64],
+    k: &mut Option<&mut [f64]>,
+) {
+    let dc = ec - ek;
+    let p = &sp.full;
+    let f = deformation(e, &p.g);
+    let fc = deformation(e, &sp.gc);
+    let eps: SVector<f64, V> = green(&deformation(u, &p.g), None);
+    let eps_c: SVector<f64, V> = green(&deformation(u, &sp.gc), Some(&sp.f0c));
+    let sigma = ek * eps + dc * eps_c;
+    let b = strain_derivative::<D, N, V>(&f, &p.g);
+    add_force(q, &b, &sigma, p.w);
+    if let Some(kmat) = k.as_deref_mut() {
+        let bc = strain_derivative::<D, N, V>(&fc, &sp.gc);
+        let mut db = multiply(ek, &b);
+        let dbc = multiply(&dc, &bc);
+        for kk in 0..N {
+            for a in 0..D {
+                db[kk][a] += dbc[kk][a];
+            }
+        }
+        add_material(kmat, &b, &db, p.w);
+        add_geometric(kmat, &p.g, &stress_tensor::<D, V>(&sigma), p.w);
     }
 }
 
@@ -341,6 +406,7 @@ fn eas<const D: usize, const N: usize, const V: usize>(
     }
     // Pass 2: σ = D(ε + M α), force, tangent and the coupling P = ∫ Bᵀ D M_s.
     let ndof = D * N;
+    assert!(ndof <= 24, "EAS is implemented for planar beams");
     let mut pmat = [[0.0; MAX_ALPHA]; 24];
     let want_k = k.is_some();
     let mut k = k;

@@ -1,20 +1,28 @@
-//! ANCF beam elements: shape functions (one file per kind), the continuum kernel shared by
-//! all of them (`continuum`), and the element record that binds a kind, a formulation and
-//! a reference configuration e₀ into precomputed quadrature data.
+//! ANCF elements: shape functions (one file per kind), the continuum kernel shared by all
+//! of them (`continuum`), the law builders for beams (`beam`) and plates (`plate`), and the
+//! element record that binds a kind, a formulation and a reference configuration e₀ into
+//! precomputed quadrature data, a constant mass matrix M = ∫ρSᵀS dV₀ and body-force moments.
 //!
 //! Curved references enter through J₀ = ∂X/∂x = Σ e₀_k ∇ₓs_kᵀ at every quadrature point
 //! (eq. 1–2); the kernel only ever sees the physical gradients g_k = J₀⁻ᵀ∇ₓs_k and the
 //! weights w·|J₀|.
 
+pub mod beam;
 pub mod beam2d_3122;
 pub mod beam2d_ho;
 pub mod beam3d_3333;
 pub mod continuum;
+pub mod plate;
+pub mod plate_3443;
 
-use crate::material::{planar_strain_transform, LinearElastic, Plane};
-use crate::quadrature::gauss_legendre;
-use continuum::{EasPoint, Law, Point, SplitPoint, MAX_ALPHA};
-use nalgebra::{DMatrix, Matrix2, Matrix3, SMatrix, SVector, Vector2, Vector3};
+pub use beam::{BeamSpec, QuadratureOrder};
+pub use plate::{Layer, Orthotropic, PlateMaterial, PlateQuadrature, PlateSpec};
+
+use crate::material::LinearElastic;
+#[allow(unused_imports)]
+use continuum::Term;
+use continuum::{Law, Point, SplitPoint};
+use nalgebra::{SMatrix, SVector};
 use serde::{Deserialize, Serialize};
 
 /// Cubic Hermite basis on [0, 1] and its derivative with respect to ξ:
@@ -46,13 +54,16 @@ pub enum ElementKind {
     Beam2dHigherOrder,
     /// `beam3d_3333`: Yakoub–Shabana spatial beam, 2 × [r, r_x, r_y, r_z].
     Beam3dYakoubShabana,
+    /// `plate_3443`: fully parameterized plate/shell, 4 × [r, r_x, r_y, r_z].
+    Plate3443,
 }
 
 impl ElementKind {
-    pub const ALL: [ElementKind; 3] = [
+    pub const ALL: [ElementKind; 4] = [
         ElementKind::Beam2dOmarShabana,
         ElementKind::Beam2dHigherOrder,
         ElementKind::Beam3dYakoubShabana,
+        ElementKind::Plate3443,
     ];
 
     /// Name used in input files and reports.
@@ -61,13 +72,14 @@ impl ElementKind {
             ElementKind::Beam2dOmarShabana => "beam2d-omar-shabana",
             ElementKind::Beam2dHigherOrder => "beam2d-hoel",
             ElementKind::Beam3dYakoubShabana => "beam3d-yakoub-shabana",
+            ElementKind::Plate3443 => "plate-3443",
         }
     }
 
     /// Spatial dimension of the nodal vectors.
     pub fn dimension(self) -> usize {
         match self {
-            ElementKind::Beam3dYakoubShabana => 3,
+            ElementKind::Beam3dYakoubShabana | ElementKind::Plate3443 => 3,
             _ => 2,
         }
     }
@@ -78,7 +90,21 @@ impl ElementKind {
             ElementKind::Beam2dOmarShabana => &beam2d_3122::VECTOR_NAMES,
             ElementKind::Beam2dHigherOrder => &beam2d_ho::VECTOR_NAMES,
             ElementKind::Beam3dYakoubShabana => &beam3d_3333::VECTOR_NAMES,
+            ElementKind::Plate3443 => &plate_3443::VECTOR_NAMES,
         }
+    }
+
+    /// Number of nodes of one element.
+    pub fn nodes(self) -> usize {
+        match self {
+            ElementKind::Plate3443 => 4,
+            _ => 2,
+        }
+    }
+
+    /// Number of scalar shape functions (nodes × vectors per node).
+    pub fn shape_functions(self) -> usize {
+        self.nodes() * self.vector_names().len()
     }
 
     /// Coordinates per node.
@@ -90,7 +116,7 @@ impl ElementKind {
     /// none for HOEL (§4.6).
     pub fn default_shear_correction(self, material: &LinearElastic) -> f64 {
         match self {
-            ElementKind::Beam2dHigherOrder => 1.0,
+            ElementKind::Beam2dHigherOrder | ElementKind::Plate3443 => 1.0,
             _ => material.rectangular_shear_correction(),
         }
     }
@@ -101,7 +127,7 @@ impl ElementKind {
         match self {
             ElementKind::Beam2dOmarShabana => &[Gcm, Ecm, Ssm, EcmLocal, SsmLocal, Eas1, Eas2],
             ElementKind::Beam2dHigherOrder => &[Gcm],
-            ElementKind::Beam3dYakoubShabana => &[Gcm, Ecm, Ssm],
+            ElementKind::Beam3dYakoubShabana | ElementKind::Plate3443 => &[Gcm, Ecm, Ssm],
         }
     }
 }
@@ -150,44 +176,6 @@ impl Formulation {
     }
 }
 
-/// Gauss points along the length, through the height and through the width.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
-pub struct QuadratureOrder {
-    pub length: usize,
-    pub height: usize,
-    pub width: usize,
-}
-
-impl Default for QuadratureOrder {
-    /// 5 × 3 (× 3): exact for the GCM energy of the cubic–linear beams.
-    fn default() -> Self {
-        QuadratureOrder {
-            length: 5,
-            height: 3,
-            width: 3,
-        }
-    }
-}
-
-/// Everything that defines one beam element except its nodes.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct BeamSpec {
-    pub kind: ElementKind,
-    pub formulation: Formulation,
-    /// Planar assumption (ignored by the spatial beam).
-    pub plane: Plane,
-    pub material: LinearElastic,
-    /// Shear correction k_s applied to the transverse shear moduli.
-    pub shear_correction: f64,
-    /// Element parameter length l (m).
-    pub length: f64,
-    /// Cross-section height along y (m).
-    pub height: f64,
-    /// Cross-section width along z, the out-of-plane thickness of planar beams (m).
-    pub width: f64,
-    pub quadrature: QuadratureOrder,
-}
-
 /// Errors building an element from its reference configuration.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum ElementError {
@@ -199,103 +187,134 @@ pub enum ElementError {
         formulation: &'static str,
         available: String,
     },
-    #[error(
-        "reference configuration is degenerate or inverted (|J0| = {det:.3e} at x = {x:.4} m)"
-    )]
-    DegenerateReference { det: f64, x: f64 },
+    #[error("reference configuration is degenerate or inverted: |J0| = {det:.3e} at the integration point (x, y, z) = ({:.4}, {:.4}, {:.4}) m", point[0], point[1], point[2])]
+    DegenerateReference { det: f64, point: [f64; 3] },
+    #[error("layer thicknesses add up to {total} m but the element is {thickness} m thick")]
+    LayerThickness { total: f64, thickness: f64 },
+    #[error("{what} must be positive, got {value}")]
+    NonPositiveParameter { what: String, value: f64 },
     #[error("enhanced-strain matrix G is singular for {formulation}")]
     SingularEnhancement { formulation: &'static str },
     #[error("{what} must be positive, got {value}")]
     NonPositive { what: &'static str, value: f64 },
 }
 
+/// Physical local coordinates (x, y, z) of a quadrature point with its weight.
+pub type RulePoint = ([f64; 3], f64);
+
 #[derive(Debug, Clone)]
 enum Kernel {
     Planar6(Law<2, 6, 3>),
     Planar8(Law<2, 8, 3>),
     Spatial8(Box<Law<3, 8, 6>>),
+    Plate16(Box<Law<3, 16, 6>>),
 }
 
-/// A beam element with its precomputed quadrature data; pure functions of e.
+/// Element dimensions entering the shape functions.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Dimensions {
+    /// Length l along x (m).
+    l: f64,
+    /// Width w along y for plates (m); unused by beams.
+    w: f64,
+}
+
+/// An element with its precomputed quadrature data; pure functions of e.
 #[derive(Debug, Clone)]
-pub struct BeamElement {
-    spec: BeamSpec,
+pub struct Element {
+    kind: ElementKind,
+    formulation: Formulation,
+    dims: Dimensions,
     kernel: Kernel,
+    /// Scalar mass matrix m_kl = ∫ρ s_k s_l dV₀ (N × N, kg), M = m ⊗ I.
+    mass: Vec<f64>,
     /// ∫ρ s_k dV₀ per shape function (kg), for body forces.
     mass_moments: Vec<f64>,
     /// Reference coordinates e₀.
     reference: Vec<f64>,
 }
 
-/// Physical local coordinates (x, y, z) of a quadrature point with its weight.
-type RulePoint = ([f64; 3], f64);
+/// A point of the mass rule: local coordinates, weight × |J₀| × width (m³), density.
+pub(crate) type MassPoint = ([f64; 3], f64, f64);
 
-impl BeamElement {
-    /// Builds an element from its spec and reference coordinates e₀ (length `ndof`).
-    pub fn new(spec: &BeamSpec, e0: &[f64]) -> Result<Self, ElementError> {
-        for (what, value) in [
-            ("element length", spec.length),
-            ("height", spec.height),
-            ("width", spec.width),
-            ("Young's modulus", spec.material.youngs_modulus),
-            ("shear correction", spec.shear_correction),
-        ] {
-            if !(value > 0.0 && value.is_finite()) {
-                return Err(ElementError::NonPositive { what, value });
-            }
-        }
-        if !spec.kind.formulations().contains(&spec.formulation) {
-            return Err(ElementError::Unsupported {
-                kind: spec.kind.name(),
-                formulation: spec.formulation.name(),
-                available: spec
-                    .kind
-                    .formulations()
-                    .iter()
-                    .map(|f| f.name())
-                    .collect::<Vec<_>>()
-                    .join(", "),
-            });
-        }
-        let l = spec.length;
-        let kernel = match spec.kind {
-            ElementKind::Beam2dOmarShabana => {
-                Kernel::Planar6(planar_law(spec, e0, |x| beam2d_3122::shape(l, x[0], x[1]))?)
-            }
-            ElementKind::Beam2dHigherOrder => {
-                Kernel::Planar8(planar_law(spec, e0, |x| beam2d_ho::shape(l, x[0], x[1]))?)
-            }
-            ElementKind::Beam3dYakoubShabana => Kernel::Spatial8(Box::new(spatial_law(spec, e0)?)),
+impl Element {
+    /// A beam element from its spec and reference coordinates e₀.
+    pub fn beam(spec: &BeamSpec, e0: &[f64]) -> Result<Self, ElementError> {
+        let (kernel, mass_rule) = beam::build(spec, e0)?;
+        let dims = Dimensions {
+            l: spec.length,
+            w: 0.0,
         };
-        let mut mass_moments = vec![0.0; shape_count(spec.kind)];
-        for (x, w) in full_rule(spec) {
-            let (s, det) = values_and_det(spec, e0, x);
-            let dv = w
-                * det
-                * if spec.kind.dimension() == 2 {
-                    spec.width
-                } else {
-                    1.0
-                };
-            for (m, sk) in mass_moments.iter_mut().zip(&s) {
-                *m += spec.material.density * sk * dv;
-            }
-        }
-        Ok(BeamElement {
-            spec: spec.clone(),
+        Ok(Element::assemble(
+            spec.kind,
+            spec.formulation,
+            dims,
             kernel,
-            mass_moments,
-            reference: e0.to_vec(),
-        })
+            &mass_rule,
+            e0,
+        ))
     }
 
-    pub fn spec(&self) -> &BeamSpec {
-        &self.spec
+    /// A plate element from its spec and reference coordinates e₀ (48 values).
+    pub fn plate(spec: &PlateSpec, e0: &[f64]) -> Result<Self, ElementError> {
+        let (law, mass_rule) = plate::build(spec, e0)?;
+        let dims = Dimensions {
+            l: spec.length,
+            w: spec.width,
+        };
+        let kernel = Kernel::Plate16(Box::new(law));
+        Ok(Element::assemble(
+            ElementKind::Plate3443,
+            spec.formulation,
+            dims,
+            kernel,
+            &mass_rule,
+            e0,
+        ))
+    }
+
+    fn assemble(
+        kind: ElementKind,
+        formulation: Formulation,
+        dims: Dimensions,
+        kernel: Kernel,
+        mass_rule: &[MassPoint],
+        e0: &[f64],
+    ) -> Self {
+        let n = kind.shape_functions();
+        let mut mass = vec![0.0; n * n];
+        let mut mass_moments = vec![0.0; n];
+        for &(x, dv, rho) in mass_rule {
+            let s = shape_values(kind, dims, x);
+            for k in 0..n {
+                mass_moments[k] += rho * s[k] * dv;
+                for l in 0..n {
+                    mass[k * n + l] += rho * s[k] * s[l] * dv;
+                }
+            }
+        }
+        Element {
+            kind,
+            formulation,
+            dims,
+            kernel,
+            mass,
+            mass_moments,
+            reference: e0.to_vec(),
+        }
+    }
+
+    pub fn kind(&self) -> ElementKind {
+        self.kind
+    }
+
+    pub fn formulation(&self) -> Formulation {
+        self.formulation
     }
 
     /// Number of element coordinates.
     pub fn ndof(&self) -> usize {
-        shape_count(self.spec.kind) * self.spec.kind.dimension()
+        self.kind.shape_functions() * self.kind.dimension()
     }
 
     /// Reference coordinates e₀ of this element.
@@ -305,7 +324,7 @@ impl BeamElement {
 
     /// Adds the elastic force Q(e) and optionally its tangent ∂Q/∂e (row-major ndof²).
     pub fn add_elastic(&self, e: &[f64], q: &mut [f64], k: Option<&mut [f64]>) {
-        let mut u = [0.0; 24];
+        let mut u = [0.0; 48];
         let n = self.ndof();
         for i in 0..n {
             u[i] = e[i] - self.reference[i];
@@ -315,12 +334,23 @@ impl BeamElement {
             Kernel::Planar6(law) => law.add_elastic(e, u, q, k),
             Kernel::Planar8(law) => law.add_elastic(e, u, q, k),
             Kernel::Spatial8(law) => law.add_elastic(e, u, q, k),
+            Kernel::Plate16(law) => law.add_elastic(e, u, q, k),
+        }
+    }
+
+    /// Volume ratio J = det F at every integration point of the elastic terms.
+    pub fn volume_ratios(&self, e: &[f64]) -> Vec<f64> {
+        match &self.kernel {
+            Kernel::Planar6(law) => law.volume_ratios(e),
+            Kernel::Planar8(law) => law.volume_ratios(e),
+            Kernel::Spatial8(law) => law.volume_ratios(e),
+            Kernel::Plate16(law) => law.volume_ratios(e),
         }
     }
 
     /// Generalized body force ∫ρ Sᵀ g dV₀ for an acceleration field g (length = dimension).
     pub fn add_body_force(&self, g: &[f64], q: &mut [f64]) {
-        let d = self.spec.kind.dimension();
+        let d = self.kind.dimension();
         for (k, m) in self.mass_moments.iter().enumerate() {
             for a in 0..d {
                 q[k * d + a] += m * g[a];
@@ -328,16 +358,21 @@ impl BeamElement {
         }
     }
 
-    /// Total element mass ∫ρ dV₀ (kg): the sum of the translational shape-function moments.
+    /// Scalar mass matrix m (N × N, row-major); the element mass matrix is m ⊗ I_dim.
+    pub fn scalar_mass(&self) -> &[f64] {
+        &self.mass
+    }
+
+    /// Total element mass ∫ρ dV₀ (kg): the sum of the position-function moments.
     pub fn mass(&self) -> f64 {
-        let per_node = self.spec.kind.vector_names().len();
+        let per_node = self.kind.vector_names().len();
         self.mass_moments.iter().step_by(per_node).sum()
     }
 
-    /// Position r = S(x) e at physical local coordinates (x along, y, z across).
+    /// Position r = S(x) e at physical local coordinates (x, y, z).
     pub fn position(&self, e: &[f64], local: [f64; 3]) -> Vec<f64> {
-        let d = self.spec.kind.dimension();
-        let s = shape_values(&self.spec, local);
+        let d = self.kind.dimension();
+        let s = shape_values(self.kind, self.dims, local);
         let mut r = vec![0.0; d];
         for (k, sk) in s.iter().enumerate() {
             for a in 0..d {
@@ -348,95 +383,35 @@ impl BeamElement {
     }
 }
 
-fn shape_count(kind: ElementKind) -> usize {
+fn shape_values(kind: ElementKind, dims: Dimensions, x: [f64; 3]) -> Vec<f64> {
+    let l = dims.l;
     match kind {
-        ElementKind::Beam2dOmarShabana => beam2d_3122::SHAPE_FUNCTIONS,
-        ElementKind::Beam2dHigherOrder => beam2d_ho::SHAPE_FUNCTIONS,
-        ElementKind::Beam3dYakoubShabana => beam3d_3333::SHAPE_FUNCTIONS,
-    }
-}
-
-fn shape_values(spec: &BeamSpec, x: [f64; 3]) -> Vec<f64> {
-    let l = spec.length;
-    match spec.kind {
         ElementKind::Beam2dOmarShabana => beam2d_3122::shape(l, x[0], x[1]).0.to_vec(),
         ElementKind::Beam2dHigherOrder => beam2d_ho::shape(l, x[0], x[1]).0.to_vec(),
         ElementKind::Beam3dYakoubShabana => beam3d_3333::shape(l, x[0], x[1], x[2]).0.to_vec(),
+        ElementKind::Plate3443 => plate_3443::shape(l, dims.w, x[0], x[1], x[2]).0.to_vec(),
     }
 }
 
-fn values_and_det(spec: &BeamSpec, e0: &[f64], x: [f64; 3]) -> (Vec<f64>, f64) {
-    let l = spec.length;
-    match spec.kind {
-        ElementKind::Beam2dOmarShabana => {
-            let (s, g) = beam2d_3122::shape(l, x[0], x[1]);
-            (
-                s.to_vec(),
-                continuum::det_inverse(&continuum::deformation(e0, &g)).0,
-            )
-        }
-        ElementKind::Beam2dHigherOrder => {
-            let (s, g) = beam2d_ho::shape(l, x[0], x[1]);
-            (
-                s.to_vec(),
-                continuum::det_inverse(&continuum::deformation(e0, &g)).0,
-            )
-        }
-        ElementKind::Beam3dYakoubShabana => {
-            let (s, g) = beam3d_3333::shape(l, x[0], x[1], x[2]);
-            (
-                s.to_vec(),
-                continuum::det_inverse(&continuum::deformation(e0, &g)).0,
-            )
-        }
-    }
-}
-
-/// Tensor-product Gauss rule over [0, l] × [−h/2, h/2] (× [−w/2, w/2] in 3-D).
-fn full_rule(spec: &BeamSpec) -> Vec<RulePoint> {
-    let q = spec.quadrature;
-    let xs = gauss_legendre(q.length, 0.0, spec.length);
-    let ys = gauss_legendre(q.height, -0.5 * spec.height, 0.5 * spec.height);
-    let zs = if spec.kind.dimension() == 3 {
-        gauss_legendre(q.width, -0.5 * spec.width, 0.5 * spec.width)
-    } else {
-        vec![(0.0, 1.0)]
-    };
-    let mut rule = Vec::with_capacity(xs.len() * ys.len() * zs.len());
-    for &(x, wx) in &xs {
-        for &(y, wy) in &ys {
-            for &(z, wz) in &zs {
-                rule.push(([x, y, z], wx * wy * wz));
-            }
-        }
-    }
-    rule
-}
-
-/// Centre-line rule: the length points at y = z = 0, each carrying the section's area.
-fn line_rule(spec: &BeamSpec) -> Vec<RulePoint> {
-    let area = if spec.kind.dimension() == 3 {
-        spec.height * spec.width
-    } else {
-        spec.height
-    };
-    gauss_legendre(spec.quadrature.length, 0.0, spec.length)
-        .into_iter()
-        .map(|(x, w)| ([x, 0.0, 0.0], w * area))
-        .collect()
+/// Determinant of J₀ at a point (for mass rules).
+pub(crate) fn reference_det<const D: usize, const N: usize>(
+    e0: &[f64],
+    grad: &[SVector<f64, D>; N],
+) -> f64 {
+    continuum::det_inverse(&continuum::deformation(e0, grad)).0
 }
 
 /// Reference Jacobian J₀, its determinant check, and g_k = J₀⁻ᵀ ∇s_k.
-fn physical_gradients<const D: usize, const N: usize>(
+pub(crate) fn physical_gradients<const D: usize, const N: usize>(
     e0: &[f64],
     grad: &[SVector<f64, D>; N],
-    x: f64,
+    point: [f64; 3],
 ) -> Result<(SMatrix<f64, D, D>, [SVector<f64, D>; N]), ElementError> {
     let j0 = continuum::deformation(e0, grad);
     let (det, inv) = continuum::det_inverse(&j0);
     let inv_t = match inv {
         Some(inv) if det > 0.0 => inv.transpose(),
-        _ => return Err(ElementError::DegenerateReference { det, x }),
+        _ => return Err(ElementError::DegenerateReference { det, point }),
     };
     let mut g = [SVector::<f64, D>::zeros(); N];
     for k in 0..N {
@@ -445,7 +420,7 @@ fn physical_gradients<const D: usize, const N: usize>(
     Ok((j0, g))
 }
 
-fn points<const D: usize, const N: usize>(
+pub(crate) fn points<const D: usize, const N: usize>(
     e0: &[f64],
     rule: &[RulePoint],
     width: f64,
@@ -454,7 +429,7 @@ fn points<const D: usize, const N: usize>(
     rule.iter()
         .map(|&(x, w)| {
             let (_, grad) = shape(x);
-            let (j0, g) = physical_gradients(e0, &grad, x[0])?;
+            let (j0, g) = physical_gradients(e0, &grad, x)?;
             Ok(Point {
                 g,
                 w: w * continuum::det_inverse(&j0).0 * width,
@@ -463,17 +438,18 @@ fn points<const D: usize, const N: usize>(
         .collect()
 }
 
-fn split_points<const D: usize, const N: usize>(
+pub(crate) fn split_points<const D: usize, const N: usize>(
     e0: &[f64],
     rule: &[RulePoint],
     width: f64,
     shape: &impl Fn([f64; 3]) -> ([f64; N], [SVector<f64, D>; N]),
+    centre: impl Fn([f64; 3]) -> [f64; 3],
 ) -> Result<Vec<SplitPoint<D, N>>, ElementError> {
     rule.iter()
         .map(|&(x, w)| {
             let (_, grad) = shape(x);
-            let (j0, g) = physical_gradients(e0, &grad, x[0])?;
-            let (_, grad_c) = shape([x[0], 0.0, 0.0]);
+            let (j0, g) = physical_gradients(e0, &grad, x)?;
+            let (_, grad_c) = shape(centre(x));
             let inv_t = continuum::det_inverse(&j0)
                 .1
                 .expect("checked above")
@@ -492,175 +468,4 @@ fn split_points<const D: usize, const N: usize>(
             })
         })
         .collect()
-}
-
-/// Element frame A = [t, n] from the reference tangent at the first node (§4.6.3).
-fn first_node_frame(e0: &[f64]) -> Matrix2<f64> {
-    let t = Vector2::new(e0[2], e0[3]).normalize();
-    Matrix2::new(t[0], -t[1], t[1], t[0])
-}
-
-fn rotate_law(d: &Matrix3<f64>, frame: &Matrix2<f64>) -> Matrix3<f64> {
-    let t = planar_strain_transform(frame);
-    t.transpose() * d * t
-}
-
-fn planar_law<const N: usize>(
-    spec: &BeamSpec,
-    e0: &[f64],
-    shape: impl Fn([f64; 3]) -> ([f64; N], [SVector<f64, 2>; N]),
-) -> Result<Law<2, N, 3>, ElementError> {
-    let m = &spec.material;
-    let ks = spec.shear_correction;
-    let d = m.planar(spec.plane, ks);
-    let d_uncoupled = m.planar_uncoupled(ks);
-    let full = full_rule(spec);
-    let width = spec.width;
-    Ok(match spec.formulation {
-        Formulation::Gcm => Law::Gcm {
-            points: points(e0, &full, width, &shape)?,
-            d,
-        },
-        Formulation::Ecm | Formulation::EcmLocal => {
-            let (d0, dd) = if spec.formulation == Formulation::EcmLocal {
-                let a = first_node_frame(e0);
-                (rotate_law(&d_uncoupled, &a), rotate_law(&d, &a))
-            } else {
-                (d_uncoupled, d)
-            };
-            Law::Ecm {
-                full: points(e0, &full, width, &shape)?,
-                line: points(e0, &line_rule(spec), width, &shape)?,
-                d0,
-                dnu: dd - d0,
-            }
-        }
-        Formulation::Ssm | Formulation::SsmLocal => {
-            let (ec, ek) = if spec.formulation == Formulation::SsmLocal {
-                let a = first_node_frame(e0);
-                (rotate_law(&d, &a), rotate_law(&d_uncoupled, &a))
-            } else {
-                (d, d_uncoupled)
-            };
-            Law::Ssm {
-                points: split_points(e0, &full, width, &shape)?,
-                ec,
-                ek,
-            }
-        }
-        Formulation::Eas1 | Formulation::Eas2 => eas_law(spec, e0, &full, d, &shape)?,
-    })
-}
-
-/// Enhanced-strain rules. EAS-1 (eq. 42): M̄ = [0, η, 0]ᵀ in the parametric domain,
-/// pushed forward as M_s = (|J₀c|/|J₀|) Tᵀ(J₀c⁻¹) M̄ (eq. B.4, Simo–Rifai), η = y/l.
-/// EAS-2 (eq. 43–45): the linearized strain of the HOEL curvature functions s4, s8 with
-/// the constant correction M_c = −(1/V₀)∫M_s dV₀.
-fn eas_law<const N: usize>(
-    spec: &BeamSpec,
-    e0: &[f64],
-    full: &[RulePoint],
-    d: Matrix3<f64>,
-    shape: &impl Fn([f64; 3]) -> ([f64; N], [SVector<f64, 2>; N]),
-) -> Result<Law<2, N, 3>, ElementError> {
-    let l = spec.length;
-    let base = points(e0, full, spec.width, shape)?;
-    let n_alpha = if spec.formulation == Formulation::Eas1 {
-        1
-    } else {
-        4
-    };
-    let (_, grad_c) = shape([0.5 * l, 0.0, 0.0]);
-    let j0c = continuum::deformation(e0, &grad_c);
-    let det_c = j0c.determinant();
-    let tc =
-        planar_strain_transform(&j0c.try_inverse().ok_or(ElementError::DegenerateReference {
-            det: det_c,
-            x: 0.5 * l,
-        })?);
-    let mut pts = Vec::with_capacity(full.len());
-    for (p, &(x, _)) in base.into_iter().zip(full) {
-        let (_, grad) = shape(x);
-        let j0 = continuum::deformation(e0, &grad);
-        let mut m = [SVector::<f64, 3>::zeros(); MAX_ALPHA];
-        if n_alpha == 1 {
-            m[0] = (det_c / j0.determinant()) * (tc * Vector3::new(0.0, x[1] / l, 0.0));
-        } else {
-            let (_, gh) = beam2d_ho::curvature_shape(l, x[0], x[1]);
-            let inv_t = j0.try_inverse().expect("checked").transpose();
-            for (j, ghj) in gh.iter().enumerate() {
-                let gp = inv_t * ghj;
-                m[2 * j] = Vector3::new(gp[0], 0.0, gp[1]);
-                m[2 * j + 1] = Vector3::new(0.0, gp[1], gp[0]);
-            }
-        }
-        pts.push(EasPoint { p, m });
-    }
-    if n_alpha == 4 {
-        let volume: f64 = pts.iter().map(|ep| ep.p.w).sum();
-        let mut mean = [SVector::<f64, 3>::zeros(); MAX_ALPHA];
-        for ep in &pts {
-            for i in 0..n_alpha {
-                mean[i] += ep.p.w * ep.m[i] / volume;
-            }
-        }
-        for ep in &mut pts {
-            for i in 0..n_alpha {
-                ep.m[i] -= mean[i];
-            }
-        }
-    }
-    let mut g = DMatrix::<f64>::zeros(n_alpha, n_alpha);
-    for ep in &pts {
-        for i in 0..n_alpha {
-            let dm = d * ep.m[i];
-            for j in 0..n_alpha {
-                g[(j, i)] += ep.p.w * ep.m[j].dot(&dm);
-            }
-        }
-    }
-    let formulation = spec.formulation.name();
-    let inv = g
-        .try_inverse()
-        .ok_or(ElementError::SingularEnhancement { formulation })?;
-    let mut g_inv = [[0.0; MAX_ALPHA]; MAX_ALPHA];
-    for i in 0..n_alpha {
-        for j in 0..n_alpha {
-            g_inv[i][j] = inv[(i, j)];
-        }
-    }
-    Ok(Law::Eas {
-        points: pts,
-        d,
-        n_alpha,
-        g_inv,
-    })
-}
-
-fn spatial_law(spec: &BeamSpec, e0: &[f64]) -> Result<Law<3, 8, 6>, ElementError> {
-    let l = spec.length;
-    let shape = |x: [f64; 3]| beam3d_3333::shape(l, x[0], x[1], x[2]);
-    let m = &spec.material;
-    let ks = spec.shear_correction;
-    let d = m.solid(ks);
-    let d0 = m.solid_uncoupled(ks);
-    let full = full_rule(spec);
-    Ok(match spec.formulation {
-        Formulation::Gcm => Law::Gcm {
-            points: points(e0, &full, 1.0, &shape)?,
-            d,
-        },
-        Formulation::Ecm => Law::Ecm {
-            full: points(e0, &full, 1.0, &shape)?,
-            line: points(e0, &line_rule(spec), 1.0, &shape)?,
-            d0,
-            dnu: d - d0,
-        },
-        Formulation::Ssm => Law::Ssm {
-            points: split_points(e0, &full, 1.0, &shape)?,
-            ec: d,
-            ek: d0,
-        },
-        other => unreachable!("{} rejected above for the spatial beam", other.name()),
-    })
 }

@@ -1,0 +1,537 @@
+//! Plate/shell element laws (thesis §2.1, §2.4, §3.5, eq. 30–31): quadrature rules as data,
+//! materials (isotropic, layered orthotropic with ply angles, Mooney–Rivlin) and the GCM,
+//! ECM and SSM formulations, all as sums of kernel terms.
+//!
+//! - Rules: per element a list of integration points (x, y, z) and weights; by default the
+//!   tensor Gauss rule n_x × n_y in-plane and n_z points through the thickness of each layer
+//!   (7 × 7 × 3, §2.5.3). Layers are thickness subdomains of the integration (§2.4).
+//! - Local frame per point: a₁ along J₀ e_x, a₃ the mid-surface normal, a₂ = a₃ × a₁; ply
+//!   angles rotate the material axes about a₃ (eq. 9–10). Laws are written in that frame and
+//!   pushed to the global reference frame as D = Tᵀ D_local T, T the Voigt map ε ↦ Aᵀ ε A.
+//! - SSM for plates (eq. 30–31): ε^c from the mid-surface gradients (z = 0), E^c the full
+//!   law, E^k without coupling between the thickness strain ε33 and the others. Unlike the
+//!   beams (eq. 25/29, E^k diagonal), the in-plane block of E^k keeps the plane-stress
+//!   coupling Q = E/(1−ν²)[[1, ν], [ν, 1]]: Poisson locking of plates comes from the ε33
+//!   coupling, and a diagonal in-plane block would turn plate bending into beam bending
+//!   (δ would miss the (1−ν²) of the plate-strip solution). ECM uses the same E^k as D₀ on
+//!   the full rule and D − D₀ on the mid-surface of each layer.
+//! - Mooney–Rivlin: deviatoric energy on the full rule, volumetric energy on a rule with
+//!   fewer points through the thickness (selectively reduced integration, §3.6.3).
+
+use super::beam::{ecm, gcm};
+use super::continuum::{Constitutive, Law, Term};
+use super::{
+    physical_gradients, plate_3443, points, split_points, ElementError, Formulation, MassPoint,
+    RulePoint,
+};
+use crate::hyperelastic::MooneyRivlinPart;
+use crate::material::LinearElastic;
+use crate::quadrature::gauss_legendre;
+use nalgebra::{Matrix3, Matrix6, Vector3};
+use serde::{Deserialize, Serialize};
+
+/// Orthotropic elastic constants in the material axes (1 along the fibres, 3 the normal).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Orthotropic {
+    /// E1, E2, E3 (Pa).
+    pub youngs_moduli: [f64; 3],
+    /// ν12, ν13, ν23 (–).
+    pub poisson_ratios: [f64; 3],
+    /// G23, G13, G12 (Pa).
+    pub shear_moduli: [f64; 3],
+    /// ρ (kg/m³).
+    pub density: f64,
+}
+
+impl Orthotropic {
+    /// Isotropic constants as an orthotropic set.
+    pub fn isotropic(m: &LinearElastic) -> Self {
+        let g = m.shear_modulus();
+        Orthotropic {
+            youngs_moduli: [m.youngs_modulus; 3],
+            poisson_ratios: [m.poisson_ratio; 3],
+            shear_moduli: [g; 3],
+            density: m.density,
+        }
+    }
+
+    /// Compliance S (Voigt [11, 22, 33, 23, 13, 12], engineering shear).
+    fn compliance(&self) -> Matrix6<f64> {
+        let [e1, e2, e3] = self.youngs_moduli;
+        let [n12, n13, n23] = self.poisson_ratios;
+        let [g23, g13, g12] = self.shear_moduli;
+        let mut s = Matrix6::zeros();
+        s[(0, 0)] = 1.0 / e1;
+        s[(1, 1)] = 1.0 / e2;
+        s[(2, 2)] = 1.0 / e3;
+        s[(0, 1)] = -n12 / e1;
+        s[(1, 0)] = -n12 / e1;
+        s[(0, 2)] = -n13 / e1;
+        s[(2, 0)] = -n13 / e1;
+        s[(1, 2)] = -n23 / e2;
+        s[(2, 1)] = -n23 / e2;
+        s[(3, 3)] = 1.0 / g23;
+        s[(4, 4)] = 1.0 / g13;
+        s[(5, 5)] = 1.0 / g12;
+        s
+    }
+
+    /// Full stiffness C = S⁻¹ with shear correction `ks` on the transverse shears 23, 13.
+    pub fn stiffness(&self, ks: f64) -> Option<Matrix6<f64>> {
+        let mut c = self.compliance().try_inverse()?;
+        c[(3, 3)] *= ks;
+        c[(4, 4)] *= ks;
+        Some(c)
+    }
+
+    /// E^k: plane-stress in-plane block Q (from S), E3 on ε33 alone, transverse shears.
+    pub fn uncoupled(&self, ks: f64) -> Option<Matrix6<f64>> {
+        let s = self.compliance();
+        let idx = [0, 1, 5];
+        let sp = Matrix3::from_fn(|i, j| s[(idx[i], idx[j])]);
+        let q = sp.try_inverse()?;
+        let mut c = Matrix6::zeros();
+        for i in 0..3 {
+            for j in 0..3 {
+                c[(idx[i], idx[j])] = q[(i, j)];
+            }
+        }
+        c[(2, 2)] = self.youngs_moduli[2];
+        c[(3, 3)] = ks * self.shear_moduli[0];
+        c[(4, 4)] = ks * self.shear_moduli[1];
+        Some(c)
+    }
+
+    fn check(&self) -> Result<(), ElementError> {
+        for (i, v) in self
+            .youngs_moduli
+            .iter()
+            .chain(&self.shear_moduli)
+            .enumerate()
+        {
+            if !(*v > 0.0 && v.is_finite()) {
+                return Err(ElementError::NonPositiveParameter {
+                    what: format!("elastic modulus #{}", i + 1),
+                    value: *v,
+                });
+            }
+        }
+        if self.density.is_nan() || self.density < 0.0 {
+            return Err(ElementError::NonPositiveParameter {
+                what: "density".into(),
+                value: self.density,
+            });
+        }
+        let c = self
+            .stiffness(1.0)
+            .ok_or(ElementError::NonPositiveParameter {
+                what: "orthotropic stiffness determinant".into(),
+                value: 0.0,
+            })?;
+        let eig = nalgebra::SymmetricEigen::new(c).eigenvalues;
+        if eig.iter().any(|&l| l <= 0.0) {
+            return Err(ElementError::NonPositiveParameter {
+                what:
+                    "smallest eigenvalue of the orthotropic stiffness (Poisson ratios inadmissible)"
+                        .into(),
+                value: eig.min(),
+            });
+        }
+        Ok(())
+    }
+}
+
+/// One layer of a laminate, bottom (z = −t/2) to top.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Layer {
+    /// Layer thickness (m).
+    pub thickness: f64,
+    pub material: Orthotropic,
+    /// Fibre angle about the normal from the element x direction (degrees).
+    pub angle_deg: f64,
+}
+
+/// Plate materials.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub enum PlateMaterial {
+    Isotropic(LinearElastic),
+    Layered(Vec<Layer>),
+    /// U = μ10(Ī1−3) + μ01(Ī2−3) + ½k(J−1)² (Pa), density ρ (kg/m³).
+    MooneyRivlin {
+        mu10: f64,
+        mu01: f64,
+        k: f64,
+        density: f64,
+    },
+}
+
+/// Integration points of the plate rule.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct PlateQuadrature {
+    /// Gauss points along x and y.
+    pub in_plane: [usize; 2],
+    /// Gauss points through the thickness of each layer.
+    pub thickness: usize,
+    /// Points through the thickness for the reduced (Mooney–Rivlin volumetric) rule.
+    pub reduced_thickness: usize,
+}
+
+impl Default for PlateQuadrature {
+    fn default() -> Self {
+        PlateQuadrature {
+            in_plane: [7, 7],
+            thickness: 3,
+            reduced_thickness: 1,
+        }
+    }
+}
+
+/// Everything that defines one plate element except its nodes.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct PlateSpec {
+    pub formulation: Formulation,
+    pub material: PlateMaterial,
+    /// Element parameter length l along x (m).
+    pub length: f64,
+    /// Element parameter width w along y (m).
+    pub width: f64,
+    /// Thickness t along z (m).
+    pub thickness: f64,
+    /// Shear correction on the transverse shears (default 1).
+    pub shear_correction: f64,
+    pub quadrature: PlateQuadrature,
+    /// Explicit rule replacing the Gauss rule: (ξ, η, ζ) ∈ [0,1]² × [−½,½] and weights as
+    /// fractions of the element's parameter volume (single-material plates only).
+    pub rule: Option<Vec<RulePoint>>,
+}
+
+/// Points of one material region: (x, y, z) physical parameters and weights (m³ per unit
+/// |J₀|), with the layer index.
+struct Region {
+    points: Vec<RulePoint>,
+    reduced: Vec<RulePoint>,
+    layer: usize,
+}
+
+fn regions(spec: &PlateSpec, layers: &[(f64, f64)]) -> Vec<Region> {
+    let (l, w, t) = (spec.length, spec.width, spec.thickness);
+    if let Some(rule) = &spec.rule {
+        let pts: Vec<RulePoint> = rule
+            .iter()
+            .map(|&(p, wt)| ([p[0] * l, p[1] * w, p[2] * t], wt * l * w * t))
+            .collect();
+        let reduced = reduce_through_thickness(&pts, t);
+        return vec![Region {
+            points: pts,
+            reduced,
+            layer: 0,
+        }];
+    }
+    let q = spec.quadrature;
+    let xs = gauss_legendre(q.in_plane[0], 0.0, l);
+    let ys = gauss_legendre(q.in_plane[1], 0.0, w);
+    layers
+        .iter()
+        .enumerate()
+        .map(|(layer, &(z0, z1))| {
+            let tensor = |nz: usize| {
+                let zs = gauss_legendre(nz, z0, z1);
+                let mut pts = Vec::with_capacity(xs.len() * ys.len() * zs.len());
+                for &(x, wx) in &xs {
+                    for &(y, wy) in &ys {
+                        for &(z, wz) in &zs {
+                            pts.push(([x, y, z], wx * wy * wz));
+                        }
+                    }
+                }
+                pts
+            };
+            Region {
+                points: tensor(q.thickness),
+                reduced: tensor(q.reduced_thickness),
+                layer,
+            }
+        })
+        .collect()
+}
+
+/// For explicit rules: the same in-plane points at z = 0 carrying the thickness weight.
+fn reduce_through_thickness(points: &[RulePoint], _t: f64) -> Vec<RulePoint> {
+    let mut out: Vec<RulePoint> = Vec::new();
+    for &(p, w) in points {
+        match out
+            .iter_mut()
+            .find(|(q, _)| (q[0] - p[0]).abs() < 1e-14 && (q[1] - p[1]).abs() < 1e-14)
+        {
+            Some((_, wq)) => *wq += w,
+            None => out.push(([p[0], p[1], 0.0], w)),
+        }
+    }
+    out
+}
+
+fn positive(v: f64) -> bool {
+    v > 0.0 && v.is_finite()
+}
+
+/// Voigt map T with ε' = Aᵀ ε A (engineering shear) for a 3 × 3 frame A.
+pub fn solid_strain_transform(a: &Matrix3<f64>) -> Matrix6<f64> {
+    const P: [(usize, usize); 6] = [(0, 0), (1, 1), (2, 2), (1, 2), (0, 2), (0, 1)];
+    Matrix6::from_fn(|vt, vs| {
+        let (i, j) = P[vt];
+        let (p, q) = P[vs];
+        let c = if p == q {
+            a[(p, i)] * a[(p, j)]
+        } else {
+            a[(p, i)] * a[(q, j)] + a[(q, i)] * a[(p, j)]
+        };
+        let source = if p == q { 1.0 } else { 0.5 };
+        let target = if i == j { 1.0 } else { 2.0 };
+        target * source * c
+    })
+}
+
+/// Local frame [a₁, a₂, a₃] at a point from J₀ (a₃ the mid-surface normal).
+fn local_frame(j0: &Matrix3<f64>) -> Matrix3<f64> {
+    let tx: Vector3<f64> = j0.column(0).into();
+    let ty: Vector3<f64> = j0.column(1).into();
+    let n = tx.cross(&ty).normalize();
+    let a1 = (tx - n * n.dot(&tx)).normalize();
+    let a2 = n.cross(&a1);
+    Matrix3::from_columns(&[a1, a2, n])
+}
+
+fn rotation_about_normal(deg: f64) -> Matrix3<f64> {
+    let (c, s) = (deg.to_radians().cos(), deg.to_radians().sin());
+    Matrix3::new(c, -s, 0.0, s, c, 0.0, 0.0, 0.0, 1.0)
+}
+
+/// Builds the law and mass rule of a plate element.
+pub(super) fn build(
+    spec: &PlateSpec,
+    e0: &[f64],
+) -> Result<(Law<3, 16, 6>, Vec<MassPoint>), ElementError> {
+    for (what, value) in [
+        ("element length", spec.length),
+        ("element width", spec.width),
+        ("thickness", spec.thickness),
+        ("shear correction", spec.shear_correction),
+    ] {
+        if !(value > 0.0 && value.is_finite()) {
+            return Err(ElementError::NonPositive { what, value });
+        }
+    }
+    let (l, w, t) = (spec.length, spec.width, spec.thickness);
+    let shape = |x: [f64; 3]| plate_3443::shape(l, w, x[0], x[1], x[2]);
+    let mid = |x: [f64; 3]| [x[0], x[1], 0.0];
+    let ks = spec.shear_correction;
+    // Layer stack: (z0, z1), material constants, angle.
+    let stack: Vec<(f64, f64, Orthotropic, f64)> = match &spec.material {
+        PlateMaterial::Isotropic(m) => {
+            if !positive(m.youngs_modulus)
+                || m.poisson_ratio.is_nan()
+                || m.poisson_ratio <= -1.0
+                || m.poisson_ratio >= 0.5
+            {
+                return Err(ElementError::NonPositiveParameter {
+                    what: "Young's modulus / admissible ν".into(),
+                    value: m.youngs_modulus,
+                });
+            }
+            vec![(-0.5 * t, 0.5 * t, Orthotropic::isotropic(m), 0.0)]
+        }
+        PlateMaterial::Layered(layers) => {
+            if layers.is_empty() {
+                return Err(ElementError::LayerThickness {
+                    total: 0.0,
+                    thickness: t,
+                });
+            }
+            let total: f64 = layers.iter().map(|ly| ly.thickness).sum();
+            if layers.iter().any(|ly| !positive(ly.thickness)) || (total - t).abs() > 1e-9 * t {
+                return Err(ElementError::LayerThickness {
+                    total,
+                    thickness: t,
+                });
+            }
+            if spec.rule.is_some() {
+                return Err(ElementError::Unsupported {
+                    kind: "plate-3443",
+                    formulation: "explicit quadrature rule with layers",
+                    available: "explicit rules for single-material plates".into(),
+                });
+            }
+            let mut z = -0.5 * t;
+            let mut out = Vec::new();
+            for ly in layers {
+                ly.material.check()?;
+                out.push((z, z + ly.thickness, ly.material, ly.angle_deg));
+                z += ly.thickness;
+            }
+            out
+        }
+        PlateMaterial::MooneyRivlin {
+            mu10,
+            mu01,
+            k,
+            density,
+        } => {
+            for (what, v, strict) in [
+                ("mu10", *mu10, true),
+                ("mu01", *mu01, false),
+                ("k", *k, true),
+                ("density", *density, false),
+            ] {
+                if !(v.is_finite() && (if strict { v > 0.0 } else { v >= 0.0 })) {
+                    return Err(ElementError::NonPositiveParameter {
+                        what: format!("Mooney–Rivlin {what}"),
+                        value: v,
+                    });
+                }
+            }
+            if spec.formulation != Formulation::Gcm {
+                return Err(ElementError::Unsupported {
+                    kind: "plate-3443",
+                    formulation: spec.formulation.name(),
+                    available: "GCM with Mooney–Rivlin".into(),
+                });
+            }
+            let placeholder = Orthotropic {
+                youngs_moduli: [1.0; 3],
+                poisson_ratios: [0.0; 3],
+                shear_moduli: [1.0; 3],
+                density: *density,
+            };
+            vec![(-0.5 * t, 0.5 * t, placeholder, 0.0)]
+        }
+    };
+    let bounds: Vec<(f64, f64)> = stack.iter().map(|s| (s.0, s.1)).collect();
+    let regions = regions(spec, &bounds);
+    let mut terms = Vec::new();
+    let mut mass_rule = Vec::new();
+    for region in &regions {
+        let (_, _, mat, angle) = stack[region.layer];
+        let full = points(e0, &region.points, 1.0, &shape)?;
+        for (p, &(x, _)) in full.iter().zip(&region.points) {
+            mass_rule.push((x, p.w, mat.density));
+        }
+        if let PlateMaterial::MooneyRivlin { mu10, mu01, k, .. } = spec.material {
+            terms.push(Term::Plain {
+                points: full,
+                law: Constitutive::MooneyRivlin(MooneyRivlinPart::Deviatoric { mu10, mu01 }),
+            });
+            let reduced = points(e0, &region.reduced, 1.0, &shape)?;
+            terms.push(Term::Plain {
+                points: reduced,
+                law: Constitutive::MooneyRivlin(MooneyRivlinPart::Volumetric { k }),
+            });
+            continue;
+        }
+        let bad = || ElementError::NonPositiveParameter {
+            what: "orthotropic stiffness".into(),
+            value: 0.0,
+        };
+        let c_local = mat.stiffness(ks).ok_or_else(bad)?;
+        let ek_local = mat.uncoupled(ks).ok_or_else(bad)?;
+        let rotate =
+            |pts: &[RulePoint], d: &Matrix6<f64>| -> Result<Vec<Matrix6<f64>>, ElementError> {
+                pts.iter()
+                    .map(|&(x, _)| {
+                        let (_, grad) = shape(x);
+                        let (j0, _) = physical_gradients(e0, &grad, x)?;
+                        let a = local_frame(&j0) * rotation_about_normal(angle);
+                        let tm = solid_strain_transform(&a);
+                        Ok(tm.transpose() * d * tm)
+                    })
+                    .collect()
+            };
+        match spec.formulation {
+            Formulation::Gcm => {
+                let ds = rotate(&region.points, &c_local)?;
+                let mut law = gcm(full, Matrix6::zeros());
+                if let Some(Term::Plain { law: l, .. }) = law.terms.first_mut() {
+                    *l = Constitutive::LinearPerPoint(ds);
+                }
+                terms.extend(law.terms);
+            }
+            Formulation::Ecm => {
+                let mid_rule: Vec<RulePoint> = region
+                    .reduced
+                    .iter()
+                    .map(|&(x, wt)| {
+                        (
+                            [
+                                x[0],
+                                x[1],
+                                0.5 * (bounds[region.layer].0 + bounds[region.layer].1),
+                            ],
+                            wt,
+                        )
+                    })
+                    .collect();
+                let reduced = points(e0, &mid_rule, 1.0, &shape)?;
+                let d0 = rotate(&region.points, &ek_local)?;
+                let dnu: Vec<Matrix6<f64>> = rotate(&mid_rule, &(c_local - ek_local))?;
+                let mut law = ecm(full, reduced, Matrix6::zeros(), Matrix6::zeros());
+                if let [Term::Plain { law: a, .. }, Term::Plain { law: b, .. }] =
+                    law.terms.as_mut_slice()
+                {
+                    *a = Constitutive::LinearPerPoint(d0);
+                    *b = Constitutive::LinearPerPoint(dnu);
+                }
+                terms.extend(law.terms);
+            }
+            Formulation::Ssm => {
+                let split = split_points(e0, &region.points, 1.0, &shape, mid)?;
+                terms.push(Term::Split {
+                    points: split,
+                    ec: rotate(&region.points, &c_local)?,
+                    ek: rotate(&region.points, &ek_local)?,
+                });
+            }
+            other => {
+                return Err(ElementError::Unsupported {
+                    kind: "plate-3443",
+                    formulation: other.name(),
+                    available: "GCM, ECM, SSM".into(),
+                })
+            }
+        }
+    }
+    Ok((Law { terms }, mass_rule))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn strain_transform_matches_tensor_rotation() {
+        let a = nalgebra::Rotation3::from_euler_angles(0.3, -0.7, 1.1).into_inner();
+        let eps = Matrix3::new(0.1, 0.02, -0.03, 0.02, -0.2, 0.05, -0.03, 0.05, 0.07);
+        let rotated = a.transpose() * eps * a;
+        let v = |m: &Matrix3<f64>| {
+            nalgebra::Vector6::new(
+                m[(0, 0)],
+                m[(1, 1)],
+                m[(2, 2)],
+                2.0 * m[(1, 2)],
+                2.0 * m[(0, 2)],
+                2.0 * m[(0, 1)],
+            )
+        };
+        let t = solid_strain_transform(&a);
+        assert!((t * v(&eps) - v(&rotated)).amax() < 1e-15);
+    }
+
+    #[test]
+    fn isotropic_orthotropic_stiffness_is_the_lame_matrix() {
+        let m = LinearElastic {
+            youngs_modulus: 2e11,
+            poisson_ratio: 0.3,
+            density: 1.0,
+        };
+        let c = Orthotropic::isotropic(&m).stiffness(1.0).unwrap();
+        assert!((c - m.solid(1.0)).amax() <= 1e-9 * c.amax());
+    }
+}
