@@ -1,5 +1,6 @@
 //! The `icada` command-line tool's library half: running models and validation cases and
 //! shaping their reports. Numerics live in the member crates.
 
+pub mod measure;
 pub mod run_static;
 pub mod validate;

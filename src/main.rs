@@ -98,11 +98,14 @@ fn run(cli: Cli) -> anyhow::Result<()> {
                             _ => String::new(),
                         };
                         println!(
-                            "  {:<6} {:<22} {:<7} {:>4} el  {:<8} {:>14}  ref {:>14}  [{}]{}",
+                            "  {:<6} {:<22} {:<7} {:>7}  {:<8} {:>14}  ref {:>14}  [{}]{}",
                             r.formulation,
                             r.element,
                             r.plane.as_deref().unwrap_or("-"),
-                            r.elements,
+                            r.mesh
+                                .clone()
+                                .or(r.elements.map(|n| format!("{n} el")))
+                                .unwrap_or_default(),
                             r.quantity.as_deref().unwrap_or(""),
                             value,
                             reference,

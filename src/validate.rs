@@ -1,7 +1,6 @@
 //! `icada validate`: runs the bundled validation cases and reports every value next to its
 //! published reference (or null where held out) and source.
 
-use crate::run_static::solve_file;
 use icada_preprocessor::structural::{parse_kind, Overrides};
 use icada_samples::{cases, cases_dir, Case, Run};
 use icada_solver::elements::Formulation;
@@ -15,7 +14,10 @@ pub struct ResultReport {
     pub element: String,
     #[serde(skip_serializing_if = "Option::is_none")]
     pub plane: Option<String>,
-    pub elements: usize,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub elements: Option<usize>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub mesh: Option<String>,
     #[serde(skip_serializing_if = "Option::is_none")]
     pub quantity: Option<String>,
     /// Computed value (null when the solve failed; see `error`).
@@ -50,7 +52,9 @@ pub fn case_names() -> Vec<&'static str> {
 
 /// Runs one solve of a case.
 pub fn run_one(case: &Case, run: &Run) -> ResultReport {
-    let kind = parse_kind(run.element).expect("case names a known element");
+    let kind = run
+        .element
+        .map(|e| parse_kind(e).expect("case names a known element"));
     let formulation = Formulation::parse(run.formulation).expect("case names a known formulation");
     let plane = run.plane.map(|p| {
         if p == "strain" {
@@ -60,41 +64,38 @@ pub fn run_one(case: &Case, run: &Run) -> ResultReport {
         }
     });
     let overrides = Overrides {
-        kind: Some(kind),
-        elements: Some(run.elements),
+        kind,
+        elements: run.elements,
+        mesh: run.mesh,
         formulation: Some(formulation),
         plane,
     };
-    let path = cases_dir().join(case.sample);
-    let label = if kind.name() == "beam2d-hoel" {
-        "HOEL".to_string()
-    } else {
-        formulation.name().to_string()
+    let path = cases_dir().join(run.sample.unwrap_or(case.sample));
+    let label = match kind {
+        Some(k) if k.name() == "beam2d-hoel" => "HOEL".to_string(),
+        _ => formulation.name().to_string(),
     };
-    let (value, iterations, error) = match solve_file(&path, &overrides) {
-        Ok((built, solution)) => {
-            let probes = crate::run_static::probes(&built, &solution);
-            let probe = probes
-                .iter()
-                .find(|p| p.name == case.probe)
-                .expect("case probe exists in its sample");
-            (
-                Some(probe.displacement[run.component]),
-                Some(solution.iterations),
-                None,
-            )
-        }
-        Err(e) => (None, None, Some(format!("{e:#}"))),
+    let outcome = crate::measure::measure(&path, &overrides, case.probe, &run.measure);
+    let (value, iterations, error, element) = match outcome {
+        Ok(m) => (Some(m.value), m.iterations, None, m.element),
+        Err(e) => (
+            None,
+            None,
+            Some(format!("{e:#}")),
+            kind.map(|k| k.name().to_string()).unwrap_or_default(),
+        ),
     };
     let relative_error = match (value, run.reference) {
         (Some(v), Some(r)) if r != 0.0 => Some(((v - r) / r).abs()),
+        (Some(v), Some(_)) => Some(v.abs()),
         _ => None,
     };
     ResultReport {
         formulation: label,
-        element: kind.name().to_string(),
+        element,
         plane: run.plane.map(str::to_string),
         elements: run.elements,
+        mesh: run.mesh.map(|[a, b]| format!("{a}x{b}")),
         quantity: run.quantity.map(str::to_string),
         value,
         reference: run.reference,

@@ -48,8 +48,16 @@ pub struct ModelFile {
     pub gravity: Option<Vec<f64>>,
     #[serde(default, rename = "material")]
     pub materials: Vec<MaterialInput>,
+    #[serde(default, rename = "orthotropic")]
+    pub orthotropics: Vec<OrthotropicInput>,
+    #[serde(default, rename = "laminate")]
+    pub laminates: Vec<LaminateInput>,
+    #[serde(default, rename = "mooney_rivlin")]
+    pub mooney_rivlins: Vec<MooneyRivlinInput>,
     #[serde(default, rename = "beam")]
     pub beams: Vec<BeamInput>,
+    #[serde(default, rename = "plate")]
+    pub plates: Vec<PlateInput>,
     #[serde(default, rename = "clamp")]
     pub clamps: Vec<ClampInput>,
     #[serde(default, rename = "load")]
@@ -66,11 +74,139 @@ pub struct MaterialInput {
     pub name: String,
     /// E (Pa).
     pub youngs_modulus: f64,
-    /// ν (–), in (−1, 0.5).
-    pub poisson_ratio: f64,
+    /// ν (–), in (−1, 0.5); or give `shear_modulus` instead.
+    #[serde(default)]
+    pub poisson_ratio: Option<f64>,
+    /// G (Pa); ν = E/(2G) − 1.
+    #[serde(default)]
+    pub shear_modulus: Option<f64>,
     /// ρ (kg/m³).
     #[serde(default)]
     pub density: f64,
+}
+
+/// Orthotropic constants in the material axes (1 along the fibres, 3 the layer normal).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct OrthotropicInput {
+    pub name: String,
+    /// [E1, E2, E3] (Pa).
+    pub youngs_moduli: [f64; 3],
+    /// [ν12, ν13, ν23] (–).
+    pub poisson_ratios: [f64; 3],
+    /// [G23, G13, G12] (Pa).
+    pub shear_moduli: [f64; 3],
+    #[serde(default)]
+    pub density: f64,
+}
+
+/// A laminate: layers from the bottom (z = −t/2) up.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct LaminateInput {
+    pub name: String,
+    pub layers: Vec<LayerInput>,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct LayerInput {
+    /// An `[[orthotropic]]` or isotropic `[[material]]` name.
+    pub material: String,
+    /// Layer thickness (m).
+    pub thickness: f64,
+    /// Fibre angle from the element x direction about the normal (degrees).
+    #[serde(default)]
+    pub angle_deg: f64,
+}
+
+/// Nearly incompressible Mooney–Rivlin rubber (§3.5).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct MooneyRivlinInput {
+    pub name: String,
+    /// μ10 (Pa).
+    pub mu10: f64,
+    /// μ01 (Pa).
+    pub mu01: f64,
+    /// Bulk penalty k (Pa).
+    pub k: f64,
+    #[serde(default)]
+    pub density: f64,
+}
+
+/// A plate/shell mesh of `plate-3443` elements.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PlateInput {
+    pub name: String,
+    pub formulation: String,
+    /// Exactly one of: an isotropic `[[material]]`, a `[[laminate]]`, a `[[mooney_rivlin]]`.
+    #[serde(default)]
+    pub material: Option<String>,
+    #[serde(default)]
+    pub laminate: Option<String>,
+    #[serde(default)]
+    pub mooney_rivlin: Option<String>,
+    /// Thickness (m).
+    pub thickness: f64,
+    /// Elements along u and v.
+    pub mesh: [i64; 2],
+    #[serde(default)]
+    pub shear_correction: Option<f64>,
+    #[serde(default)]
+    pub quadrature: Option<PlateQuadratureInput>,
+    #[serde(default)]
+    pub rectangle: Option<RectangleInput>,
+    #[serde(default)]
+    pub cylinder: Option<CylinderInput>,
+    #[serde(default)]
+    pub torus: Option<TorusInput>,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PlateQuadratureInput {
+    /// Gauss points along x and y.
+    pub in_plane: [i64; 2],
+    /// Points through each layer.
+    pub thickness: i64,
+    /// Points through the thickness for the Mooney–Rivlin volumetric term.
+    #[serde(default = "one_point")]
+    pub reduced_thickness: i64,
+}
+
+fn one_point() -> i64 {
+    1
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RectangleInput {
+    #[serde(default)]
+    pub origin: [f64; 3],
+    /// Extent along +X (m).
+    pub length: f64,
+    /// Extent along +Y (m).
+    pub width: f64,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct CylinderInput {
+    pub radius: f64,
+    /// Axial extent along +Z (m).
+    pub length: f64,
+    #[serde(default)]
+    pub start_deg: f64,
+    pub sweep_deg: f64,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct TorusInput {
+    pub major_radius: f64,
+    pub minor_radius: f64,
 }
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -136,25 +272,36 @@ pub struct ArcInput {
     pub sweep_deg: f64,
 }
 
-/// A node of a beam: `"first"`, `"last"` or a 0-based index.
+/// Nodes of a mesh: for beams `"first"`, `"last"` or a 0-based index; for plates a grid
+/// position `[i, j]`, or a set: `"all"`, or an edge `"u0"`, `"u1"`, `"v0"`, `"v1"`
+/// (i = 0, i = n, j = 0, j = m), or a corner such as `"u1v0"`.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(untagged)]
 pub enum NodeRef {
     Index(i64),
+    Grid([i64; 2]),
     Named(String),
 }
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct ClampInput {
+    /// The beam or plate the nodes belong to.
+    #[serde(alias = "plate")]
     pub beam: String,
     pub node: NodeRef,
     pub coordinates: Vec<String>,
+    /// Prescribed change of the selected coordinates at load factor 1 (one value per
+    /// selected coordinate, in order); omitted: held at the reference.
+    #[serde(default)]
+    pub displacement: Option<Vec<f64>>,
 }
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct LoadInput {
+    /// The beam or plate; `node` may select several nodes, each gets `force`.
+    #[serde(alias = "plate")]
     pub beam: String,
     pub node: NodeRef,
     /// Nodal vector the generalized force acts on (`r`, `r_x`, …).
@@ -178,18 +325,22 @@ fn one() -> f64 {
 #[serde(deny_unknown_fields)]
 pub struct ProbeInput {
     pub name: String,
+    #[serde(alias = "plate")]
     pub beam: String,
-    /// A node of the beam, or …
+    /// A node (a single one), or …
     #[serde(default)]
     pub node: Option<NodeRef>,
-    /// … an element index with ξ = x/l ∈ [0, 1] along it.
+    /// … an element (index, or `[i, j]` for plates) with ξ = x/l (and η = y/w) ∈ [0, 1].
     #[serde(default)]
-    pub element: Option<i64>,
+    pub element: Option<NodeRef>,
     #[serde(default)]
     pub xi: Option<f64>,
-    /// Offset across the section (m), default 0 (centre line).
+    #[serde(default)]
+    pub eta: Option<f64>,
+    /// Offset across the section (m), default 0 (centre line); beams only.
     #[serde(default)]
     pub y: f64,
+    /// Offset through the thickness (m), default 0 (mid-surface / centre line).
     #[serde(default)]
     pub z: f64,
 }

@@ -142,6 +142,7 @@ pub fn add_beam(
                 });
                 model.fixed.push(false);
                 model.nodal_loads.push(0.0);
+                model.prescribed.push(0.0);
             }
         }
         model.nodes.push(Node {
@@ -178,6 +179,7 @@ pub fn empty_model(name: &str, dimension: usize) -> StructuralModel {
         elements: Vec::new(),
         coordinate_scale: Vec::new(),
         fixed: Vec::new(),
+        prescribed: Vec::new(),
         nodal_loads: Vec::new(),
         gravity: None,
         probes: Vec::new(),

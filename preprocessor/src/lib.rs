@@ -2,4 +2,5 @@
 //! boundary conditions, loads, probes).
 
 pub mod beam_mesh;
+pub mod plate_mesh;
 pub mod structural;

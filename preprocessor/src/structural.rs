@@ -2,9 +2,13 @@
 //! meshes the beams (`beam_mesh`), applies clamps, loads and probes.
 
 use crate::beam_mesh::{add_beam, empty_model, CentreLine};
+use crate::plate_mesh::{add_plate, PlateMesh, Surface};
 use icada_formats::model_file::{LoadedModel, NodeRef};
 use icada_formats::{InputError, KeyPath};
-use icada_solver::elements::{BeamSpec, ElementKind, Formulation, QuadratureOrder};
+use icada_solver::elements::{
+    BeamSpec, ElementKind, Formulation, Layer, Orthotropic, PlateMaterial, PlateQuadrature,
+    PlateSpec, QuadratureOrder,
+};
 use icada_solver::material::{LinearElastic, Plane};
 use icada_solver::model::{Probe, StructuralModel};
 use icada_solver::statics::StaticSettings;
@@ -15,6 +19,8 @@ use std::collections::HashMap;
 pub struct Overrides {
     pub kind: Option<ElementKind>,
     pub elements: Option<usize>,
+    /// Plate mesh n × m.
+    pub mesh: Option<[usize; 2]>,
     pub formulation: Option<Formulation>,
     pub plane: Option<Plane>,
 }
@@ -31,6 +37,21 @@ struct BeamInfo {
     nodes: Vec<usize>,
     first_element: usize,
     element_length: f64,
+}
+
+/// A meshed beam or plate, by name.
+enum MeshInfo {
+    Beam(BeamInfo),
+    Plate(PlateMesh),
+}
+
+impl MeshInfo {
+    fn kind(&self) -> ElementKind {
+        match self {
+            MeshInfo::Beam(b) => b.kind,
+            MeshInfo::Plate(_) => ElementKind::Plate3443,
+        }
+    }
 }
 
 fn root(key: &str) -> KeyPath {
@@ -59,12 +80,33 @@ pub fn build_structural(
                 format!("must be positive, got {}", mat.youngs_modulus),
             ));
         }
-        if !(mat.poisson_ratio > -1.0 && mat.poisson_ratio < 0.5) {
-            return Err(err(
-                at("poisson_ratio"),
-                format!("must lie in (-1, 0.5), got {}", mat.poisson_ratio),
-            ));
-        }
+        let poisson_ratio = match (mat.poisson_ratio, mat.shear_modulus) {
+            (Some(nu), None) => {
+                if !(nu > -1.0 && nu < 0.5) {
+                    return Err(err(
+                        at("poisson_ratio"),
+                        format!("must lie in (-1, 0.5), got {nu}"),
+                    ));
+                }
+                nu
+            }
+            (None, Some(g)) => {
+                let nu = mat.youngs_modulus / (2.0 * g) - 1.0;
+                if !(g > 0.0 && nu > -1.0 && nu < 0.5) {
+                    return Err(err(
+                        at("shear_modulus"),
+                        format!("G = {g} gives ν = E/(2G) − 1 = {nu}, outside (-1, 0.5)"),
+                    ));
+                }
+                nu
+            }
+            _ => {
+                return Err(err(
+                    root("material").index(i),
+                    "give exactly one of `poisson_ratio` or `shear_modulus`".to_string(),
+                ))
+            }
+        };
         if !(mat.density >= 0.0 && mat.density.is_finite()) {
             return Err(err(
                 at("density"),
@@ -73,7 +115,7 @@ pub fn build_structural(
         }
         let value = LinearElastic {
             youngs_modulus: mat.youngs_modulus,
-            poisson_ratio: mat.poisson_ratio,
+            poisson_ratio,
             density: mat.density,
         };
         if materials.insert(mat.name.clone(), value).is_some() {
@@ -83,16 +125,92 @@ pub fn build_structural(
             ));
         }
     }
-    if m.beams.is_empty() {
+    let mut orthotropics = HashMap::new();
+    for (i, o) in m.orthotropics.iter().enumerate() {
+        let value = Orthotropic {
+            youngs_moduli: o.youngs_moduli,
+            poisson_ratios: o.poisson_ratios,
+            shear_moduli: o.shear_moduli,
+            density: o.density,
+        };
+        if orthotropics.insert(o.name.clone(), value).is_some() || materials.contains_key(&o.name) {
+            return Err(err(
+                root("orthotropic").index(i).key("name"),
+                format!("duplicate material name `{}`", o.name),
+            ));
+        }
+    }
+    let mut laminates = HashMap::new();
+    for (i, lam) in m.laminates.iter().enumerate() {
+        let mut layers = Vec::new();
+        if lam.layers.is_empty() {
+            return Err(err(
+                root("laminate").index(i).key("layers"),
+                "needs at least one layer".to_string(),
+            ));
+        }
+        for (j, ly) in lam.layers.iter().enumerate() {
+            let at = |k: &str| root("laminate").index(i).key("layers").index(j).key(k);
+            let material = match (orthotropics.get(&ly.material), materials.get(&ly.material)) {
+                (Some(o), _) => *o,
+                (None, Some(iso)) => Orthotropic::isotropic(iso),
+                _ => {
+                    return Err(err(
+                        at("material"),
+                        format!("no material named `{}`", ly.material),
+                    ))
+                }
+            };
+            if !(ly.thickness > 0.0 && ly.thickness.is_finite()) {
+                return Err(err(
+                    at("thickness"),
+                    format!("must be positive, got {}", ly.thickness),
+                ));
+            }
+            layers.push(Layer {
+                thickness: ly.thickness,
+                material,
+                angle_deg: ly.angle_deg,
+            });
+        }
+        laminates.insert(lam.name.clone(), layers);
+    }
+    let mut rubbers = HashMap::new();
+    for (i, r) in m.mooney_rivlins.iter().enumerate() {
+        let at = |k: &str| root("mooney_rivlin").index(i).key(k);
+        for (key, v, strict) in [
+            ("mu10", r.mu10, true),
+            ("mu01", r.mu01, false),
+            ("k", r.k, true),
+        ] {
+            if !(v.is_finite() && if strict { v > 0.0 } else { v >= 0.0 }) {
+                let need = if strict { "positive" } else { "non-negative" };
+                return Err(err(
+                    at(key),
+                    format!("Mooney–Rivlin coefficient must be {need}, got {v}"),
+                ));
+            }
+        }
+        rubbers.insert(
+            r.name.clone(),
+            PlateMaterial::MooneyRivlin {
+                mu10: r.mu10,
+                mu01: r.mu01,
+                k: r.k,
+                density: r.density,
+            },
+        );
+    }
+    if m.beams.is_empty() && m.plates.is_empty() {
         return Err(err(
             KeyPath::default(),
-            "the model has no [[beam]]".to_string(),
+            "the model has no [[beam]] or [[plate]]".to_string(),
         ));
     }
 
     let mut dimension = None;
     let mut model = empty_model(&m.name, 2);
-    let mut beams: HashMap<String, BeamInfo> = HashMap::new();
+    let mut beams: HashMap<String, MeshInfo> = HashMap::new();
     for (i, b) in m.beams.iter().enumerate() {
         let at = |k: &str| root("beam").index(i).key(k);
         let kind = match overrides.kind {
@@ -295,68 +413,254 @@ pub fn build_structural(
         model.dimension = dim;
         let nodes = add_beam(&mut model, &b.name, &line, elements as usize, &spec)
             .map_err(|e| err(root("beam").index(i), e.to_string()))?;
-        let info = BeamInfo {
+        let info = MeshInfo::Beam(BeamInfo {
             kind,
             nodes,
             first_element,
             element_length: spec.length,
-        };
+        });
         if beams.insert(b.name.clone(), info).is_some() {
             return Err(err(at("name"), format!("duplicate beam name `{}`", b.name)));
         }
     }
 
+    for (i, pl) in m.plates.iter().enumerate() {
+        let at = |k: &str| root("plate").index(i).key(k);
+        let formulation = match overrides.formulation {
+            Some(f) => f,
+            None => Formulation::parse(&pl.formulation).ok_or_else(|| {
+                err(
+                    at("formulation"),
+                    format!("unknown formulation `{}`", pl.formulation),
+                )
+            })?,
+        };
+        if !ElementKind::Plate3443.formulations().contains(&formulation) {
+            return Err(err(
+                at("formulation"),
+                format!(
+                    "{} is not available for plate-3443 (available: GCM, ECM, SSM)",
+                    formulation.name()
+                ),
+            ));
+        }
+        let material = match (&pl.material, &pl.laminate, &pl.mooney_rivlin) {
+            (Some(name), None, None) => {
+                PlateMaterial::Isotropic(*materials.get(name).ok_or_else(|| {
+                    err(
+                        at("material"),
+                        format!("no isotropic material named `{name}`"),
+                    )
+                })?)
+            }
+            (None, Some(name), None) => PlateMaterial::Layered(
+                laminates
+                    .get(name)
+                    .cloned()
+                    .ok_or_else(|| err(at("laminate"), format!("no laminate named `{name}`")))?,
+            ),
+            (None, None, Some(name)) => rubbers.get(name).cloned().ok_or_else(|| {
+                err(
+                    at("mooney_rivlin"),
+                    format!("no Mooney–Rivlin material named `{name}`"),
+                )
+            })?,
+            _ => {
+                return Err(err(
+                    root("plate").index(i),
+                    "give exactly one of `material`, `laminate` or `mooney_rivlin`".to_string(),
+                ))
+            }
+        };
+        if !(pl.thickness > 0.0 && pl.thickness.is_finite()) {
+            return Err(err(
+                at("thickness"),
+                format!("must be positive, got {}", pl.thickness),
+            ));
+        }
+        let [n, mm] = match overrides.mesh {
+            Some([a, b]) => [a as i64, b as i64],
+            None => pl.mesh,
+        };
+        if !(1..=10_000).contains(&n) || !(1..=10_000).contains(&mm) {
+            return Err(err(
+                at("mesh"),
+                format!("needs 1 to 10000 elements each way, got [{n}, {mm}]"),
+            ));
+        }
+        let shear_correction = pl.shear_correction.unwrap_or(1.0);
+        if !(shear_correction > 0.0 && shear_correction.is_finite()) {
+            return Err(err(
+                at("shear_correction"),
+                format!("must be positive, got {shear_correction}"),
+            ));
+        }
+        let quadrature = match pl.quadrature {
+            None => PlateQuadrature::default(),
+            Some(q) => {
+                for (key, v) in [
+                    ("in_plane", q.in_plane[0]),
+                    ("in_plane", q.in_plane[1]),
+                    ("thickness", q.thickness),
+                    ("reduced_thickness", q.reduced_thickness),
+                ] {
+                    if !(1..=20).contains(&v) {
+                        return Err(err(
+                            at("quadrature").key(key),
+                            format!("must be between 1 and 20 points, got {v}"),
+                        ));
+                    }
+                }
+                PlateQuadrature {
+                    in_plane: [q.in_plane[0] as usize, q.in_plane[1] as usize],
+                    thickness: q.thickness as usize,
+                    reduced_thickness: q.reduced_thickness as usize,
+                }
+            }
+        };
+        let positive = |key: &str, v: f64| {
+            if v > 0.0 && v.is_finite() {
+                Ok(())
+            } else {
+                Err(err(at(key), format!("must be positive, got {v}")))
+            }
+        };
+        let surface = match (pl.rectangle, pl.cylinder, pl.torus) {
+            (Some(r), None, None) => {
+                positive("rectangle", r.length.min(r.width))?;
+                Surface::Rectangle {
+                    origin: r.origin,
+                    length: r.length,
+                    width: r.width,
+                }
+            }
+            (None, Some(c), None) => {
+                positive("cylinder", c.radius.min(c.length))?;
+                if c.sweep_deg == 0.0 || c.sweep_deg.abs() > 360.0 || !c.sweep_deg.is_finite() {
+                    return Err(err(
+                        at("cylinder").key("sweep_deg"),
+                        format!("must be non-zero and at most 360, got {}", c.sweep_deg),
+                    ));
+                }
+                Surface::Cylinder {
+                    radius: c.radius,
+                    length: c.length,
+                    start_deg: c.start_deg,
+                    sweep_deg: c.sweep_deg,
+                }
+            }
+            (None, None, Some(t)) => {
+                positive("torus", t.major_radius.min(t.minor_radius))?;
+                if t.minor_radius >= t.major_radius {
+                    return Err(err(
+                        at("torus").key("minor_radius"),
+                        "must be smaller than major_radius".to_string(),
+                    ));
+                }
+                Surface::Torus {
+                    major_radius: t.major_radius,
+                    minor_radius: t.minor_radius,
+                }
+            }
+            _ => {
+                return Err(err(
+                    root("plate").index(i),
+                    "give exactly one of `rectangle`, `cylinder` or `torus`".to_string(),
+                ))
+            }
+        };
+        match dimension {
+            None => dimension = Some(3),
+            Some(3) => {}
+            Some(d) => {
+                return Err(err(
+                    root("plate").index(i),
+                    format!("plates are 3-D but earlier beams are {d}-D"),
+                ))
+            }
+        }
+        model.dimension = 3;
+        let spec = PlateSpec {
+            formulation,
+            material,
+            length: 1.0,
+            width: 1.0,
+            thickness: pl.thickness,
+            shear_correction,
+            quadrature,
+            rule: None,
+        };
+        let mesh = add_plate(
+            &mut model,
+            &pl.name,
+            &surface,
+            n as usize,
+            mm as usize,
+            &spec,
+        )
+        .map_err(|(ei, ej, e)| err(root("plate").index(i), format!("element [{ei}, {ej}]: {e}")))?;
+        if beams
+            .insert(pl.name.clone(), MeshInfo::Plate(mesh))
+            .is_some()
+        {
+            return Err(err(
+                at("name"),
+                format!("duplicate mesh name `{}`", pl.name),
+            ));
+        }
+    }
     let beam_of = |path: KeyPath, name: &str| {
         beams
             .get(name)
             .ok_or_else(|| err(path, format!("no beam named `{name}`")))
     };
-    let node_of = |path: KeyPath, info: &BeamInfo, node: &NodeRef| -> Result<usize, InputError> {
-        let n = info.nodes.len();
-        let index = match node {
-            NodeRef::Named(s) if s == "first" => 0,
-            NodeRef::Named(s) if s == "last" => n - 1,
-            NodeRef::Index(i) if *i >= 0 && (*i as usize) < n => *i as usize,
-            NodeRef::Index(i) => {
-                return Err(err(
-                    path,
-                    format!("node {i} does not exist (the beam has nodes 0..={})", n - 1),
-                ))
-            }
-            NodeRef::Named(s) => {
-                return Err(err(
-                    path,
-                    format!("unknown node `{s}` (use \"first\", \"last\" or an index)"),
-                ))
-            }
+    let nodes_of =
+        |path: KeyPath, info: &MeshInfo, node: &NodeRef| -> Result<Vec<usize>, InputError> {
+            select_nodes(info, node).map_err(|msg| err(path, msg))
         };
-        Ok(index)
-    };
-
     for (i, c) in m.clamps.iter().enumerate() {
         let at = |k: &str| root("clamp").index(i).key(k);
         let info = beam_of(at("beam"), &c.beam)?;
-        let node = node_of(at("node"), info, &c.node)?;
-        let first = model.nodes[info.nodes[node]].first_coordinate;
-        let names = info.kind.vector_names();
-        let dim = info.kind.dimension();
+        let kind = info.kind();
+        let nodes = nodes_of(at("node"), info, &c.node)?;
+        let names = kind.vector_names();
+        let dim = kind.dimension();
         if c.coordinates.is_empty() {
             return Err(err(at("coordinates"), "lists no coordinates".to_string()));
         }
-        for (j, spec) in c.coordinates.iter().enumerate() {
+        let mut offsets = Vec::new();
+        for (j, sel) in c.coordinates.iter().enumerate() {
             let path = at("coordinates").index(j);
-            let selected = select_coordinates(spec, names, dim).ok_or_else(|| {
+            offsets.extend(select_coordinates(sel, names, dim).ok_or_else(|| {
                 err(
                     path,
                     format!(
-                        "unknown coordinate `{spec}` for {} (expected all, {} or e.g. r_y[1])",
-                        info.kind.name(),
+                        "unknown coordinate `{sel}` for {} (expected all, {} or e.g. r_y[1])",
+                        kind.name(),
                         names.join(", ")
                     ),
                 )
-            })?;
-            for offset in selected {
+            })?);
+        }
+        if let Some(d) = &c.displacement {
+            if d.len() != offsets.len() || d.iter().any(|x| !x.is_finite()) {
+                return Err(err(
+                    at("displacement"),
+                    format!(
+                        "needs {} finite values (one per selected coordinate), got {}",
+                        offsets.len(),
+                        d.len()
+                    ),
+                ));
+            }
+        }
+        for &node in &nodes {
+            let first = model.nodes[node].first_coordinate;
+            for (j, &offset) in offsets.iter().enumerate() {
                 model.fixed[first + offset] = true;
+                if let Some(d) = &c.displacement {
+                    model.prescribed[first + offset] = d[j];
+                }
             }
         }
     }
@@ -365,8 +669,9 @@ pub fn build_structural(
     for (i, l) in m.loads.iter().enumerate() {
         let at = |k: &str| root("load").index(i).key(k);
         let info = beam_of(at("beam"), &l.beam)?;
-        let node = node_of(at("node"), info, &l.node)?;
-        let names = info.kind.vector_names();
+        let kind = info.kind();
+        let nodes = nodes_of(at("node"), info, &l.node)?;
+        let names = kind.vector_names();
         let v = names
             .iter()
             .position(|n| *n == l.coordinate)
@@ -376,7 +681,7 @@ pub fn build_structural(
                     format!(
                         "unknown coordinate `{}` for {} (expected {})",
                         l.coordinate,
-                        info.kind.name(),
+                        kind.name(),
                         names.join(", ")
                     ),
                 )
@@ -390,9 +695,11 @@ pub fn build_structural(
         if !l.factor.is_finite() {
             return Err(err(at("factor"), "must be finite".to_string()));
         }
-        let first = model.nodes[info.nodes[node]].first_coordinate + v * dim;
-        for (a, f) in l.force.iter().enumerate() {
-            model.nodal_loads[first + a] += f * l.factor;
+        for &node in &nodes {
+            let first = model.nodes[node].first_coordinate + v * dim;
+            for (a, f) in l.force.iter().enumerate() {
+                model.nodal_loads[first + a] += f * l.factor;
+            }
         }
     }
 
@@ -416,43 +723,14 @@ pub fn build_structural(
             ));
         }
         let info = beam_of(at("beam"), &p.beam)?;
-        let n_el = info.nodes.len() - 1;
-        let (element, xi) = match (&p.node, p.element, p.xi) {
-            (Some(node), None, None) => {
-                let k = node_of(at("node"), info, node)?;
-                if k == n_el {
-                    (n_el - 1, 1.0)
-                } else {
-                    (k, 0.0)
-                }
-            }
-            (None, Some(e), xi) => {
-                if e < 0 || e as usize >= n_el {
-                    return Err(err(
-                        at("element"),
-                        format!(
-                            "element {e} does not exist (the beam has elements 0..={})",
-                            n_el - 1
-                        ),
-                    ));
-                }
-                let xi = xi.unwrap_or(0.5);
-                if !(0.0..=1.0).contains(&xi) {
-                    return Err(err(at("xi"), format!("must lie in [0, 1], got {xi}")));
-                }
-                (e as usize, xi)
-            }
-            _ => {
-                return Err(err(
-                    root("probe").index(i),
-                    "give either `node`, or `element` with optional `xi`".to_string(),
-                ))
-            }
-        };
+        let (element, local) = probe_location(info, p).map_err(|(key, msg)| match key {
+            Some(k) => err(at(k), msg),
+            None => err(root("probe").index(i), msg),
+        })?;
         model.probes.push(Probe {
             name: p.name.clone(),
-            element: info.first_element + element,
-            local: [xi * info.element_length, p.y, p.z],
+            element,
+            local,
         });
     }
 
@@ -508,4 +786,157 @@ fn select_coordinates(spec: &str, names: &[&str], dim: usize) -> Option<Vec<usiz
         Some(c) => vec![v * dim + c],
         None => (0..dim).map(|c| v * dim + c).collect(),
     })
+}
+
+/// Model node indices selected by a node reference.
+fn select_nodes(info: &MeshInfo, node: &NodeRef) -> Result<Vec<usize>, String> {
+    match info {
+        MeshInfo::Beam(b) => {
+            let n = b.nodes.len();
+            let index = match node {
+                NodeRef::Named(s) if s == "all" => return Ok(b.nodes.clone()),
+                NodeRef::Named(s) if s == "first" => 0,
+                NodeRef::Named(s) if s == "last" => n - 1,
+                NodeRef::Index(i) if *i >= 0 && (*i as usize) < n => *i as usize,
+                NodeRef::Index(i) => {
+                    return Err(format!(
+                        "node {i} does not exist (the beam has nodes 0..={})",
+                        n - 1
+                    ))
+                }
+                NodeRef::Named(s) => {
+                    return Err(format!(
+                        "unknown node `{s}` (use \"first\", \"last\", \"all\" or an index)"
+                    ))
+                }
+                NodeRef::Grid(g) => {
+                    return Err(format!("grid node {g:?} given for a beam (use an index)"))
+                }
+            };
+            Ok(vec![b.nodes[index]])
+        }
+        MeshInfo::Plate(p) => {
+            let mut out = Vec::new();
+            let mut push = |i: usize, j: usize| {
+                let nd = p.grid[i][j];
+                if !out.contains(&nd) {
+                    out.push(nd);
+                }
+            };
+            match node {
+                NodeRef::Grid([i, j]) => {
+                    if *i < 0 || *j < 0 || *i as usize > p.n || *j as usize > p.m {
+                        return Err(format!(
+                            "node [{i}, {j}] does not exist (the plate has nodes [0..={}, 0..={}])",
+                            p.n, p.m
+                        ));
+                    }
+                    push(*i as usize, *j as usize);
+                }
+                NodeRef::Named(s) => {
+                    let (iu, iv) = parse_edge(s, p.n, p.m).ok_or_else(|| {
+                        format!("unknown node set `{s}` (use \"all\", an edge u0/u1/v0/v1, a corner such as u1v0, or [i, j])")
+                    })?;
+                    for i in 0..=p.n {
+                        for j in 0..=p.m {
+                            if iu.is_none_or(|u| u == i) && iv.is_none_or(|v| v == j) {
+                                push(i, j);
+                            }
+                        }
+                    }
+                }
+                NodeRef::Index(i) => {
+                    return Err(format!(
+                        "node index {i} given for a plate (use [i, j] or an edge)"
+                    ))
+                }
+            }
+            Ok(out)
+        }
+    }
+}
+
+/// `all`, `u0`, `u1`, `v0`, `v1`, or corners `u0v0` … as fixed grid rows/columns.
+fn parse_edge(s: &str, n: usize, m: usize) -> Option<(Option<usize>, Option<usize>)> {
+    if s == "all" {
+        return Some((None, None));
+    }
+    let mut u = None;
+    let mut v = None;
+    let mut rest = s;
+    while !rest.is_empty() {
+        let (head, tail) = rest.split_at(2.min(rest.len()));
+        match head {
+            "u0" => u = Some(0),
+            "u1" => u = Some(n),
+            "v0" => v = Some(0),
+            "v1" => v = Some(m),
+            _ => return None,
+        }
+        rest = tail;
+    }
+    Some((u, v))
+}
+
+type ProbeError = (Option<&'static str>, String);
+
+/// Element and physical local coordinates of a probe.
+fn probe_location(
+    info: &MeshInfo,
+    p: &icada_formats::model_file::ProbeInput,
+) -> Result<(usize, [f64; 3]), ProbeError> {
+    let fraction = |key: &'static str, v: Option<f64>| -> Result<f64, ProbeError> {
+        let v = v.unwrap_or(0.5);
+        if (0.0..=1.0).contains(&v) {
+            Ok(v)
+        } else {
+            Err((Some(key), format!("must lie in [0, 1], got {v}")))
+        }
+    };
+    match (info, &p.node, &p.element) {
+        (MeshInfo::Beam(b), Some(node), None) => {
+            let nd = select_nodes(info, node).map_err(|m| (Some("node"), m))?;
+            if nd.len() != 1 {
+                return Err((Some("node"), "a probe needs a single node".to_string()));
+            }
+            let k = b.nodes.iter().position(|&x| x == nd[0]).expect("selected from this beam");
+            let n_el = b.nodes.len() - 1;
+            let (element, xi) = if k == n_el { (n_el - 1, 1.0) } else { (k, 0.0) };
+            Ok((b.first_element + element, [xi * b.element_length, p.y, p.z]))
+        }
+        (MeshInfo::Beam(b), None, Some(NodeRef::Index(e))) => {
+            let n_el = b.nodes.len() - 1;
+            if *e < 0 || *e as usize >= n_el {
+                return Err((Some("element"), format!("element {e} does not exist (the beam has elements 0..={})", n_el - 1)));
+            }
+            let xi = fraction("xi", p.xi)?;
+            Ok((b.first_element + *e as usize, [xi * b.element_length, p.y, p.z]))
+        }
+        (MeshInfo::Plate(pm), Some(node), None) => {
+            let nd = select_nodes(info, node).map_err(|m| (Some("node"), m))?;
+            if nd.len() != 1 {
+                return Err((Some("node"), "a probe needs a single node".to_string()));
+            }
+            for i in 0..=pm.n {
+                for j in 0..=pm.m {
+                    if pm.grid[i][j] == nd[0] {
+                        let (ei, xi) = if i == pm.n { (pm.n - 1, 1.0) } else { (i, 0.0) };
+                        let (ej, eta) = if j == pm.m { (pm.m - 1, 1.0) } else { (j, 0.0) };
+                        let (l, w) = pm.element_size;
+                        return Ok((pm.elements[ei][ej], [xi * l, eta * w, p.z]));
+                    }
+                }
+            }
+            unreachable!("selected from this plate")
+        }
+        (MeshInfo::Plate(pm), None, Some(NodeRef::Grid([i, j]))) => {
+            if *i < 0 || *j < 0 || *i as usize >= pm.n || *j as usize >= pm.m {
+                return Err((Some("element"), format!("element [{i}, {j}] does not exist (the plate has [0..{}, 0..{}])", pm.n, pm.m)));
+            }
+            let (l, w) = pm.element_size;
+            let (xi, eta) = (fraction("xi", p.xi)?, fraction("eta", p.eta)?);
+            Ok((pm.elements[*i as usize][*j as usize], [xi * l, eta * w, p.z]))
+        }
+        _ => Err((None, "give either `node`, or `element` (an index for beams, [i, j] for plates) with optional `xi`/`eta`".to_string())),
+    }
 }

@@ -12,12 +12,19 @@ pub fn cases_dir() -> PathBuf {
 /// One solve of a validation case.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Run {
-    /// Element kind name (input-file spelling).
-    pub element: &'static str,
+    /// Element kind override (input-file spelling), beams only.
+    pub element: Option<&'static str>,
     /// Formulation abbreviation (Table 14).
     pub formulation: &'static str,
     pub plane: Option<&'static str>,
-    pub elements: usize,
+    /// Beam element count override.
+    pub elements: Option<usize>,
+    /// Plate mesh override n × m.
+    pub mesh: Option<[usize; 2]>,
+    /// Sample file replacing the case's (same directory).
+    pub sample: Option<&'static str>,
+    /// What the run measures.
+    pub measure: Measure,
     /// Published or analytic value, if our copy has it.
     pub reference: Option<f64>,
     pub source: &'static str,
@@ -25,8 +32,20 @@ pub struct Run {
     pub tolerance: Option<f64>,
     /// Quantity label when a case reports several.
     pub quantity: Option<&'static str>,
-    /// Probe displacement component this run reports.
-    pub component: usize,
+}
+
+/// The number a run reports.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Measure {
+    /// Static solve; a component of the case probe's displacement.
+    Displacement(usize),
+    /// Relative mass error of the meshed model: m / (ρ V_exact) − 1, with V_exact given.
+    MassError { exact_volume: f64, density: f64 },
+    /// max |Q| of every element after a large rigid motion of the reference, divided by
+    /// a unit-strain force E·t·l with E and l given.
+    RigidMotionForce { unit_force: f64 },
+    /// Static solve; max |J − 1| over every integration point.
+    VolumeRatioDeviation,
 }
 
 /// A validation case.
@@ -56,15 +75,17 @@ fn run(
     elements: usize,
 ) -> Run {
     Run {
-        element,
+        element: Some(element),
         formulation,
         plane: Some(plane),
-        elements,
+        elements: Some(elements),
+        mesh: None,
+        sample: None,
+        measure: Measure::Displacement(1),
         reference: None,
         source: "",
         tolerance: None,
         quantity: None,
-        component: 1,
     }
 }
 
@@ -193,7 +214,7 @@ fn held_out(formulations: &[&'static str], source: &'static str, component: usiz
         for n in COUNTS {
             runs.push(Run {
                 source,
-                component,
+                measure: Measure::Displacement(component),
                 ..run(element, formulation, "stress", n)
             });
         }
@@ -250,15 +271,12 @@ fn beam3d_sweep(targets: &[(usize, Option<&'static str>, f64)], source: &'static
         for n in [5, 10, 20, 50] {
             for &(component, quantity, reference) in targets {
                 runs.push(Run {
-                    element: BEAM3D,
-                    formulation: f,
                     plane: None,
-                    elements: n,
+                    measure: Measure::Displacement(component),
                     reference: Some(reference),
                     source,
-                    tolerance: None,
                     quantity,
-                    component,
+                    ..run(BEAM3D, f, "stress", n)
                 });
             }
         }

@@ -54,8 +54,10 @@ pub struct StructuralModel {
     /// Length ℓ over which each coordinate moves material points (m per unit): 1 for
     /// positions, l for r_x, half the section for r_y / r_z, h²/8 for r_yy.
     pub coordinate_scale: Vec<f64>,
-    /// Fixed (clamped) coordinates, per coordinate.
+    /// Fixed (clamped or prescribed) coordinates, per coordinate.
     pub fixed: Vec<bool>,
+    /// Prescribed change of each fixed coordinate at load factor 1 (zero for clamps).
+    pub prescribed: Vec<f64>,
     /// Generalized nodal forces at load factor 1, per coordinate (N).
     pub nodal_loads: Vec<f64>,
     /// Uniform gravitational acceleration (m/s²), if any.

@@ -241,8 +241,17 @@ fn newton(
     settings: &StaticSettings,
 ) -> Attempt {
     let mut p = p_start.to_vec();
+    for (i, fixed) in model.fixed.iter().enumerate() {
+        if *fixed {
+            p[i] = model.reference[i] + lambda * model.prescribed[i];
+        }
+    }
     let mut history = Vec::new();
-    let scale = (lambda * f_norm).max(f64::MIN_POSITIVE);
+    let scale = if f_norm > 0.0 {
+        lambda * f_norm
+    } else {
+        reaction_scale(model, asm, &p)
+    };
     for it in 1..=settings.max_iterations {
         let q = asm.internal(model, &p, Some(values));
         let mut r: Vec<f64> = q.iter().zip(f).map(|(qi, fi)| qi - lambda * fi).collect();
@@ -297,6 +306,23 @@ fn newton(
         iterations: settings.max_iterations,
         outcome: Err(history),
     }
+}
+
+/// Force scale of a displacement-driven step: the norm of the internal forces on the fixed
+/// coordinates (the reactions) at the step's start, so residuals stay relative.
+fn reaction_scale(model: &StructuralModel, asm: &Assembler, p: &[f64]) -> f64 {
+    let mut total = 0.0;
+    for rec in &model.elements {
+        let e: Vec<f64> = rec.coordinates.iter().map(|&i| p[i]).collect();
+        let mut q = vec![0.0; e.len()];
+        rec.element.add_elastic(&e, &mut q, None);
+        for (qi, &gi) in q.iter().zip(&rec.coordinates) {
+            if asm.free_index[gi].is_none() {
+                total += qi * qi;
+            }
+        }
+    }
+    total.sqrt().max(f64::MIN_POSITIVE)
 }
 
 fn norm2(v: &[f64]) -> f64 {

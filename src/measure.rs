@@ -1,0 +1,115 @@
+//! What a validation run measures, evaluated on a model file: probe displacements after a
+//! static solve, mesh mass against an exact volume, forces after a rigid motion, and the
+//! volume ratio J over every integration point.
+
+use crate::run_static::solve_file;
+use icada_formats::model_file::read_model;
+use icada_preprocessor::structural::{build_structural, Overrides};
+use icada_samples::Measure;
+use std::path::Path;
+
+/// A measured value with the solver effort behind it.
+#[derive(Debug, Clone)]
+pub struct Measured {
+    pub value: f64,
+    pub iterations: Option<usize>,
+    /// Element kind of the model's first element.
+    pub element: String,
+}
+
+/// Evaluates `measure` on the model file at `path`.
+pub fn measure(
+    path: &Path,
+    overrides: &Overrides,
+    probe: &str,
+    measure: &Measure,
+) -> anyhow::Result<Measured> {
+    match *measure {
+        Measure::Displacement(component) => {
+            let (built, solution) = solve_file(path, overrides)?;
+            let probes = crate::run_static::probes(&built, &solution);
+            let p = probes
+                .iter()
+                .find(|p| p.name == probe)
+                .ok_or_else(|| anyhow::anyhow!("{}: no probe named `{probe}`", path.display()))?;
+            Ok(Measured {
+                value: p.displacement[component],
+                iterations: Some(solution.iterations),
+                element: first_kind(&built.model),
+            })
+        }
+        Measure::VolumeRatioDeviation => {
+            let (built, solution) = solve_file(path, overrides)?;
+            let m = &built.model;
+            let mut worst: f64 = 0.0;
+            for rec in &m.elements {
+                let e: Vec<f64> = rec.coordinates.iter().map(|&i| solution.p[i]).collect();
+                for j in rec.element.volume_ratios(&e) {
+                    worst = worst.max((j - 1.0).abs());
+                }
+            }
+            Ok(Measured {
+                value: worst,
+                iterations: Some(solution.iterations),
+                element: first_kind(m),
+            })
+        }
+        Measure::MassError {
+            exact_volume,
+            density,
+        } => {
+            let built = build_structural(&read_model(path)?, overrides)?;
+            let m = &built.model;
+            Ok(Measured {
+                value: m.mass() / (density * exact_volume) - 1.0,
+                iterations: None,
+                element: first_kind(m),
+            })
+        }
+        Measure::RigidMotionForce { unit_force } => {
+            let built = build_structural(&read_model(path)?, overrides)?;
+            let m = &built.model;
+            let d = m.dimension;
+            let rotation = nalgebra::Rotation3::from_axis_angle(
+                &nalgebra::Unit::new_normalize(nalgebra::Vector3::new(0.3, -0.5, 0.8)),
+                2.1,
+            );
+            let mut p = m.reference.clone();
+            for node in &m.nodes {
+                for v in 0..node.vectors.len() {
+                    let base = node.first_coordinate + v * d;
+                    let mut x = nalgebra::Vector3::zeros();
+                    x.as_mut_slice()[..d].copy_from_slice(&p[base..base + d]);
+                    let mut y = if d == 3 {
+                        rotation * x
+                    } else {
+                        nalgebra::Rotation3::from_axis_angle(&nalgebra::Vector3::z_axis(), 2.1) * x
+                    };
+                    if v == 0 {
+                        y += nalgebra::Vector3::new(1.5, -0.7, 4.0);
+                    }
+                    p[base..base + d].copy_from_slice(&y.as_slice()[..d]);
+                }
+            }
+            let mut worst: f64 = 0.0;
+            for rec in &m.elements {
+                let e: Vec<f64> = rec.coordinates.iter().map(|&i| p[i]).collect();
+                let mut q = vec![0.0; e.len()];
+                rec.element.add_elastic(&e, &mut q, None);
+                worst = q.iter().fold(worst, |w, x| w.max(x.abs()));
+            }
+            Ok(Measured {
+                value: worst / unit_force,
+                iterations: None,
+                element: first_kind(m),
+            })
+        }
+    }
+}
+
+fn first_kind(m: &icada_solver::model::StructuralModel) -> String {
+    m.elements
+        .first()
+        .map(|r| r.element.kind().name().to_string())
+        .unwrap_or_default()
+}
