@@ -125,3 +125,91 @@ fn beam3d_axial_elongation_converges_to_bar_theory() {
     assert!(fine <= 5e-3, "rel. error {fine:e}");
     assert!(coarse > fine);
 }
+
+fn run_values(
+    case_name: &str,
+    pick: impl Fn(&icada_samples::Run) -> bool,
+) -> Vec<(icada_samples::Run, f64)> {
+    let c = case(case_name);
+    c.runs
+        .iter()
+        .filter(|r| pick(r))
+        .map(|run| {
+            let r = run_one(&c, run);
+            let v = r
+                .value
+                .unwrap_or_else(|| panic!("{case_name} {:?}: {:?}", run.mesh, r.error));
+            (run.clone(), v)
+        })
+        .collect()
+}
+
+/// Flat meshes carry the exact mass; curved meshes (r_z interpolated bilinearly between
+/// unit normals) converge at second order: each halving of h cuts the error ≥ 3.5×.
+#[test]
+fn plate_mass_is_exact_flat_and_second_order_curved() {
+    let flat = run_values("plate-mass", |r| r.quantity == Some("flat"));
+    assert!(flat[0].1.abs() <= 1e-10, "flat mass error {}", flat[0].1);
+    for q in ["cylinder 90°", "torus ring"] {
+        let errs: Vec<f64> = run_values("plate-mass", |r| r.quantity == Some(q))
+            .iter()
+            .map(|(_, v)| v.abs())
+            .collect();
+        for w in errs.windows(2) {
+            assert!(w[0] / w[1] >= 3.5, "{q}: errors {errs:?}");
+        }
+    }
+}
+
+#[test]
+fn plate_rigid_motion_gives_no_force_for_every_formulation_and_material() {
+    for (run, v) in run_values("plate-rigid-motion", |_| true) {
+        assert!(v <= 1e-10, "{:?} {}: {v:e}", run.quantity, run.formulation);
+    }
+}
+
+/// Plate strip (ν = 0.3, t/L = 0.01): GCM locks (> 15 % stiff); SSM and ECM converge to the
+/// plate-strip solution within 0.3 %. The remaining +0.22 % at 32 elements is a clamp
+/// boundary layer of order t/L: it vanishes for ν = 0 and shrinks with t (checked by hand:
+/// ν = 0 gives 0.99976 of F L³/(3EI)).
+#[test]
+fn plate_bending_ssm_removes_poisson_locking() {
+    for (run, v) in run_values("plate-bending", |r| r.mesh.map(|m| m[0]) >= Some(16)) {
+        let rel = ((v - run.reference.unwrap()) / run.reference.unwrap()).abs();
+        match run.formulation {
+            "GCM" => assert!(rel > 0.15, "GCM should lock: {rel}"),
+            _ => assert!(rel < 3e-3, "{} {:?}: rel {rel}", run.formulation, run.mesh),
+        }
+    }
+}
+
+/// [0/90/90/0] strip: SSM matches classical lamination theory within 1e-3 at 16 and 32
+/// elements and converges; GCM (Poisson coupling to ε33) stays more than 1 % stiff.
+#[test]
+fn composite_laminate_matches_classical_lamination_theory() {
+    let ssm = run_values("composite-layers", |r| r.formulation == "SSM");
+    let rel: Vec<f64> = ssm
+        .iter()
+        .map(|(r, v)| ((v - r.reference.unwrap()) / r.reference.unwrap()).abs())
+        .collect();
+    assert!(rel[2] < 1e-3 && rel[3] < 1e-3 && rel[3] < rel[0], "{rel:?}");
+    for (run, v) in run_values("composite-layers", |r| {
+        r.formulation == "GCM" && r.mesh == Some([32, 1])
+    }) {
+        assert!(((v - run.reference.unwrap()) / run.reference.unwrap()).abs() > 0.01);
+    }
+}
+
+/// The compressed Mooney–Rivlin block reproduces the homogeneous uniaxial solution at every
+/// integration point: max |J − 1| equals 1 − 0.8λ² (S22 = 0) to 1e-6.
+#[test]
+fn mooney_rivlin_block_volume_ratio_matches_homogeneous_solution() {
+    for (run, v) in run_values("mooney-rivlin-block", |_| true) {
+        let reference = run.reference.unwrap();
+        assert!(
+            ((v - reference) / reference).abs() <= 1e-6,
+            "{:?}: {v} vs {reference}",
+            run.mesh
+        );
+    }
+}

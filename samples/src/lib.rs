@@ -284,6 +284,206 @@ fn beam3d_sweep(targets: &[(usize, Option<&'static str>, f64)], source: &'static
     runs
 }
 
+/// Closed-form references of the plate samples.
+pub mod plate_theory {
+    use std::f64::consts::PI;
+
+    /// Plate-strip cantilever of `plate_strip.toml`: F L³(1−ν²)/(3EI) + F L/(G A), k_s = 1.
+    pub fn strip_tip() -> f64 {
+        let (e, nu, l, w, t, f): (f64, f64, f64, f64, f64, f64) =
+            (2.0e11, 0.3, 1.0, 0.1, 0.01, -1.0);
+        let i = w * t * t * t / 12.0;
+        let g = e / (2.0 * (1.0 + nu));
+        f * l.powi(3) * (1.0 - nu * nu) / (3.0 * e * i) + f * l / (g * w * t)
+    }
+
+    /// Cross-ply strip of `plate_strip_laminate.toml` by classical lamination theory in
+    /// cylindrical bending: F L³/(3 w D11) + F L/(w Σ G_k t_k), k_s = 1.
+    pub fn laminate_tip() -> f64 {
+        let (e1, e2, nu12, g13, g23) = (1.4e11, 1.0e10, 0.3, 5.0e9, 3.5e9);
+        let (l, w, f): (f64, f64, f64) = (1.0, 0.1, -1.0);
+        let nu21 = nu12 * e2 / e1;
+        let q11 = e1 / (1.0 - nu12 * nu21);
+        let q22 = e2 / (1.0 - nu12 * nu21);
+        // (z0, z1, Q̄11, G_xz) from the bottom: 0/90/90/0.
+        let plies = [
+            (-0.005, -0.0025, q11, g13),
+            (-0.0025, 0.0, q22, g23),
+            (0.0, 0.0025, q22, g23),
+            (0.0025, 0.005, q11, g13),
+        ];
+        let d11: f64 = plies
+            .iter()
+            .map(|&(a, b, q, _)| q * (b * b * b - a * a * a) / 3.0)
+            .sum();
+        let shear: f64 = plies.iter().map(|&(a, b, _, g)| g * (b - a)).sum();
+        f * l.powi(3) / (3.0 * w * d11) + f * l / (w * shear)
+    }
+
+    /// Homogeneous uniaxial compression to stretch 0.8 of the Mooney–Rivlin block
+    /// (Table 11 coefficients): lateral stretch λ from S22 = 0 in principal form,
+    /// S_i = 2μ10 I3^(−1/3)(1 − I1/(3c_i)) + 2μ01 I3^(−2/3)(I1 − c_i − 2I2/(3c_i)) + k(I3 − √I3)/c_i,
+    /// solved by bisection; returns |J − 1| = 1 − 0.8 λ².
+    pub fn mooney_rivlin_uniaxial_volume_change() -> f64 {
+        let (mu10, mu01, k) = (2.5e6, 2.0e6, 1.33e8);
+        let s22 = |lam: f64| {
+            let c = [0.64, lam * lam, lam * lam];
+            let i1 = c[0] + c[1] + c[2];
+            let i2 = c[0] * c[1] + c[1] * c[2] + c[0] * c[2];
+            let i3 = c[0] * c[1] * c[2];
+            2.0 * mu10 * i3.powf(-1.0 / 3.0) * (1.0 - i1 / (3.0 * c[1]))
+                + 2.0 * mu01 * i3.powf(-2.0 / 3.0) * (i1 - c[1] - 2.0 * i2 / (3.0 * c[1]))
+                + k * (i3 - i3.sqrt()) / c[1]
+        };
+        let (mut lo, mut hi) = (1.0, 1.5);
+        for _ in 0..200 {
+            let mid = 0.5 * (lo + hi);
+            if s22(lo) * s22(mid) <= 0.0 {
+                hi = mid;
+            } else {
+                lo = mid;
+            }
+        }
+        let lam = 0.5 * (lo + hi);
+        (1.0 - 0.8 * lam * lam).abs()
+    }
+
+    /// Exact shell volumes (m³) of the mass samples.
+    pub const FLAT_VOLUME: f64 = 1.0 * 0.6 * 0.02;
+    pub fn cylinder_volume() -> f64 {
+        0.5 * PI * 0.4 * 0.5 * 0.01
+    }
+    pub fn ring_volume() -> f64 {
+        4.0 * PI * PI * 0.5 * 0.15 * 0.01
+    }
+}
+
+fn plate_run(
+    sample: &'static str,
+    formulation: &'static str,
+    mesh: [usize; 2],
+    measure: Measure,
+) -> Run {
+    Run {
+        element: None,
+        formulation,
+        plane: None,
+        elements: None,
+        mesh: Some(mesh),
+        sample: Some(sample),
+        measure,
+        reference: Some(0.0),
+        source: "",
+        tolerance: None,
+        quantity: None,
+    }
+}
+
+fn plate_mass_runs() -> Vec<Run> {
+    let mut runs = vec![Run {
+        quantity: Some("flat"),
+        source: "exact volume: l w t",
+        tolerance: Some(1e-10),
+        ..plate_run(
+            "plate_flat.toml",
+            "GCM",
+            [5, 3],
+            Measure::MassError {
+                exact_volume: plate_theory::FLAT_VOLUME,
+                density: 7800.0,
+            },
+        )
+    }];
+    for n in [2, 4, 8, 16] {
+        runs.push(Run {
+            quantity: Some("cylinder 90°"),
+            source: "exact volume: θ L R t",
+            ..plate_run(
+                "plate_cylinder.toml",
+                "GCM",
+                [n, 1],
+                Measure::MassError {
+                    exact_volume: plate_theory::cylinder_volume(),
+                    density: 7800.0,
+                },
+            )
+        });
+    }
+    for n in [8, 16, 32] {
+        runs.push(Run {
+            quantity: Some("torus ring"),
+            source: "exact volume: 4π² R a t",
+            ..plate_run(
+                "plate_ring.toml",
+                "GCM",
+                [n, n / 2],
+                Measure::MassError {
+                    exact_volume: plate_theory::ring_volume(),
+                    density: 1100.0,
+                },
+            )
+        });
+    }
+    runs
+}
+
+fn plate_rigid_runs() -> Vec<Run> {
+    let ring_l = 2.0 * std::f64::consts::PI * 0.5 / 12.0;
+    let mut runs = Vec::new();
+    let sets: [(&str, &str, f64, &[&str]); 3] = [
+        (
+            "plate_ring.toml",
+            "isotropic",
+            2.0e7,
+            &["GCM", "ECM", "SSM"],
+        ),
+        (
+            "plate_ring_laminate.toml",
+            "laminate",
+            1.2e10,
+            &["GCM", "ECM", "SSM"],
+        ),
+        (
+            "plate_ring_rubber.toml",
+            "mooney-rivlin",
+            6.0 * (2.5e6 + 2.0e6),
+            &["GCM"],
+        ),
+    ];
+    for (sample, quantity, modulus, formulations) in sets {
+        for &f in formulations {
+            runs.push(Run {
+                quantity: Some(quantity),
+                source: "rigid motion: zero strain, zero force",
+                tolerance: Some(1e-10),
+                ..plate_run(
+                    sample,
+                    f,
+                    [12, 6],
+                    Measure::RigidMotionForce {
+                        unit_force: modulus * 0.01 * ring_l,
+                    },
+                )
+            });
+        }
+    }
+    runs
+}
+
+fn plate_bending_runs(sample: &'static str, reference: f64, source: &'static str) -> Vec<Run> {
+    let mut runs = Vec::new();
+    for f in ["GCM", "ECM", "SSM"] {
+        for n in [4, 8, 16, 32] {
+            runs.push(Run {
+                reference: Some(reference),
+                source,
+                ..plate_run(sample, f, [n, 1], Measure::Displacement(2))
+            });
+        }
+    }
+    runs
+}
+
 /// All validation cases, in the order `icada validate` runs them.
 pub fn cases() -> Vec<Case> {
     let mut slender = table13();
@@ -344,6 +544,58 @@ pub fn cases() -> Vec<Case> {
             unit: "m",
             probe: "tip",
             runs: beam3d_sweep(&[(0, None, beam_theory::axial())], "bar theory: F L/(E A)"),
+        },
+        Case {
+            name: "plate-mass",
+            sample: "plate_flat.toml",
+            quantity: "relative mass error m/(ρV) − 1",
+            unit: "–",
+            probe: "",
+            runs: plate_mass_runs(),
+        },
+        Case {
+            name: "plate-rigid-motion",
+            sample: "plate_ring.toml",
+            quantity: "max |Q| after a rigid motion / (E t l)",
+            unit: "–",
+            probe: "",
+            runs: plate_rigid_runs(),
+        },
+        Case {
+            name: "plate-bending",
+            sample: "plate_strip.toml",
+            quantity: "tip deflection of a plate-strip cantilever",
+            unit: "m",
+            probe: "tip",
+            runs: plate_bending_runs("plate_strip.toml", plate_theory::strip_tip(), "plate-strip solution F L^3 (1-ν^2)/(3 E I) + F L/(G A)"),
+        },
+        Case {
+            name: "composite-layers",
+            sample: "plate_strip_laminate.toml",
+            quantity: "tip deflection of a [0/90/90/0] strip",
+            unit: "m",
+            probe: "tip",
+            runs: plate_bending_runs(
+                "plate_strip_laminate.toml",
+                plate_theory::laminate_tip(),
+                "classical lamination theory F L^3/(3 w D11) + F L/(w Σ G t)",
+            ),
+        },
+        Case {
+            name: "mooney-rivlin-block",
+            sample: "mooney_rivlin_block.toml",
+            quantity: "max |J − 1| over all integration points at 20 % compression",
+            unit: "–",
+            probe: "",
+            runs: [[2, 2], [4, 4]]
+                .into_iter()
+                .map(|mesh| Run {
+                    source: "homogeneous uniaxial Mooney–Rivlin solution (Table 11 coefficients), |J−1| = 1 − 0.8λ²",
+                    reference: Some(plate_theory::mooney_rivlin_uniaxial_volume_change()),
+                    tolerance: Some(1e-6),
+                    ..plate_run("mooney_rivlin_block.toml", "GCM", mesh, Measure::VolumeRatioDeviation)
+                })
+                .collect(),
         },
         Case {
             name: "beam3d-gravity",
