@@ -2,5 +2,6 @@
 //! shaping their reports. Numerics live in the member crates.
 
 pub mod measure;
+pub mod run_dynamic;
 pub mod run_static;
 pub mod validate;

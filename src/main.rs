@@ -2,7 +2,7 @@
 
 use anyhow::Context;
 use clap::{Parser, Subcommand};
-use icada::{run_static, validate};
+use icada::{run_dynamic, run_static, validate};
 use icada_preprocessor::structural::Overrides;
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -27,6 +27,23 @@ enum Command {
         /// Print one JSON document on stdout.
         #[arg(long)]
         json: bool,
+    },
+    /// Integrate a model in time (implicit HHT-α) and report its probes.
+    Run {
+        /// Model file (TOML) with a [dynamics] table, or give --t-end and --dt.
+        model: PathBuf,
+        /// End time (s), overriding the model's.
+        #[arg(long)]
+        t_end: Option<f64>,
+        /// Time step (s), overriding the model's.
+        #[arg(long)]
+        dt: Option<f64>,
+        /// Print one JSON summary on stdout.
+        #[arg(long)]
+        json: bool,
+        /// Write the sampled history (t, kinetic energy, probe positions) as CSV.
+        #[arg(long)]
+        csv: Option<PathBuf>,
     },
     /// Run validation cases against the thesis and analytic solutions.
     Validate {
@@ -71,6 +88,25 @@ fn run(cli: Cli) -> anyhow::Result<()> {
                         fmt(&p.position),
                         fmt(&p.displacement)
                     );
+                }
+            }
+        }
+        Command::Run { model, t_end, dt, json, csv } => {
+            let (built, settings, solution, wall) = run_dynamic::run_file(&model, &Overrides::default(), t_end, dt)?;
+            if let Some(path) = csv {
+                std::fs::write(&path, run_dynamic::csv(&built, &solution))
+                    .with_context(|| format!("writing {}", path.display()))?;
+            }
+            let report = run_dynamic::report(&built, &settings, &solution, wall);
+            if json {
+                println!("{}", serde_json::to_string_pretty(&report).context("serializing report")?);
+            } else {
+                println!(
+                    "{}: {} steps to t = {} s, {} Newton iterations, {} Jacobians, {:.3} s",
+                    report.model, report.steps, report.t_end, report.newton_iterations, report.jacobian_evaluations, report.wall_time_s
+                );
+                for p in &report.final_probes {
+                    println!("  probe {:<12} final position {:?}", p.name, fmt(&p.position));
                 }
             }
         }

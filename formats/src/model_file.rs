@@ -66,6 +66,8 @@ pub struct ModelFile {
     pub probes: Vec<ProbeInput>,
     #[serde(default, rename = "static")]
     pub statics: StaticInput,
+    #[serde(default)]
+    pub dynamics: Option<DynamicsInput>,
 }
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -312,6 +314,54 @@ pub struct LoadInput {
     /// Multiplier on `force`.
     #[serde(default = "one")]
     pub factor: f64,
+    /// Time history for dynamics (statics uses the full value).
+    #[serde(default)]
+    pub time: Option<TimeFunctionInput>,
+}
+
+/// A load's time history, e.g. `time = { kind = "ramp", duration = 1.0 }`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "kind", rename_all = "kebab-case", deny_unknown_fields)]
+pub enum TimeFunctionInput {
+    Constant,
+    /// 0 → 1 linearly over `duration` (s), then 1.
+    Ramp { duration: f64 },
+    /// 0 before `time` (s), 1 after.
+    Step { time: f64 },
+    /// [t (s), f] points, linear in between.
+    PiecewiseLinear { points: Vec<[f64; 2]> },
+    /// offset + amplitude · sin(2π frequency t + phase), frequency in Hz, phase in rad.
+    Sine {
+        amplitude: f64,
+        frequency: f64,
+        #[serde(default)]
+        phase: f64,
+        #[serde(default)]
+        offset: f64,
+    },
+}
+
+/// Implicit dynamics settings (`icada run`).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct DynamicsInput {
+    /// End time (s).
+    pub t_end: f64,
+    /// Time step (s).
+    pub step: f64,
+    /// HHT α ∈ [−1/3, 0]; 0 is the trapezoidal rule.
+    #[serde(default)]
+    pub alpha: f64,
+    /// Interval between recorded samples (s); default every step.
+    #[serde(default)]
+    pub output_interval: Option<f64>,
+    /// Relative residual tolerance of the Newton iterations.
+    #[serde(default = "dynamic_tolerance")]
+    pub tolerance: f64,
+}
+
+fn dynamic_tolerance() -> f64 {
+    1e-8
 }
 
 fn position() -> String {

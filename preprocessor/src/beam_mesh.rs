@@ -181,6 +181,7 @@ pub fn empty_model(name: &str, dimension: usize) -> StructuralModel {
         fixed: Vec::new(),
         prescribed: Vec::new(),
         nodal_loads: Vec::new(),
+        load_sets: Vec::new(),
         gravity: None,
         probes: Vec::new(),
     }

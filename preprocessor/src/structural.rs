@@ -10,7 +10,10 @@ use icada_solver::elements::{
     PlateSpec, QuadratureOrder,
 };
 use icada_solver::material::{LinearElastic, Plane};
-use icada_solver::model::{Probe, StructuralModel};
+use icada_formats::model_file::{DynamicsInput, TimeFunctionInput};
+use icada_solver::dynamics::DynamicSettings;
+use icada_solver::model::{LoadSet, Probe, StructuralModel};
+use icada_solver::time_function::TimeFunction;
 use icada_solver::statics::StaticSettings;
 use std::collections::HashMap;
 
@@ -25,11 +28,12 @@ pub struct Overrides {
     pub plane: Option<Plane>,
 }
 
-/// A solver model with the static settings of its file.
+/// A solver model with the static (and, if given, dynamic) settings of its file.
 #[derive(Debug, Clone)]
 pub struct BuiltModel {
     pub model: StructuralModel,
     pub settings: StaticSettings,
+    pub dynamics: Option<DynamicSettings>,
 }
 
 struct BeamInfo {
@@ -695,12 +699,19 @@ pub fn build_structural(
         if !l.factor.is_finite() {
             return Err(err(at("factor"), "must be finite".to_string()));
         }
+        let function = match &l.time {
+            None => TimeFunction::Constant,
+            Some(t) => time_function(t).map_err(|msg| err(at("time"), msg))?,
+        };
+        let mut forces = Vec::new();
         for &node in &nodes {
             let first = model.nodes[node].first_coordinate + v * dim;
             for (a, f) in l.force.iter().enumerate() {
                 model.nodal_loads[first + a] += f * l.factor;
+                forces.push((first + a, f * l.factor));
             }
         }
+        model.load_sets.push(LoadSet { function, forces });
     }
 
     if let Some(g) = &m.gravity {
@@ -763,7 +774,11 @@ pub fn build_structural(
         increment_tolerance: s.increment_tolerance,
         ..StaticSettings::default()
     };
-    Ok(BuiltModel { model, settings })
+    let dynamics = match &m.dynamics {
+        None => None,
+        Some(d) => Some(dynamic_settings(d).map_err(|(key, msg)| err(root("dynamics").key(key), msg))?),
+    };
+    Ok(BuiltModel { model, settings, dynamics })
 }
 
 /// Offsets within a node of a coordinate selection: `all`, a vector name, or `name[i]`.
@@ -939,4 +954,68 @@ fn probe_location(
         }
         _ => Err((None, "give either `node`, or `element` (an index for beams, [i, j] for plates) with optional `xi`/`eta`".to_string())),
     }
+}
+
+/// Checks and converts a load time history.
+fn time_function(t: &TimeFunctionInput) -> Result<TimeFunction, String> {
+    let finite = |v: f64, what: &str| if v.is_finite() { Ok(v) } else { Err(format!("{what} must be finite")) };
+    Ok(match t {
+        TimeFunctionInput::Constant => TimeFunction::Constant,
+        TimeFunctionInput::Ramp { duration } => {
+            if !(*duration > 0.0 && duration.is_finite()) {
+                return Err(format!("ramp duration must be positive, got {duration}"));
+            }
+            TimeFunction::Ramp { duration: *duration }
+        }
+        TimeFunctionInput::Step { time } => TimeFunction::Step { time: finite(*time, "step time")? },
+        TimeFunctionInput::PiecewiseLinear { points } => {
+            if points.is_empty() {
+                return Err("piecewise-linear needs at least one point".to_string());
+            }
+            for w in points.windows(2) {
+                if !(w[1][0] >= w[0][0]) {
+                    return Err(format!("piecewise-linear times must increase, got {} after {}", w[1][0], w[0][0]));
+                }
+            }
+            if points.iter().flatten().any(|v| !v.is_finite()) {
+                return Err("piecewise-linear points must be finite".to_string());
+            }
+            TimeFunction::PiecewiseLinear { points: points.iter().map(|p| (p[0], p[1])).collect() }
+        }
+        TimeFunctionInput::Sine { amplitude, frequency, phase, offset } => TimeFunction::Sine {
+            amplitude: finite(*amplitude, "amplitude")?,
+            frequency: finite(*frequency, "frequency")?,
+            phase: finite(*phase, "phase")?,
+            offset: finite(*offset, "offset")?,
+        },
+    })
+}
+
+/// Checks and converts the `[dynamics]` table.
+fn dynamic_settings(d: &DynamicsInput) -> Result<DynamicSettings, (&'static str, String)> {
+    if !(d.step > 0.0 && d.step.is_finite()) {
+        return Err(("step", format!("time step must be positive, got {}", d.step)));
+    }
+    if !(d.t_end > 0.0 && d.t_end.is_finite()) {
+        return Err(("t_end", format!("end time must be after the start (0 s), got {}", d.t_end)));
+    }
+    if !(-1.0 / 3.0 - 1e-12..=0.0).contains(&d.alpha) {
+        return Err(("alpha", format!("HHT α must lie in [-1/3, 0], got {}", d.alpha)));
+    }
+    if let Some(o) = d.output_interval {
+        if !(o > 0.0 && o.is_finite()) {
+            return Err(("output_interval", format!("must be positive, got {o}")));
+        }
+    }
+    if !(d.tolerance > 0.0 && d.tolerance < 1.0) {
+        return Err(("tolerance", format!("must lie in (0, 1), got {}", d.tolerance)));
+    }
+    Ok(DynamicSettings {
+        t_end: d.t_end,
+        step: d.step,
+        alpha: d.alpha,
+        output_interval: d.output_interval,
+        tolerance: d.tolerance,
+        ..DynamicSettings::default()
+    })
 }

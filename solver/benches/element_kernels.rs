@@ -4,7 +4,9 @@
 //! Argument → case: 0 Om-Sh GCM, 1 Om-Sh SSM, 2 Om-Sh EAS-2, 3 HOEL GCM,
 //! 4 Yakoub–Shabana GCM, 5 Yakoub–Shabana SSM.
 
-use icada_solver::elements::{BeamSpec, Element, ElementKind, Formulation, QuadratureOrder};
+use icada_solver::elements::{
+    BeamSpec, Element, ElementKind, Formulation, PlateMaterial, PlateQuadrature, PlateSpec, QuadratureOrder,
+};
 use icada_solver::material::{LinearElastic, Plane};
 
 fn main() {
@@ -78,6 +80,58 @@ fn force_and_tangent(bencher: divan::Bencher, case: usize) {
     let n = el.ndof();
     let mut q = vec![0.0; n];
     let mut k = vec![0.0; n * n];
+    bencher.bench_local(|| {
+        q.iter_mut().for_each(|x| *x = 0.0);
+        k.iter_mut().for_each(|x| *x = 0.0);
+        el.add_elastic(divan::black_box(&e), &mut q, Some(&mut k));
+        divan::black_box((&q, &k));
+    });
+}
+
+fn plate(formulation: Formulation, quadrature: PlateQuadrature) -> (Element, Vec<f64>) {
+    let material = LinearElastic { youngs_modulus: 2.0e6, poisson_ratio: 0.3, density: 2000.0 };
+    let spec = PlateSpec {
+        formulation,
+        material: PlateMaterial::Isotropic(material),
+        length: 0.25,
+        width: 0.25,
+        thickness: 0.05,
+        shear_correction: 1.0,
+        quadrature,
+        rule: None,
+    };
+    let mut e0 = Vec::new();
+    for (x, y) in [(0.0, 0.0), (0.25, 0.0), (0.25, 0.25), (0.0, 0.25)] {
+        e0.extend_from_slice(&[x, y, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0]);
+    }
+    let el = Element::plate(&spec, &e0).expect("valid plate");
+    let e: Vec<f64> = e0.iter().enumerate().map(|(i, x)| x + 1e-3 * ((i * 7 % 5) as f64 - 2.0)).collect();
+    (el, e)
+}
+
+const PLATE_RULES: [PlateQuadrature; 2] = [
+    PlateQuadrature { in_plane: [7, 7], thickness: 3, reduced_thickness: 1 },
+    PlateQuadrature { in_plane: [4, 4], thickness: 2, reduced_thickness: 1 },
+];
+
+/// Plate GCM at 7×7×3 (arg 0) and 4×4×2 (arg 1): internal force.
+#[divan::bench(args = [0, 1])]
+fn plate_force(bencher: divan::Bencher, rule: usize) {
+    let (el, e) = plate(Formulation::Gcm, PLATE_RULES[rule]);
+    let mut q = vec![0.0; 48];
+    bencher.bench_local(|| {
+        q.iter_mut().for_each(|x| *x = 0.0);
+        el.add_elastic(divan::black_box(&e), &mut q, None);
+        divan::black_box(&q);
+    });
+}
+
+/// Plate GCM at 7×7×3 (arg 0) and 4×4×2 (arg 1): internal force and tangent.
+#[divan::bench(args = [0, 1])]
+fn plate_force_and_tangent(bencher: divan::Bencher, rule: usize) {
+    let (el, e) = plate(Formulation::Gcm, PLATE_RULES[rule]);
+    let mut q = vec![0.0; 48];
+    let mut k = vec![0.0; 48 * 48];
     bencher.bench_local(|| {
         q.iter_mut().for_each(|x| *x = 0.0);
         k.iter_mut().for_each(|x| *x = 0.0);

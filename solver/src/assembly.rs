@@ -113,6 +113,33 @@ impl Assembler {
         force
     }
 
+    /// Constant mass matrix M = Σ m_e ⊗ I in pattern order (free coordinates only).
+    pub fn mass_values(&self, model: &StructuralModel) -> Vec<f64> {
+        let mut values = vec![0.0; self.value_count];
+        let d = model.dimension;
+        for ((offset, kept), rec) in self.layout.iter().zip(&model.elements) {
+            let n = rec.coordinates.len();
+            let nshape = n / d;
+            let m = rec.element.scalar_mass();
+            for (slot, &local) in kept.iter().enumerate() {
+                let (r, c) = (local / n, local % n);
+                if r % d == c % d {
+                    values[offset + slot] = m[(r / d) * nshape + c / d];
+                }
+            }
+        }
+        values
+    }
+
+    /// y = A x for a matrix given by values in pattern order (free coordinates).
+    pub fn multiply(&self, values: &[f64], x: &[f64]) -> Vec<f64> {
+        let mut y = vec![0.0; self.free.len()];
+        for (&(r, c), v) in self.slots.iter().zip(values) {
+            y[r] += v * x[c];
+        }
+        y
+    }
+
     /// Symmetric diagonal equilibration d_i = 1/√|K_ii| of the tangent (1 where K_ii = 0),
     /// applied in place to the values: K̃ = D K D.
     pub fn equilibrate(&self, values: &mut [f64]) -> Vec<f64> {

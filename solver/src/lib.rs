@@ -2,9 +2,11 @@
 //! nonlinear static solver. It never reads input files: it receives a [`model::StructuralModel`].
 
 pub mod assembly;
+pub mod dynamics;
 pub mod elements;
 pub mod hyperelastic;
 pub mod material;
 pub mod model;
 pub mod quadrature;
 pub mod statics;
+pub mod time_function;

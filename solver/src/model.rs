@@ -39,6 +39,14 @@ pub struct Probe {
     pub local: [f64; 3],
 }
 
+/// Nodal forces scaled by one time function.
+#[derive(Debug, Clone, PartialEq)]
+pub struct LoadSet {
+    pub function: crate::time_function::TimeFunction,
+    /// (coordinate, force at f = 1) pairs (N).
+    pub forces: Vec<(usize, f64)>,
+}
+
 /// The assembled structural model.
 #[derive(Debug, Clone)]
 pub struct StructuralModel {
@@ -58,8 +66,11 @@ pub struct StructuralModel {
     pub fixed: Vec<bool>,
     /// Prescribed change of each fixed coordinate at load factor 1 (zero for clamps).
     pub prescribed: Vec<f64>,
-    /// Generalized nodal forces at load factor 1, per coordinate (N).
+    /// Generalized nodal forces at load factor 1, per coordinate (N): the sum of all load
+    /// sets at f = 1, used by statics.
     pub nodal_loads: Vec<f64>,
+    /// Loads with their time functions, for dynamics: F(t) = Σ f_i(t) F_i.
+    pub load_sets: Vec<LoadSet>,
     /// Uniform gravitational acceleration (m/s²), if any.
     pub gravity: Option<Vec<f64>>,
     pub probes: Vec<Probe>,
@@ -87,6 +98,21 @@ impl StructuralModel {
                 for (qi, &gi) in q.iter().zip(&rec.coordinates) {
                     f[gi] += qi;
                 }
+            }
+        }
+        f
+    }
+
+    /// External load at time t: Σ f_i(t) F_i plus gravity (constant).
+    pub fn external_load_at(&self, t: f64) -> Vec<f64> {
+        let mut f = self.external_load();
+        for i in f.iter_mut().zip(&self.nodal_loads) {
+            *i.0 -= i.1;
+        }
+        for set in &self.load_sets {
+            let s = set.function.value(t);
+            for &(c, v) in &set.forces {
+                f[c] += s * v;
             }
         }
         f

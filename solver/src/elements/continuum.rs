@@ -203,34 +203,41 @@ pub fn stress_tensor<const D: usize, const V: usize>(s: &SVector<f64, V>) -> SMa
     t
 }
 
+/// Q_k += w F S g_k: the virtual work of S on δε = sym(Fᵀ δF), δF = δe_k g_kᵀ, written
+/// with the first Piola–Kirchhoff stress P = F S so no strain–displacement matrix is needed.
 #[inline]
 fn add_force<const D: usize, const N: usize, const V: usize>(
     q: &mut [f64],
-    b: &[[SVector<f64, V>; D]; N],
+    f: &SMatrix<f64, D, D>,
+    g: &[SVector<f64, D>; N],
     sigma: &SVector<f64, V>,
     w: f64,
 ) {
+    let p = w * (f * stress_tensor::<D, V>(sigma));
     for k in 0..N {
+        let pk = p * g[k];
         for a in 0..D {
-            q[k * D + a] += w * b[k][a].dot(sigma);
+            q[k * D + a] += pk[a];
         }
     }
 }
 
-/// K += w · B_leftᵀ (DB_right), with DB_right already multiplied.
+/// K += w · B_leftᵀ (DB_right), with DB_right already multiplied. With `upper`, only the
+/// node blocks l ≥ k are formed (symmetric laws; the caller mirrors them).
 #[inline]
 fn add_material<const D: usize, const N: usize, const V: usize>(
     kmat: &mut [f64],
     b_left: &[[SVector<f64, V>; D]; N],
     db_right: &[[SVector<f64, V>; D]; N],
     w: f64,
+    upper: bool,
 ) {
     let n = D * N;
     for k in 0..N {
         for a in 0..D {
             let row = (k * D + a) * n;
             let bl = w * b_left[k][a];
-            for l in 0..N {
+            for l in if upper { k } else { 0 }..N {
                 for c in 0..D {
                     kmat[row + l * D + c] += bl.dot(&db_right[l][c]);
                 }
@@ -253,18 +260,19 @@ fn multiply<const D: usize, const N: usize, const V: usize>(
     out
 }
 
-/// Geometric stiffness K[(k,a),(l,a)] += w · g_kᵀ S g_l.
+/// Geometric stiffness K[(k,a),(l,a)] += w · g_kᵀ S g_l (blocks l ≥ k only with `upper`).
 #[inline]
 fn add_geometric<const D: usize, const N: usize>(
     kmat: &mut [f64],
     g: &[SVector<f64, D>; N],
     stress: &SMatrix<f64, D, D>,
     w: f64,
+    upper: bool,
 ) {
     let n = D * N;
     for k in 0..N {
         let sg = stress * g[k];
-        for l in 0..N {
+        for l in if upper { k } else { 0 }..N {
             let v = w * sg.dot(&g[l]);
             for a in 0..D {
                 kmat[(k * D + a) * n + l * D + a] += v;
@@ -287,11 +295,25 @@ fn plain_point<const D: usize, const N: usize, const V: usize>(
     let f = deformation(e, &p.g);
     let eps: SVector<f64, V> = green(&deformation(u, &p.g), None);
     let (sigma, d) = law.stress_tangent(index, &eps);
-    let b = strain_derivative::<D, N, V>(&f, &p.g);
-    add_force(q, &b, &sigma, p.w);
+    add_force(q, &f, &p.g, &sigma, p.w);
     if let Some(kmat) = k.as_deref_mut() {
-        add_material(kmat, &b, &multiply(&d, &b), p.w);
-        add_geometric(kmat, &p.g, &stress_tensor::<D, V>(&sigma), p.w);
+        let b = strain_derivative::<D, N, V>(&f, &p.g);
+        add_material(kmat, &b, &multiply(&d, &b), p.w, true);
+        add_geometric(kmat, &p.g, &stress_tensor::<D, V>(&sigma), p.w, true);
+    }
+}
+
+/// Copies the upper node blocks (l > k) of a block-upper tangent to the lower ones.
+fn mirror_upper<const D: usize, const N: usize>(kmat: &mut [f64]) {
+    let n = D * N;
+    for k in 0..N {
+        for l in (k + 1)..N {
+            for a in 0..D {
+                for c in 0..D {
+                    kmat[(l * D + c) * n + k * D + a] = kmat[(k * D + a) * n + l * D + c];
+                }
+            }
+        }
     }
 }
 
@@ -299,11 +321,48 @@ impl<const D: usize, const N: usize, const V: usize> Law<D, N, V> {
     /// Adds the elastic force Q (length D·N) and, if asked, its tangent ∂Q/∂e
     /// (row-major, (D·N)²) at element coordinates `e` with displacement `u = e − e₀`.
     pub fn add_elastic(&self, e: &[f64], u: &[f64], q: &mut [f64], mut k: Option<&mut [f64]>) {
+        // Symmetric (plain) terms first, formed block-upper and mirrored, then the others.
+        let mut any_plain = false;
+        if let Some(kmat) = k.as_deref_mut() {
+            // The caller's K may hold earlier contributions: keep its lower blocks aside.
+            let n = D * N;
+            let mut lower = [0.0; 48 * 48];
+            for r in 0..n {
+                for c in 0..n {
+                    if c / D < r / D {
+                        lower[r * n + c] = kmat[r * n + c];
+                        kmat[r * n + c] = 0.0;
+                    }
+                }
+            }
+            for term in &self.terms {
+                if let Term::Plain { points, law } = term {
+                    any_plain = true;
+                    let mut kk = Some(&mut *kmat);
+                    for (i, p) in points.iter().enumerate() {
+                        plain_point(p, law, i, e, u, q, &mut kk);
+                    }
+                }
+            }
+            // Blocks below the diagonal now hold nothing from this call: mirror, then restore.
+            if any_plain {
+                mirror_upper::<D, N>(kmat);
+            }
+            for r in 0..n {
+                for c in 0..n {
+                    if c / D < r / D {
+                        kmat[r * n + c] += lower[r * n + c];
+                    }
+                }
+            }
+        }
         for term in &self.terms {
             match term {
                 Term::Plain { points, law } => {
-                    for (i, p) in points.iter().enumerate() {
-                        plain_point(p, law, i, e, u, q, &mut k);
+                    if k.is_none() {
+                        for (i, p) in points.iter().enumerate() {
+                            plain_point(p, law, i, e, u, q, &mut None);
+                        }
                     }
                 }
                 Term::Split { points, ec, ek } => {
@@ -365,9 +424,9 @@ fn split_point<const D: usize, const N: usize, const V: usize>(
     let eps: SVector<f64, V> = green(&deformation(u, &p.g), None);
     let eps_c: SVector<f64, V> = green(&deformation(u, &sp.gc), Some(&sp.f0c));
     let sigma = ek * eps + dc * eps_c;
-    let b = strain_derivative::<D, N, V>(&f, &p.g);
-    add_force(q, &b, &sigma, p.w);
+    add_force(q, &f, &p.g, &sigma, p.w);
     if let Some(kmat) = k.as_deref_mut() {
+        let b = strain_derivative::<D, N, V>(&f, &p.g);
         let bc = strain_derivative::<D, N, V>(&fc, &sp.gc);
         let mut db = multiply(ek, &b);
         let dbc = multiply(&dc, &bc);
@@ -376,8 +435,8 @@ fn split_point<const D: usize, const N: usize, const V: usize>(
                 db[kk][a] += dbc[kk][a];
             }
         }
-        add_material(kmat, &b, &db, p.w);
-        add_geometric(kmat, &p.g, &stress_tensor::<D, V>(&sigma), p.w);
+        add_material(kmat, &b, &db, p.w, false);
+        add_geometric(kmat, &p.g, &stress_tensor::<D, V>(&sigma), p.w, false);
     }
 }
 
@@ -418,11 +477,11 @@ fn eas<const D: usize, const N: usize, const V: usize>(
             eps += alpha[i] * ep.m[i];
         }
         let sigma = d * eps;
-        let b = strain_derivative::<D, N, V>(&f, &p.g);
-        add_force(q, &b, &sigma, p.w);
+        add_force(q, &f, &p.g, &sigma, p.w);
         if let Some(kmat) = k.as_deref_mut() {
-            add_material(kmat, &b, &multiply(d, &b), p.w);
-            add_geometric(kmat, &p.g, &stress_tensor::<D, V>(&sigma), p.w);
+            let b = strain_derivative::<D, N, V>(&f, &p.g);
+            add_material(kmat, &b, &multiply(d, &b), p.w, false);
+            add_geometric(kmat, &p.g, &stress_tensor::<D, V>(&sigma), p.w, false);
             for i in 0..n_alpha {
                 let dm = d * ep.m[i];
                 for kk in 0..N {
