@@ -91,22 +91,41 @@ fn run(cli: Cli) -> anyhow::Result<()> {
                 }
             }
         }
-        Command::Run { model, t_end, dt, json, csv } => {
-            let (built, settings, solution, wall) = run_dynamic::run_file(&model, &Overrides::default(), t_end, dt)?;
+        Command::Run {
+            model,
+            t_end,
+            dt,
+            json,
+            csv,
+        } => {
+            let (built, settings, solution, wall) =
+                run_dynamic::run_file(&model, &Overrides::default(), t_end, dt)?;
             if let Some(path) = csv {
                 std::fs::write(&path, run_dynamic::csv(&built, &solution))
                     .with_context(|| format!("writing {}", path.display()))?;
             }
             let report = run_dynamic::report(&built, &settings, &solution, wall);
             if json {
-                println!("{}", serde_json::to_string_pretty(&report).context("serializing report")?);
+                println!(
+                    "{}",
+                    serde_json::to_string_pretty(&report).context("serializing report")?
+                );
             } else {
                 println!(
                     "{}: {} steps to t = {} s, {} Newton iterations, {} Jacobians, {:.3} s",
-                    report.model, report.steps, report.t_end, report.newton_iterations, report.jacobian_evaluations, report.wall_time_s
+                    report.model,
+                    report.steps,
+                    report.t_end,
+                    report.newton_iterations,
+                    report.jacobian_evaluations,
+                    report.wall_time_s
                 );
                 for p in &report.final_probes {
-                    println!("  probe {:<12} final position {:?}", p.name, fmt(&p.position));
+                    println!(
+                        "  probe {:<12} final position {:?}",
+                        p.name,
+                        fmt(&p.position)
+                    );
                 }
             }
         }

@@ -38,6 +38,21 @@ pub fn measure(
                 element: first_kind(&built.model),
             })
         }
+        Measure::FinalPosition { component, step } => {
+            let (built, _, sol, _) = crate::run_dynamic::run_file(path, overrides, None, step)?;
+            let index = built
+                .model
+                .probes
+                .iter()
+                .position(|p| p.name == probe)
+                .ok_or_else(|| anyhow::anyhow!("{}: no probe named `{probe}`", path.display()))?;
+            let last = sol.samples.last().expect("initial sample at least");
+            Ok(Measured {
+                value: last.probes[index][component],
+                iterations: Some(sol.newton_iterations),
+                element: first_kind(&built.model),
+            })
+        }
         Measure::VolumeRatioDeviation => {
             let (built, solution) = solve_file(path, overrides)?;
             let m = &built.model;

@@ -40,10 +40,16 @@ pub fn run_file(
     let built = build_structural(&loaded, overrides)?;
     let mut settings = built.dynamics.clone().unwrap_or_default();
     if built.dynamics.is_none() && (t_end.is_none() || dt.is_none()) {
-        anyhow::bail!("{}: no [dynamics] table; give --t-end and --dt", path.display());
+        anyhow::bail!(
+            "{}: no [dynamics] table; give --t-end and --dt",
+            path.display()
+        );
     }
     if let Some(t) = t_end {
-        anyhow::ensure!(t > 0.0 && t.is_finite(), "--t-end must be after the start (0 s), got {t}");
+        anyhow::ensure!(
+            t > 0.0 && t.is_finite(),
+            "--t-end must be after the start (0 s), got {t}"
+        );
         settings.t_end = t;
     }
     if let Some(h) = dt {
@@ -51,11 +57,17 @@ pub fn run_file(
         settings.step = h;
     }
     let start = std::time::Instant::now();
-    let solution = solve_dynamic(&built.model, &settings).map_err(|e| anyhow::anyhow!("{}: {e}", path.display()))?;
+    let solution = solve_dynamic(&built.model, &settings)
+        .map_err(|e| anyhow::anyhow!("{}: {e}", path.display()))?;
     Ok((built, settings, solution, start.elapsed().as_secs_f64()))
 }
 
-pub fn report(built: &BuiltModel, settings: &DynamicSettings, sol: &DynamicSolution, wall: f64) -> RunReport {
+pub fn report(
+    built: &BuiltModel,
+    settings: &DynamicSettings,
+    sol: &DynamicSolution,
+    wall: f64,
+) -> RunReport {
     let last = sol.samples.last().expect("at least the initial sample");
     RunReport {
         model: built.model.name.clone(),
@@ -72,16 +84,23 @@ pub fn report(built: &BuiltModel, settings: &DynamicSettings, sol: &DynamicSolut
             .probes
             .iter()
             .zip(&last.probes)
-            .map(|(p, r)| FinalProbe { name: p.name.clone(), position: r.clone() })
+            .map(|(p, r)| FinalProbe {
+                name: p.name.clone(),
+                position: r.clone(),
+            })
             .collect(),
-        max_kinetic_energy: sol.samples.iter().map(|s| s.kinetic_energy).fold(0.0, f64::max),
+        max_kinetic_energy: sol
+            .samples
+            .iter()
+            .map(|s| s.kinetic_energy)
+            .fold(0.0, f64::max),
     }
 }
 
-/// CSV history: t, kinetic energy, then x/y/z of every probe.
+/// CSV history: t, kinetic and strain energy, external work, then x/y/z of every probe.
 pub fn csv(built: &BuiltModel, sol: &DynamicSolution) -> String {
     let d = built.model.dimension;
-    let mut out = String::from("t,kinetic_energy");
+    let mut out = String::from("t,kinetic_energy,strain_energy,external_work");
     for p in &built.model.probes {
         for c in ["x", "y", "z"].iter().take(d) {
             out.push_str(&format!(",{}_{c}", p.name));
@@ -89,7 +108,13 @@ pub fn csv(built: &BuiltModel, sol: &DynamicSolution) -> String {
     }
     out.push('\n');
     for s in &sol.samples {
-        out.push_str(&format!("{:.9e},{:.9e}", s.t, s.kinetic_energy));
+        let u = s
+            .strain_energy
+            .map_or(String::new(), |u| format!("{u:.9e}"));
+        out.push_str(&format!(
+            "{:.9e},{:.9e},{u},{:.9e}",
+            s.t, s.kinetic_energy, s.external_work
+        ));
         for p in &s.probes {
             for x in p {
                 out.push_str(&format!(",{x:.12e}"));

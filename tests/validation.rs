@@ -213,3 +213,84 @@ fn mooney_rivlin_block_volume_ratio_matches_homogeneous_solution() {
         );
     }
 }
+
+/// Trapezoidal rule (HHT α = 0) on an undamped cantilever under a step load: the energy
+/// balance T + U − W_ext stays within 1e-4 of the peak strain energy over 0.1 s
+/// (≈ 6 periods of the first mode); HHT α = −0.3 at h = 1e-3 s dissipates (balance < 0).
+#[test]
+fn dynamics_energy_balance_of_step_loaded_cantilever() {
+    use icada_preprocessor::structural::Overrides;
+    let path = icada_samples::cases_dir().join("beam3d_step.toml");
+    let (_, _, sol, _) =
+        icada::run_dynamic::run_file(&path, &Overrides::default(), None, None).unwrap();
+    let peak = sol
+        .samples
+        .iter()
+        .filter_map(|s| s.strain_energy)
+        .fold(0.0, f64::max);
+    assert!(peak > 0.0);
+    let worst = sol
+        .samples
+        .iter()
+        .map(|s| (s.kinetic_energy + s.strain_energy.unwrap() - s.external_work).abs())
+        .fold(0.0, f64::max);
+    assert!(
+        worst <= 1e-4 * peak,
+        "energy balance error {worst:e} vs peak U {peak:e}"
+    );
+    // The tip oscillates about the static deflection: the peak is close to twice it.
+    let tip_min = sol
+        .samples
+        .iter()
+        .map(|s| s.probes[0][1])
+        .fold(f64::INFINITY, f64::min);
+    let (built, stat) = icada::run_static::solve_file(&path, &Overrides::default()).unwrap();
+    let static_tip = icada::run_static::probes(&built, &stat)[0].displacement[1];
+    let amplification = tip_min / static_tip;
+    assert!(
+        (1.9..=2.05).contains(&amplification),
+        "dynamic amplification {amplification}"
+    );
+
+    let (_, _, damped, _) = {
+        let loaded = icada_formats::model_file::read_model(&path).unwrap();
+        let built =
+            icada_preprocessor::structural::build_structural(&loaded, &Overrides::default())
+                .unwrap();
+        let mut settings = built.dynamics.clone().unwrap();
+        settings.alpha = -0.3;
+        settings.step = 1e-3;
+        let sol = icada_solver::dynamics::solve_dynamic(&built.model, &settings).unwrap();
+        (built, settings, sol, 0.0)
+    };
+    let last = damped.samples.last().unwrap();
+    assert!(last.kinetic_energy + last.strain_energy.unwrap() - last.external_work < -1e-3 * peak);
+}
+
+/// Table 10 (without local geometry) is held out: every mesh runs; the 8 × 8 result is
+/// converged in the step size (h = 0.01, 0.005, 0.0025 s agree within 1e-4 relative) and the
+/// meshes converge (successive differences shrink).
+#[test]
+fn plate_cantilever_runs_every_mesh_and_is_step_converged() {
+    let all = run_values("plate-cantilever", |_| true);
+    let by = |mesh: usize, q: Option<&str>| {
+        all.iter()
+            .find(|(r, _)| r.mesh == Some([mesh, mesh]) && r.quantity == q)
+            .map(|(_, v)| *v)
+            .unwrap()
+    };
+    for (run, v) in &all {
+        assert!(
+            run.reference.is_none() && v.is_finite() && *v < 0.0,
+            "{:?}: {v}",
+            run.mesh
+        );
+    }
+    let base = by(8, None);
+    for q in ["step 0.01 s", "step 0.0025 s"] {
+        assert!(((by(8, Some(q)) - base) / base).abs() < 1e-4, "{q}");
+    }
+    let d1 = (by(8, None) - by(4, None)).abs();
+    let d2 = (by(16, None) - by(8, None)).abs();
+    assert!(d2 < d1, "mesh convergence {d1} then {d2}");
+}

@@ -325,11 +325,17 @@ pub struct LoadInput {
 pub enum TimeFunctionInput {
     Constant,
     /// 0 → 1 linearly over `duration` (s), then 1.
-    Ramp { duration: f64 },
+    Ramp {
+        duration: f64,
+    },
     /// 0 before `time` (s), 1 after.
-    Step { time: f64 },
+    Step {
+        time: f64,
+    },
     /// [t (s), f] points, linear in between.
-    PiecewiseLinear { points: Vec<[f64; 2]> },
+    PiecewiseLinear {
+        points: Vec<[f64; 2]>,
+    },
     /// offset + amplitude · sin(2π frequency t + phase), frequency in Hz, phase in rad.
     Sine {
         amplitude: f64,

@@ -3,18 +3,18 @@
 
 use crate::beam_mesh::{add_beam, empty_model, CentreLine};
 use crate::plate_mesh::{add_plate, PlateMesh, Surface};
+use icada_formats::model_file::{DynamicsInput, TimeFunctionInput};
 use icada_formats::model_file::{LoadedModel, NodeRef};
 use icada_formats::{InputError, KeyPath};
+use icada_solver::dynamics::DynamicSettings;
 use icada_solver::elements::{
     BeamSpec, ElementKind, Formulation, Layer, Orthotropic, PlateMaterial, PlateQuadrature,
     PlateSpec, QuadratureOrder,
 };
 use icada_solver::material::{LinearElastic, Plane};
-use icada_formats::model_file::{DynamicsInput, TimeFunctionInput};
-use icada_solver::dynamics::DynamicSettings;
 use icada_solver::model::{LoadSet, Probe, StructuralModel};
-use icada_solver::time_function::TimeFunction;
 use icada_solver::statics::StaticSettings;
+use icada_solver::time_function::TimeFunction;
 use std::collections::HashMap;
 
 /// Changes applied to every beam, used by validation sweeps over one sample.
@@ -776,9 +776,15 @@ pub fn build_structural(
     };
     let dynamics = match &m.dynamics {
         None => None,
-        Some(d) => Some(dynamic_settings(d).map_err(|(key, msg)| err(root("dynamics").key(key), msg))?),
+        Some(d) => {
+            Some(dynamic_settings(d).map_err(|(key, msg)| err(root("dynamics").key(key), msg))?)
+        }
     };
-    Ok(BuiltModel { model, settings, dynamics })
+    Ok(BuiltModel {
+        model,
+        settings,
+        dynamics,
+    })
 }
 
 /// Offsets within a node of a coordinate selection: `all`, a vector name, or `name[i]`.
@@ -958,31 +964,51 @@ fn probe_location(
 
 /// Checks and converts a load time history.
 fn time_function(t: &TimeFunctionInput) -> Result<TimeFunction, String> {
-    let finite = |v: f64, what: &str| if v.is_finite() { Ok(v) } else { Err(format!("{what} must be finite")) };
+    let finite = |v: f64, what: &str| {
+        if v.is_finite() {
+            Ok(v)
+        } else {
+            Err(format!("{what} must be finite"))
+        }
+    };
     Ok(match t {
         TimeFunctionInput::Constant => TimeFunction::Constant,
         TimeFunctionInput::Ramp { duration } => {
             if !(*duration > 0.0 && duration.is_finite()) {
                 return Err(format!("ramp duration must be positive, got {duration}"));
             }
-            TimeFunction::Ramp { duration: *duration }
+            TimeFunction::Ramp {
+                duration: *duration,
+            }
         }
-        TimeFunctionInput::Step { time } => TimeFunction::Step { time: finite(*time, "step time")? },
+        TimeFunctionInput::Step { time } => TimeFunction::Step {
+            time: finite(*time, "step time")?,
+        },
         TimeFunctionInput::PiecewiseLinear { points } => {
             if points.is_empty() {
                 return Err("piecewise-linear needs at least one point".to_string());
             }
             for w in points.windows(2) {
-                if !(w[1][0] >= w[0][0]) {
-                    return Err(format!("piecewise-linear times must increase, got {} after {}", w[1][0], w[0][0]));
+                if w[1][0] < w[0][0] || w[1][0].is_nan() {
+                    return Err(format!(
+                        "piecewise-linear times must increase, got {} after {}",
+                        w[1][0], w[0][0]
+                    ));
                 }
             }
             if points.iter().flatten().any(|v| !v.is_finite()) {
                 return Err("piecewise-linear points must be finite".to_string());
             }
-            TimeFunction::PiecewiseLinear { points: points.iter().map(|p| (p[0], p[1])).collect() }
+            TimeFunction::PiecewiseLinear {
+                points: points.iter().map(|p| (p[0], p[1])).collect(),
+            }
         }
-        TimeFunctionInput::Sine { amplitude, frequency, phase, offset } => TimeFunction::Sine {
+        TimeFunctionInput::Sine {
+            amplitude,
+            frequency,
+            phase,
+            offset,
+        } => TimeFunction::Sine {
             amplitude: finite(*amplitude, "amplitude")?,
             frequency: finite(*frequency, "frequency")?,
             phase: finite(*phase, "phase")?,
@@ -994,13 +1020,22 @@ fn time_function(t: &TimeFunctionInput) -> Result<TimeFunction, String> {
 /// Checks and converts the `[dynamics]` table.
 fn dynamic_settings(d: &DynamicsInput) -> Result<DynamicSettings, (&'static str, String)> {
     if !(d.step > 0.0 && d.step.is_finite()) {
-        return Err(("step", format!("time step must be positive, got {}", d.step)));
+        return Err((
+            "step",
+            format!("time step must be positive, got {}", d.step),
+        ));
     }
     if !(d.t_end > 0.0 && d.t_end.is_finite()) {
-        return Err(("t_end", format!("end time must be after the start (0 s), got {}", d.t_end)));
+        return Err((
+            "t_end",
+            format!("end time must be after the start (0 s), got {}", d.t_end),
+        ));
     }
     if !(-1.0 / 3.0 - 1e-12..=0.0).contains(&d.alpha) {
-        return Err(("alpha", format!("HHT α must lie in [-1/3, 0], got {}", d.alpha)));
+        return Err((
+            "alpha",
+            format!("HHT α must lie in [-1/3, 0], got {}", d.alpha),
+        ));
     }
     if let Some(o) = d.output_interval {
         if !(o > 0.0 && o.is_finite()) {
@@ -1008,7 +1043,10 @@ fn dynamic_settings(d: &DynamicsInput) -> Result<DynamicSettings, (&'static str,
         }
     }
     if !(d.tolerance > 0.0 && d.tolerance < 1.0) {
-        return Err(("tolerance", format!("must lie in (0, 1), got {}", d.tolerance)));
+        return Err((
+            "tolerance",
+            format!("must lie in (0, 1), got {}", d.tolerance),
+        ));
     }
     Ok(DynamicSettings {
         t_end: d.t_end,

@@ -46,6 +46,9 @@ pub enum Measure {
     RigidMotionForce { unit_force: f64 },
     /// Static solve; max |J − 1| over every integration point.
     VolumeRatioDeviation,
+    /// Implicit dynamics to the sample's end time; a component of the case probe's final
+    /// position, with an optional time-step override (s).
+    FinalPosition { component: usize, step: Option<f64> },
 }
 
 /// A validation case.
@@ -484,6 +487,30 @@ fn plate_bending_runs(sample: &'static str, reference: f64, source: &'static str
     runs
 }
 
+fn plate_cantilever_runs() -> Vec<Run> {
+    let held = |mesh: usize, step: f64, quantity: Option<&'static str>| Run {
+        reference: None,
+        quantity,
+        source: "thesis Table 10, without local geometry [held out]",
+        ..plate_run(
+            "plate_cantilever.toml",
+            "GCM",
+            [mesh, mesh],
+            Measure::FinalPosition {
+                component: 2,
+                step: Some(step),
+            },
+        )
+    };
+    let mut runs: Vec<Run> = [2, 3, 4, 5, 6, 8, 12, 16]
+        .into_iter()
+        .map(|n| held(n, 0.005, None))
+        .collect();
+    runs.push(held(8, 0.01, Some("step 0.01 s")));
+    runs.push(held(8, 0.0025, Some("step 0.0025 s")));
+    runs
+}
+
 /// All validation cases, in the order `icada validate` runs them.
 pub fn cases() -> Vec<Case> {
     let mut slender = table13();
@@ -580,6 +607,14 @@ pub fn cases() -> Vec<Case> {
                 plate_theory::laminate_tip(),
                 "classical lamination theory F L^3/(3 w D11) + F L/(w Σ G t)",
             ),
+        },
+        Case {
+            name: "plate-cantilever",
+            sample: "plate_cantilever.toml",
+            quantity: "vertical position of the loaded corner at t = 1 s (HHT α = −0.05, h = 0.005 s)",
+            unit: "m",
+            probe: "P",
+            runs: plate_cantilever_runs(),
         },
         Case {
             name: "mooney-rivlin-block",

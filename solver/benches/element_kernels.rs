@@ -5,7 +5,8 @@
 //! 4 Yakoub–Shabana GCM, 5 Yakoub–Shabana SSM.
 
 use icada_solver::elements::{
-    BeamSpec, Element, ElementKind, Formulation, PlateMaterial, PlateQuadrature, PlateSpec, QuadratureOrder,
+    BeamSpec, Element, ElementKind, Formulation, PlateMaterial, PlateQuadrature, PlateSpec,
+    QuadratureOrder,
 };
 use icada_solver::material::{LinearElastic, Plane};
 
@@ -89,7 +90,11 @@ fn force_and_tangent(bencher: divan::Bencher, case: usize) {
 }
 
 fn plate(formulation: Formulation, quadrature: PlateQuadrature) -> (Element, Vec<f64>) {
-    let material = LinearElastic { youngs_modulus: 2.0e6, poisson_ratio: 0.3, density: 2000.0 };
+    let material = LinearElastic {
+        youngs_modulus: 2.0e6,
+        poisson_ratio: 0.3,
+        density: 2000.0,
+    };
     let spec = PlateSpec {
         formulation,
         material: PlateMaterial::Isotropic(material),
@@ -105,13 +110,25 @@ fn plate(formulation: Formulation, quadrature: PlateQuadrature) -> (Element, Vec
         e0.extend_from_slice(&[x, y, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0]);
     }
     let el = Element::plate(&spec, &e0).expect("valid plate");
-    let e: Vec<f64> = e0.iter().enumerate().map(|(i, x)| x + 1e-3 * ((i * 7 % 5) as f64 - 2.0)).collect();
+    let e: Vec<f64> = e0
+        .iter()
+        .enumerate()
+        .map(|(i, x)| x + 1e-3 * ((i * 7 % 5) as f64 - 2.0))
+        .collect();
     (el, e)
 }
 
 const PLATE_RULES: [PlateQuadrature; 2] = [
-    PlateQuadrature { in_plane: [7, 7], thickness: 3, reduced_thickness: 1 },
-    PlateQuadrature { in_plane: [4, 4], thickness: 2, reduced_thickness: 1 },
+    PlateQuadrature {
+        in_plane: [7, 7],
+        thickness: 3,
+        reduced_thickness: 1,
+    },
+    PlateQuadrature {
+        in_plane: [4, 4],
+        thickness: 2,
+        reduced_thickness: 1,
+    },
 ];
 
 /// Plate GCM at 7×7×3 (arg 0) and 4×4×2 (arg 1): internal force.

@@ -53,6 +53,10 @@ pub struct Sample {
     pub probes: Vec<Vec<f64>>,
     /// Kinetic energy ½ vᵀ M v (J).
     pub kinetic_energy: f64,
+    /// Strain energy (J), when the formulation derives from one.
+    pub strain_energy: Option<f64>,
+    /// Work of the external forces since t = 0 (J), trapezoidal in time.
+    pub external_work: f64,
 }
 
 /// Result of a run.
@@ -72,10 +76,17 @@ pub struct DynamicSolution {
 pub enum DynamicError {
     #[error("model `{model}` has no free coordinates")]
     NothingToSolve { model: String },
-    #[error("the mass matrix of model `{model}` is singular (a free coordinate carries no inertia)")]
+    #[error(
+        "the mass matrix of model `{model}` is singular (a free coordinate carries no inertia)"
+    )]
     SingularMass { model: String },
     #[error("no convergence at t = {time:.6} s with step {step:.3e} s (minimum {min_step:.1e} s); residual history {history:?}")]
-    NoConvergence { time: f64, step: f64, min_step: f64, history: Vec<f64> },
+    NoConvergence {
+        time: f64,
+        step: f64,
+        min_step: f64,
+        history: Vec<f64>,
+    },
 }
 
 fn norm2(v: &[f64]) -> f64 {
@@ -90,13 +101,19 @@ struct Factor {
 }
 
 /// Integrates `model` from rest at its reference configuration.
-pub fn solve_dynamic(model: &StructuralModel, settings: &DynamicSettings) -> Result<DynamicSolution, DynamicError> {
+pub fn solve_dynamic(
+    model: &StructuralModel,
+    settings: &DynamicSettings,
+) -> Result<DynamicSolution, DynamicError> {
     let asm = Assembler::new(model);
     let nf = asm.free_count();
     if nf == 0 {
-        return Err(DynamicError::NothingToSolve { model: model.name.clone() });
+        return Err(DynamicError::NothingToSolve {
+            model: model.name.clone(),
+        });
     }
-    let symbolic = SymbolicLu::try_new(asm.symbolic().as_ref()).expect("symbolic LU of a valid pattern");
+    let symbolic =
+        SymbolicLu::try_new(asm.symbolic().as_ref()).expect("symbolic LU of a valid pattern");
     let mass = asm.mass_values(model);
     let (alpha, h0) = (settings.alpha, settings.step);
     let beta = 0.25 * (1.0 - alpha) * (1.0 - alpha);
@@ -118,13 +135,18 @@ pub fn solve_dynamic(model: &StructuralModel, settings: &DynamicSettings) -> Res
     {
         let mut mv = mass.clone();
         let d = asm.equilibrate(&mut mv);
-        let lu = Lu::try_new_with_symbolic(symbolic.clone(), asm.matrix(&mv).as_ref())
-            .map_err(|_| DynamicError::SingularMass { model: model.name.clone() })?;
+        let lu = Lu::try_new_with_symbolic(symbolic.clone(), asm.matrix(&mv).as_ref()).map_err(
+            |_| DynamicError::SingularMass {
+                model: model.name.clone(),
+            },
+        )?;
         a.iter_mut().zip(&d).for_each(|(x, di)| *x *= di);
         lu.solve_in_place_with_conj(Conj::No, MatMut::from_column_major_slice_mut(&mut a, nf, 1));
         a.iter_mut().zip(&d).for_each(|(x, di)| *x *= di);
         if a.iter().any(|x| !x.is_finite()) {
-            return Err(DynamicError::SingularMass { model: model.name.clone() });
+            return Err(DynamicError::SingularMass {
+                model: model.name.clone(),
+            });
         }
     }
     let mass_times = |x: &[f64]| -> Vec<f64> { asm.multiply(&mass, x) };
@@ -132,9 +154,16 @@ pub fn solve_dynamic(model: &StructuralModel, settings: &DynamicSettings) -> Res
 
     let mut samples = vec![Sample {
         t: 0.0,
-        probes: model.probes.iter().map(|p| model.probe_position(p, &q)).collect(),
+        probes: model
+            .probes
+            .iter()
+            .map(|p| model.probe_position(p, &q))
+            .collect(),
         kinetic_energy: 0.0,
+        strain_energy: model.strain_energy(&q),
+        external_work: 0.0,
     }];
+    let mut work = 0.0;
     let mut next_output = settings.output_interval.unwrap_or(0.0);
     let mut t = 0.0;
     let mut h = h0;
@@ -154,16 +183,23 @@ pub fn solve_dynamic(model: &StructuralModel, settings: &DynamicSettings) -> Res
         let mut converged = false;
         let mut last_increment = f64::INFINITY;
         let mut fresh = false;
-        let scale_ref = norm2(&f1).max(norm2(&qint)).max(norm2(&mass_times(&a))).max(f64::MIN_POSITIVE);
+        let scale_ref = norm2(&f1)
+            .max(norm2(&qint))
+            .max(norm2(&mass_times(&a)))
+            .max(f64::MIN_POSITIVE);
         for it in 0..settings.max_iterations {
             for j in 0..nf {
                 q1[asm.free[j]] = q_pred[j] + beta * h_try * h_try * a1[j];
             }
-            let need_k = factor.as_ref().is_none_or(|f| (f.h - h_try).abs() > 1e-14 * h_try);
+            let need_k = factor
+                .as_ref()
+                .is_none_or(|f| (f.h - h_try).abs() > 1e-14 * h_try);
             let qi = asm.internal(model, &q1, need_k.then_some(&mut values));
             iterations += 1;
             let ma = mass_times(&a1);
-            let mut r: Vec<f64> = (0..nf).map(|j| ma[j] + (1.0 + alpha) * (qi[j] - f1[j]) - old_term[j]).collect();
+            let mut r: Vec<f64> = (0..nf)
+                .map(|j| ma[j] + (1.0 + alpha) * (qi[j] - f1[j]) - old_term[j])
+                .collect();
             let rel = norm2(&r) / scale_ref;
             history.push(rel);
             if !rel.is_finite() {
@@ -179,7 +215,13 @@ pub fn solve_dynamic(model: &StructuralModel, settings: &DynamicSettings) -> Res
                 let mut s: Vec<f64> = mass.iter().zip(&values).map(|(m, k)| m + c * k).collect();
                 let d = asm.equilibrate(&mut s);
                 match Lu::try_new_with_symbolic(symbolic.clone(), asm.matrix(&s).as_ref()) {
-                    Ok(lu) => factor = Some(Factor { lu, scale: d, h: h_try }),
+                    Ok(lu) => {
+                        factor = Some(Factor {
+                            lu,
+                            scale: d,
+                            h: h_try,
+                        })
+                    }
                     Err(_) => break,
                 }
                 jacobians += 1;
@@ -187,12 +229,16 @@ pub fn solve_dynamic(model: &StructuralModel, settings: &DynamicSettings) -> Res
             }
             let fct = factor.as_ref().expect("factor formed above");
             r.iter_mut().zip(&fct.scale).for_each(|(x, di)| *x *= di);
-            fct.lu.solve_in_place_with_conj(Conj::No, MatMut::from_column_major_slice_mut(&mut r, nf, 1));
+            fct.lu.solve_in_place_with_conj(
+                Conj::No,
+                MatMut::from_column_major_slice_mut(&mut r, nf, 1),
+            );
             let mut inc: f64 = 0.0;
             for j in 0..nf {
                 let da = r[j] * fct.scale[j];
                 a1[j] -= da;
-                inc = inc.max((beta * h_try * h_try * da * model.coordinate_scale[asm.free[j]]).abs());
+                inc = inc
+                    .max((beta * h_try * h_try * da * model.coordinate_scale[asm.free[j]]).abs());
             }
             if !inc.is_finite() {
                 break;
@@ -210,7 +256,9 @@ pub fn solve_dynamic(model: &StructuralModel, settings: &DynamicSettings) -> Res
                 }
                 let qi = asm.internal(model, &q1, None);
                 let ma = mass_times(&a1);
-                let rr: Vec<f64> = (0..nf).map(|j| ma[j] + (1.0 + alpha) * (qi[j] - f1[j]) - old_term[j]).collect();
+                let rr: Vec<f64> = (0..nf)
+                    .map(|j| ma[j] + (1.0 + alpha) * (qi[j] - f1[j]) - old_term[j])
+                    .collect();
                 let rel = norm2(&rr) / scale_ref;
                 history.push(rel);
                 if rel <= settings.tolerance.sqrt() {
@@ -223,7 +271,12 @@ pub fn solve_dynamic(model: &StructuralModel, settings: &DynamicSettings) -> Res
         if !converged {
             factor = None;
             if h_try * 0.5 < settings.min_step {
-                return Err(DynamicError::NoConvergence { time: t, step: h_try, min_step: settings.min_step, history });
+                return Err(DynamicError::NoConvergence {
+                    time: t,
+                    step: h_try,
+                    min_step: settings.min_step,
+                    history,
+                });
             }
             h = 0.5 * h_try;
             halvings += 1;
@@ -231,6 +284,8 @@ pub fn solve_dynamic(model: &StructuralModel, settings: &DynamicSettings) -> Res
         }
         for j in 0..nf {
             v[j] += h_try * ((1.0 - gamma) * a[j] + gamma * a1[j]);
+            let i = asm.free[j];
+            work += 0.5 * (fext[j] + f1[j]) * (q1[i] - q[i]);
         }
         a = a1;
         q = q1;
@@ -252,8 +307,14 @@ pub fn solve_dynamic(model: &StructuralModel, settings: &DynamicSettings) -> Res
             }
             samples.push(Sample {
                 t,
-                probes: model.probes.iter().map(|p| model.probe_position(p, &q)).collect(),
+                probes: model
+                    .probes
+                    .iter()
+                    .map(|p| model.probe_position(p, &q))
+                    .collect(),
                 kinetic_energy: kinetic(&v),
+                strain_energy: model.strain_energy(&q),
+                external_work: work,
             });
         }
     }
@@ -261,5 +322,13 @@ pub fn solve_dynamic(model: &StructuralModel, settings: &DynamicSettings) -> Res
     for (j, &i) in asm.free.iter().enumerate() {
         v_full[i] = v[j];
     }
-    Ok(DynamicSolution { samples, q, v: v_full, steps, newton_iterations: iterations, jacobian_evaluations: jacobians, step_halvings: halvings })
+    Ok(DynamicSolution {
+        samples,
+        q,
+        v: v_full,
+        steps,
+        newton_iterations: iterations,
+        jacobian_evaluations: jacobians,
+        step_halvings: halvings,
+    })
 }

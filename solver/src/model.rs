@@ -123,6 +123,16 @@ impl StructuralModel {
         self.elements.iter().map(|r| r.element.mass()).sum()
     }
 
+    /// Total strain energy (J) at `p`, if every element's formulation has one.
+    pub fn strain_energy(&self, p: &[f64]) -> Option<f64> {
+        let mut total = 0.0;
+        for rec in &self.elements {
+            let e: Vec<f64> = rec.coordinates.iter().map(|&i| p[i]).collect();
+            total += rec.element.strain_energy(&e)?;
+        }
+        Some(total)
+    }
+
     /// Position of a probe for global coordinates `p`.
     pub fn probe_position(&self, probe: &Probe, p: &[f64]) -> Vec<f64> {
         let rec = &self.elements[probe.element];

@@ -68,6 +68,17 @@ pub enum Constitutive<const V: usize> {
 }
 
 impl<const V: usize> Constitutive<V> {
+    /// Energy density U(ε) (J/m³).
+    fn energy(&self, point: usize, eps: &SVector<f64, V>) -> f64 {
+        match self {
+            Constitutive::Linear(d) => 0.5 * eps.dot(&(d * eps)),
+            Constitutive::LinearPerPoint(ds) => 0.5 * eps.dot(&(ds[point] * eps)),
+            Constitutive::MooneyRivlin(part) => {
+                part.energy(&SVector::<f64, 6>::from_column_slice(eps.as_slice()))
+            }
+        }
+    }
+
     #[inline]
     fn stress_tangent(
         &self,
@@ -381,6 +392,22 @@ impl<const D: usize, const N: usize, const V: usize> Law<D, N, V> {
                 }
             }
         }
+    }
+
+    /// Strain energy ∫U dV₀ (J) when every term derives from an energy (plain terms); `None`
+    /// for the strain split and enhanced strains, whose forces are not energy gradients.
+    pub fn strain_energy(&self, u: &[f64]) -> Option<f64> {
+        let mut total = 0.0;
+        for term in &self.terms {
+            let Term::Plain { points, law } = term else {
+                return None;
+            };
+            for (i, p) in points.iter().enumerate() {
+                let eps: SVector<f64, V> = green(&deformation(u, &p.g), None);
+                total += p.w * law.energy(i, &eps);
+            }
+        }
+        Some(total)
     }
 
     /// det F at every point of the plain and split terms (volume ratio J).

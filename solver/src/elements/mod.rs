@@ -338,6 +338,22 @@ impl Element {
         }
     }
 
+    /// Strain energy (J) at element coordinates `e`, when the formulation has one.
+    pub fn strain_energy(&self, e: &[f64]) -> Option<f64> {
+        let n = self.ndof();
+        let mut u = [0.0; 48];
+        for i in 0..n {
+            u[i] = e[i] - self.reference[i];
+        }
+        let u = &u[..n];
+        match &self.kernel {
+            Kernel::Planar6(law) => law.strain_energy(u),
+            Kernel::Planar8(law) => law.strain_energy(u),
+            Kernel::Spatial8(law) => law.strain_energy(u),
+            Kernel::Plate16(law) => law.strain_energy(u),
+        }
+    }
+
     /// Volume ratio J = det F at every integration point of the elastic terms.
     pub fn volume_ratios(&self, e: &[f64]) -> Vec<f64> {
         match &self.kernel {
