@@ -199,3 +199,124 @@ fn unsupported_formulation_for_element_is_rejected() {
         "{err}"
     );
 }
+
+const PLATE: &str = r#"
+name = "plate-errors"
+
+[[material]]
+name = "steel"
+youngs_modulus = 2.0e11
+poisson_ratio = 0.3
+density = 7800.0
+
+[[orthotropic]]
+name = "ply"
+youngs_moduli = [1.4e11, 1.0e10, 1.0e10]
+poisson_ratios = [0.3, 0.3, 0.4]
+shear_moduli = [3.5e9, 5.0e9, 5.0e9]
+
+[[laminate]]
+name = "two"
+layers = [{ material = "ply", thickness = 0.005 }, { material = "ply", thickness = 0.006, angle_deg = 90.0 }]
+
+[[mooney_rivlin]]
+name = "rubber"
+mu10 = 2.5e6
+mu01 = 2.0e6
+k = 1.33e8
+
+[[plate]]
+name = "p"
+formulation = "GCM"
+material = "steel"
+thickness = 0.01
+mesh = [2, 2]
+rectangle = { length = 1.0, width = 1.0 }
+
+[[clamp]]
+plate = "p"
+node = "u0"
+coordinates = ["all"]
+"#;
+
+fn bad_plate(tag: &str, edit: impl Fn(&str) -> String) -> String {
+    let dir = std::env::temp_dir().join(format!("icada-badplate-{}-{tag}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("model.toml");
+    std::fs::write(&path, edit(PLATE)).unwrap();
+    let (code, out, err) = icada(&["static", path.to_str().unwrap()]);
+    assert_ne!(code, 0, "{tag}: expected failure, got {out}");
+    assert_eq!(
+        err.trim_end().lines().count(),
+        1,
+        "{tag}: one-line error, got {err}"
+    );
+    assert!(
+        !err.contains("panicked") && err.contains("model.toml"),
+        "{tag}: {err}"
+    );
+    err
+}
+
+#[test]
+fn plate_sample_without_errors_solves() {
+    let dir = std::env::temp_dir().join(format!("icada-okplate-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("model.toml");
+    std::fs::write(&path, PLATE).unwrap();
+    let (code, _, err) = icada(&["static", path.to_str().unwrap()]);
+    assert_eq!(code, 0, "{err}");
+}
+
+#[test]
+fn inverted_reference_names_the_element_and_the_point() {
+    // A 0.3 m thick shell on a 0.1 m radius: the inner side (z < −0.1 m) turns inside out.
+    let err = bad_plate("inverted", |t| {
+        t.replace(
+            "rectangle = { length = 1.0, width = 1.0 }",
+            "cylinder = { radius = 0.1, length = 0.5, sweep_deg = 90.0 }",
+        )
+        .replace("thickness = 0.01", "thickness = 0.3")
+    });
+    assert!(
+        err.contains("plate[0]") && err.contains("element [0, 0]"),
+        "{err}"
+    );
+    assert!(
+        err.contains("|J0|") && err.contains("integration point (x, y, z)"),
+        "{err}"
+    );
+}
+
+#[test]
+fn layer_stack_thickness_mismatch_is_rejected() {
+    let err = bad_plate("layers", |t| {
+        t.replace(
+            "material = \"steel\"\nthickness",
+            "laminate = \"two\"\nthickness",
+        )
+    });
+    assert!(
+        err.contains("plate[0].thickness") && err.contains("add up to 0.011"),
+        "{err}"
+    );
+}
+
+#[test]
+fn non_positive_mooney_rivlin_coefficients_are_rejected() {
+    for (tag, from, to, key) in [
+        (
+            "mu10",
+            "mu10 = 2.5e6",
+            "mu10 = 0.0",
+            "mooney_rivlin[0].mu10",
+        ),
+        ("k", "k = 1.33e8", "k = -1.0", "mooney_rivlin[0].k"),
+    ] {
+        let err = bad_plate(tag, |t| t.replace(from, to));
+        assert!(
+            err.contains(key) && err.contains("must be positive"),
+            "{err}"
+        );
+    }
+}

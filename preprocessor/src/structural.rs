@@ -482,6 +482,19 @@ pub fn build_structural(
                 format!("must be positive, got {}", pl.thickness),
             ));
         }
+        if let PlateMaterial::Layered(layers) = &material {
+            let total: f64 = layers.iter().map(|l| l.thickness).sum();
+            if (total - pl.thickness).abs() > 1e-9 * pl.thickness {
+                let name = pl.laminate.as_deref().unwrap_or("");
+                return Err(err(
+                    at("thickness"),
+                    format!(
+                        "is {} m but the layers of laminate `{name}` add up to {total} m",
+                        pl.thickness
+                    ),
+                ));
+            }
+        }
         let [n, mm] = match overrides.mesh {
             Some([a, b]) => [a as i64, b as i64],
             None => pl.mesh,

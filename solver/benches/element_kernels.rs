@@ -156,3 +156,22 @@ fn plate_force_and_tangent(bencher: divan::Bencher, rule: usize) {
         divan::black_box((&q, &k));
     });
 }
+
+/// faer dense C = A·B (n × n), the reference floating-point rate (2n³ flops per call).
+#[divan::bench(args = [48, 256])]
+fn faer_gemm(bencher: divan::Bencher, n: usize) {
+    let a = faer::Mat::<f64>::from_fn(n, n, |i, j| ((i * 7 + j * 3) % 11) as f64 - 5.0);
+    let b = faer::Mat::<f64>::from_fn(n, n, |i, j| ((i * 5 + j * 2) % 13) as f64 - 6.0);
+    let mut c = faer::Mat::<f64>::zeros(n, n);
+    bencher.bench_local(|| {
+        faer::linalg::matmul::matmul(
+            c.as_mut(),
+            faer::Accum::Replace,
+            a.as_ref(),
+            b.as_ref(),
+            1.0,
+            faer::Par::Seq,
+        );
+        divan::black_box(&c);
+    });
+}

@@ -65,6 +65,10 @@ pub enum Constitutive<const V: usize> {
     LinearPerPoint(Vec<SMatrix<f64, V, V>>),
     /// Mooney–Rivlin part (spatial elements only, V = 6).
     MooneyRivlin(MooneyRivlinPart),
+    /// Isotropic Saint Venant–Kirchhoff law S = λ tr(ε) I + 2μ ε (spatial, no shear
+    /// correction), with a closed-form tangent that skips the strain–displacement matrices:
+    /// K_kl = w[λ u_k u_lᵀ + μ u_l u_kᵀ + μ (g_k·g_l) F Fᵀ + (g_kᵀ S g_l) I], u_k = F g_k.
+    Isotropic { lambda: f64, mu: f64 },
 }
 
 impl<const V: usize> Constitutive<V> {
@@ -75,6 +79,10 @@ impl<const V: usize> Constitutive<V> {
             Constitutive::LinearPerPoint(ds) => 0.5 * eps.dot(&(ds[point] * eps)),
             Constitutive::MooneyRivlin(part) => {
                 part.energy(&SVector::<f64, 6>::from_column_slice(eps.as_slice()))
+            }
+            Constitutive::Isotropic { .. } => {
+                let (s, _) = self.stress_tangent(point, eps);
+                0.5 * eps.dot(&s)
             }
         }
     }
@@ -88,6 +96,22 @@ impl<const V: usize> Constitutive<V> {
         match self {
             Constitutive::Linear(d) => (d * eps, *d),
             Constitutive::LinearPerPoint(ds) => (ds[point] * eps, ds[point]),
+            Constitutive::Isotropic { lambda, mu } => {
+                assert_eq!(V, 6, "the isotropic closed form is spatial");
+                let tr = eps[0] + eps[1] + eps[2];
+                let mut s = SVector::<f64, V>::zeros();
+                let mut d = SMatrix::<f64, V, V>::zeros();
+                for i in 0..3 {
+                    s[i] = lambda * tr + 2.0 * mu * eps[i];
+                    s[i + 3] = mu * eps[i + 3];
+                    for j in 0..3 {
+                        d[(i, j)] = *lambda;
+                    }
+                    d[(i, i)] += 2.0 * mu;
+                    d[(i + 3, i + 3)] = *mu;
+                }
+                (s, d)
+            }
             Constitutive::MooneyRivlin(part) => {
                 assert_eq!(V, 6, "Mooney–Rivlin needs a spatial strain");
                 let e6 = SVector::<f64, 6>::from_column_slice(eps.as_slice());
@@ -303,14 +327,68 @@ fn plain_point<const D: usize, const N: usize, const V: usize>(
     q: &mut [f64],
     k: &mut Option<&mut [f64]>,
 ) {
-    let f = deformation(e, &p.g);
-    let eps: SVector<f64, V> = green(&deformation(u, &p.g), None);
+    // F₀ = Σ e₀_k g_kᵀ = J₀J₀⁻¹ = I, so F = I + H with H = Σ u_k g_kᵀ.
+    let h = deformation(u, &p.g);
+    let f = SMatrix::<f64, D, D>::identity() + h;
+    let _ = e;
+    let eps: SVector<f64, V> = green(&h, None);
     let (sigma, d) = law.stress_tangent(index, &eps);
     add_force(q, &f, &p.g, &sigma, p.w);
+    if let (Some(kmat), Constitutive::Isotropic { lambda, mu }) = (k.as_deref_mut(), law) {
+        isotropic_tangent(
+            kmat,
+            &f,
+            &p.g,
+            &stress_tensor::<D, V>(&sigma),
+            *lambda,
+            *mu,
+            p.w,
+        );
+        return;
+    }
     if let Some(kmat) = k.as_deref_mut() {
         let b = strain_derivative::<D, N, V>(&f, &p.g);
         add_material(kmat, &b, &multiply(&d, &b), p.w, true);
         add_geometric(kmat, &p.g, &stress_tensor::<D, V>(&sigma), p.w, true);
+    }
+}
+
+/// Closed-form isotropic tangent (node blocks l ≥ k), see [`Constitutive::Isotropic`].
+#[inline]
+fn isotropic_tangent<const D: usize, const N: usize>(
+    kmat: &mut [f64],
+    f: &SMatrix<f64, D, D>,
+    g: &[SVector<f64, D>; N],
+    stress: &SMatrix<f64, D, D>,
+    lambda: f64,
+    mu: f64,
+    w: f64,
+) {
+    let n = D * N;
+    let ffw = (w * mu) * (f * f.transpose());
+    let mut u = [SVector::<f64, D>::zeros(); N];
+    let mut sg = [SVector::<f64, D>::zeros(); N];
+    for k in 0..N {
+        u[k] = f * g[k];
+        sg[k] = stress * g[k];
+    }
+    let (wl, wm) = (w * lambda, w * mu);
+    for k in 0..N {
+        let (lu, mu_k) = (wl * u[k], wm * u[k]);
+        for l in k..N {
+            let gg = g[k].dot(&g[l]);
+            let geo = w * sg[k].dot(&g[l]);
+            let mut blk = lu * u[l].transpose() + u[l] * mu_k.transpose() + ffw * gg;
+            for a in 0..D {
+                blk[(a, a)] += geo;
+            }
+            for a in 0..D {
+                let row = &mut kmat[(k * D + a) * n + l * D..(k * D + a) * n + l * D + D];
+                for (b, x) in row.iter_mut().enumerate() {
+                    *x += blk[(a, b)];
+                }
+            }
+        }
     }
 }
 

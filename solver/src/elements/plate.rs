@@ -306,6 +306,14 @@ fn rotation_about_normal(deg: f64) -> Matrix3<f64> {
     Matrix3::new(c, -s, 0.0, s, c, 0.0, 0.0, 0.0, 1.0)
 }
 
+/// Lamé constants when the plate law is frame-independent (isotropic, k_s = 1).
+fn isotropic_law(material: &PlateMaterial, ks: f64) -> Option<(f64, f64)> {
+    match material {
+        PlateMaterial::Isotropic(m) if ks == 1.0 => Some((m.lame_lambda(), m.shear_modulus())),
+        _ => None,
+    }
+}
+
 /// Builds the law and mass rule of a plate element.
 pub(super) fn build(
     spec: &PlateSpec,
@@ -446,6 +454,13 @@ pub(super) fn build(
                     .collect()
             };
         match spec.formulation {
+            Formulation::Gcm if isotropic_law(&spec.material, ks).is_some() => {
+                let (lambda, mu) = isotropic_law(&spec.material, ks).expect("checked");
+                terms.push(Term::Plain {
+                    points: full,
+                    law: Constitutive::Isotropic { lambda, mu },
+                });
+            }
             Formulation::Gcm => {
                 let ds = rotate(&region.points, &c_local)?;
                 let mut law = gcm(full, Matrix6::zeros());
