@@ -539,6 +539,74 @@ mod tests {
         assert!((t * v(&eps) - v(&rotated)).amax() < 1e-15);
     }
 
+    fn ply() -> Orthotropic {
+        Orthotropic {
+            youngs_moduli: [1.4e11, 1.0e10, 8.0e9],
+            poisson_ratios: [0.3, 0.25, 0.4],
+            shear_moduli: [3.5e9, 5.0e9, 4.5e9],
+            density: 1600.0,
+        }
+    }
+
+    /// σ = C ε is the gradient of U = ½ εᵀ C ε: C is symmetric and matches a central
+    /// difference of U; the same for the uncoupled E^k.
+    #[test]
+    fn orthotropic_stress_is_the_energy_gradient() {
+        let eps = nalgebra::Vector6::new(1e-3, -2e-3, 5e-4, 3e-4, -1e-3, 2e-3);
+        for c in [ply().stiffness(0.9).unwrap(), ply().uncoupled(0.9).unwrap()] {
+            assert!((c - c.transpose()).amax() <= 1e-9 * c.amax());
+            let energy = |e: &nalgebra::Vector6<f64>| 0.5 * e.dot(&(c * e));
+            let s = c * eps;
+            for v in 0..6 {
+                let h = 1e-7;
+                let (mut a, mut b) = (eps, eps);
+                a[v] += h;
+                b[v] -= h;
+                let fd = (energy(&a) - energy(&b)) / (2.0 * h);
+                assert!((fd - s[v]).abs() <= 1e-6 * s.amax(), "σ[{v}]");
+            }
+        }
+    }
+
+    /// An explicit rule equal to the default Gauss rule gives the same element.
+    #[test]
+    fn explicit_rule_reproduces_the_tensor_gauss_rule() {
+        let iso = LinearElastic { youngs_modulus: 2e9, poisson_ratio: 0.3, density: 1000.0 };
+        let base = PlateSpec {
+            formulation: Formulation::Ssm,
+            material: PlateMaterial::Isotropic(iso),
+            length: 0.5,
+            width: 0.4,
+            thickness: 0.05,
+            shear_correction: 1.0,
+            quadrature: PlateQuadrature { in_plane: [3, 4], thickness: 2, reduced_thickness: 1 },
+            rule: None,
+        };
+        let mut rule = Vec::new();
+        for (x, wx) in gauss_legendre(3, 0.0, 1.0) {
+            for (y, wy) in gauss_legendre(4, 0.0, 1.0) {
+                for (z, wz) in gauss_legendre(2, -0.5, 0.5) {
+                    rule.push(([x, y, z], wx * wy * wz));
+                }
+            }
+        }
+        let explicit = PlateSpec { rule: Some(rule), ..base.clone() };
+        let mut e0 = Vec::new();
+        for (x, y) in [(0.0, 0.0), (0.5, 0.0), (0.5, 0.4), (0.0, 0.4)] {
+            e0.extend_from_slice(&[x, y, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0]);
+        }
+        let e: Vec<f64> = e0.iter().enumerate().map(|(i, v)| v + 1e-3 * ((i % 7) as f64 - 3.0)).collect();
+        let (a, b) = (super::super::Element::plate(&base, &e0).unwrap(), super::super::Element::plate(&explicit, &e0).unwrap());
+        let (mut qa, mut qb) = (vec![0.0; 48], vec![0.0; 48]);
+        a.add_elastic(&e, &mut qa, None);
+        b.add_elastic(&e, &mut qb, None);
+        let scale = qa.iter().fold(0.0_f64, |m, x| m.max(x.abs()));
+        for (x, y) in qa.iter().zip(&qb) {
+            assert!((x - y).abs() <= 1e-12 * scale);
+        }
+        assert!((a.mass() - b.mass()).abs() <= 1e-14 * a.mass());
+    }
+
     #[test]
     fn isotropic_orthotropic_stiffness_is_the_lame_matrix() {
         let m = LinearElastic {
