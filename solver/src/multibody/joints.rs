@@ -1,0 +1,300 @@
+//! Joints as nonlinear constraints Φ(q) = 0 with analytic Jacobians Φ_q and the
+//! acceleration right-hand sides γ = −(Φ_q q̇)_q q̇ of eq. 55.
+//!
+//! Every joint relates two endpoints, each the ground, a rigid body (a point ū and axes X̄
+//! fixed in it) or an ANCF node (its position r and gradients r_x, r_y, r_z). With
+//! p = r + Aū and axis a = A ā on bodies:
+//! - spherical: p_i − p_j = 0 (3);
+//! - revolute about z: spherical + z_i·x_j = z_i·y_j = 0 (5);
+//! - cylindrical along z: z_i·x_j = z_i·y_j = 0, d·x_i = d·y_i = 0, d = p_j − p_i (4);
+//! - prismatic along z: cylindrical + x_i·y_j = 0 (5);
+//! - fixed: spherical + z_i·x_j = z_i·y_j = x_i·y_j = 0 (6);
+//! - node-to-body: r_node − p_body = 0, and with gradients r_α − A ā_α = 0 (3 or 12).
+//! On bodies A ū is a homogeneous quadratic B(θ, θ)ū, so its rate is 2B(θ, θ̇)ū and its
+//! velocity-only acceleration (Φ_q q̇)_q q̇ is 2B(θ̇, θ̇)ū (= A(ω'×(ω'×ū)) for unit θ,
+//! θ̇ ⊥ θ), from which γ of each row follows; ANCF node coordinates enter linearly (γ = 0).
+
+use super::rigid::{bilinear, point_jacobian, rotation};
+#[cfg(test)]
+use super::rigid::g_bar;
+use nalgebra::{Matrix3, Vector3, Vector4};
+
+/// Where a joint attaches.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Endpoint {
+    /// The fixed world: a point and axes (columns x, y, z).
+    Ground { point: Vector3<f64>, axes: Matrix3<f64> },
+    /// A rigid body (index), a point ū and axes X̄ in its frame; `first` is its first
+    /// system coordinate ([r, θ]).
+    Body { body: usize, first: usize, point: Vector3<f64>, axes: Matrix3<f64> },
+    /// An ANCF node with its first coordinate (r, r_x, r_y, r_z follow).
+    Node { node: usize, first: usize },
+}
+
+/// Joint kinds.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum JointKind {
+    Fixed,
+    Spherical,
+    Revolute,
+    Cylindrical,
+    Prismatic,
+    /// ANCF node fixed in a body frame (position, optionally the three gradients).
+    NodeToBody { gradients: bool },
+}
+
+impl JointKind {
+    pub fn name(self) -> &'static str {
+        match self {
+            JointKind::Fixed => "fixed",
+            JointKind::Spherical => "spherical",
+            JointKind::Revolute => "revolute",
+            JointKind::Cylindrical => "cylindrical",
+            JointKind::Prismatic => "prismatic",
+            JointKind::NodeToBody { .. } => "node-to-body",
+        }
+    }
+
+    /// Number of constraint equations.
+    pub fn equations(self) -> usize {
+        match self {
+            JointKind::Spherical => 3,
+            JointKind::Revolute | JointKind::Prismatic => 5,
+            JointKind::Cylindrical => 4,
+            JointKind::Fixed => 6,
+            JointKind::NodeToBody { gradients } => {
+                if gradients {
+                    12
+                } else {
+                    3
+                }
+            }
+        }
+    }
+}
+
+/// A joint between two endpoints.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Joint {
+    pub name: String,
+    pub kind: JointKind,
+    pub i: Endpoint,
+    pub j: Endpoint,
+    /// Node-to-body: the node's reference gradients in the body frame (columns r_x, r_y, r_z).
+    pub node_gradients: Matrix3<f64>,
+}
+
+/// One constraint row: value, sparse Jacobian (coordinate, value) and γ.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Row {
+    pub value: f64,
+    pub jacobian: Vec<(usize, f64)>,
+    pub gamma: f64,
+}
+
+/// A vector quantity of an endpoint with its derivatives: value, time derivative,
+/// velocity-only second derivative, and ∂/∂q as (coordinate, column) pairs.
+struct Kin {
+    value: Vector3<f64>,
+    rate: Vector3<f64>,
+    accel: Vector3<f64>,
+    jac: Vec<(usize, Vector3<f64>)>,
+}
+
+fn theta(q: &[f64], first: usize) -> (Vector4<f64>, Vector3<f64>) {
+    (Vector4::from_column_slice(&q[first + 3..first + 7]), Vector3::from_column_slice(&q[first..first + 3]))
+}
+
+/// A body-fixed vector ā (`point` adds the body position).
+fn body_vector(q: &[f64], v: &[f64], first: usize, bar: &Vector3<f64>, point: bool) -> Kin {
+    let (t, r) = theta(q, first);
+    let td = Vector4::from_column_slice(&v[first + 3..first + 7]);
+    let jt = point_jacobian(&t, bar);
+    let mut jac = Vec::with_capacity(7);
+    let mut value = rotation(&t) * bar;
+    let mut rate = 2.0 * bilinear(&t, &td) * bar;
+    if point {
+        value += r;
+        rate += Vector3::from_column_slice(&v[first..first + 3]);
+        for c in 0..3 {
+            jac.push((first + c, Vector3::ith(c, 1.0)));
+        }
+    }
+    for c in 0..4 {
+        jac.push((first + 3 + c, jt.column(c).into()));
+    }
+    Kin { value, rate, accel: 2.0 * bilinear(&td, &td) * bar, jac }
+}
+
+/// Position (`vector` = 0) or gradient `vector` of an endpoint; axes use `axis`.
+fn endpoint_point(e: &Endpoint, q: &[f64], v: &[f64]) -> Kin {
+    match e {
+        Endpoint::Ground { point, .. } => Kin { value: *point, rate: Vector3::zeros(), accel: Vector3::zeros(), jac: vec![] },
+        Endpoint::Body { first, point, .. } => body_vector(q, v, *first, point, true),
+        Endpoint::Node { first, .. } => node_vector(q, v, *first),
+    }
+}
+
+fn node_vector(q: &[f64], v: &[f64], first: usize) -> Kin {
+    Kin {
+        value: Vector3::from_column_slice(&q[first..first + 3]),
+        rate: Vector3::from_column_slice(&v[first..first + 3]),
+        accel: Vector3::zeros(),
+        jac: (0..3).map(|c| (first + c, Vector3::ith(c, 1.0))).collect(),
+    }
+}
+
+fn endpoint_axis(e: &Endpoint, q: &[f64], v: &[f64], k: usize) -> Kin {
+    match e {
+        Endpoint::Ground { axes, .. } => Kin { value: axes.column(k).into(), rate: Vector3::zeros(), accel: Vector3::zeros(), jac: vec![] },
+        Endpoint::Body { first, axes, .. } => body_vector(q, v, *first, &axes.column(k).into(), false),
+        Endpoint::Node { .. } => unreachable!("axes of ANCF nodes are rejected when the joint is built"),
+    }
+}
+
+fn merge(out: &mut Vec<(usize, f64)>, jac: &[(usize, Vector3<f64>)], w: &Vector3<f64>, sign: f64) {
+    for (c, col) in jac {
+        let v = sign * w.dot(col);
+        match out.iter_mut().find(|(k, _)| k == c) {
+            Some((_, x)) => *x += v,
+            None => out.push((*c, v)),
+        }
+    }
+}
+
+/// Rows of a − b componentwise.
+fn difference_rows(a: &Kin, b: &Kin) -> Vec<Row> {
+    (0..3)
+        .map(|c| {
+            let e = Vector3::ith(c, 1.0);
+            let mut jacobian = Vec::new();
+            merge(&mut jacobian, &a.jac, &e, 1.0);
+            merge(&mut jacobian, &b.jac, &e, -1.0);
+            Row { value: a.value[c] - b.value[c], jacobian, gamma: -(a.accel[c] - b.accel[c]) }
+        })
+        .collect()
+}
+
+/// Row of a·b.
+fn dot_row(a: &Kin, b: &Kin) -> Row {
+    let mut jacobian = Vec::new();
+    merge(&mut jacobian, &a.jac, &b.value, 1.0);
+    merge(&mut jacobian, &b.jac, &a.value, 1.0);
+    Row {
+        value: a.value.dot(&b.value),
+        jacobian,
+        gamma: -(a.accel.dot(&b.value) + a.value.dot(&b.accel) + 2.0 * a.rate.dot(&b.rate)),
+    }
+}
+
+/// d = p_j − p_i as a kinematic quantity.
+fn relative(pi: &Kin, pj: &Kin) -> Kin {
+    let mut jac: Vec<(usize, Vector3<f64>)> = pj.jac.clone();
+    for (c, col) in &pi.jac {
+        jac.push((*c, -col));
+    }
+    Kin { value: pj.value - pi.value, rate: pj.rate - pi.rate, accel: pj.accel - pi.accel, jac }
+}
+
+impl Joint {
+    /// Constraint rows at coordinates q and velocities v (system vectors).
+    pub fn rows(&self, q: &[f64], v: &[f64]) -> Vec<Row> {
+        let axis = |e: &Endpoint, k: usize| endpoint_axis(e, q, v, k);
+        let (pi, pj) = (endpoint_point(&self.i, q, v), endpoint_point(&self.j, q, v));
+        let mut rows = Vec::new();
+        match self.kind {
+            JointKind::Spherical => rows.extend(difference_rows(&pi, &pj)),
+            JointKind::Revolute => {
+                rows.extend(difference_rows(&pi, &pj));
+                rows.push(dot_row(&axis(&self.i, 2), &axis(&self.j, 0)));
+                rows.push(dot_row(&axis(&self.i, 2), &axis(&self.j, 1)));
+            }
+            JointKind::Fixed => {
+                rows.extend(difference_rows(&pi, &pj));
+                rows.push(dot_row(&axis(&self.i, 2), &axis(&self.j, 0)));
+                rows.push(dot_row(&axis(&self.i, 2), &axis(&self.j, 1)));
+                rows.push(dot_row(&axis(&self.i, 0), &axis(&self.j, 1)));
+            }
+            JointKind::Cylindrical | JointKind::Prismatic => {
+                let d = relative(&pi, &pj);
+                rows.push(dot_row(&axis(&self.i, 2), &axis(&self.j, 0)));
+                rows.push(dot_row(&axis(&self.i, 2), &axis(&self.j, 1)));
+                rows.push(dot_row(&d, &axis(&self.i, 0)));
+                rows.push(dot_row(&d, &axis(&self.i, 1)));
+                if self.kind == JointKind::Prismatic {
+                    rows.push(dot_row(&axis(&self.i, 0), &axis(&self.j, 1)));
+                }
+            }
+            JointKind::NodeToBody { gradients } => {
+                // i is the node, j the body.
+                rows.extend(difference_rows(&pi, &pj));
+                if gradients {
+                    let (Endpoint::Node { first: nf, .. }, Endpoint::Body { first: bf, .. }) = (&self.i, &self.j) else {
+                        unreachable!("node-to-body joints connect a node (i) to a body (j)")
+                    };
+                    for k in 0..3 {
+                        let g = node_vector(q, v, nf + 3 * (k + 1));
+                        let b = body_vector(q, v, *bf, &self.node_gradients.column(k).into(), false);
+                        rows.extend(difference_rows(&g, &b));
+                    }
+                }
+            }
+        }
+        rows
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Two bodies (7 coordinates each) in random states: every row's Jacobian matches
+    /// finite differences and γ matches −d/dt(Φ_q) q̇ by finite differences along q̇.
+    #[test]
+    fn jacobians_and_gamma_match_finite_differences() {
+        let mut q = vec![0.0; 14];
+        let mut v = vec![0.0; 14];
+        let t1 = Vector4::new(0.8, 0.1, -0.3, 0.5).normalize();
+        let t2 = Vector4::new(0.4, -0.6, 0.2, 0.7).normalize();
+        q[..3].copy_from_slice(&[0.1, 0.2, -0.3]);
+        q[3..7].copy_from_slice(t1.as_slice());
+        q[7..10].copy_from_slice(&[0.5, -0.1, 0.2]);
+        q[10..14].copy_from_slice(t2.as_slice());
+        let w1 = Vector3::new(0.3, -0.7, 1.1);
+        let w2 = Vector3::new(-0.4, 0.9, 0.2);
+        v[..3].copy_from_slice(&[0.2, 0.1, -0.5]);
+        v[3..7].copy_from_slice((0.5 * g_bar(&t1).transpose() * w1).as_slice());
+        v[7..10].copy_from_slice(&[-0.3, 0.4, 0.1]);
+        v[10..14].copy_from_slice((0.5 * g_bar(&t2).transpose() * w2).as_slice());
+        let axes = nalgebra::Rotation3::from_euler_angles(0.2, -0.4, 0.9).into_inner();
+        let b1 = Endpoint::Body { body: 0, first: 0, point: Vector3::new(0.2, -0.1, 0.3), axes };
+        let b2 = Endpoint::Body { body: 1, first: 7, point: Vector3::new(-0.3, 0.2, 0.1), axes: axes.transpose() };
+        for kind in [JointKind::Spherical, JointKind::Revolute, JointKind::Cylindrical, JointKind::Prismatic, JointKind::Fixed] {
+            let joint = Joint { name: "j".into(), kind, i: b1.clone(), j: b2.clone(), node_gradients: Matrix3::identity() };
+            let rows = joint.rows(&q, &v);
+            assert_eq!(rows.len(), kind.equations());
+            for (r, row) in rows.iter().enumerate() {
+                let mut dense = [0.0; 14];
+                for &(c, x) in &row.jacobian {
+                    dense[c] += x;
+                }
+                for c in 0..14 {
+                    let h = 1e-7;
+                    let (mut qa, mut qb) = (q.clone(), q.clone());
+                    qa[c] += h;
+                    qb[c] -= h;
+                    let fd = (joint.rows(&qa, &v)[r].value - joint.rows(&qb, &v)[r].value) / (2.0 * h);
+                    assert!((fd - dense[c]).abs() < 1e-7, "{} row {r} col {c}: {} vs {fd}", kind.name(), dense[c]);
+                }
+                // γ = −d/dt(Φ_q q̇) at fixed q̇: derivative along the flow q + s q̇.
+                let h = 1e-6;
+                let rate = |s: f64| {
+                    let qs: Vec<f64> = q.iter().zip(&v).map(|(a, b)| a + s * b).collect();
+                    joint.rows(&qs, &v)[r].jacobian.iter().map(|&(c, x)| x * v[c]).sum::<f64>()
+                };
+                let fd = -(rate(h) - rate(-h)) / (2.0 * h);
+                assert!((fd - row.gamma).abs() < 1e-6, "{} row {r}: γ {} vs {fd}", kind.name(), row.gamma);
+            }
+        }
+    }
+}

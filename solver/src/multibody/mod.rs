@@ -1,0 +1,5 @@
+//! Multibody systems: rigid bodies (position + Euler parameters), ANCF meshes, joints, and
+//! the index-3 implicit integrator of eq. 55.
+
+pub mod joints;
+pub mod rigid;

@@ -1,0 +1,175 @@
+//! Rigid bodies in position + Euler-parameter coordinates q = [r (3), θ (4)].
+//!
+//! A = A(θ) is the rotation from the body frame to the world; ω' = 2Ḡθ̇ (body angular
+//! velocity), Ḡ = [−θ₁ θ₀ θ₃ −θ₂; −θ₂ −θ₃ θ₀ θ₁; −θ₃ θ₂ −θ₁ θ₀]. From T = ½m ṙᵀṙ + 2θ̇ᵀḠᵀJ'Ḡθ̇
+//! (J' the inertia about the centre of mass in the body frame) Lagrange's equations give
+//! M = diag(m I, 4ḠᵀJ'Ḡ) and the quadratic-velocity force Q_v = [0; 8Ḡ̇ᵀJ'Ḡ̇θ] (Ḡ̇ = Ḡ(θ̇)).
+//! A body force F (world) and torque M' (body) enter as [F; 2ḠᵀM']. The normalization
+//! θᵀθ − 1 = 0 is a constraint of the system. Points: ∂(Aū)/∂θ = −2A[ū]×Ḡ.
+//! (Shabana, Computational Dynamics, ch. 7; written here by hand.)
+
+use nalgebra::{Matrix3, Matrix3x4, Matrix4, Rotation3, UnitQuaternion, Vector3, Vector4};
+
+/// Ḡ(θ): ω' = 2Ḡθ̇.
+pub fn g_bar(t: &Vector4<f64>) -> Matrix3x4<f64> {
+    Matrix3x4::new(-t[1], t[0], t[3], -t[2], -t[2], -t[3], t[0], t[1], -t[3], t[2], -t[1], t[0])
+}
+
+/// Symmetric bilinear form B(a, b) with A(θ) = B(θ, θ): the rotation matrix written as a
+/// homogeneous quadratic in θ, equal to the rotation for unit θ. Derivatives of A ū are
+/// then exact: ∂(Aū)/∂θ_k = 2B(θ, e_k)ū and (Φ_q q̇)_q q̇ = 2B(θ̇, θ̇)ū.
+pub fn bilinear(a: &Vector4<f64>, b: &Vector4<f64>) -> Matrix3<f64> {
+    let p = |i: usize, j: usize| 0.5 * (a[i] * b[j] + a[j] * b[i]);
+    Matrix3::new(
+        p(0, 0) + p(1, 1) - p(2, 2) - p(3, 3),
+        2.0 * (p(1, 2) - p(0, 3)),
+        2.0 * (p(1, 3) + p(0, 2)),
+        2.0 * (p(1, 2) + p(0, 3)),
+        p(0, 0) - p(1, 1) + p(2, 2) - p(3, 3),
+        2.0 * (p(2, 3) - p(0, 1)),
+        2.0 * (p(1, 3) - p(0, 2)),
+        2.0 * (p(2, 3) + p(0, 1)),
+        p(0, 0) - p(1, 1) - p(2, 2) + p(3, 3),
+    )
+}
+
+/// Rotation matrix A(θ) = B(θ, θ) (body → world) for unit Euler parameters.
+pub fn rotation(t: &Vector4<f64>) -> Matrix3<f64> {
+    bilinear(t, t)
+}
+
+/// Skew matrix [a]× with [a]× b = a × b.
+pub fn skew(a: &Vector3<f64>) -> Matrix3<f64> {
+    Matrix3::new(0.0, -a[2], a[1], a[2], 0.0, -a[0], -a[1], a[0], 0.0)
+}
+
+/// ∂(A ū)/∂θ (3 × 4), column k = 2B(θ, e_k)ū; for unit θ it is −2A[ū]×Ḡ + 2Aūθᵀ (the
+/// last term acts only along θ, which the normalization constraint fixes).
+pub fn point_jacobian(t: &Vector4<f64>, u: &Vector3<f64>) -> Matrix3x4<f64> {
+    let mut j = Matrix3x4::zeros();
+    for k in 0..4 {
+        j.set_column(k, &(2.0 * bilinear(t, &Vector4::ith(k, 1.0)) * u));
+    }
+    j
+}
+
+/// Euler parameters of a rotation matrix (θ₀ ≥ 0).
+pub fn from_rotation(r: &Matrix3<f64>) -> Vector4<f64> {
+    let q = UnitQuaternion::from_rotation_matrix(&Rotation3::from_matrix_unchecked(*r));
+    let v = Vector4::new(q.w, q.i, q.j, q.k);
+    if v[0] < 0.0 {
+        -v
+    } else {
+        v
+    }
+}
+
+/// A rigid body: inertia about its centre of mass, initial pose and twist.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RigidBody {
+    pub name: String,
+    /// m (kg).
+    pub mass: f64,
+    /// J' about the centre of mass in the body frame (kg m²).
+    pub inertia: Matrix3<f64>,
+    /// Initial centre-of-mass position (m).
+    pub position: Vector3<f64>,
+    /// Initial orientation A₀ (body → world).
+    pub orientation: Matrix3<f64>,
+    /// Initial velocity of the centre of mass (m/s).
+    pub velocity: Vector3<f64>,
+    /// Initial angular velocity in the body frame ω' (rad/s).
+    pub angular_velocity: Vector3<f64>,
+}
+
+impl RigidBody {
+    /// Initial coordinates [r, θ] and velocities [ṙ, θ̇] (θ̇ = ½Ḡᵀω').
+    pub fn initial_state(&self) -> ([f64; 7], [f64; 7]) {
+        let t = from_rotation(&self.orientation);
+        let td = 0.5 * g_bar(&t).transpose() * self.angular_velocity;
+        let mut q = [0.0; 7];
+        let mut v = [0.0; 7];
+        q[..3].copy_from_slice(self.position.as_slice());
+        q[3..].copy_from_slice(t.as_slice());
+        v[..3].copy_from_slice(self.velocity.as_slice());
+        v[3..].copy_from_slice(td.as_slice());
+        (q, v)
+    }
+
+    /// Rotational mass block 4ḠᵀJ'Ḡ.
+    pub fn rotational_mass(&self, t: &Vector4<f64>) -> Matrix4<f64> {
+        let g = g_bar(t);
+        4.0 * g.transpose() * self.inertia * g
+    }
+
+    /// Quadratic-velocity force on θ: 8Ḡ(θ̇)ᵀJ'Ḡ(θ̇)θ.
+    pub fn quadratic_velocity(&self, t: &Vector4<f64>, td: &Vector4<f64>) -> Vector4<f64> {
+        let gd = g_bar(td);
+        8.0 * gd.transpose() * self.inertia * gd * t
+    }
+
+    /// Body angular velocity ω' = 2Ḡθ̇.
+    pub fn angular_velocity_of(t: &Vector4<f64>, td: &Vector4<f64>) -> Vector3<f64> {
+        2.0 * g_bar(t) * td
+    }
+
+    /// Kinetic energy ½m|ṙ|² + ½ω'ᵀJ'ω' at body coordinates q and velocities v (7 each).
+    pub fn kinetic_energy(&self, q: &[f64], v: &[f64]) -> f64 {
+        let rd = Vector3::new(v[0], v[1], v[2]);
+        let w = Self::angular_velocity_of(&Vector4::from_column_slice(&q[3..7]), &Vector4::from_column_slice(&v[3..7]));
+        0.5 * self.mass * rd.norm_squared() + 0.5 * w.dot(&(self.inertia * w))
+    }
+
+    /// Angular momentum about the centre of mass in the world frame, A J' ω'.
+    pub fn angular_momentum(&self, q: &[f64], v: &[f64]) -> Vector3<f64> {
+        let t = Vector4::from_column_slice(&q[3..7]);
+        let w = Self::angular_velocity_of(&t, &Vector4::from_column_slice(&v[3..7]));
+        rotation(&t) * (self.inertia * w)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn theta() -> Vector4<f64> {
+        Vector4::new(0.7, -0.2, 0.5, 0.3).normalize()
+    }
+
+    #[test]
+    fn rotation_is_orthonormal_and_matches_nalgebra() {
+        let t = theta();
+        let a = rotation(&t);
+        assert!((a.transpose() * a - Matrix3::identity()).amax() < 1e-14);
+        let q = UnitQuaternion::from_quaternion(nalgebra::Quaternion::new(t[0], t[1], t[2], t[3]));
+        assert!((a - q.to_rotation_matrix().into_inner()).amax() < 1e-14);
+        assert!((from_rotation(&a) - t).amax() < 1e-12);
+    }
+
+    #[test]
+    fn point_jacobian_matches_finite_differences() {
+        let t = theta();
+        let u = Vector3::new(0.3, -0.1, 0.4);
+        let j = point_jacobian(&t, &u);
+        // Tangent to the unit sphere it is −2A[ū]×Ḡ; along θ (scaling) it is 2Aū θᵀ.
+        let manifold = -2.0 * rotation(&t) * skew(&u) * g_bar(&t) + 2.0 * rotation(&t) * u * t.transpose();
+        assert!((j - manifold).amax() < 1e-14);
+        for k in 0..4 {
+            let h = 1e-7;
+            let (mut a, mut b) = (t, t);
+            a[k] += h;
+            b[k] -= h;
+            let fd = (rotation(&a) * u - rotation(&b) * u) / (2.0 * h);
+            assert!((fd - j.column(k)).amax() < 1e-8, "column {k}");
+        }
+    }
+
+    #[test]
+    fn angular_velocity_round_trips() {
+        let t = theta();
+        let w = Vector3::new(0.3, -1.2, 2.0);
+        let td = 0.5 * g_bar(&t).transpose() * w;
+        assert!((RigidBody::angular_velocity_of(&t, &td) - w).amax() < 1e-14);
+        assert!(t.dot(&td).abs() < 1e-15);
+    }
+}
