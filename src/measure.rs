@@ -41,7 +41,8 @@ pub fn measure(
         Measure::FinalPosition { component, step } => {
             let (built, _, sol, _) = crate::run_dynamic::run_file(path, overrides, None, step)?;
             let index = built
-                .model
+                .system
+                .structural
                 .probes
                 .iter()
                 .position(|p| p.name == probe)
@@ -50,7 +51,66 @@ pub fn measure(
             Ok(Measured {
                 value: last.probes[index][component],
                 iterations: Some(sol.newton_iterations),
-                element: first_kind(&built.model),
+                element: first_kind(&built.system.structural),
+            })
+        }
+        Measure::BodyRotation { t, axis } => {
+            let (_, _, sol, _) = crate::run_dynamic::run_file(path, overrides, Some(t), None)?;
+            let q = &sol.samples.last().expect("samples").bodies[0];
+            Ok(Measured {
+                value: 2.0 * q[3 + axis].atan2(q[3]),
+                iterations: Some(sol.newton_iterations),
+                element: "rigid".into(),
+            })
+        }
+        Measure::EnergyDrift { t_end, step } => {
+            let (_, _, sol, _) =
+                crate::run_dynamic::run_file(path, overrides, Some(t_end), Some(step))?;
+            let drift = crate::run_dynamic::energy_drift(&sol).ok_or_else(|| {
+                anyhow::anyhow!("{}: no strain energy for this formulation", path.display())
+            })?;
+            Ok(Measured {
+                value: drift,
+                iterations: Some(sol.newton_iterations),
+                element: "rigid".into(),
+            })
+        }
+        Measure::AngularMomentumDrift => {
+            let (_, _, sol, _) = crate::run_dynamic::run_file(path, overrides, None, None)?;
+            let h0 = nalgebra::Vector3::from(sol.samples[0].angular_momenta[0]);
+            let worst = sol
+                .samples
+                .iter()
+                .map(|s| (nalgebra::Vector3::from(s.angular_momenta[0]) - h0).norm())
+                .fold(0.0, f64::max);
+            Ok(Measured {
+                value: worst / h0.norm(),
+                iterations: Some(sol.newton_iterations),
+                element: "rigid".into(),
+            })
+        }
+        Measure::AngularVelocityError { t, reference } => {
+            let (_, _, sol, _) = crate::run_dynamic::run_file(path, overrides, Some(t), None)?;
+            let w =
+                nalgebra::Vector3::from(sol.samples.last().expect("samples").angular_velocities[0]);
+            let r = nalgebra::Vector3::from(reference);
+            Ok(Measured {
+                value: (w - r).norm() / r.norm(),
+                iterations: Some(sol.newton_iterations),
+                element: "rigid".into(),
+            })
+        }
+        Measure::ConstraintViolation { velocity } => {
+            let (_, _, sol, _) = crate::run_dynamic::run_file(path, overrides, None, None)?;
+            let v = if velocity {
+                sol.max_velocity_violation
+            } else {
+                sol.max_position_violation
+            };
+            Ok(Measured {
+                value: v,
+                iterations: Some(sol.newton_iterations),
+                element: "rigid".into(),
             })
         }
         Measure::VolumeRatioDeviation => {

@@ -1,8 +1,10 @@
 //! `icada run`: implicit dynamics of a model file, with a JSON summary and a CSV history.
 
 use icada_formats::model_file::read_model;
-use icada_preprocessor::structural::{build_structural, BuiltModel, Overrides};
-use icada_solver::dynamics::{solve_dynamic, DynamicSettings, DynamicSolution};
+use icada_preprocessor::multibody_build::{build_system, BuiltSystem};
+use icada_preprocessor::structural::Overrides;
+use icada_solver::dynamics::{DynamicSettings, DynamicSolution};
+use icada_solver::multibody::integrator::solve_system;
 use serde::Serialize;
 use std::path::Path;
 
@@ -20,7 +22,41 @@ pub struct RunReport {
     pub wall_time_s: f64,
     /// Final probe positions (m).
     pub final_probes: Vec<FinalProbe>,
+    /// Final rigid-body poses: position (m) and Euler parameters.
+    pub final_bodies: Vec<FinalBody>,
     pub max_kinetic_energy: f64,
+    /// max |E(t) − E(0)| / max(|E(0)|, max T) for E = T + U + V − W (when U exists).
+    pub energy_drift: Option<f64>,
+    pub max_position_violation: f64,
+    pub max_velocity_violation: f64,
+}
+
+#[derive(Debug, Clone, Serialize)]
+pub struct FinalBody {
+    pub name: String,
+    pub position: Vec<f64>,
+    pub euler_parameters: Vec<f64>,
+}
+
+/// Relative drift of the mechanical energy T + U + V − W over the samples.
+pub fn energy_drift(sol: &DynamicSolution) -> Option<f64> {
+    let energies: Option<Vec<f64>> = sol
+        .samples
+        .iter()
+        .map(|s| {
+            s.strain_energy
+                .map(|u| s.kinetic_energy + u + s.potential_energy - s.external_work)
+        })
+        .collect();
+    let energies = energies?;
+    let e0 = energies[0];
+    let scale = sol
+        .samples
+        .iter()
+        .map(|s| s.kinetic_energy)
+        .fold(e0.abs(), f64::max)
+        .max(f64::MIN_POSITIVE);
+    Some(energies.iter().map(|e| (e - e0).abs()).fold(0.0, f64::max) / scale)
 }
 
 #[derive(Debug, Clone, Serialize)]
@@ -35,9 +71,9 @@ pub fn run_file(
     overrides: &Overrides,
     t_end: Option<f64>,
     dt: Option<f64>,
-) -> anyhow::Result<(BuiltModel, DynamicSettings, DynamicSolution, f64)> {
+) -> anyhow::Result<(BuiltSystem, DynamicSettings, DynamicSolution, f64)> {
     let loaded = read_model(path)?;
-    let built = build_structural(&loaded, overrides)?;
+    let built = build_system(&loaded, overrides)?;
     let mut settings = built.dynamics.clone().unwrap_or_default();
     if built.dynamics.is_none() && (t_end.is_none() || dt.is_none()) {
         anyhow::bail!(
@@ -57,20 +93,21 @@ pub fn run_file(
         settings.step = h;
     }
     let start = std::time::Instant::now();
-    let solution = solve_dynamic(&built.model, &settings)
+    let solution = solve_system(&built.system, &settings)
         .map_err(|e| anyhow::anyhow!("{}: {e}", path.display()))?;
     Ok((built, settings, solution, start.elapsed().as_secs_f64()))
 }
 
 pub fn report(
-    built: &BuiltModel,
+    built: &BuiltSystem,
     settings: &DynamicSettings,
     sol: &DynamicSolution,
     wall: f64,
 ) -> RunReport {
     let last = sol.samples.last().expect("at least the initial sample");
+    let model = &built.system.structural;
     RunReport {
-        model: built.model.name.clone(),
+        model: model.name.clone(),
         t_end: settings.t_end,
         step: settings.step,
         alpha: settings.alpha,
@@ -79,8 +116,7 @@ pub fn report(
         jacobian_evaluations: sol.jacobian_evaluations,
         step_halvings: sol.step_halvings,
         wall_time_s: wall,
-        final_probes: built
-            .model
+        final_probes: model
             .probes
             .iter()
             .zip(&last.probes)
@@ -89,21 +125,41 @@ pub fn report(
                 position: r.clone(),
             })
             .collect(),
+        final_bodies: built
+            .system
+            .bodies
+            .iter()
+            .zip(&last.bodies)
+            .map(|(b, q)| FinalBody {
+                name: b.name.clone(),
+                position: q[..3].to_vec(),
+                euler_parameters: q[3..].to_vec(),
+            })
+            .collect(),
         max_kinetic_energy: sol
             .samples
             .iter()
             .map(|s| s.kinetic_energy)
             .fold(0.0, f64::max),
+        energy_drift: energy_drift(sol),
+        max_position_violation: sol.max_position_violation,
+        max_velocity_violation: sol.max_velocity_violation,
     }
 }
 
 /// CSV history: t, kinetic and strain energy, external work, then x/y/z of every probe.
-pub fn csv(built: &BuiltModel, sol: &DynamicSolution) -> String {
-    let d = built.model.dimension;
-    let mut out = String::from("t,kinetic_energy,strain_energy,external_work");
-    for p in &built.model.probes {
+pub fn csv(built: &BuiltSystem, sol: &DynamicSolution) -> String {
+    let model = &built.system.structural;
+    let d = model.dimension;
+    let mut out = String::from("t,kinetic_energy,strain_energy,potential_energy,external_work,position_violation,velocity_violation");
+    for p in &model.probes {
         for c in ["x", "y", "z"].iter().take(d) {
             out.push_str(&format!(",{}_{c}", p.name));
+        }
+    }
+    for b in &built.system.bodies {
+        for c in ["x", "y", "z", "e0", "e1", "e2", "e3"] {
+            out.push_str(&format!(",{}_{c}", b.name));
         }
     }
     out.push('\n');
@@ -112,13 +168,16 @@ pub fn csv(built: &BuiltModel, sol: &DynamicSolution) -> String {
             .strain_energy
             .map_or(String::new(), |u| format!("{u:.9e}"));
         out.push_str(&format!(
-            "{:.9e},{:.9e},{u},{:.9e}",
-            s.t, s.kinetic_energy, s.external_work
+            "{:.9e},{:.9e},{u},{:.9e},{:.9e},{:.3e},{:.3e}",
+            s.t,
+            s.kinetic_energy,
+            s.potential_energy,
+            s.external_work,
+            s.position_violation,
+            s.velocity_violation
         ));
-        for p in &s.probes {
-            for x in p {
-                out.push_str(&format!(",{x:.12e}"));
-            }
+        for x in s.probes.iter().chain(&s.bodies).flatten() {
+            out.push_str(&format!(",{x:.12e}"));
         }
         out.push('\n');
     }

@@ -20,6 +20,9 @@ pub struct ResultReport {
     pub mesh: Option<String>,
     #[serde(skip_serializing_if = "Option::is_none")]
     pub quantity: Option<String>,
+    /// Time of the value (s), for histories.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub t: Option<f64>,
     /// Computed value (null when the solve failed; see `error`).
     pub value: Option<f64>,
     pub reference: Option<f64>,
@@ -97,6 +100,7 @@ pub fn run_one(case: &Case, run: &Run) -> ResultReport {
         elements: run.elements,
         mesh: run.mesh.map(|[a, b]| format!("{a}x{b}")),
         quantity: run.quantity.map(str::to_string),
+        t: run.time,
         value,
         reference: run.reference,
         relative_error,

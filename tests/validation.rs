@@ -294,3 +294,53 @@ fn plate_cantilever_runs_every_mesh_and_is_step_converged() {
     let d2 = (by(16, None) - by(8, None)).abs();
     assert!(d2 < d1, "mesh convergence {d1} then {d2}");
 }
+
+/// Rigid pendulum (revolute joint, Euler parameters, index-3 HHT α = 0 with velocity
+/// projection, h = 1e-3 s): the angle below the horizontal at t = 0.5, 1, 1.5, 2 s matches
+/// the RK4 solution of θ'' = (3g/2L) cos θ within 5e-5 rad; the energy drift over 10 s is
+/// second order in h (1.0e-5 at 1e-3 s, 6.3e-7 at 2.5e-4 s).
+#[test]
+fn rigid_pendulum_matches_ode_reference_and_conserves_energy() {
+    let runs = run_values("rigid-pendulum", |_| true);
+    for (run, v) in &runs {
+        let r = run.reference.unwrap();
+        match run.quantity {
+            Some("angle below horizontal") => {
+                assert!((v - r).abs() < 5e-5, "t = {:?}: {v} vs {r}", run.time)
+            }
+            Some(q) if q.contains("1e-3") => assert!(*v < 2e-5, "{q}: {v}"),
+            Some(q) if q.contains("2.5e-4") => assert!(*v < 1e-6, "{q}: {v}"),
+            _ => {}
+        }
+    }
+    let drift = |q: &str| runs.iter().find(|(r, _)| r.quantity == Some(q)).unwrap().1;
+    let ratio = drift("energy drift h = 1e-3 s") / drift("energy drift h = 5e-4 s");
+    assert!(
+        (3.5..4.5).contains(&ratio),
+        "energy drift should be second order, ratio {ratio}"
+    );
+}
+
+/// Torque-free asymmetric body at h = 1e-4 s: angular momentum conserved to 1e-8 relative
+/// and the body angular velocity at 5 s within 1e-7 of Euler's equations (RK4).
+#[test]
+fn free_body_conserves_angular_momentum_and_follows_euler_equations() {
+    for (run, v) in run_values("free-body-precession", |_| true) {
+        match run.quantity {
+            Some("angular momentum drift") => assert!(v <= 1e-8, "H drift {v}"),
+            _ => assert!(v <= 1e-7, "ω error {v}"),
+        }
+    }
+}
+
+/// Spatial double pendulum on spherical joints: index-3 position constraints at round-off,
+/// projected velocity constraints at round-off, energy drift below 1e-3 over 2 s (h = 1e-3).
+#[test]
+fn double_pendulum_keeps_constraints_and_energy() {
+    for (run, v) in run_values("double-pendulum-spherical", |_| true) {
+        match run.quantity {
+            Some("energy drift") => assert!(v < 1e-3, "energy drift {v}"),
+            _ => assert!(v < 1e-10, "{:?}: {v}", run.quantity),
+        }
+    }
+}

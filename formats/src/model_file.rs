@@ -64,6 +64,10 @@ pub struct ModelFile {
     pub loads: Vec<LoadInput>,
     #[serde(default, rename = "probe")]
     pub probes: Vec<ProbeInput>,
+    #[serde(default, rename = "body")]
+    pub bodies: Vec<BodyInput>,
+    #[serde(default, rename = "joint")]
+    pub joints: Vec<JointInput>,
     #[serde(default, rename = "static")]
     pub statics: StaticInput,
     #[serde(default)]
@@ -345,6 +349,63 @@ pub enum TimeFunctionInput {
         #[serde(default)]
         offset: f64,
     },
+}
+
+/// A rigid body.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct BodyInput {
+    pub name: String,
+    /// m (kg).
+    pub mass: f64,
+    /// Inertia about the centre of mass in the body frame [Ixx, Iyy, Izz, Ixy, Ixz, Iyz] (kg m²).
+    pub inertia: [f64; 6],
+    /// Initial centre of mass (m).
+    pub position: [f64; 3],
+    /// Initial orientation as a rotation about `axis` by `angle_deg`.
+    #[serde(default)]
+    pub orientation: Option<AxisAngleInput>,
+    /// Initial velocity of the centre of mass (m/s).
+    #[serde(default)]
+    pub velocity: [f64; 3],
+    /// Initial angular velocity in the body frame (rad/s).
+    #[serde(default)]
+    pub angular_velocity: [f64; 3],
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct AxisAngleInput {
+    pub axis: [f64; 3],
+    pub angle_deg: f64,
+}
+
+/// What a joint attaches to: `"ground"`, a body name, or an ANCF node `{ mesh, node }`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(untagged)]
+pub enum JointEnd {
+    Named(String),
+    Node { mesh: String, node: NodeRef },
+}
+
+/// A joint; its frame is given in the world at the initial configuration.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct JointInput {
+    pub name: String,
+    /// fixed | spherical | revolute | cylindrical | prismatic | node-to-body
+    pub kind: String,
+    pub parent: JointEnd,
+    pub child: JointEnd,
+    /// Joint location (m), world frame; defaults to the ANCF node's position.
+    #[serde(default)]
+    pub position: Option<[f64; 3]>,
+    /// Joint axis (revolute, cylindrical, prismatic), world frame.
+    #[serde(default)]
+    pub axis: Option<[f64; 3]>,
+    /// Node-to-body: also fix the node's gradients in the body frame.
+    #[serde(default)]
+    pub gradients: bool,
 }
 
 /// Implicit dynamics settings (`icada run`).

@@ -2,5 +2,6 @@
 //! boundary conditions, loads, probes).
 
 pub mod beam_mesh;
+pub mod multibody_build;
 pub mod plate_mesh;
 pub mod structural;

@@ -29,13 +29,16 @@ pub struct Overrides {
 }
 
 /// A solver model with the static (and, if given, dynamic) settings of its file.
-#[derive(Debug, Clone)]
+#[derive(Debug)]
 pub struct BuiltModel {
     pub model: StructuralModel,
     pub settings: StaticSettings,
     pub dynamics: Option<DynamicSettings>,
+    /// Meshes by name, for selecting nodes later (joints).
+    meshes: HashMap<String, MeshInfo>,
 }
 
+#[derive(Debug)]
 struct BeamInfo {
     kind: ElementKind,
     nodes: Vec<usize>,
@@ -44,6 +47,7 @@ struct BeamInfo {
 }
 
 /// A meshed beam or plate, by name.
+#[derive(Debug)]
 enum MeshInfo {
     Beam(BeamInfo),
     Plate(PlateMesh),
@@ -205,15 +209,22 @@ pub fn build_structural(
             },
         );
     }
-    if m.beams.is_empty() && m.plates.is_empty() {
+    if m.beams.is_empty() && m.plates.is_empty() && m.bodies.is_empty() {
         return Err(err(
             KeyPath::default(),
-            "the model has no [[beam]] or [[plate]]".to_string(),
+            "the model has no [[beam]], [[plate]] or [[body]]".to_string(),
         ));
     }
 
     let mut dimension = None;
-    let mut model = empty_model(&m.name, 2);
+    let mut model = empty_model(
+        &m.name,
+        if m.beams.is_empty() && m.plates.is_empty() {
+            3
+        } else {
+            2
+        },
+    );
     let mut beams: HashMap<String, MeshInfo> = HashMap::new();
     for (i, b) in m.beams.iter().enumerate() {
         let at = |k: &str| root("beam").index(i).key(k);
@@ -797,6 +808,7 @@ pub fn build_structural(
         model,
         settings,
         dynamics,
+        meshes: beams,
     })
 }
 
@@ -820,6 +832,15 @@ fn select_coordinates(spec: &str, names: &[&str], dim: usize) -> Option<Vec<usiz
         Some(c) => vec![v * dim + c],
         None => (0..dim).map(|c| v * dim + c).collect(),
     })
+}
+
+/// Model node indices selected by a node reference of mesh `mesh` (for joints).
+pub fn mesh_nodes(built: &BuiltModel, mesh: &str, node: &NodeRef) -> Result<Vec<usize>, String> {
+    let info = built
+        .meshes
+        .get(mesh)
+        .ok_or_else(|| format!("no beam or plate named `{mesh}`"))?;
+    select_nodes(info, node)
 }
 
 /// Model node indices selected by a node reference.

@@ -32,6 +32,8 @@ pub struct Run {
     pub tolerance: Option<f64>,
     /// Quantity label when a case reports several.
     pub quantity: Option<&'static str>,
+    /// Time of the reported value (s), for histories.
+    pub time: Option<f64>,
 }
 
 /// The number a run reports.
@@ -49,6 +51,16 @@ pub enum Measure {
     /// Implicit dynamics to the sample's end time; a component of the case probe's final
     /// position, with an optional time-step override (s).
     FinalPosition { component: usize, step: Option<f64> },
+    /// Dynamics to time `t`; rotation angle 2 atan2(θ_k, θ₀) of body 0 about axis k (rad).
+    BodyRotation { t: f64, axis: usize },
+    /// Dynamics to `t_end` at `step`; relative drift of T + U + V − W.
+    EnergyDrift { t_end: f64, step: f64 },
+    /// Dynamics; max |H(t) − H(0)| / |H(0)| of body 0's angular momentum.
+    AngularMomentumDrift,
+    /// Dynamics to `t`; |ω'(t) − ω_ref| / |ω_ref| of body 0, ω_ref given.
+    AngularVelocityError { t: f64, reference: [f64; 3] },
+    /// Dynamics; max constraint violation over the run, position (false) or velocity (true).
+    ConstraintViolation { velocity: bool },
 }
 
 /// A validation case.
@@ -89,6 +101,7 @@ fn run(
         source: "",
         tolerance: None,
         quantity: None,
+        time: None,
     }
 }
 
@@ -379,6 +392,7 @@ fn plate_run(
         source: "",
         tolerance: None,
         quantity: None,
+        time: None,
     }
 }
 
@@ -511,11 +525,166 @@ fn plate_cantilever_runs() -> Vec<Run> {
     runs
 }
 
+/// High-accuracy ODE references for the rigid-body cases (classical RK4, small steps).
+pub mod rigid_theory {
+    fn rk4<const N: usize>(
+        f: impl Fn(&[f64; N]) -> [f64; N],
+        y0: [f64; N],
+        t: f64,
+        steps: usize,
+    ) -> [f64; N] {
+        let h = t / steps as f64;
+        let mut y = y0;
+        let add = |a: &[f64; N], b: &[f64; N], s: f64| {
+            let mut o = *a;
+            for i in 0..N {
+                o[i] += s * b[i];
+            }
+            o
+        };
+        for _ in 0..steps {
+            let k1 = f(&y);
+            let k2 = f(&add(&y, &k1, 0.5 * h));
+            let k3 = f(&add(&y, &k2, 0.5 * h));
+            let k4 = f(&add(&y, &k3, h));
+            for i in 0..N {
+                y[i] += h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
+            }
+        }
+        y
+    }
+
+    /// Angle below the horizontal of a thin rod (L = 1 m) pinned at one end, released
+    /// horizontal at rest: θ'' = (3g/2L) cos θ (rotation about the pin, I = mL²/3).
+    pub fn pendulum_angle(t: f64) -> f64 {
+        let (g, l) = (9.81, 1.0);
+        rk4(
+            |y: &[f64; 2]| [y[1], 1.5 * g / l * y[0].cos()],
+            [0.0, 0.0],
+            t,
+            (t * 1e5) as usize,
+        )[0]
+    }
+
+    /// Body angular velocity of the torque-free body of `free_body.toml` at time t by
+    /// Euler's equations I ω̇ + ω × (I ω) = 0, I = diag(1, 2, 3), ω(0) = (0.3, 0.2, 2).
+    pub fn free_body_angular_velocity(t: f64) -> [f64; 3] {
+        let i = [1.0, 2.0, 3.0];
+        rk4(
+            |w: &[f64; 3]| {
+                [
+                    (i[1] - i[2]) * w[1] * w[2] / i[0],
+                    (i[2] - i[0]) * w[2] * w[0] / i[1],
+                    (i[0] - i[1]) * w[0] * w[1] / i[2],
+                ]
+            },
+            [0.3, 0.2, 2.0],
+            t,
+            (t * 1e5) as usize,
+        )
+    }
+}
+
+fn rigid_run(
+    sample: &'static str,
+    measure: Measure,
+    reference: Option<f64>,
+    source: &'static str,
+    quantity: Option<&'static str>,
+) -> Run {
+    Run {
+        element: None,
+        formulation: "GCM",
+        plane: None,
+        elements: None,
+        mesh: None,
+        sample: Some(sample),
+        measure,
+        reference,
+        source,
+        tolerance: None,
+        quantity,
+        time: None,
+    }
+}
+
+fn rigid_pendulum_runs() -> Vec<Run> {
+    let mut runs: Vec<Run> = [0.5, 1.0, 1.5, 2.0]
+        .into_iter()
+        .map(|t| Run {
+            time: Some(t),
+            tolerance: Some(1e-4),
+            ..rigid_run(
+                "rigid_pendulum.toml",
+                Measure::BodyRotation { t, axis: 2 },
+                Some(rigid_theory::pendulum_angle(t)),
+                "ODE θ'' = (3g/2L) cos θ by RK4, h = 1e-5 s",
+                Some("angle below horizontal"),
+            )
+        })
+        .collect();
+    for step in [1e-3, 5e-4, 2.5e-4] {
+        runs.push(rigid_run(
+            "rigid_pendulum.toml",
+            Measure::EnergyDrift { t_end: 10.0, step },
+            Some(0.0),
+            "energy conservation, HHT α = 0 (trapezoidal), 10 s",
+            Some(match step {
+                s if s > 7e-4 => "energy drift h = 1e-3 s",
+                s if s > 3e-4 => "energy drift h = 5e-4 s",
+                _ => "energy drift h = 2.5e-4 s",
+            }),
+        ));
+    }
+    runs
+}
+
 /// All validation cases, in the order `icada validate` runs them.
 pub fn cases() -> Vec<Case> {
     let mut slender = table13();
     slender.extend(table15());
+    let omega_ref = rigid_theory::free_body_angular_velocity(5.0);
     vec![
+        Case {
+            name: "rigid-pendulum",
+            sample: "rigid_pendulum.toml",
+            quantity: "rod angle below the horizontal; energy drift",
+            unit: "rad; –",
+            probe: "",
+            runs: rigid_pendulum_runs(),
+        },
+        Case {
+            name: "free-body-precession",
+            sample: "free_body.toml",
+            quantity: "angular momentum drift; body angular velocity error at t = 5 s",
+            unit: "–",
+            probe: "",
+            runs: vec![
+                rigid_run("free_body.toml", Measure::AngularMomentumDrift, Some(0.0), "conservation of angular momentum (torque-free)", Some("angular momentum drift")),
+                Run {
+                    time: Some(5.0),
+                    ..rigid_run(
+                        "free_body.toml",
+                        Measure::AngularVelocityError { t: 5.0, reference: omega_ref },
+                        Some(0.0),
+                        "Euler's equations by RK4, h = 1e-5 s",
+                        Some("|ω' − ω_ref| / |ω_ref|"),
+                    )
+                },
+            ],
+        },
+        Case {
+            name: "double-pendulum-spherical",
+            sample: "double_pendulum.toml",
+            quantity: "constraint residuals and energy drift over 2 s",
+            unit: "m; m/s; –",
+            probe: "",
+            runs: vec![
+                rigid_run("double_pendulum.toml", Measure::ConstraintViolation { velocity: false }, Some(0.0), "index-3: position constraints hold to the Newton tolerance", Some("max |Φ|")),
+                rigid_run("double_pendulum.toml", Measure::ConstraintViolation { velocity: true }, Some(0.0), "velocity constraints (not enforced by index 3)", Some("max |Φ_q q̇|")),
+                rigid_run("double_pendulum.toml", Measure::EnergyDrift { t_end: 2.0, step: 1e-3 }, Some(0.0), "energy conservation, HHT α = 0", Some("energy drift")),
+            ],
+        },
         Case {
             name: "slender-cantilever",
             sample: "slender_cantilever.toml",

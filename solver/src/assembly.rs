@@ -64,6 +64,11 @@ impl Assembler {
         }
     }
 
+    /// (row, column) of every value slot, in pattern order.
+    pub fn slots(&self) -> &[(usize, usize)] {
+        &self.slots
+    }
+
     pub fn free_count(&self) -> usize {
         self.free.len()
     }

@@ -571,7 +571,11 @@ mod tests {
     /// An explicit rule equal to the default Gauss rule gives the same element.
     #[test]
     fn explicit_rule_reproduces_the_tensor_gauss_rule() {
-        let iso = LinearElastic { youngs_modulus: 2e9, poisson_ratio: 0.3, density: 1000.0 };
+        let iso = LinearElastic {
+            youngs_modulus: 2e9,
+            poisson_ratio: 0.3,
+            density: 1000.0,
+        };
         let base = PlateSpec {
             formulation: Formulation::Ssm,
             material: PlateMaterial::Isotropic(iso),
@@ -579,7 +583,11 @@ mod tests {
             width: 0.4,
             thickness: 0.05,
             shear_correction: 1.0,
-            quadrature: PlateQuadrature { in_plane: [3, 4], thickness: 2, reduced_thickness: 1 },
+            quadrature: PlateQuadrature {
+                in_plane: [3, 4],
+                thickness: 2,
+                reduced_thickness: 1,
+            },
             rule: None,
         };
         let mut rule = Vec::new();
@@ -590,13 +598,23 @@ mod tests {
                 }
             }
         }
-        let explicit = PlateSpec { rule: Some(rule), ..base.clone() };
+        let explicit = PlateSpec {
+            rule: Some(rule),
+            ..base.clone()
+        };
         let mut e0 = Vec::new();
         for (x, y) in [(0.0, 0.0), (0.5, 0.0), (0.5, 0.4), (0.0, 0.4)] {
             e0.extend_from_slice(&[x, y, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0]);
         }
-        let e: Vec<f64> = e0.iter().enumerate().map(|(i, v)| v + 1e-3 * ((i % 7) as f64 - 3.0)).collect();
-        let (a, b) = (super::super::Element::plate(&base, &e0).unwrap(), super::super::Element::plate(&explicit, &e0).unwrap());
+        let e: Vec<f64> = e0
+            .iter()
+            .enumerate()
+            .map(|(i, v)| v + 1e-3 * ((i % 7) as f64 - 3.0))
+            .collect();
+        let (a, b) = (
+            super::super::Element::plate(&base, &e0).unwrap(),
+            super::super::Element::plate(&explicit, &e0).unwrap(),
+        );
         let (mut qa, mut qb) = (vec![0.0; 48], vec![0.0; 48]);
         a.add_elastic(&e, &mut qa, None);
         b.add_elastic(&e, &mut qb, None);

@@ -10,23 +10,32 @@
 //! - prismatic along z: cylindrical + x_i·y_j = 0 (5);
 //! - fixed: spherical + z_i·x_j = z_i·y_j = x_i·y_j = 0 (6);
 //! - node-to-body: r_node − p_body = 0, and with gradients r_α − A ā_α = 0 (3 or 12).
+//!
 //! On bodies A ū is a homogeneous quadratic B(θ, θ)ū, so its rate is 2B(θ, θ̇)ū and its
 //! velocity-only acceleration (Φ_q q̇)_q q̇ is 2B(θ̇, θ̇)ū (= A(ω'×(ω'×ū)) for unit θ,
 //! θ̇ ⊥ θ), from which γ of each row follows; ANCF node coordinates enter linearly (γ = 0).
 
-use super::rigid::{bilinear, point_jacobian, rotation};
 #[cfg(test)]
 use super::rigid::g_bar;
+use super::rigid::{bilinear, point_jacobian, rotation};
 use nalgebra::{Matrix3, Vector3, Vector4};
 
 /// Where a joint attaches.
 #[derive(Debug, Clone, PartialEq)]
 pub enum Endpoint {
     /// The fixed world: a point and axes (columns x, y, z).
-    Ground { point: Vector3<f64>, axes: Matrix3<f64> },
+    Ground {
+        point: Vector3<f64>,
+        axes: Matrix3<f64>,
+    },
     /// A rigid body (index), a point ū and axes X̄ in its frame; `first` is its first
     /// system coordinate ([r, θ]).
-    Body { body: usize, first: usize, point: Vector3<f64>, axes: Matrix3<f64> },
+    Body {
+        body: usize,
+        first: usize,
+        point: Vector3<f64>,
+        axes: Matrix3<f64>,
+    },
     /// An ANCF node with its first coordinate (r, r_x, r_y, r_z follow).
     Node { node: usize, first: usize },
 }
@@ -40,7 +49,9 @@ pub enum JointKind {
     Cylindrical,
     Prismatic,
     /// ANCF node fixed in a body frame (position, optionally the three gradients).
-    NodeToBody { gradients: bool },
+    NodeToBody {
+        gradients: bool,
+    },
 }
 
 impl JointKind {
@@ -102,7 +113,10 @@ struct Kin {
 }
 
 fn theta(q: &[f64], first: usize) -> (Vector4<f64>, Vector3<f64>) {
-    (Vector4::from_column_slice(&q[first + 3..first + 7]), Vector3::from_column_slice(&q[first..first + 3]))
+    (
+        Vector4::from_column_slice(&q[first + 3..first + 7]),
+        Vector3::from_column_slice(&q[first..first + 3]),
+    )
 }
 
 /// A body-fixed vector ā (`point` adds the body position).
@@ -123,13 +137,23 @@ fn body_vector(q: &[f64], v: &[f64], first: usize, bar: &Vector3<f64>, point: bo
     for c in 0..4 {
         jac.push((first + 3 + c, jt.column(c).into()));
     }
-    Kin { value, rate, accel: 2.0 * bilinear(&td, &td) * bar, jac }
+    Kin {
+        value,
+        rate,
+        accel: 2.0 * bilinear(&td, &td) * bar,
+        jac,
+    }
 }
 
 /// Position (`vector` = 0) or gradient `vector` of an endpoint; axes use `axis`.
 fn endpoint_point(e: &Endpoint, q: &[f64], v: &[f64]) -> Kin {
     match e {
-        Endpoint::Ground { point, .. } => Kin { value: *point, rate: Vector3::zeros(), accel: Vector3::zeros(), jac: vec![] },
+        Endpoint::Ground { point, .. } => Kin {
+            value: *point,
+            rate: Vector3::zeros(),
+            accel: Vector3::zeros(),
+            jac: vec![],
+        },
         Endpoint::Body { first, point, .. } => body_vector(q, v, *first, point, true),
         Endpoint::Node { first, .. } => node_vector(q, v, *first),
     }
@@ -146,9 +170,18 @@ fn node_vector(q: &[f64], v: &[f64], first: usize) -> Kin {
 
 fn endpoint_axis(e: &Endpoint, q: &[f64], v: &[f64], k: usize) -> Kin {
     match e {
-        Endpoint::Ground { axes, .. } => Kin { value: axes.column(k).into(), rate: Vector3::zeros(), accel: Vector3::zeros(), jac: vec![] },
-        Endpoint::Body { first, axes, .. } => body_vector(q, v, *first, &axes.column(k).into(), false),
-        Endpoint::Node { .. } => unreachable!("axes of ANCF nodes are rejected when the joint is built"),
+        Endpoint::Ground { axes, .. } => Kin {
+            value: axes.column(k).into(),
+            rate: Vector3::zeros(),
+            accel: Vector3::zeros(),
+            jac: vec![],
+        },
+        Endpoint::Body { first, axes, .. } => {
+            body_vector(q, v, *first, &axes.column(k).into(), false)
+        }
+        Endpoint::Node { .. } => {
+            unreachable!("axes of ANCF nodes are rejected when the joint is built")
+        }
     }
 }
 
@@ -170,7 +203,11 @@ fn difference_rows(a: &Kin, b: &Kin) -> Vec<Row> {
             let mut jacobian = Vec::new();
             merge(&mut jacobian, &a.jac, &e, 1.0);
             merge(&mut jacobian, &b.jac, &e, -1.0);
-            Row { value: a.value[c] - b.value[c], jacobian, gamma: -(a.accel[c] - b.accel[c]) }
+            Row {
+                value: a.value[c] - b.value[c],
+                jacobian,
+                gamma: -(a.accel[c] - b.accel[c]),
+            }
         })
         .collect()
 }
@@ -193,7 +230,12 @@ fn relative(pi: &Kin, pj: &Kin) -> Kin {
     for (c, col) in &pi.jac {
         jac.push((*c, -col));
     }
-    Kin { value: pj.value - pi.value, rate: pj.rate - pi.rate, accel: pj.accel - pi.accel, jac }
+    Kin {
+        value: pj.value - pi.value,
+        rate: pj.rate - pi.rate,
+        accel: pj.accel - pi.accel,
+        jac,
+    }
 }
 
 impl Joint {
@@ -229,12 +271,15 @@ impl Joint {
                 // i is the node, j the body.
                 rows.extend(difference_rows(&pi, &pj));
                 if gradients {
-                    let (Endpoint::Node { first: nf, .. }, Endpoint::Body { first: bf, .. }) = (&self.i, &self.j) else {
+                    let (Endpoint::Node { first: nf, .. }, Endpoint::Body { first: bf, .. }) =
+                        (&self.i, &self.j)
+                    else {
                         unreachable!("node-to-body joints connect a node (i) to a body (j)")
                     };
                     for k in 0..3 {
                         let g = node_vector(q, v, nf + 3 * (k + 1));
-                        let b = body_vector(q, v, *bf, &self.node_gradients.column(k).into(), false);
+                        let b =
+                            body_vector(q, v, *bf, &self.node_gradients.column(k).into(), false);
                         rows.extend(difference_rows(&g, &b));
                     }
                 }
@@ -267,10 +312,32 @@ mod tests {
         v[7..10].copy_from_slice(&[-0.3, 0.4, 0.1]);
         v[10..14].copy_from_slice((0.5 * g_bar(&t2).transpose() * w2).as_slice());
         let axes = nalgebra::Rotation3::from_euler_angles(0.2, -0.4, 0.9).into_inner();
-        let b1 = Endpoint::Body { body: 0, first: 0, point: Vector3::new(0.2, -0.1, 0.3), axes };
-        let b2 = Endpoint::Body { body: 1, first: 7, point: Vector3::new(-0.3, 0.2, 0.1), axes: axes.transpose() };
-        for kind in [JointKind::Spherical, JointKind::Revolute, JointKind::Cylindrical, JointKind::Prismatic, JointKind::Fixed] {
-            let joint = Joint { name: "j".into(), kind, i: b1.clone(), j: b2.clone(), node_gradients: Matrix3::identity() };
+        let b1 = Endpoint::Body {
+            body: 0,
+            first: 0,
+            point: Vector3::new(0.2, -0.1, 0.3),
+            axes,
+        };
+        let b2 = Endpoint::Body {
+            body: 1,
+            first: 7,
+            point: Vector3::new(-0.3, 0.2, 0.1),
+            axes: axes.transpose(),
+        };
+        for kind in [
+            JointKind::Spherical,
+            JointKind::Revolute,
+            JointKind::Cylindrical,
+            JointKind::Prismatic,
+            JointKind::Fixed,
+        ] {
+            let joint = Joint {
+                name: "j".into(),
+                kind,
+                i: b1.clone(),
+                j: b2.clone(),
+                node_gradients: Matrix3::identity(),
+            };
             let rows = joint.rows(&q, &v);
             assert_eq!(rows.len(), kind.equations());
             for (r, row) in rows.iter().enumerate() {
@@ -283,17 +350,32 @@ mod tests {
                     let (mut qa, mut qb) = (q.clone(), q.clone());
                     qa[c] += h;
                     qb[c] -= h;
-                    let fd = (joint.rows(&qa, &v)[r].value - joint.rows(&qb, &v)[r].value) / (2.0 * h);
-                    assert!((fd - dense[c]).abs() < 1e-7, "{} row {r} col {c}: {} vs {fd}", kind.name(), dense[c]);
+                    let fd =
+                        (joint.rows(&qa, &v)[r].value - joint.rows(&qb, &v)[r].value) / (2.0 * h);
+                    assert!(
+                        (fd - dense[c]).abs() < 1e-7,
+                        "{} row {r} col {c}: {} vs {fd}",
+                        kind.name(),
+                        dense[c]
+                    );
                 }
                 // γ = −d/dt(Φ_q q̇) at fixed q̇: derivative along the flow q + s q̇.
                 let h = 1e-6;
                 let rate = |s: f64| {
                     let qs: Vec<f64> = q.iter().zip(&v).map(|(a, b)| a + s * b).collect();
-                    joint.rows(&qs, &v)[r].jacobian.iter().map(|&(c, x)| x * v[c]).sum::<f64>()
+                    joint.rows(&qs, &v)[r]
+                        .jacobian
+                        .iter()
+                        .map(|&(c, x)| x * v[c])
+                        .sum::<f64>()
                 };
                 let fd = -(rate(h) - rate(-h)) / (2.0 * h);
-                assert!((fd - row.gamma).abs() < 1e-6, "{} row {r}: γ {} vs {fd}", kind.name(), row.gamma);
+                assert!(
+                    (fd - row.gamma).abs() < 1e-6,
+                    "{} row {r}: γ {} vs {fd}",
+                    kind.name(),
+                    row.gamma
+                );
             }
         }
     }

@@ -12,7 +12,9 @@ use nalgebra::{Matrix3, Matrix3x4, Matrix4, Rotation3, UnitQuaternion, Vector3, 
 
 /// Ḡ(θ): ω' = 2Ḡθ̇.
 pub fn g_bar(t: &Vector4<f64>) -> Matrix3x4<f64> {
-    Matrix3x4::new(-t[1], t[0], t[3], -t[2], -t[2], -t[3], t[0], t[1], -t[3], t[2], -t[1], t[0])
+    Matrix3x4::new(
+        -t[1], t[0], t[3], -t[2], -t[2], -t[3], t[0], t[1], -t[3], t[2], -t[1], t[0],
+    )
 }
 
 /// Symmetric bilinear form B(a, b) with A(θ) = B(θ, θ): the rotation matrix written as a
@@ -116,7 +118,10 @@ impl RigidBody {
     /// Kinetic energy ½m|ṙ|² + ½ω'ᵀJ'ω' at body coordinates q and velocities v (7 each).
     pub fn kinetic_energy(&self, q: &[f64], v: &[f64]) -> f64 {
         let rd = Vector3::new(v[0], v[1], v[2]);
-        let w = Self::angular_velocity_of(&Vector4::from_column_slice(&q[3..7]), &Vector4::from_column_slice(&v[3..7]));
+        let w = Self::angular_velocity_of(
+            &Vector4::from_column_slice(&q[3..7]),
+            &Vector4::from_column_slice(&v[3..7]),
+        );
         0.5 * self.mass * rd.norm_squared() + 0.5 * w.dot(&(self.inertia * w))
     }
 
@@ -152,7 +157,8 @@ mod tests {
         let u = Vector3::new(0.3, -0.1, 0.4);
         let j = point_jacobian(&t, &u);
         // Tangent to the unit sphere it is −2A[ū]×Ḡ; along θ (scaling) it is 2Aū θᵀ.
-        let manifold = -2.0 * rotation(&t) * skew(&u) * g_bar(&t) + 2.0 * rotation(&t) * u * t.transpose();
+        let manifold =
+            -2.0 * rotation(&t) * skew(&u) * g_bar(&t) + 2.0 * rotation(&t) * u * t.transpose();
         assert!((j - manifold).amax() < 1e-14);
         for k in 0..4 {
             let h = 1e-7;

@@ -1,0 +1,314 @@
+//! Model file → [`MultibodySystem`]: the structural part (`structural`), rigid bodies and
+//! joints, with checks that name the file, line and entity: a joint naming a missing body,
+//! a non-positive mass, an inertia that is not positive definite (or violates the triangle
+//! inequality), a joint set that is redundant (rank-deficient Φ_q, the joints named) or
+//! inconsistent (|Φ(q₀)| too large) at the initial configuration.
+
+use crate::structural::{build_structural, mesh_nodes, BuiltModel, Overrides};
+use icada_formats::model_file::{JointEnd, LoadedModel};
+use icada_formats::{InputError, KeyPath};
+use icada_solver::dynamics::DynamicSettings;
+use icada_solver::multibody::joints::{Endpoint, Joint, JointKind};
+use icada_solver::multibody::rigid::RigidBody;
+use icada_solver::multibody::system::{MultibodySystem, SystemPattern};
+use nalgebra::{DMatrix, Matrix3, Rotation3, SymmetricEigen, Unit, Vector3};
+
+/// A system with the settings of its file.
+#[derive(Debug)]
+pub struct BuiltSystem {
+    pub system: MultibodySystem,
+    pub structural: BuiltModel,
+    pub dynamics: Option<DynamicSettings>,
+}
+
+fn root(key: &str) -> KeyPath {
+    KeyPath::default().key(key)
+}
+
+/// Orthonormal frame with z along `axis`.
+fn frame_with_z(axis: &Vector3<f64>) -> Matrix3<f64> {
+    let z = axis.normalize();
+    let helper = if z[0].abs() < 0.9 {
+        Vector3::x()
+    } else {
+        Vector3::y()
+    };
+    let x = (helper - z * z.dot(&helper)).normalize();
+    let y = z.cross(&x);
+    Matrix3::from_columns(&[x, y, z])
+}
+
+/// Builds the multibody system of a parsed model file.
+pub fn build_system(
+    loaded: &LoadedModel,
+    overrides: &Overrides,
+) -> Result<BuiltSystem, InputError> {
+    let m = &loaded.model;
+    let err = |path: KeyPath, msg: String| loaded.error(&path, msg);
+    let structural = build_structural(loaded, overrides)?;
+    let mut system = MultibodySystem::structural_only(structural.model.clone());
+    if !m.bodies.is_empty() && system.structural.dimension != 3 {
+        return Err(err(
+            root("body"),
+            "rigid bodies need a spatial (3-D) model; the meshes are planar".to_string(),
+        ));
+    }
+    if let Some(g) = &m.gravity {
+        if g.len() == 3 {
+            system.gravity = Vector3::new(g[0], g[1], g[2]);
+        }
+    }
+    let mut names = std::collections::HashMap::new();
+    for (i, b) in m.bodies.iter().enumerate() {
+        let at = |k: &str| root("body").index(i).key(k);
+        if !(b.mass > 0.0 && b.mass.is_finite()) {
+            return Err(err(at("mass"), format!("must be positive, got {}", b.mass)));
+        }
+        let [ixx, iyy, izz, ixy, ixz, iyz] = b.inertia;
+        let inertia = Matrix3::new(ixx, ixy, ixz, ixy, iyy, iyz, ixz, iyz, izz);
+        let eig = SymmetricEigen::new(inertia).eigenvalues;
+        let (e0, e1, e2) = (eig[0], eig[1], eig[2]);
+        if eig.iter().any(|&l| l.is_nan() || l <= 0.0)
+            || e0 > e1 + e2 + 1e-12 * (e0 + e1 + e2)
+            || e1 > e0 + e2 + 1e-12 * (e0 + e1 + e2)
+            || e2 > e0 + e1 + 1e-12 * (e0 + e1 + e2)
+        {
+            return Err(err(at("inertia"), format!("is not a physical inertia (principal moments {e0:.4e}, {e1:.4e}, {e2:.4e} must be positive and satisfy the triangle inequality)")));
+        }
+        let orientation = match b.orientation {
+            None => Matrix3::identity(),
+            Some(o) => {
+                let axis = Vector3::from(o.axis);
+                if axis.norm() == 0.0 || axis.norm().is_nan() {
+                    return Err(err(
+                        at("orientation").key("axis"),
+                        "must be a non-zero vector".to_string(),
+                    ));
+                }
+                Rotation3::from_axis_angle(&Unit::new_normalize(axis), o.angle_deg.to_radians())
+                    .into_inner()
+            }
+        };
+        if names.insert(b.name.clone(), i).is_some() || b.name == "ground" {
+            return Err(err(
+                at("name"),
+                format!("duplicate or reserved body name `{}`", b.name),
+            ));
+        }
+        system.bodies.push(RigidBody {
+            name: b.name.clone(),
+            mass: b.mass,
+            inertia,
+            position: Vector3::from(b.position),
+            orientation,
+            velocity: Vector3::from(b.velocity),
+            angular_velocity: Vector3::from(b.angular_velocity),
+        });
+    }
+    for (i, j) in m.joints.iter().enumerate() {
+        let at = |k: &str| root("joint").index(i).key(k);
+        let kind = match j.kind.as_str() {
+            "fixed" => JointKind::Fixed,
+            "spherical" => JointKind::Spherical,
+            "revolute" => JointKind::Revolute,
+            "cylindrical" => JointKind::Cylindrical,
+            "prismatic" => JointKind::Prismatic,
+            "node-to-body" => JointKind::NodeToBody { gradients: j.gradients },
+            other => {
+                return Err(err(at("kind"), format!("unknown joint kind `{other}` (fixed, spherical, revolute, cylindrical, prismatic, node-to-body)")))
+            }
+        };
+        // Resolve ends to (endpoint kind, reference position of a node).
+        enum End {
+            Ground,
+            Body(usize),
+            Node(usize, usize),
+        }
+        let resolve = |key: &str, e: &JointEnd| -> Result<End, InputError> {
+            match e {
+                JointEnd::Named(n) if n == "ground" => Ok(End::Ground),
+                JointEnd::Named(n) => names.get(n).map(|&b| End::Body(b)).ok_or_else(|| {
+                    err(at(key), format!("no body named `{n}` (or use \"ground\")"))
+                }),
+                JointEnd::Node { mesh, node } => {
+                    let nodes =
+                        mesh_nodes(&structural, mesh, node).map_err(|msg| err(at(key), msg))?;
+                    if nodes.len() != 1 {
+                        return Err(err(at(key), "a joint needs a single ANCF node".to_string()));
+                    }
+                    let first = system.structural.nodes[nodes[0]].first_coordinate;
+                    Ok(End::Node(nodes[0], first))
+                }
+            }
+        };
+        let (pe, ce) = (resolve("parent", &j.parent)?, resolve("child", &j.child)?);
+        let node_position = |e: &End| match e {
+            End::Node(_, f) => Some(Vector3::from_column_slice(
+                &system.structural.reference[*f..*f + 3],
+            )),
+            _ => None,
+        };
+        let position = match (j.position, node_position(&pe).or(node_position(&ce))) {
+            (Some(p), _) => Vector3::from(p),
+            (None, Some(p)) => p,
+            (None, None) => {
+                return Err(err(at("position"), "needs the joint location".to_string()))
+            }
+        };
+        let needs_axis = matches!(
+            kind,
+            JointKind::Revolute | JointKind::Cylindrical | JointKind::Prismatic
+        );
+        let axis = match j.axis {
+            Some(a) => {
+                let a = Vector3::from(a);
+                if a.norm() == 0.0 || a.norm().is_nan() {
+                    return Err(err(at("axis"), "must be a non-zero vector".to_string()));
+                }
+                a
+            }
+            None if needs_axis => {
+                return Err(err(
+                    at("axis"),
+                    format!("a {} joint needs an axis", kind.name()),
+                ))
+            }
+            None => Vector3::z(),
+        };
+        let frame = frame_with_z(&axis);
+        let endpoint = |e: &End| -> Endpoint {
+            match e {
+                End::Ground => Endpoint::Ground {
+                    point: position,
+                    axes: frame,
+                },
+                End::Body(b) => {
+                    let body = &system.bodies[*b];
+                    let at = body.orientation.transpose();
+                    Endpoint::Body {
+                        body: *b,
+                        first: system.body_first(*b),
+                        point: at * (position - body.position),
+                        axes: at * frame,
+                    }
+                }
+                End::Node(n, f) => Endpoint::Node {
+                    node: *n,
+                    first: *f,
+                },
+            }
+        };
+        let has_node = matches!(pe, End::Node(..)) || matches!(ce, End::Node(..));
+        let (ie, je, node_gradients) = match kind {
+            JointKind::NodeToBody { .. } => match (&pe, &ce) {
+                (End::Node(_, f), End::Body(b)) | (End::Body(b), End::Node(_, f)) => {
+                    let r = &system.structural.reference;
+                    let g = Matrix3::from_columns(&[
+                        Vector3::from_column_slice(&r[f + 3..f + 6]),
+                        Vector3::from_column_slice(&r[f + 6..f + 9]),
+                        Vector3::from_column_slice(&r[f + 9..f + 12]),
+                    ]);
+                    let node_end = if matches!(pe, End::Node(..)) { &pe } else { &ce };
+                    (endpoint(node_end), endpoint(&End::Body(*b)), system.bodies[*b].orientation.transpose() * g)
+                }
+                _ => return Err(err(at("kind"), "node-to-body connects an ANCF node and a rigid body".to_string())),
+            },
+            JointKind::Spherical => (endpoint(&pe), endpoint(&ce), Matrix3::identity()),
+            _ if has_node => {
+                return Err(err(at("kind"), format!("a {} joint needs body or ground ends; connect ANCF nodes with spherical or node-to-body", kind.name())))
+            }
+            _ => (endpoint(&pe), endpoint(&ce), Matrix3::identity()),
+        };
+        if matches!((&pe, &ce), (End::Ground, End::Ground)) {
+            return Err(err(
+                root("joint").index(i),
+                "both ends are the ground".to_string(),
+            ));
+        }
+        if let (End::Body(a), End::Body(b)) = (&pe, &ce) {
+            if a == b {
+                return Err(err(
+                    root("joint").index(i),
+                    "connects a body to itself".to_string(),
+                ));
+            }
+        }
+        system.joints.push(Joint {
+            name: j.name.clone(),
+            kind,
+            i: ie,
+            j: je,
+            node_gradients,
+        });
+    }
+    check_joint_set(&system).map_err(|msg| err(root("joint"), msg))?;
+    let dynamics = structural.dynamics.clone();
+    Ok(BuiltSystem {
+        system,
+        structural,
+        dynamics,
+    })
+}
+
+/// Rejects initially violated joints and redundant constraint sets (rank of Φ_q on the
+/// unknowns at q₀, by Gram–Schmidt over the rows in order), naming the joints.
+fn check_joint_set(system: &MultibodySystem) -> Result<(), String> {
+    if system.joints.is_empty() {
+        return Ok(());
+    }
+    let (q, v) = system.initial_state();
+    let rows = system.constraint_rows(&q, &v);
+    let owners = system.constraint_owners();
+    let owner_of = |r: usize| {
+        owners
+            .iter()
+            .find(|(_, _, range)| range.contains(&r))
+            .map(|(n, k, _)| format!("{n} ({k})"))
+            .unwrap_or_default()
+    };
+    for (r, row) in rows.iter().enumerate() {
+        if row.value.abs() > 1e-8 {
+            return Err(format!(
+                "joint {} is violated at the initial configuration (|Φ| = {:.3e})",
+                owner_of(r),
+                row.value.abs()
+            ));
+        }
+    }
+    let pat = SystemPattern::new(system);
+    let mut jt = DMatrix::<f64>::zeros(pat.n_q, rows.len());
+    for (r, row) in rows.iter().enumerate() {
+        for &(c, x) in &row.jacobian {
+            if let Some(u) = pat.unknown_of[c] {
+                jt[(u, r)] += x;
+            }
+        }
+    }
+    // Redundant rows: those dependent on earlier ones (Gram–Schmidt in row order).
+    let mut basis: Vec<nalgebra::DVector<f64>> = Vec::new();
+    let mut redundant = Vec::new();
+    let mut dependent_rows = 0;
+    for r in 0..rows.len() {
+        let mut col = jt.column(r).into_owned();
+        for b in &basis {
+            let p = col.dot(b);
+            col -= b * p;
+        }
+        if col.norm() <= 1e-9 * jt.column(r).norm().max(1e-300) {
+            dependent_rows += 1;
+            redundant.push(owner_of(r));
+        } else {
+            basis.push(col.normalize());
+        }
+    }
+    redundant.dedup();
+    if dependent_rows == 0 {
+        return Ok(());
+    }
+    Err(format!(
+        "the joint set is redundant at the initial configuration: {} of {} constraint equations are independent; redundant rows in {}",
+        rows.len() - dependent_rows,
+        rows.len(),
+        redundant.join(", ")
+    ))
+}

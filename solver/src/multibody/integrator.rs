@@ -1,0 +1,501 @@
+//! Index-3 HHT-α integration of M(q) q̈ + Q(q) + Φ_qᵀλ = F(q, q̇, t), Φ(q) = 0 (eq. 55).
+//!
+//! Newmark update with β = (1−α)²/4, γ = ½ − α; at each step the unknowns are the
+//! accelerations a₁ and multipliers λ₁ of
+//!   r = M a₁ + (1+α)(Q − F + Φ_qᵀλ)₁ − α(Q − F + Φ_qᵀλ)₀ = 0,   Φ(q₁)/(βh²) = 0
+//! (the constraint scaled by 1/(βh²) so both blocks have comparable size). Newton uses the
+//! iteration matrix [[M + (1+α)βh²K, (1+α)Φ_qᵀ], [Φ_q, 0]] on the fixed sparse pattern of
+//! [`SystemPattern`] with one symbolic LU; modified Newton keeps the factorization while the
+//! increments contract by at least half and refreshes it otherwise. A step that fails is
+//! halved down to `min_step`, then reported with time, step and residual history. The
+//! initial accelerations are consistent: [[M, Φ_qᵀ], [Φ_q, 0]][a₀; λ₀] = [F − Q; γ].
+//! Index-3 constraints leave the velocities free to drift (and the trapezoidal rule, α = 0,
+//! does not damp that drift); with `project_velocities` each step ends with the
+//! mass-orthogonal projection of q̇ onto Φ_q q̇ = 0.
+
+use super::system::{MultibodySystem, RigidTangent, SystemPattern};
+use crate::dynamics::{DynamicError, DynamicSettings, DynamicSolution, Sample};
+use faer::linalg::solvers::SolveCore;
+use faer::sparse::linalg::solvers::{Lu, SymbolicLu};
+use faer::{Conj, MatMut};
+
+fn norm2(v: &[f64]) -> f64 {
+    v.iter().map(|x| x * x).sum::<f64>().sqrt()
+}
+
+fn max_abs(v: impl IntoIterator<Item = f64>) -> f64 {
+    v.into_iter().fold(0.0, |m, x| m.max(x.abs()))
+}
+
+struct Factor {
+    lu: Lu<usize, f64>,
+    scale: Vec<f64>,
+    h: f64,
+}
+
+/// Symmetric diagonal equilibration of values on `pairs` (1 where the diagonal is zero).
+fn equilibrate(pairs: &[(usize, usize)], n: usize, values: &mut [f64]) -> Vec<f64> {
+    let mut diag = vec![0.0; n];
+    for (&(r, c), v) in pairs.iter().zip(values.iter()) {
+        if r == c {
+            diag[r] += v;
+        }
+    }
+    let d: Vec<f64> = diag
+        .iter()
+        .map(|&k| {
+            if k.abs() > 0.0 && k.is_finite() {
+                1.0 / k.abs().sqrt()
+            } else {
+                1.0
+            }
+        })
+        .collect();
+    for (&(r, c), v) in pairs.iter().zip(values.iter_mut()) {
+        *v *= d[r] * d[c];
+    }
+    d
+}
+
+/// Solves (D A D) y = D b, returns D y.
+fn solve(f: &Factor, mut b: Vec<f64>) -> Vec<f64> {
+    let n = b.len();
+    b.iter_mut().zip(&f.scale).for_each(|(x, d)| *x *= d);
+    f.lu.solve_in_place_with_conj(Conj::No, MatMut::from_column_major_slice_mut(&mut b, n, 1));
+    b.iter_mut().zip(&f.scale).for_each(|(x, d)| *x *= d);
+    b
+}
+
+/// Forces on the coordinate unknowns: F − Q (applied minus elastic), at q, v, t.
+fn applied_minus_internal(
+    system: &MultibodySystem,
+    pat: &SystemPattern,
+    q: &[f64],
+    v: &[f64],
+    t: f64,
+    k_values: Option<&mut Vec<f64>>,
+) -> Vec<f64> {
+    let s = &system.structural;
+    let nf = pat.asm.free_count();
+    let ns = system.structural_count();
+    let qint = pat.asm.internal(s, &q[..ns], k_values);
+    let fext = s.external_load_at(t);
+    let mut out = vec![0.0; pat.n_q];
+    for j in 0..nf {
+        out[j] = fext[pat.asm.free[j]] - qint[j];
+    }
+    for (b, f) in system.body_forces(q, v, t).iter().enumerate() {
+        out[nf + 7 * b..nf + 7 * b + 7].copy_from_slice(f);
+    }
+    out
+}
+
+/// Rigid-body tangent blocks of the step residual with respect to the accelerations, by
+/// central differences over each body's 7 coordinates (q₁ = q̃ + βh²a₁, v₁ = ṽ + γh a₁):
+/// ∂(M a)/∂q·βh² − (1+α)(∂F/∂q·βh² + ∂F/∂v·γh) on each body, and the multiplier term
+/// (1+α)∂(Φ_qᵀλ)/∂q·βh² on each body and each jointed body pair. These make Newton
+/// converge quadratically despite the configuration-dependent Euler-parameter mass.
+fn rigid_tangent(
+    system: &MultibodySystem,
+    pat: &SystemPattern,
+    q: &[f64],
+    v: &[f64],
+    a: &[f64],
+    lambda: &[f64],
+    t: f64,
+    c_q: f64,
+    c_v: f64,
+    alpha: f64,
+) -> RigidTangent {
+    let nb = system.bodies.len();
+    let nf = pat.asm.free_count();
+    let mut out = RigidTangent {
+        diagonal: vec![[0.0; 49]; nb],
+        coupling: vec![[0.0; 49]; pat.couplings.len()],
+    };
+    if nb == 0 {
+        return out;
+    }
+    // Body residual part ρ_b(q, v) = M_b(q) a_b − (1+α) F_b(q, v).
+    let body_residual = |qq: &[f64], vv: &[f64]| -> Vec<f64> {
+        let ma = pat.mass_times(system, qq, &[], a);
+        let f = system.body_forces(qq, vv, t);
+        (0..nb)
+            .flat_map(|b| (0..7).map(move |i| (b, i)))
+            .map(|(b, i)| ma[nf + 7 * b + i] - (1.0 + alpha) * f[b][i])
+            .collect()
+    };
+    // Multiplier force on the rigid coordinates, (Φ_qᵀλ) restricted to bodies.
+    let multiplier_force = |qq: &[f64]| -> Vec<f64> {
+        let rows = system.constraint_rows(qq, v);
+        let cf = pat.constraint_force(&rows, lambda);
+        cf[nf..].to_vec()
+    };
+    for b in 0..nb {
+        let first = system.body_first(b);
+        for k in 0..7 {
+            let h = 1e-7 * (1.0 + q[first + k].abs());
+            let (mut qp, mut qm) = (q.to_vec(), q.to_vec());
+            qp[first + k] += h;
+            qm[first + k] -= h;
+            let dq: Vec<f64> = body_residual(&qp, v)
+                .iter()
+                .zip(body_residual(&qm, v))
+                .map(|(x, y)| (x - y) / (2.0 * h))
+                .collect();
+            let (mut vp, mut vm) = (v.to_vec(), v.to_vec());
+            let hv = 1e-7 * (1.0 + v[first + k].abs());
+            vp[first + k] += hv;
+            vm[first + k] -= hv;
+            let dv: Vec<f64> = body_residual(q, &vp)
+                .iter()
+                .zip(body_residual(q, &vm))
+                .map(|(x, y)| (x - y) / (2.0 * hv))
+                .collect();
+            let dl: Vec<f64> = multiplier_force(&qp)
+                .iter()
+                .zip(multiplier_force(&qm))
+                .map(|(x, y)| (1.0 + alpha) * (x - y) / (2.0 * h))
+                .collect();
+            for i in 0..7 {
+                let row = 7 * b + i;
+                // The mass term M(q)a and forces: only the own body depends on its coordinates.
+                out.diagonal[b][7 * i + k] += c_q * (dq[row] + dl[row]) + c_v * dv[row];
+            }
+            for (c, &(bi, bj)) in pat.couplings.iter().enumerate() {
+                if bj == b {
+                    for i in 0..7 {
+                        out.coupling[c][7 * i + k] += c_q * dl[7 * bi + i];
+                    }
+                }
+            }
+        }
+    }
+    out
+}
+
+/// The ANCF external load at time t on the free structural coordinates.
+fn free_external(system: &MultibodySystem, pat: &SystemPattern, t: f64) -> Vec<f64> {
+    let f = system.structural.external_load_at(t);
+    pat.asm.free.iter().map(|&i| f[i]).collect()
+}
+
+/// Integrates the system from its initial state.
+pub fn solve_system(
+    system: &MultibodySystem,
+    settings: &DynamicSettings,
+) -> Result<DynamicSolution, DynamicError> {
+    let name = system.structural.name.clone();
+    let pat = SystemPattern::new(system);
+    if pat.n_q == 0 {
+        return Err(DynamicError::NothingToSolve { model: name });
+    }
+    let pairs = pat.pairs.clone();
+    let symbolic =
+        SymbolicLu::try_new(pat.symbolic().as_ref()).expect("symbolic LU of a valid pattern");
+    let factor_of = |values: &mut Vec<f64>, h: f64| -> Option<Factor> {
+        let scale = equilibrate(&pairs, pat.size(), values);
+        Lu::try_new_with_symbolic(symbolic.clone(), pat.matrix(values).as_ref())
+            .ok()
+            .map(|lu| Factor { lu, scale, h })
+    };
+    let smass = pat.asm.mass_values(&system.structural);
+    let (alpha, h0) = (settings.alpha, settings.step);
+    let beta = 0.25 * (1.0 - alpha) * (1.0 - alpha);
+    let gamma = 0.5 - alpha;
+    let (mut q, mut v_full) = system.initial_state();
+    let n_q = pat.n_q;
+    let n_c = pat.n_c;
+    let mut v = pat.gather(&v_full);
+
+    // Consistent initial accelerations and multipliers.
+    let rows0 = system.constraint_rows(&q, &v_full);
+    let mut f0 = applied_minus_internal(system, &pat, &q, &v_full, 0.0, None);
+    let mut kkt = pat.values(system, &q, &smass, None, &rows0, None, 1.0, 0.0, 1.0);
+    let fct = factor_of(&mut kkt, 0.0).ok_or(DynamicError::SingularMass {
+        model: name.clone(),
+    })?;
+    let mut rhs = f0.clone();
+    rhs.extend(rows0.iter().map(|r| r.gamma));
+    let sol = solve(&fct, rhs);
+    if sol.iter().any(|x| !x.is_finite()) {
+        return Err(DynamicError::SingularMass { model: name });
+    }
+    let mut a = sol[..n_q].to_vec();
+    let mut lambda = sol[n_q..].to_vec();
+    // (Q − F + Φ_qᵀλ) at the current step, for the α term.
+    let old_of = |f: &[f64], rows: &[super::joints::Row], lam: &[f64]| -> Vec<f64> {
+        let cf = pat.constraint_force(rows, lam);
+        (0..n_q).map(|j| -f[j] + cf[j]).collect()
+    };
+    let mut old = old_of(&f0, &rows0, &lambda);
+
+    let sample = |t: f64, q: &[f64], v_full: &[f64], v: &[f64], work: f64, phi: f64, phid: f64| {
+        let s = &system.structural;
+        let ns = system.structural_count();
+        let mv = pat.asm.multiply(&smass, &v[..pat.asm.free_count()]);
+        let ke_s = 0.5
+            * v[..pat.asm.free_count()]
+                .iter()
+                .zip(&mv)
+                .map(|(a, b)| a * b)
+                .sum::<f64>();
+        Sample {
+            t,
+            probes: s
+                .probes
+                .iter()
+                .map(|p| s.probe_position(p, &q[..ns]))
+                .collect(),
+            bodies: (0..system.bodies.len())
+                .map(|b| q[system.body_first(b)..system.body_first(b) + 7].to_vec())
+                .collect(),
+            angular_velocities: (0..system.bodies.len())
+                .map(|b| {
+                    let f = system.body_first(b) + 3;
+                    let w = super::rigid::RigidBody::angular_velocity_of(
+                        &nalgebra::Vector4::from_column_slice(&q[f..f + 4]),
+                        &nalgebra::Vector4::from_column_slice(&v_full[f..f + 4]),
+                    );
+                    [w[0], w[1], w[2]]
+                })
+                .collect(),
+            angular_momenta: (0..system.bodies.len())
+                .map(|b| {
+                    let f = system.body_first(b);
+                    let h = system.bodies[b].angular_momentum(&q[f..f + 7], &v_full[f..f + 7]);
+                    [h[0], h[1], h[2]]
+                })
+                .collect(),
+            kinetic_energy: ke_s + system.body_kinetic_energy(q, v_full),
+            strain_energy: s.strain_energy(&q[..ns]),
+            potential_energy: system.body_potential_energy(q),
+            external_work: work,
+            position_violation: phi,
+            velocity_violation: phid,
+        }
+    };
+    let violations = |q: &[f64], v_full: &[f64]| {
+        let rows = system.constraint_rows(q, v_full);
+        let phi = max_abs(rows.iter().map(|r| r.value));
+        let phid = max_abs(
+            rows.iter()
+                .map(|r| r.jacobian.iter().map(|&(c, x)| x * v_full[c]).sum::<f64>()),
+        );
+        (phi, phid)
+    };
+    let (phi0, phid0) = violations(&q, &v_full);
+    let mut samples = vec![sample(0.0, &q, &v_full, &v, 0.0, phi0, phid0)];
+    let (mut max_phi, mut max_phid) = (phi0, phid0);
+    let mut next_output = settings.output_interval.unwrap_or(0.0);
+    let mut t = 0.0;
+    let mut h = h0;
+    let mut factor: Option<Factor> = None;
+    let mut k_values = Vec::new();
+    let (mut steps, mut iterations, mut jacobians, mut halvings) = (0, 0, 0, 0);
+    let mut work = 0.0;
+    let mut fe0 = free_external(system, &pat, 0.0);
+    let fixed_tol = settings.tolerance;
+    while t < settings.t_end - 1e-12 * settings.t_end {
+        let ht = h.min(settings.t_end - t);
+        let t1 = t + ht;
+        let q_pred: Vec<f64> = (0..n_q)
+            .map(|j| q[pat.coordinate_of[j]] + ht * v[j] + ht * ht * (0.5 - beta) * a[j])
+            .collect();
+        let v_pred: Vec<f64> = (0..n_q).map(|j| v[j] + ht * (1.0 - gamma) * a[j]).collect();
+        let (mut a1, mut l1) = (a.clone(), lambda.clone());
+        let mut q1 = q.clone();
+        let mut v1_full = v_full.clone();
+        let mut history = Vec::new();
+        let mut converged = false;
+        let mut last_inc = f64::INFINITY;
+        let mut fresh = false;
+        let mut f1 = f0.clone();
+        let mut rows1 = Vec::new();
+        for it in 0..settings.max_iterations {
+            for j in 0..n_q {
+                let c = pat.coordinate_of[j];
+                q1[c] = q_pred[j] + beta * ht * ht * a1[j];
+                v1_full[c] = v_pred[j] + gamma * ht * a1[j];
+            }
+            let need_k = factor
+                .as_ref()
+                .is_none_or(|f| (f.h - ht).abs() > 1e-14 * ht);
+            f1 = applied_minus_internal(
+                system,
+                &pat,
+                &q1,
+                &v1_full,
+                t1,
+                need_k.then_some(&mut k_values),
+            );
+            rows1 = system.constraint_rows(&q1, &v1_full);
+            iterations += 1;
+            let ma = pat.mass_times(system, &q1, &smass, &a1);
+            let cf = pat.constraint_force(&rows1, &l1);
+            let mut r: Vec<f64> = (0..n_q)
+                .map(|j| ma[j] + (1.0 + alpha) * (-f1[j] + cf[j]) - alpha * old[j])
+                .collect();
+            let scale = norm2(&f1)
+                .max(norm2(&ma))
+                .max(norm2(&cf))
+                .max(norm2(&old))
+                .max(f64::MIN_POSITIVE);
+            let phi = max_abs(rows1.iter().map(|r| r.value));
+            let rel = norm2(&r) / scale;
+            history.push(rel.max(phi));
+            if !rel.is_finite() {
+                break;
+            }
+            if it > 0 && rel <= fixed_tol && phi <= settings.constraint_tolerance {
+                converged = true;
+                break;
+            }
+            if need_k {
+                let c = (1.0 + alpha) * beta * ht * ht;
+                let rigid = rigid_tangent(
+                    system,
+                    &pat,
+                    &q1,
+                    &v1_full,
+                    &a1,
+                    &l1,
+                    t1,
+                    beta * ht * ht,
+                    gamma * ht,
+                    alpha,
+                );
+                let mut vals = pat.values(
+                    system,
+                    &q1,
+                    &smass,
+                    Some(&k_values),
+                    &rows1,
+                    Some(&rigid),
+                    1.0,
+                    c,
+                    1.0 + alpha,
+                );
+                match factor_of(&mut vals, ht) {
+                    Some(f) => factor = Some(f),
+                    None => break,
+                }
+                jacobians += 1;
+                fresh = true;
+            }
+            r.extend(rows1.iter().map(|row| row.value / (beta * ht * ht)));
+            let fct = factor.as_ref().expect("formed above");
+            let d = solve(fct, r);
+            let mut inc: f64 = 0.0;
+            for j in 0..n_q {
+                a1[j] -= d[j];
+                let scale_c = system
+                    .structural
+                    .coordinate_scale
+                    .get(pat.coordinate_of[j])
+                    .copied()
+                    .unwrap_or(1.0);
+                inc = inc.max((beta * ht * ht * d[j] * scale_c).abs());
+            }
+            for k in 0..n_c {
+                l1[k] -= d[n_q + k];
+            }
+            if !inc.is_finite() {
+                break;
+            }
+            if (inc > 0.5 * last_inc || it >= 5) && !fresh {
+                factor = None;
+            }
+            fresh = false;
+            last_inc = inc;
+        }
+        if !converged || steps + halvings > 1000 * ((settings.t_end / h0).ceil() as usize + 1) {
+            factor = None;
+            if converged {
+                return Err(DynamicError::NoConvergence {
+                    time: t,
+                    step: ht,
+                    min_step: settings.min_step,
+                    history,
+                });
+            }
+            if ht * 0.5 < settings.min_step {
+                return Err(DynamicError::NoConvergence {
+                    time: t,
+                    step: ht,
+                    min_step: settings.min_step,
+                    history,
+                });
+            }
+            h = 0.5 * ht;
+            halvings += 1;
+            continue;
+        }
+        let mut v1: Vec<f64> = (0..n_q).map(|j| v_pred[j] + gamma * ht * a1[j]).collect();
+        if settings.project_velocities && n_c > 0 {
+            // Mass-orthogonal projection onto Φ_q q̇ = 0: [[M, Φ_qᵀ], [Φ_q, 0]][Δv; μ] = [0; −Φ_q v].
+            let mut kkt = pat.values(system, &q1, &smass, None, &rows1, None, 1.0, 0.0, 1.0);
+            if let Some(f) = factor_of(&mut kkt, 0.0) {
+                let mut rhs = vec![0.0; n_q];
+                for (row, _) in rows1.iter().zip(0..) {
+                    rhs.push(
+                        -row.jacobian
+                            .iter()
+                            .map(|&(c, x)| x * v1_full[c])
+                            .sum::<f64>(),
+                    );
+                }
+                let dv = solve(&f, rhs);
+                for j in 0..n_q {
+                    v1[j] += dv[j];
+                    v1_full[pat.coordinate_of[j]] = v1[j];
+                }
+            }
+        }
+        // Work of the ANCF applied loads (trapezoidal); gravity on bodies is a potential.
+        let fe1 = free_external(system, &pat, t1);
+        for (j, &c) in pat.asm.free.iter().enumerate() {
+            work += 0.5 * (fe0[j] + fe1[j]) * (q1[c] - q[c]);
+        }
+        fe0 = fe1;
+        old = old_of(&f1, &rows1, &l1);
+        a = a1;
+        lambda = l1;
+        q = q1;
+        v = v1;
+        v_full = v1_full;
+        f0 = f1;
+        t = t1;
+        steps += 1;
+        if h < h0 && history.len() <= 4 {
+            h = (2.0 * h).min(h0);
+        }
+        let (phi, phid) = violations(&q, &v_full);
+        max_phi = max_phi.max(phi);
+        max_phid = max_phid.max(phid);
+        let record = match settings.output_interval {
+            None => true,
+            Some(dt) => t >= next_output - 1e-9 * dt || t >= settings.t_end - 1e-12,
+        };
+        if record {
+            if let Some(dt) = settings.output_interval {
+                while next_output <= t + 1e-9 * dt {
+                    next_output += dt;
+                }
+            }
+            samples.push(sample(t, &q, &v_full, &v, work, phi, phid));
+        }
+    }
+    let _ = (n_c, lambda);
+    Ok(DynamicSolution {
+        samples,
+        q,
+        v: v_full,
+        steps,
+        newton_iterations: iterations,
+        jacobian_evaluations: jacobians,
+        step_halvings: halvings,
+        max_position_violation: max_phi,
+        max_velocity_violation: max_phid,
+    })
+}

@@ -1,0 +1,395 @@
+//! A multibody system: an ANCF structural model, rigid bodies and joints, with one
+//! coordinate vector q = [p (ANCF, all coordinates), then 7 per body: r, θ].
+//!
+//! The unknowns of the implicit solve are the free ANCF coordinates, every rigid-body
+//! coordinate and the multipliers of the joints and Euler-parameter normalizations. Their
+//! sparse pattern (element blocks, body blocks, constraint Jacobian and its transpose) is
+//! built once, so one symbolic LU serves the whole run.
+
+use super::joints::{Endpoint, Joint, Row};
+use super::rigid::{g_bar, RigidBody};
+use crate::assembly::Assembler;
+use crate::model::StructuralModel;
+use crate::time_function::TimeFunction;
+use faer::sparse::{Argsort, Pair, SparseColMat, SymbolicSparseColMat};
+use nalgebra::{Vector3, Vector4};
+
+/// A force (world frame, at the centre of mass) and torque (world frame) on a body.
+#[derive(Debug, Clone, PartialEq)]
+pub struct BodyLoad {
+    pub body: usize,
+    pub force: Vector3<f64>,
+    pub torque: Vector3<f64>,
+    pub function: TimeFunction,
+}
+
+/// The described system.
+#[derive(Debug, Clone)]
+pub struct MultibodySystem {
+    pub structural: StructuralModel,
+    pub bodies: Vec<RigidBody>,
+    pub joints: Vec<Joint>,
+    pub body_loads: Vec<BodyLoad>,
+    /// Gravity on rigid bodies (m/s²); ANCF gravity is the structural model's.
+    pub gravity: Vector3<f64>,
+}
+
+impl MultibodySystem {
+    /// A system of one structural model alone.
+    pub fn structural_only(structural: StructuralModel) -> Self {
+        MultibodySystem {
+            structural,
+            bodies: vec![],
+            joints: vec![],
+            body_loads: vec![],
+            gravity: Vector3::zeros(),
+        }
+    }
+
+    /// Number of structural coordinates (offset of the first body).
+    pub fn structural_count(&self) -> usize {
+        self.structural.coordinate_count()
+    }
+
+    pub fn body_first(&self, b: usize) -> usize {
+        self.structural_count() + 7 * b
+    }
+
+    /// Initial q and q̇.
+    pub fn initial_state(&self) -> (Vec<f64>, Vec<f64>) {
+        let mut q = self.structural.reference.clone();
+        for (i, fixed) in self.structural.fixed.iter().enumerate() {
+            if *fixed {
+                q[i] += self.structural.prescribed[i];
+            }
+        }
+        let mut v = vec![0.0; q.len()];
+        for b in &self.bodies {
+            let (qb, vb) = b.initial_state();
+            q.extend_from_slice(&qb);
+            v.extend_from_slice(&vb);
+        }
+        (q, v)
+    }
+
+    /// All constraint rows: joints, then the normalization θᵀθ − 1 of each body.
+    pub fn constraint_rows(&self, q: &[f64], v: &[f64]) -> Vec<Row> {
+        let mut rows = Vec::new();
+        for j in &self.joints {
+            rows.extend(j.rows(q, v));
+        }
+        for b in 0..self.bodies.len() {
+            let f = self.body_first(b) + 3;
+            let t = Vector4::from_column_slice(&q[f..f + 4]);
+            let td = Vector4::from_column_slice(&v[f..f + 4]);
+            rows.push(Row {
+                value: t.norm_squared() - 1.0,
+                jacobian: (0..4).map(|k| (f + k, 2.0 * t[k])).collect(),
+                gamma: -2.0 * td.norm_squared(),
+            });
+        }
+        rows
+    }
+
+    /// Which constraint rows belong to which joint (name, kind, row range), normalizations last.
+    pub fn constraint_owners(&self) -> Vec<(String, &'static str, std::ops::Range<usize>)> {
+        let mut out = Vec::new();
+        let mut r = 0;
+        for j in &self.joints {
+            let n = j.kind.equations();
+            out.push((j.name.clone(), j.kind.name(), r..r + n));
+            r += n;
+        }
+        for b in &self.bodies {
+            out.push((b.name.clone(), "euler-normalization", r..r + 1));
+            r += 1;
+        }
+        out
+    }
+
+    /// Rigid-body applied forces on [r, θ] (gravity, loads, quadratic velocity) at time t.
+    pub fn body_forces(&self, q: &[f64], v: &[f64], t: f64) -> Vec<[f64; 7]> {
+        let mut out: Vec<[f64; 7]> = Vec::with_capacity(self.bodies.len());
+        for (b, body) in self.bodies.iter().enumerate() {
+            let f = self.body_first(b);
+            let th = Vector4::from_column_slice(&q[f + 3..f + 7]);
+            let td = Vector4::from_column_slice(&v[f + 3..f + 7]);
+            let qv = body.quadratic_velocity(&th, &td);
+            let mut force = body.mass * self.gravity;
+            let mut torque_body = Vector3::zeros();
+            for l in self.body_loads.iter().filter(|l| l.body == b) {
+                let s = l.function.value(t);
+                force += s * l.force;
+                torque_body += s * (super::rigid::rotation(&th).transpose() * l.torque);
+            }
+            let qt = 2.0 * g_bar(&th).transpose() * torque_body + qv;
+            out.push([force[0], force[1], force[2], qt[0], qt[1], qt[2], qt[3]]);
+        }
+        out
+    }
+
+    /// Kinetic energy of the bodies (J).
+    pub fn body_kinetic_energy(&self, q: &[f64], v: &[f64]) -> f64 {
+        (0..self.bodies.len())
+            .map(|b| {
+                let f = self.body_first(b);
+                self.bodies[b].kinetic_energy(&q[f..f + 7], &v[f..f + 7])
+            })
+            .sum()
+    }
+
+    /// Gravitational potential energy of the bodies, −Σ m g·r (J).
+    pub fn body_potential_energy(&self, q: &[f64]) -> f64 {
+        (0..self.bodies.len())
+            .map(|b| {
+                let f = self.body_first(b);
+                -self.bodies[b].mass * self.gravity.dot(&Vector3::from_column_slice(&q[f..f + 3]))
+            })
+            .sum()
+    }
+
+    /// Endpoint names for reports.
+    pub fn endpoint_name(&self, e: &Endpoint) -> String {
+        match e {
+            Endpoint::Ground { .. } => "ground".to_string(),
+            Endpoint::Body { body, .. } => self.bodies[*body].name.clone(),
+            Endpoint::Node { node, .. } => self.structural.nodes[*node].name.clone(),
+        }
+    }
+}
+
+/// Unknown numbering and the fixed sparse pattern of the iteration matrix
+/// [[c_M M + c_K K, c_λ Φ_qᵀ], [Φ_q, 0]].
+#[derive(Debug)]
+pub struct SystemPattern {
+    pub asm: Assembler,
+    /// System coordinate → unknown index (None for fixed ANCF coordinates).
+    pub unknown_of: Vec<Option<usize>>,
+    /// Unknown index → system coordinate (first `n_q` unknowns).
+    pub coordinate_of: Vec<usize>,
+    /// Number of coordinate unknowns; multipliers follow.
+    pub n_q: usize,
+    pub n_c: usize,
+    symbolic: SymbolicSparseColMat<usize>,
+    argsort: Argsort<usize>,
+    /// Slot ranges: structural values first, then body blocks, then constraint entries.
+    structural_slots: usize,
+    /// Per constraint row: the unknown columns of its Jacobian entries (None if fixed).
+    row_columns: Vec<Vec<Option<usize>>>,
+    /// Ordered body pairs (i ≠ j) that share a joint: their 7 × 7 coupling blocks.
+    pub couplings: Vec<(usize, usize)>,
+    /// (row, column) of every value slot, in value order.
+    pub pairs: Vec<(usize, usize)>,
+}
+
+/// Extra rigid-body tangent blocks (row-major 7 × 7): per body, then per coupling.
+#[derive(Debug, Clone, Default)]
+pub struct RigidTangent {
+    pub diagonal: Vec<[f64; 49]>,
+    pub coupling: Vec<[f64; 49]>,
+}
+
+impl SystemPattern {
+    pub fn new(system: &MultibodySystem) -> Self {
+        let asm = Assembler::new(&system.structural);
+        let ns = system.structural_count();
+        let nb = system.bodies.len();
+        let nf = asm.free_count();
+        let mut unknown_of: Vec<Option<usize>> = asm.free_index.clone();
+        let mut coordinate_of: Vec<usize> = asm.free.clone();
+        for k in 0..7 * nb {
+            unknown_of.push(Some(nf + k));
+            coordinate_of.push(ns + k);
+        }
+        let n_q = nf + 7 * nb;
+        let (q, v) = system.initial_state();
+        let rows = system.constraint_rows(&q, &v);
+        let n_c = rows.len();
+        let row_columns: Vec<Vec<Option<usize>>> = rows
+            .iter()
+            .map(|r| r.jacobian.iter().map(|&(c, _)| unknown_of[c]).collect())
+            .collect();
+        let mut pairs: Vec<Pair<usize, usize>> = asm
+            .slots()
+            .iter()
+            .map(|&(r, c)| Pair { row: r, col: c })
+            .collect();
+        let structural_slots = pairs.len();
+        let mut couplings = Vec::new();
+        for joint in &system.joints {
+            let body_of = |e: &super::joints::Endpoint| match e {
+                super::joints::Endpoint::Body { body, .. } => Some(*body),
+                _ => None,
+            };
+            if let (Some(a), Some(b)) = (body_of(&joint.i), body_of(&joint.j)) {
+                for pair in [(a, b), (b, a)] {
+                    if a != b && !couplings.contains(&pair) {
+                        couplings.push(pair);
+                    }
+                }
+            }
+        }
+        for b in 0..nb {
+            for i in 0..7 {
+                for j in 0..7 {
+                    pairs.push(Pair {
+                        row: nf + 7 * b + i,
+                        col: nf + 7 * b + j,
+                    });
+                }
+            }
+        }
+        for &(a, b) in &couplings {
+            for i in 0..7 {
+                for j in 0..7 {
+                    pairs.push(Pair {
+                        row: nf + 7 * a + i,
+                        col: nf + 7 * b + j,
+                    });
+                }
+            }
+        }
+        for (r, cols) in row_columns.iter().enumerate() {
+            for c in cols.iter().flatten() {
+                pairs.push(Pair {
+                    row: n_q + r,
+                    col: *c,
+                });
+                pairs.push(Pair {
+                    row: *c,
+                    col: n_q + r,
+                });
+            }
+        }
+        // Keep the multiplier diagonal in the pattern (zero values) for a well-formed structure.
+        for r in 0..n_c {
+            pairs.push(Pair {
+                row: n_q + r,
+                col: n_q + r,
+            });
+        }
+        let n = n_q + n_c;
+        let (symbolic, argsort) = SymbolicSparseColMat::try_new_from_indices(n, n, &pairs)
+            .expect("pattern indices within the unknowns");
+        let pairs = pairs.iter().map(|p| (p.row, p.col)).collect();
+        SystemPattern {
+            asm,
+            unknown_of,
+            coordinate_of,
+            n_q,
+            n_c,
+            symbolic,
+            argsort,
+            structural_slots,
+            row_columns,
+            couplings,
+            pairs,
+        }
+    }
+
+    pub fn size(&self) -> usize {
+        self.n_q + self.n_c
+    }
+
+    pub fn symbolic(&self) -> &SymbolicSparseColMat<usize> {
+        &self.symbolic
+    }
+
+    /// Values of [[c_M M + c_K K, c_λ Φ_qᵀ], [Φ_q, 0]] in pattern order.
+    pub fn values(
+        &self,
+        system: &MultibodySystem,
+        q: &[f64],
+        structural_mass: &[f64],
+        structural_k: Option<&[f64]>,
+        rows: &[Row],
+        rigid: Option<&RigidTangent>,
+        c_m: f64,
+        c_k: f64,
+        c_l: f64,
+    ) -> Vec<f64> {
+        let mut values = Vec::with_capacity(
+            self.structural_slots + 49 * system.bodies.len() + 4 * rows.len() * 4,
+        );
+        for (i, m) in structural_mass.iter().enumerate() {
+            values.push(c_m * m + structural_k.map_or(0.0, |k| c_k * k[i]));
+        }
+        for (b, body) in system.bodies.iter().enumerate() {
+            let f = system.body_first(b);
+            let mr = body.rotational_mass(&Vector4::from_column_slice(&q[f + 3..f + 7]));
+            for i in 0..7 {
+                for j in 0..7 {
+                    let m = match (i < 3, j < 3) {
+                        (true, true) if i == j => body.mass,
+                        (false, false) => mr[(i - 3, j - 3)],
+                        _ => 0.0,
+                    };
+                    values.push(c_m * m + rigid.map_or(0.0, |r| r.diagonal[b][7 * i + j]));
+                }
+            }
+        }
+        for c in 0..self.couplings.len() {
+            for k in 0..49 {
+                values.push(rigid.map_or(0.0, |r| r.coupling[c][k]));
+            }
+        }
+        for (row, cols) in rows.iter().zip(&self.row_columns) {
+            for (&(_, x), c) in row.jacobian.iter().zip(cols) {
+                if c.is_some() {
+                    values.push(x);
+                    values.push(c_l * x);
+                }
+            }
+        }
+        values.extend(std::iter::repeat_n(0.0, self.n_c));
+        values
+    }
+
+    pub fn matrix(&self, values: &[f64]) -> SparseColMat<usize, f64> {
+        SparseColMat::new_from_argsort(self.symbolic.clone(), &self.argsort, values)
+            .expect("values match the pattern")
+    }
+
+    /// Gathers system-coordinate values into the coordinate unknowns.
+    pub fn gather(&self, full: &[f64]) -> Vec<f64> {
+        self.coordinate_of.iter().map(|&i| full[i]).collect()
+    }
+
+    /// Φ_qᵀ μ on the coordinate unknowns.
+    pub fn constraint_force(&self, rows: &[Row], mu: &[f64]) -> Vec<f64> {
+        let mut out = vec![0.0; self.n_q];
+        for ((row, cols), m) in rows.iter().zip(&self.row_columns).zip(mu) {
+            for (&(_, x), c) in row.jacobian.iter().zip(cols) {
+                if let Some(c) = c {
+                    out[*c] += x * m;
+                }
+            }
+        }
+        out
+    }
+
+    /// M a on the coordinate unknowns (structural constant mass, body blocks at q).
+    pub fn mass_times(
+        &self,
+        system: &MultibodySystem,
+        q: &[f64],
+        structural_mass: &[f64],
+        a: &[f64],
+    ) -> Vec<f64> {
+        let nf = self.asm.free_count();
+        let mut out = vec![0.0; self.n_q];
+        out[..nf].copy_from_slice(&self.asm.multiply(structural_mass, &a[..nf]));
+        for (b, body) in system.bodies.iter().enumerate() {
+            let f = system.body_first(b);
+            let mr = body.rotational_mass(&Vector4::from_column_slice(&q[f + 3..f + 7]));
+            let o = nf + 7 * b;
+            for i in 0..3 {
+                out[o + i] = body.mass * a[o + i];
+            }
+            for i in 0..4 {
+                out[o + 3 + i] = (0..4).map(|j| mr[(i, j)] * a[o + 3 + j]).sum();
+            }
+        }
+        out
+    }
+}
