@@ -100,6 +100,29 @@ pub fn measure(
                 element: "rigid".into(),
             })
         }
+        Measure::ProbeAt {
+            t,
+            component,
+            displacement,
+        } => {
+            let (built, _, sol, _) = crate::run_dynamic::run_file(path, overrides, Some(t), None)?;
+            let model = &built.system.structural;
+            let index = model
+                .probes
+                .iter()
+                .position(|p| p.name == probe)
+                .ok_or_else(|| anyhow::anyhow!("{}: no probe named `{probe}`", path.display()))?;
+            let last = sol.samples.last().expect("samples");
+            let mut value = last.probes[index][component];
+            if displacement {
+                value -= sol.samples[0].probes[index][component];
+            }
+            Ok(Measured {
+                value,
+                iterations: Some(sol.newton_iterations),
+                element: first_kind(model),
+            })
+        }
         Measure::ConstraintViolation { velocity } => {
             let (_, _, sol, _) = crate::run_dynamic::run_file(path, overrides, None, None)?;
             let v = if velocity {

@@ -344,3 +344,32 @@ fn double_pendulum_keeps_constraints_and_energy() {
         }
     }
 }
+
+/// ANCF pendulum (§4.6.4) and spatial cantilever (§4.6.5) histories run for every
+/// formulation (values in the closing note; the thesis gives curves only). The spatial GCM
+/// beam locks: its tip moves less than with SSM (Fig. 42).
+#[test]
+fn ancf_dynamic_histories_run_and_gcm_locks_in_3d() {
+    for (run, v) in run_values("ancf-pendulum", |_| true) {
+        assert!(
+            v.is_finite() && v.abs() < 1.5,
+            "{} t={:?}: {v}",
+            run.formulation,
+            run.time
+        );
+    }
+    let cantilever = run_values("ancf-cantilever-3d", |r| r.time == Some(0.3));
+    let tip = |f: &str| {
+        cantilever
+            .iter()
+            .find(|(r, _)| r.formulation == f)
+            .unwrap()
+            .1
+    };
+    assert!(
+        tip("GCM") > tip("SSM") + 0.01,
+        "GCM {} vs SSM {}",
+        tip("GCM"),
+        tip("SSM")
+    );
+}

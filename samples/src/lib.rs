@@ -59,6 +59,13 @@ pub enum Measure {
     AngularMomentumDrift,
     /// Dynamics to `t`; |ω'(t) − ω_ref| / |ω_ref| of body 0, ω_ref given.
     AngularVelocityError { t: f64, reference: [f64; 3] },
+    /// Dynamics to `t`; a component of the case probe's displacement (`displacement`) or
+    /// position at that time.
+    ProbeAt {
+        t: f64,
+        component: usize,
+        displacement: bool,
+    },
     /// Dynamics; max constraint violation over the run, position (false) or velocity (true).
     ConstraintViolation { velocity: bool },
 }
@@ -608,6 +615,40 @@ fn rigid_run(
     }
 }
 
+fn ancf_history(
+    sample: &'static str,
+    sets: &[(&'static str, &'static str, Option<&'static str>)],
+    times: &[f64],
+    component: usize,
+    displacement: bool,
+    source: &'static str,
+) -> Vec<Run> {
+    let mut runs = Vec::new();
+    for &(element, formulation, plane) in sets {
+        for &t in times {
+            runs.push(Run {
+                element: Some(element),
+                formulation,
+                plane,
+                elements: None,
+                mesh: None,
+                sample: Some(sample),
+                measure: Measure::ProbeAt {
+                    t,
+                    component,
+                    displacement,
+                },
+                reference: None,
+                source,
+                tolerance: None,
+                quantity: None,
+                time: Some(t),
+            });
+        }
+    }
+    runs
+}
+
 fn rigid_pendulum_runs() -> Vec<Run> {
     let mut runs: Vec<Run> = [0.5, 1.0, 1.5, 2.0]
         .into_iter()
@@ -684,6 +725,43 @@ pub fn cases() -> Vec<Case> {
                 rigid_run("double_pendulum.toml", Measure::ConstraintViolation { velocity: true }, Some(0.0), "velocity constraints (not enforced by index 3)", Some("max |Φ_q q̇|")),
                 rigid_run("double_pendulum.toml", Measure::EnergyDrift { t_end: 2.0, step: 1e-3 }, Some(0.0), "energy conservation, HHT α = 0", Some("energy drift")),
             ],
+        },
+        Case {
+            name: "ancf-pendulum",
+            sample: "ancf_pendulum.toml",
+            quantity: "tip vertical displacement (HHT α = −0.1, h = 1e-3 s)",
+            unit: "m",
+            probe: "tip",
+            runs: ancf_history(
+                "ancf_pendulum.toml",
+                &[
+                    (OM_SH, "GCM", Some("stress")),
+                    (OM_SH, "ECM", Some("stress")),
+                    (OM_SH, "SSM", Some("stress")),
+                    (HOEL, "GCM", Some("stress")),
+                    (OM_SH, "GCM", Some("strain")),
+                    (OM_SH, "SSM", Some("strain")),
+                ],
+                &[0.25, 0.5, 0.75, 1.0],
+                1,
+                true,
+                "thesis Fig. 38 (plane stress) and Fig. 39 (plane strain); curves only",
+            ),
+        },
+        Case {
+            name: "ancf-cantilever-3d",
+            sample: "ancf_cantilever_3d.toml",
+            quantity: "tip horizontal position (HHT α = −0.1, h = 1e-3 s)",
+            unit: "m",
+            probe: "tip",
+            runs: ancf_history(
+                "ancf_cantilever_3d.toml",
+                &[(BEAM3D, "GCM", None), (BEAM3D, "SSM", None)],
+                &[0.1, 0.2, 0.3, 0.4],
+                0,
+                false,
+                "thesis Fig. 42; curves only",
+            ),
         },
         Case {
             name: "slender-cantilever",
