@@ -33,10 +33,10 @@ enum Command {
         /// Model file (TOML) with a [dynamics] table, or give --t-end and --dt.
         model: PathBuf,
         /// End time (s), overriding the model's.
-        #[arg(long)]
+        #[arg(long, allow_negative_numbers = true)]
         t_end: Option<f64>,
         /// Time step (s), overriding the model's.
-        #[arg(long)]
+        #[arg(long, allow_negative_numbers = true)]
         dt: Option<f64>,
         /// Print one JSON summary on stdout.
         #[arg(long)]
@@ -44,6 +44,9 @@ enum Command {
         /// Write the sampled history (t, kinetic energy, probe positions) as CSV.
         #[arg(long)]
         csv: Option<PathBuf>,
+        /// Write results as MCAP (probes, energies, constraint residuals, solver statistics, body poses).
+        #[arg(short = 'o', long = "output")]
+        output: Option<PathBuf>,
     },
     /// Run validation cases against the thesis and analytic solutions.
     Validate {
@@ -97,12 +100,16 @@ fn run(cli: Cli) -> anyhow::Result<()> {
             dt,
             json,
             csv,
+            output,
         } => {
             let (built, settings, solution, wall) =
                 run_dynamic::run_file(&model, &Overrides::default(), t_end, dt)?;
             if let Some(path) = csv {
                 std::fs::write(&path, run_dynamic::csv(&built, &solution))
                     .with_context(|| format!("writing {}", path.display()))?;
+            }
+            if let Some(path) = &output {
+                run_dynamic::write_mcap(path, &built, &settings, &solution)?;
             }
             let report = run_dynamic::report(&built, &settings, &solution, wall);
             if json {

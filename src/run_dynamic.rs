@@ -1,11 +1,13 @@
 //! `icada run`: implicit dynamics of a model file, with a JSON summary and a CSV history.
 
 use icada_formats::model_file::read_model;
+use icada_formats::results::ResultsWriter;
 use icada_preprocessor::multibody_build::{build_system, BuiltSystem};
 use icada_preprocessor::structural::Overrides;
 use icada_solver::dynamics::{DynamicSettings, DynamicSolution};
-use icada_solver::multibody::integrator::solve_system;
+use icada_solver::multibody::integrator::solve_system_with_progress;
 use serde::Serialize;
+use std::collections::BTreeMap;
 use std::path::Path;
 
 /// Summary printed by `icada run --json`.
@@ -93,8 +95,31 @@ pub fn run_file(
         settings.step = h;
     }
     let start = std::time::Instant::now();
-    let solution = solve_system(&built.system, &settings)
+    // A progress bar on stderr, shown once a run has taken more than a second.
+    let mut bar: Option<indicatif::ProgressBar> = None;
+    let mut progress = |fraction: f64| {
+        if bar.is_none() && start.elapsed().as_secs_f64() > 1.0 {
+            let b = indicatif::ProgressBar::with_draw_target(
+                Some(1000),
+                indicatif::ProgressDrawTarget::stderr(),
+            );
+            b.set_style(
+                indicatif::ProgressStyle::with_template(
+                    "{bar:40} {percent}% {elapsed} (eta {eta})",
+                )
+                .expect("valid template"),
+            );
+            bar = Some(b);
+        }
+        if let Some(b) = &bar {
+            b.set_position((fraction * 1000.0) as u64);
+        }
+    };
+    let solution = solve_system_with_progress(&built.system, &settings, Some(&mut progress))
         .map_err(|e| anyhow::anyhow!("{}: {e}", path.display()))?;
+    if let Some(b) = bar {
+        b.finish_and_clear();
+    }
     Ok((built, settings, solution, start.elapsed().as_secs_f64()))
 }
 
@@ -182,4 +207,82 @@ pub fn csv(built: &BuiltSystem, sol: &DynamicSolution) -> String {
         out.push('\n');
     }
     out
+}
+
+/// Writes the sampled history as MCAP: `/probes`, `/energy`, `/constraints`, `/solver`
+/// (JSON) and `/tf` (foxglove.FrameTransform of every rigid body), plus model metadata.
+pub fn write_mcap(
+    path: &Path,
+    built: &BuiltSystem,
+    settings: &DynamicSettings,
+    sol: &DynamicSolution,
+) -> anyhow::Result<()> {
+    let model = &built.system.structural;
+    let mut meta = BTreeMap::new();
+    meta.insert("name".to_string(), model.name.clone());
+    meta.insert(
+        "coordinates".to_string(),
+        (model.coordinate_count() + 7 * built.system.bodies.len()).to_string(),
+    );
+    meta.insert("elements".to_string(), model.elements.len().to_string());
+    meta.insert(
+        "bodies".to_string(),
+        built
+            .system
+            .bodies
+            .iter()
+            .map(|b| b.name.clone())
+            .collect::<Vec<_>>()
+            .join(","),
+    );
+    meta.insert(
+        "joints".to_string(),
+        built
+            .system
+            .joints
+            .iter()
+            .map(|j| format!("{}:{}", j.name, j.kind.name()))
+            .collect::<Vec<_>>()
+            .join(","),
+    );
+    meta.insert("t_end".to_string(), settings.t_end.to_string());
+    meta.insert("step".to_string(), settings.step.to_string());
+    meta.insert("alpha".to_string(), settings.alpha.to_string());
+    meta.insert(
+        "generator".to_string(),
+        format!("icada {}", env!("CARGO_PKG_VERSION")),
+    );
+    let mut w = ResultsWriter::create(path, meta)?;
+    for s in &sol.samples {
+        let mut probes = serde_json::Map::new();
+        for ((p, x), v) in model.probes.iter().zip(&s.probes).zip(&s.probe_velocities) {
+            probes.insert(
+                p.name.clone(),
+                serde_json::json!({ "position": x, "velocity": v }),
+            );
+        }
+        w.json(
+            "/probes",
+            s.t,
+            &serde_json::json!({ "t": s.t, "probes": probes }),
+        )?;
+        w.json(
+            "/energy",
+            s.t,
+            &serde_json::json!({ "t": s.t, "kinetic": s.kinetic_energy, "strain": s.strain_energy, "potential": s.potential_energy, "external_work": s.external_work }),
+        )?;
+        w.json("/constraints", s.t, &serde_json::json!({ "t": s.t, "position": s.position_violation, "velocity": s.velocity_violation }))?;
+        w.json("/solver", s.t, &serde_json::json!({ "t": s.t, "newton_iterations": s.iterations, "jacobian_evaluations": s.jacobians }))?;
+        for (b, q) in built.system.bodies.iter().zip(&s.bodies) {
+            w.frame_transform(
+                s.t,
+                "world",
+                &b.name,
+                [q[0], q[1], q[2]],
+                [q[4], q[5], q[6], q[3]],
+            )?;
+        }
+    }
+    w.finish()?;
+    Ok(())
 }

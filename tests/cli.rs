@@ -320,3 +320,231 @@ fn non_positive_mooney_rivlin_coefficients_are_rejected() {
         );
     }
 }
+
+fn write_temp(tag: &str, text: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("icada-{tag}-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("model.toml");
+    std::fs::write(&path, text).unwrap();
+    path
+}
+
+fn payloads(path: &Path) -> Vec<(String, Vec<u8>)> {
+    let bytes = std::fs::read(path).unwrap();
+    mcap::MessageStream::new(&bytes)
+        .unwrap()
+        .map(|m| {
+            let m = m.unwrap();
+            (m.channel.topic.clone(), m.data.to_vec())
+        })
+        .collect()
+}
+
+#[test]
+fn run_writes_mcap_readable_by_the_python_reader_and_deterministic() {
+    let model = sample("double_pendulum.toml");
+    let dir = std::env::temp_dir().join(format!("icada-mcap-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let (a, b) = (dir.join("a.mcap"), dir.join("b.mcap"));
+    for out in [&a, &b] {
+        let (code, stdout, err) = icada(&[
+            "run",
+            model.to_str().unwrap(),
+            "--t-end",
+            "0.2",
+            "-o",
+            out.to_str().unwrap(),
+            "--json",
+        ]);
+        assert_eq!(code, 0, "{err}");
+        let v: serde_json::Value = serde_json::from_str(&stdout).unwrap();
+        for key in [
+            "steps",
+            "newton_iterations",
+            "jacobian_evaluations",
+            "wall_time_s",
+            "final_bodies",
+            "energy_drift",
+            "max_position_violation",
+            "max_velocity_violation",
+        ] {
+            assert!(v.get(key).is_some(), "summary lacks {key}");
+        }
+    }
+    let (pa, pb) = (payloads(&a), payloads(&b));
+    assert!(!pa.is_empty());
+    assert_eq!(pa, pb, "identical runs must give identical payloads");
+    for topic in ["/probes", "/energy", "/constraints", "/solver", "/tf"] {
+        assert!(pa.iter().any(|(t, _)| t == topic), "missing {topic}");
+    }
+    // The official Python reader (PyPI `mcap`), installed here if missing.
+    let have = Command::new("python3")
+        .args(["-c", "import mcap"])
+        .status()
+        .map(|s| s.success())
+        .unwrap_or(false);
+    if !have {
+        let st = Command::new("python3")
+            .args(["-m", "pip", "install", "--quiet", "mcap"])
+            .status()
+            .expect("python3 -m pip");
+        assert!(st.success(), "installing the Python mcap reader failed");
+    }
+    let script = format!(
+        "from mcap.reader import make_reader\nr = make_reader(open(r'{}', 'rb'))\nn = sum(1 for _ in r.iter_messages())\nassert [m.name for m in r.iter_metadata()] == ['model']\nprint(n)",
+        a.display()
+    );
+    let out = Command::new("python3")
+        .args(["-c", &script])
+        .output()
+        .expect("python3");
+    assert!(
+        out.status.success(),
+        "python mcap reader failed: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let n: usize = String::from_utf8_lossy(&out.stdout).trim().parse().unwrap();
+    assert_eq!(n, pa.len());
+}
+
+const PENDULUM: &str = r#"
+name = "errors"
+gravity = [0.0, 0.0, -9.81]
+
+[[body]]
+name = "rod"
+mass = 1.0
+inertia = [1.0e-4, 0.0833, 0.0833, 0.0, 0.0, 0.0]
+position = [0.5, 0.0, 0.0]
+
+[[joint]]
+name = "pin"
+kind = "revolute"
+parent = "ground"
+child = "rod"
+position = [0.0, 0.0, 0.0]
+axis = [0.0, 1.0, 0.0]
+
+[dynamics]
+t_end = 0.1
+step = 1e-3
+"#;
+
+fn bad_run(tag: &str, text: &str, extra: &[&str]) -> String {
+    let path = write_temp(tag, text);
+    let mut args = vec!["run", path.to_str().unwrap()];
+    args.extend_from_slice(extra);
+    let (code, out, err) = icada(&args);
+    assert_ne!(code, 0, "{tag}: expected failure, got {out}");
+    assert_eq!(
+        err.trim_end().lines().count(),
+        1,
+        "{tag}: one-line error, got {err}"
+    );
+    assert!(!err.contains("panicked"), "{tag}: {err}");
+    err
+}
+
+#[test]
+fn multibody_input_errors_are_reported() {
+    let ok = write_temp("mb-ok", PENDULUM);
+    assert_eq!(icada(&["run", ok.to_str().unwrap()]).0, 0);
+    let e = bad_run(
+        "mb-missing",
+        &PENDULUM.replace("child = \"rod\"", "child = \"arm\""),
+        &[],
+    );
+    assert!(
+        e.contains("joint[0].child") && e.contains("no body named `arm`"),
+        "{e}"
+    );
+    let e = bad_run(
+        "mb-mass",
+        &PENDULUM.replace("mass = 1.0", "mass = 0.0"),
+        &[],
+    );
+    assert!(e.contains("body[0].mass") && e.contains("positive"), "{e}");
+    let e = bad_run(
+        "mb-inertia",
+        &PENDULUM.replace(
+            "inertia = [1.0e-4, 0.0833, 0.0833",
+            "inertia = [1.0, 0.0833, 0.0833",
+        ),
+        &[],
+    );
+    assert!(
+        e.contains("body[0].inertia") && e.contains("triangle"),
+        "{e}"
+    );
+    let e = bad_run(
+        "mb-inertia-neg",
+        &PENDULUM.replace("inertia = [1.0e-4", "inertia = [-1.0e-4"),
+        &[],
+    );
+    assert!(e.contains("body[0].inertia"), "{e}");
+    let redundant = format!(
+        "{PENDULUM}\n[[joint]]\nname = \"pin2\"\nkind = \"revolute\"\nparent = \"ground\"\nchild = \"rod\"\nposition = [0.0, 0.0, 0.0]\naxis = [0.0, 1.0, 0.0]\n"
+    );
+    let e = bad_run("mb-redundant", &redundant, &[]);
+    assert!(
+        e.contains("redundant") && e.contains("pin2 (revolute)"),
+        "{e}"
+    );
+    let e = bad_run(
+        "mb-step",
+        &PENDULUM.replace("step = 1e-3", "step = 0.0"),
+        &[],
+    );
+    assert!(e.contains("dynamics.step") && e.contains("positive"), "{e}");
+    let e = bad_run(
+        "mb-tend",
+        &PENDULUM.replace("t_end = 0.1", "t_end = -1.0"),
+        &[],
+    );
+    assert!(
+        e.contains("dynamics.t_end") && e.contains("after the start"),
+        "{e}"
+    );
+    let e = bad_run("mb-dt-cli", PENDULUM, &["--dt", "-0.001"]);
+    assert!(e.contains("--dt"), "{e}");
+}
+
+#[test]
+fn inconsistent_node_to_body_joint_is_reported() {
+    let text = r#"
+name = "inconsistent"
+[[material]]
+name = "steel"
+youngs_modulus = 2.0e11
+poisson_ratio = 0.3
+density = 7800.0
+[[beam]]
+name = "b"
+element = "beam3d-yakoub-shabana"
+formulation = "SSM"
+material = "steel"
+elements = 2
+height = 0.02
+width = 0.02
+line = { start = [0.0, 0.0, 0.0], end = [1.0, 0.0, 0.0] }
+[[body]]
+name = "hub"
+mass = 1.0
+inertia = [0.01, 0.01, 0.01, 0.0, 0.0, 0.0]
+position = [0.0, 0.0, 0.0]
+[[joint]]
+name = "weld"
+kind = "node-to-body"
+parent = { mesh = "b", node = "last" }
+child = "hub"
+position = [0.5, 0.0, 0.0]
+[dynamics]
+t_end = 0.01
+step = 1e-3
+"#;
+    let e = bad_run("mb-inconsistent", text, &[]);
+    assert!(
+        e.contains("weld (node-to-body)") && e.contains("violated"),
+        "{e}"
+    );
+}

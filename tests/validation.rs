@@ -373,3 +373,28 @@ fn ancf_dynamic_histories_run_and_gcm_locks_in_3d() {
         tip("SSM")
     );
 }
+
+/// ANCF cable cantilever: the static tip deflection under −10 N is within 1e-3 of the
+/// linear F L³/(3EI) = −0.02 m and slightly smaller in magnitude (geometric stiffening);
+/// the gravity run oscillates about the static sag q L⁴/(8EI) = −5.74e-3 m, never beyond
+/// twice it.
+#[test]
+fn cable_cantilever_matches_beam_theory() {
+    let runs = run_values("cable-cantilever", |_| true);
+    let (run, stat) = runs
+        .iter()
+        .find(|(r, _)| r.quantity == Some("static tip deflection"))
+        .unwrap();
+    assert!(
+        ((stat - run.reference.unwrap()) / run.reference.unwrap()).abs() < 1e-3
+            && stat.abs() < 0.02,
+        "{stat}"
+    );
+    let sag = -7800.0 * 1e-4 * 9.81 / (8.0 * 2.0e11 * 1e-8 / 12.0);
+    for (_, v) in runs
+        .iter()
+        .filter(|(r, _)| r.quantity == Some("tip vertical position"))
+    {
+        assert!(*v <= 1e-9 && *v >= 2.05 * sag, "{v} vs static sag {sag}");
+    }
+}

@@ -3,5 +3,6 @@
 
 pub mod diagnostic;
 pub mod model_file;
+pub mod results;
 
 pub use diagnostic::{InputError, KeyPath};

@@ -764,6 +764,30 @@ pub fn cases() -> Vec<Case> {
             ),
         },
         Case {
+            name: "cable-cantilever",
+            sample: "cable_cantilever.toml",
+            quantity: "static tip deflection under −10 N; tip position under gravity (HHT α = −0.05, h = 1e-3 s)",
+            unit: "m",
+            probe: "tip",
+            runs: {
+                let mut runs = vec![Run {
+                    reference: Some(-0.02),
+                    source: "Euler–Bernoulli F L^3/(3 E I) (linear; the nonlinear value is slightly smaller)",
+                    tolerance: Some(1e-3),
+                    quantity: Some("static tip deflection"),
+                    ..rigid_run("cable_tip_load.toml", Measure::Displacement(1), None, "", None)
+                }];
+                for t in [0.25, 0.5, 0.75, 1.0] {
+                    runs.push(Run {
+                        element: None,
+                        quantity: Some("tip vertical position"),
+                        ..ancf_history("cable_cantilever.toml", &[("cable2d", "GCM", None)], &[t], 1, false, "no published reference; compared with Exudyn in the benchmark").remove(0)
+                    });
+                }
+                runs
+            },
+        },
+        Case {
             name: "slender-cantilever",
             sample: "slender_cantilever.toml",
             quantity: "tip vertical displacement",

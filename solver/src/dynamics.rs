@@ -55,6 +55,11 @@ pub struct Sample {
     pub t: f64,
     /// Probe positions, in model probe order (m).
     pub probes: Vec<Vec<f64>>,
+    /// Probe velocities (m/s).
+    pub probe_velocities: Vec<Vec<f64>>,
+    /// Newton iterations and Jacobian evaluations since t = 0.
+    pub iterations: usize,
+    pub jacobians: usize,
     /// Rigid-body coordinates [r, θ] per body.
     pub bodies: Vec<Vec<f64>>,
     /// Body angular velocity ω' (body frame, rad/s) per body.

@@ -249,12 +249,13 @@ tangent_checks! {
     tangent_plate_gcm: Plate3443, Gcm;
     tangent_plate_ecm: Plate3443, Ecm;
     tangent_plate_ssm: Plate3443, Ssm;
+    tangent_cable_elastic_line: Cable2d, Gcm;
 }
 
 /// Every (kind, formulation) pair the library offers is covered above.
 #[test]
 fn tangent_checks_cover_every_supported_pair() {
-    let covered = 7 + 1 + 3 + 3;
+    let covered = 7 + 1 + 3 + 3 + 1;
     let offered: usize = ElementKind::ALL
         .iter()
         .map(|k| k.formulations().len())

@@ -63,6 +63,9 @@ pub(super) fn build(spec: &BeamSpec, e0: &[f64]) -> Result<(Kernel, Vec<MassPoin
             return Err(ElementError::NonPositive { what, value });
         }
     }
+    if spec.kind == ElementKind::Cable2d && spec.formulation == Formulation::Gcm {
+        return cable(spec, e0);
+    }
     if !spec.kind.formulations().contains(&spec.formulation) || spec.kind == ElementKind::Plate3443
     {
         return Err(ElementError::Unsupported {
@@ -86,7 +89,7 @@ pub(super) fn build(spec: &BeamSpec, e0: &[f64]) -> Result<(Kernel, Vec<MassPoin
             Kernel::Planar8(planar_law(spec, e0, |x| beam2d_ho::shape(l, x[0], x[1]))?)
         }
         ElementKind::Beam3dYakoubShabana => Kernel::Spatial8(Box::new(spatial_law(spec, e0)?)),
-        ElementKind::Plate3443 => unreachable!("rejected above"),
+        ElementKind::Plate3443 | ElementKind::Cable2d => unreachable!("handled above"),
     };
     let width = if spec.kind.dimension() == 2 {
         spec.width
@@ -109,6 +112,48 @@ pub(super) fn build(spec: &BeamSpec, e0: &[f64]) -> Result<(Kernel, Vec<MassPoin
         })
         .collect();
     Ok((kernel, mass_rule))
+}
+
+/// The cable: EA = E h w, EI = E w h³/12 of the rectangular section, Gauss points along x,
+/// κ₀ from the reference e₀.
+fn cable(spec: &BeamSpec, e0: &[f64]) -> Result<(Kernel, Vec<MassPoint>), ElementError> {
+    use super::cable2d::{curvature, shape, CableLaw, CablePoint};
+    let l = spec.length;
+    let e = spec.material.youngs_modulus;
+    let area = spec.height * spec.width;
+    let mut points = Vec::new();
+    let mut mass_rule = Vec::new();
+    for (x, w) in gauss_legendre(spec.quadrature.length, 0.0, l) {
+        let (_, ds, dds) = shape(l, x);
+        let mut a = Vector2::zeros();
+        let mut b = Vector2::zeros();
+        for k in 0..4 {
+            a += ds[k] * Vector2::new(e0[2 * k], e0[2 * k + 1]);
+            b += dds[k] * Vector2::new(e0[2 * k], e0[2 * k + 1]);
+        }
+        let jac = a.norm();
+        if jac.is_nan() || jac <= 0.0 {
+            return Err(ElementError::DegenerateReference {
+                det: jac,
+                point: [x, 0.0, 0.0],
+            });
+        }
+        points.push(CablePoint {
+            ds,
+            dds,
+            w: w * jac,
+            kappa0: curvature(&a, &b),
+            n0: jac * jac,
+            a0: a,
+        });
+        mass_rule.push(([x, 0.0, 0.0], w * jac * area, spec.material.density));
+    }
+    let law = CableLaw {
+        ea: e * area,
+        ei: e * spec.width * spec.height.powi(3) / 12.0,
+        points,
+    };
+    Ok((Kernel::Cable(law), mass_rule))
 }
 
 fn beam_centre(x: [f64; 3]) -> [f64; 3] {

@@ -11,6 +11,7 @@ pub mod beam;
 pub mod beam2d_3122;
 pub mod beam2d_ho;
 pub mod beam3d_3333;
+pub mod cable2d;
 pub mod continuum;
 pub mod plate;
 pub mod plate_3443;
@@ -56,14 +57,17 @@ pub enum ElementKind {
     Beam3dYakoubShabana,
     /// `plate_3443`: fully parameterized plate/shell, 4 × [r, r_x, r_y, r_z].
     Plate3443,
+    /// `cable2d`: planar gradient-deficient cable, 2 × [r, r_x], elastic-line energy.
+    Cable2d,
 }
 
 impl ElementKind {
-    pub const ALL: [ElementKind; 4] = [
+    pub const ALL: [ElementKind; 5] = [
         ElementKind::Beam2dOmarShabana,
         ElementKind::Beam2dHigherOrder,
         ElementKind::Beam3dYakoubShabana,
         ElementKind::Plate3443,
+        ElementKind::Cable2d,
     ];
 
     /// Name used in input files and reports.
@@ -73,6 +77,7 @@ impl ElementKind {
             ElementKind::Beam2dHigherOrder => "beam2d-hoel",
             ElementKind::Beam3dYakoubShabana => "beam3d-yakoub-shabana",
             ElementKind::Plate3443 => "plate-3443",
+            ElementKind::Cable2d => "cable2d",
         }
     }
 
@@ -91,6 +96,7 @@ impl ElementKind {
             ElementKind::Beam2dHigherOrder => &beam2d_ho::VECTOR_NAMES,
             ElementKind::Beam3dYakoubShabana => &beam3d_3333::VECTOR_NAMES,
             ElementKind::Plate3443 => &plate_3443::VECTOR_NAMES,
+            ElementKind::Cable2d => &cable2d::VECTOR_NAMES,
         }
     }
 
@@ -128,6 +134,8 @@ impl ElementKind {
             ElementKind::Beam2dOmarShabana => &[Gcm, Ecm, Ssm, EcmLocal, SsmLocal, Eas1, Eas2],
             ElementKind::Beam2dHigherOrder => &[Gcm],
             ElementKind::Beam3dYakoubShabana | ElementKind::Plate3443 => &[Gcm, Ecm, Ssm],
+            // The cable has one (elastic-line) energy; it is selected as GCM.
+            ElementKind::Cable2d => &[Gcm],
         }
     }
 }
@@ -208,6 +216,7 @@ enum Kernel {
     Planar8(Law<2, 8, 3>),
     Spatial8(Box<Law<3, 8, 6>>),
     Plate16(Box<Law<3, 16, 6>>),
+    Cable(cable2d::CableLaw),
 }
 
 /// Element dimensions entering the shape functions.
@@ -335,6 +344,7 @@ impl Element {
             Kernel::Planar8(law) => law.add_elastic(e, u, q, k),
             Kernel::Spatial8(law) => law.add_elastic(e, u, q, k),
             Kernel::Plate16(law) => law.add_elastic(e, u, q, k),
+            Kernel::Cable(law) => law.add_elastic(e, u, q, k),
         }
     }
 
@@ -351,6 +361,7 @@ impl Element {
             Kernel::Planar8(law) => law.strain_energy(u),
             Kernel::Spatial8(law) => law.strain_energy(u),
             Kernel::Plate16(law) => law.strain_energy(u),
+            Kernel::Cable(law) => Some(law.strain_energy(e)),
         }
     }
 
@@ -361,6 +372,7 @@ impl Element {
             Kernel::Planar8(law) => law.volume_ratios(e),
             Kernel::Spatial8(law) => law.volume_ratios(e),
             Kernel::Plate16(law) => law.volume_ratios(e),
+            Kernel::Cable(law) => law.points.iter().map(|_| 1.0).collect(),
         }
     }
 
@@ -406,6 +418,7 @@ fn shape_values(kind: ElementKind, dims: Dimensions, x: [f64; 3]) -> Vec<f64> {
         ElementKind::Beam2dHigherOrder => beam2d_ho::shape(l, x[0], x[1]).0.to_vec(),
         ElementKind::Beam3dYakoubShabana => beam3d_3333::shape(l, x[0], x[1], x[2]).0.to_vec(),
         ElementKind::Plate3443 => plate_3443::shape(l, dims.w, x[0], x[1], x[2]).0.to_vec(),
+        ElementKind::Cable2d => cable2d::shape(l, x[0]).0.to_vec(),
     }
 }
 

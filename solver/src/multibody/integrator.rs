@@ -185,6 +185,15 @@ pub fn solve_system(
     system: &MultibodySystem,
     settings: &DynamicSettings,
 ) -> Result<DynamicSolution, DynamicError> {
+    solve_system_with_progress(system, settings, None)
+}
+
+/// As [`solve_system`], calling `progress` with the completed fraction after every step.
+pub fn solve_system_with_progress(
+    system: &MultibodySystem,
+    settings: &DynamicSettings,
+    mut progress: Option<&mut dyn FnMut(f64)>,
+) -> Result<DynamicSolution, DynamicError> {
     let name = system.structural.name.clone();
     let pat = SystemPattern::new(system);
     if pat.n_q == 0 {
@@ -230,7 +239,14 @@ pub fn solve_system(
     };
     let mut old = old_of(&f0, &rows0, &lambda);
 
-    let sample = |t: f64, q: &[f64], v_full: &[f64], v: &[f64], work: f64, phi: f64, phid: f64| {
+    let sample = |t: f64,
+                  q: &[f64],
+                  v_full: &[f64],
+                  v: &[f64],
+                  work: f64,
+                  phi: f64,
+                  phid: f64,
+                  counts: (usize, usize)| {
         let s = &system.structural;
         let ns = system.structural_count();
         let mv = pat.asm.multiply(&smass, &v[..pat.asm.free_count()]);
@@ -247,6 +263,13 @@ pub fn solve_system(
                 .iter()
                 .map(|p| s.probe_position(p, &q[..ns]))
                 .collect(),
+            probe_velocities: s
+                .probes
+                .iter()
+                .map(|p| s.probe_position(p, &v_full[..ns]))
+                .collect(),
+            iterations: counts.0,
+            jacobians: counts.1,
             bodies: (0..system.bodies.len())
                 .map(|b| q[system.body_first(b)..system.body_first(b) + 7].to_vec())
                 .collect(),
@@ -285,7 +308,7 @@ pub fn solve_system(
         (phi, phid)
     };
     let (phi0, phid0) = violations(&q, &v_full);
-    let mut samples = vec![sample(0.0, &q, &v_full, &v, 0.0, phi0, phid0)];
+    let mut samples = vec![sample(0.0, &q, &v_full, &v, 0.0, phi0, phid0, (0, 0))];
     let (mut max_phi, mut max_phid) = (phi0, phid0);
     let mut next_output = settings.output_interval.unwrap_or(0.0);
     let mut t = 0.0;
@@ -351,6 +374,16 @@ pub fn solve_system(
                 converged = true;
                 break;
             }
+            // Round-off floor (stiff axial modes): the residual stagnates within 10× the
+            // tolerance after a fresh Jacobian; accept.
+            if it > 1
+                && rel <= 10.0 * fixed_tol
+                && rel > 0.5 * history[history.len() - 2]
+                && phi <= settings.constraint_tolerance
+            {
+                converged = true;
+                break;
+            }
             if need_k {
                 let c = (1.0 + alpha) * beta * ht * ht;
                 let rigid = rigid_tangent(
@@ -409,7 +442,7 @@ pub fn solve_system(
             fresh = false;
             last_inc = inc;
         }
-        if !converged || steps + halvings > 1000 * ((settings.t_end / h0).ceil() as usize + 1) {
+        if !converged || steps + halvings > 50 * ((settings.t_end / h0).ceil() as usize + 1) {
             factor = None;
             if converged {
                 return Err(DynamicError::NoConvergence {
@@ -483,7 +516,19 @@ pub fn solve_system(
                     next_output += dt;
                 }
             }
-            samples.push(sample(t, &q, &v_full, &v, work, phi, phid));
+            samples.push(sample(
+                t,
+                &q,
+                &v_full,
+                &v,
+                work,
+                phi,
+                phid,
+                (iterations, jacobians),
+            ));
+        }
+        if let Some(report) = progress.as_deref_mut() {
+            report(t / settings.t_end);
         }
     }
     let _ = (n_c, lambda);
