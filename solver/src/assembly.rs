@@ -6,6 +6,9 @@ use crate::model::StructuralModel;
 use faer::sparse::{Argsort, Pair, SparseColMat, SymbolicSparseColMat};
 use rayon::prelude::*;
 
+/// Element count from which element loops run on the rayon pool.
+const PARALLEL_ELEMENTS: usize = 64;
+
 /// Free-coordinate numbering and the fixed sparsity pattern of the tangent.
 #[derive(Debug)]
 pub struct Assembler {
@@ -86,19 +89,21 @@ impl Assembler {
         values: Option<&mut Vec<f64>>,
     ) -> Vec<f64> {
         let want_k = values.is_some();
-        let locals: Vec<(Vec<f64>, Vec<f64>)> = model
-            .elements
-            .par_iter()
-            .map(|rec| {
-                let n = rec.coordinates.len();
-                let e: Vec<f64> = rec.coordinates.iter().map(|&i| p[i]).collect();
-                let mut q = vec![0.0; n];
-                let mut k = if want_k { vec![0.0; n * n] } else { Vec::new() };
-                rec.element
-                    .add_elastic(&e, &mut q, want_k.then_some(k.as_mut_slice()));
-                (q, k)
-            })
-            .collect();
+        let local = |rec: &crate::model::ElementRecord| {
+            let n = rec.coordinates.len();
+            let e: Vec<f64> = rec.coordinates.iter().map(|&i| p[i]).collect();
+            let mut q = vec![0.0; n];
+            let mut k = if want_k { vec![0.0; n * n] } else { Vec::new() };
+            rec.element
+                .add_elastic(&e, &mut q, want_k.then_some(k.as_mut_slice()));
+            (q, k)
+        };
+        // Small meshes are cheaper on one thread than the pool's hand-off.
+        let locals: Vec<(Vec<f64>, Vec<f64>)> = if model.elements.len() >= PARALLEL_ELEMENTS {
+            model.elements.par_iter().map(local).collect()
+        } else {
+            model.elements.iter().map(local).collect()
+        };
         let mut force = vec![0.0; self.free.len()];
         for (rec, (q, _)) in model.elements.iter().zip(&locals) {
             for (qi, &gi) in q.iter().zip(&rec.coordinates) {

@@ -1,0 +1,43 @@
+"""The cable-cantilever problem of samples/cases/cable_cantilever.toml in Exudyn, for a
+whole-process timing comparison with `icada run` (not part of CI).
+
+30 ANCFCable2D elements, L = 1 m, 0.01 x 0.01 m steel (E = 2e11 Pa, rho = 7800 kg/m^3),
+clamped (x, y and slope y of the first node), gravity -9.81 m/s^2 along y, from rest,
+1 s at h = 1e-3 s with generalized-alpha (rho_inf = 0.905, the spectral radius of
+HHT alpha = -0.05). Prints the tip position at t = 1 s.
+
+    python3 solver/benches/exudyn_cable_cantilever.py
+"""
+import exudyn as exu
+from exudyn.itemInterface import (NodePointGround, NodePoint2DSlope1, ObjectANCFCable2D,
+                                  MarkerNodeCoordinate, ObjectConnectorCoordinate,
+                                  MarkerBodyMass, LoadMassProportional)
+
+n, L, E, rho, h, w = 30, 1.0, 2.0e11, 7800.0, 0.01, 0.01
+A, I = h * w, w * h**3 / 12.0
+l = L / n
+SC = exu.SystemContainer()
+mbs = SC.AddSystem()
+ground = mbs.AddNode(NodePointGround(referenceCoordinates=[0, 0, 0]))
+m_ground = mbs.AddMarker(MarkerNodeCoordinate(nodeNumber=ground, coordinate=0))
+nodes = [mbs.AddNode(NodePoint2DSlope1(referenceCoordinates=[i * l, 0, 1, 0])) for i in range(n + 1)]
+cables = [mbs.AddObject(ObjectANCFCable2D(physicsLength=l, physicsMassPerLength=rho * A,
+                                          physicsBendingStiffness=E * I, physicsAxialStiffness=E * A,
+                                          nodeNumbers=[nodes[i], nodes[i + 1]])) for i in range(n)]
+for c in (0, 1, 3):
+    m = mbs.AddMarker(MarkerNodeCoordinate(nodeNumber=nodes[0], coordinate=c))
+    mbs.AddObject(ObjectConnectorCoordinate(markerNumbers=[m_ground, m]))
+for body in cables:
+    mm = mbs.AddMarker(MarkerBodyMass(bodyNumber=body))
+    mbs.AddLoad(LoadMassProportional(markerNumber=mm, loadVector=[0, -9.81, 0]))
+mbs.Assemble()
+s = exu.SimulationSettings()
+s.timeIntegration.endTime = 1.0
+s.timeIntegration.numberOfSteps = 1000
+s.timeIntegration.generalizedAlpha.spectralRadius = 0.905
+s.timeIntegration.newton.relativeTolerance = 1e-6
+s.timeIntegration.verboseMode = 0
+s.solutionSettings.writeSolutionToFile = False
+s.displayComputationTime = False
+exu.SolveDynamic(mbs, s)
+print(list(mbs.GetNodeOutput(nodes[-1], exu.OutputVariableType.Position)))
