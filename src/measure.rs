@@ -63,6 +63,24 @@ pub fn measure(
                 element: "rigid".into(),
             })
         }
+        Measure::BodyAngle { t, body, axis } => {
+            let (_, _, sol, _) = crate::run_dynamic::run_file(path, overrides, Some(t), None)?;
+            let q = &sol.samples.last().expect("samples").bodies[body];
+            Ok(Measured {
+                value: 2.0 * q[3 + axis].atan2(q[3]),
+                iterations: Some(sol.newton_iterations),
+                element: "rigid".into(),
+            })
+        }
+        Measure::BodyPosition { t, body, component } => {
+            let (_, _, sol, _) = crate::run_dynamic::run_file(path, overrides, Some(t), None)?;
+            let q = &sol.samples.last().expect("samples").bodies[body];
+            Ok(Measured {
+                value: q[component],
+                iterations: Some(sol.newton_iterations),
+                element: "rigid".into(),
+            })
+        }
         Measure::EnergyDrift { t_end, step } => {
             let (_, _, sol, _) =
                 crate::run_dynamic::run_file(path, overrides, Some(t_end), Some(step))?;

@@ -398,3 +398,18 @@ fn cable_cantilever_matches_beam_theory() {
         assert!(*v <= 1e-9 && *v >= 2.05 * sag, "{v} vs static sag {sag}");
     }
 }
+
+/// Linear and torsional spring–dampers reproduce the harmonic oscillators within 1e-5
+/// (absolute, m and rad) at h = 1e-3 s with the trapezoidal rule.
+#[test]
+fn spring_dampers_match_harmonic_oscillators() {
+    for (run, v) in run_values("spring-dampers", |_| true) {
+        let r = run.reference.unwrap();
+        assert!(
+            (v - r).abs() <= 1e-5,
+            "{:?} t={:?}: {v} vs {r}",
+            run.quantity,
+            run.time
+        );
+    }
+}

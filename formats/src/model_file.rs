@@ -68,6 +68,10 @@ pub struct ModelFile {
     pub bodies: Vec<BodyInput>,
     #[serde(default, rename = "joint")]
     pub joints: Vec<JointInput>,
+    #[serde(default, rename = "spring")]
+    pub springs: Vec<SpringInput>,
+    #[serde(default, rename = "body_load")]
+    pub body_loads: Vec<BodyLoadInput>,
     #[serde(default, rename = "static")]
     pub statics: StaticInput,
     #[serde(default)]
@@ -406,6 +410,50 @@ pub struct JointInput {
     /// Node-to-body: also fix the node's gradients in the body frame.
     #[serde(default)]
     pub gradients: bool,
+}
+
+/// A spring–damper: `linear` between two points, or `torsional` about a joint axis.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SpringInput {
+    pub name: String,
+    /// linear | torsional
+    pub kind: String,
+    pub parent: JointEnd,
+    pub child: JointEnd,
+    /// Linear: attachment points (world, initial; default the body centre or node).
+    #[serde(default)]
+    pub parent_point: Option<[f64; 3]>,
+    #[serde(default)]
+    pub child_point: Option<[f64; 3]>,
+    /// Torsional: frame location and axis (world, initial).
+    #[serde(default)]
+    pub position: Option<[f64; 3]>,
+    #[serde(default)]
+    pub axis: Option<[f64; 3]>,
+    /// N/m or N m/rad.
+    pub stiffness: f64,
+    /// N s/m or N m s/rad.
+    #[serde(default)]
+    pub damping: f64,
+    /// Linear: free length (m), default the initial length. Torsional: free angle (rad).
+    #[serde(default)]
+    pub free_length: Option<f64>,
+    #[serde(default)]
+    pub free_angle: f64,
+}
+
+/// A force (world, at the centre of mass) and torque (world) on a body, with a time history.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct BodyLoadInput {
+    pub body: String,
+    #[serde(default)]
+    pub force: [f64; 3],
+    #[serde(default)]
+    pub torque: [f64; 3],
+    #[serde(default)]
+    pub time: Option<TimeFunctionInput>,
 }
 
 /// Implicit dynamics settings (`icada run`).

@@ -8,9 +8,10 @@ use crate::structural::{build_structural, mesh_nodes, BuiltModel, Overrides};
 use icada_formats::model_file::{JointEnd, LoadedModel};
 use icada_formats::{InputError, KeyPath};
 use icada_solver::dynamics::DynamicSettings;
+use icada_solver::multibody::forces::{ForceElement, ForceKind};
 use icada_solver::multibody::joints::{Endpoint, Joint, JointKind};
 use icada_solver::multibody::rigid::RigidBody;
-use icada_solver::multibody::system::{MultibodySystem, SystemPattern};
+use icada_solver::multibody::system::{BodyLoad, MultibodySystem, SystemPattern};
 use nalgebra::{DMatrix, Matrix3, Rotation3, SymmetricEigen, Unit, Vector3};
 
 /// A system with the settings of its file.
@@ -239,6 +240,157 @@ pub fn build_system(
             i: ie,
             j: je,
             node_gradients,
+        });
+    }
+    for (i, sp) in m.springs.iter().enumerate() {
+        let at = |k: &str| root("spring").index(i).key(k);
+        if !(sp.stiffness >= 0.0 && sp.stiffness.is_finite() && sp.damping >= 0.0 && sp.damping.is_finite())
+        {
+            return Err(err(
+                root("spring").index(i),
+                "stiffness and damping must be non-negative".to_string(),
+            ));
+        }
+        let end = |key: &str,
+                   e: &JointEnd,
+                   point: Option<[f64; 3]>,
+                   frame: &Matrix3<f64>|
+         -> Result<(Endpoint, Vector3<f64>), InputError> {
+            match e {
+                JointEnd::Named(n) if n == "ground" => {
+                    let p = point
+                        .map(Vector3::from)
+                        .ok_or_else(|| err(at(key), "a ground end needs its point".to_string()))?;
+                    Ok((
+                        Endpoint::Ground {
+                            point: p,
+                            axes: *frame,
+                        },
+                        p,
+                    ))
+                }
+                JointEnd::Named(n) => {
+                    let b = *names.get(n).ok_or_else(|| {
+                        err(at(key), format!("no body named `{n}` (or use \"ground\")"))
+                    })?;
+                    let body = &system.bodies[b];
+                    let p = point.map(Vector3::from).unwrap_or(body.position);
+                    let a = body.orientation.transpose();
+                    Ok((
+                        Endpoint::Body {
+                            body: b,
+                            first: system.body_first(b),
+                            point: a * (p - body.position),
+                            axes: a * frame,
+                        },
+                        p,
+                    ))
+                }
+                JointEnd::Node { mesh, node } => {
+                    let nodes =
+                        mesh_nodes(&structural, mesh, node).map_err(|msg| err(at(key), msg))?;
+                    if nodes.len() != 1 {
+                        return Err(err(
+                            at(key),
+                            "a spring needs a single ANCF node".to_string(),
+                        ));
+                    }
+                    let first = system.structural.nodes[nodes[0]].first_coordinate;
+                    let p =
+                        Vector3::from_column_slice(&system.structural.reference[first..first + 3]);
+                    Ok((
+                        Endpoint::Node {
+                            node: nodes[0],
+                            first,
+                        },
+                        p,
+                    ))
+                }
+            }
+        };
+        let (kind, i_end, j_end) = match sp.kind.as_str() {
+            "linear" => {
+                let id = Matrix3::identity();
+                let (ie, pi) = end("parent", &sp.parent, sp.parent_point, &id)?;
+                let (je, pj) = end("child", &sp.child, sp.child_point, &id)?;
+                let free_length = sp.free_length.unwrap_or((pj - pi).norm());
+                (
+                    ForceKind::Linear {
+                        stiffness: sp.stiffness,
+                        damping: sp.damping,
+                        free_length,
+                    },
+                    ie,
+                    je,
+                )
+            }
+            "torsional" => {
+                let axis = sp.axis.map(Vector3::from).ok_or_else(|| {
+                    err(at("axis"), "a torsional spring needs an axis".to_string())
+                })?;
+                let frame = frame_with_z(&axis);
+                let position = sp.position.ok_or_else(|| {
+                    err(
+                        at("position"),
+                        "a torsional spring needs its position".to_string(),
+                    )
+                })?;
+                if matches!(sp.parent, JointEnd::Node { .. })
+                    || matches!(sp.child, JointEnd::Node { .. })
+                {
+                    return Err(err(
+                        at("kind"),
+                        "torsional springs connect bodies or the ground".to_string(),
+                    ));
+                }
+                let (ie, _) = end("parent", &sp.parent, Some(position), &frame)?;
+                let (je, _) = end("child", &sp.child, Some(position), &frame)?;
+                (
+                    ForceKind::Torsional {
+                        stiffness: sp.stiffness,
+                        damping: sp.damping,
+                        angle0: sp.free_angle,
+                    },
+                    ie,
+                    je,
+                )
+            }
+            other => {
+                return Err(err(
+                    at("kind"),
+                    format!("unknown spring kind `{other}` (linear, torsional)"),
+                ))
+            }
+        };
+        system.force_elements.push(ForceElement {
+            name: sp.name.clone(),
+            kind,
+            i: i_end,
+            j: j_end,
+        });
+    }
+    for (i, l) in m.body_loads.iter().enumerate() {
+        let at = |k: &str| root("body_load").index(i).key(k);
+        let b = *names
+            .get(&l.body)
+            .ok_or_else(|| err(at("body"), format!("no body named `{}`", l.body)))?;
+        if l.force.iter().chain(&l.torque).any(|x| !x.is_finite()) {
+            return Err(err(
+                root("body_load").index(i),
+                "force and torque must be finite".to_string(),
+            ));
+        }
+        let function = match &l.time {
+            None => icada_solver::time_function::TimeFunction::Constant,
+            Some(t) => {
+                crate::structural::time_function_of(t).map_err(|msg| err(at("time"), msg))?
+            }
+        };
+        system.body_loads.push(BodyLoad {
+            body: b,
+            force: Vector3::from(l.force),
+            torque: Vector3::from(l.torque),
+            function,
         });
     }
     check_joint_set(&system).map_err(|msg| err(root("joint"), msg))?;

@@ -996,6 +996,11 @@ fn probe_location(
     }
 }
 
+/// Checks and converts a load time history (shared with the multibody builder).
+pub fn time_function_of(t: &TimeFunctionInput) -> Result<TimeFunction, String> {
+    time_function(t)
+}
+
 /// Checks and converts a load time history.
 fn time_function(t: &TimeFunctionInput) -> Result<TimeFunction, String> {
     let finite = |v: f64, what: &str| {

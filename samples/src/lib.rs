@@ -53,6 +53,14 @@ pub enum Measure {
     FinalPosition { component: usize, step: Option<f64> },
     /// Dynamics to time `t`; rotation angle 2 atan2(θ_k, θ₀) of body 0 about axis k (rad).
     BodyRotation { t: f64, axis: usize },
+    /// Dynamics to time `t`; rotation angle of body `body` about axis k (rad).
+    BodyAngle { t: f64, body: usize, axis: usize },
+    /// Dynamics to time `t`; a centre-of-mass component of body `body` (m).
+    BodyPosition {
+        t: f64,
+        body: usize,
+        component: usize,
+    },
     /// Dynamics to `t_end` at `step`; relative drift of T + U + V − W.
     EnergyDrift { t_end: f64, step: f64 },
     /// Dynamics; max |H(t) − H(0)| / |H(0)| of body 0's angular momentum.
@@ -786,6 +794,42 @@ pub fn cases() -> Vec<Case> {
                 }
                 runs
             },
+        },
+        Case {
+            name: "spring-dampers",
+            sample: "spring_mass.toml",
+            quantity: "block position on a linear spring; wheel angle on a torsional spring",
+            unit: "m; rad",
+            probe: "",
+            runs: [0.25, 0.5, 0.75, 1.0]
+                .into_iter()
+                .flat_map(|t: f64| {
+                    [
+                        Run {
+                            time: Some(t),
+                            tolerance: Some(1e-5),
+                            ..rigid_run(
+                                "spring_mass.toml",
+                                Measure::BodyPosition { t, body: 0, component: 0 },
+                                Some(1.0 + 0.1 * (10.0 * t).cos()),
+                                "harmonic oscillator x = 1 + 0.1 cos(√(k/m) t)",
+                                Some("block x"),
+                            )
+                        },
+                        Run {
+                            time: Some(t),
+                            tolerance: Some(1e-5),
+                            ..rigid_run(
+                                "spring_mass.toml",
+                                Measure::BodyAngle { t, body: 1, axis: 3 },
+                                Some(0.2 * (5.0 * t).cos()),
+                                "torsional oscillator φ = 0.2 cos(√(k/I) t)",
+                                Some("wheel angle"),
+                            )
+                        },
+                    ]
+                })
+                .collect(),
         },
         Case {
             name: "slender-cantilever",

@@ -87,6 +87,13 @@ fn applied_minus_internal(
     for (b, f) in system.body_forces(q, v, t).iter().enumerate() {
         out[nf + 7 * b..nf + 7 * b + 7].copy_from_slice(f);
     }
+    if !system.force_elements.is_empty() {
+        for (c, f) in system.element_forces(q, v).iter().enumerate() {
+            if let Some(u) = pat.unknown_of[c] {
+                out[u] += f;
+            }
+        }
+    }
     out
 }
 
@@ -119,7 +126,16 @@ fn rigid_tangent(
     // Body residual part ρ_b(q, v) = M_b(q) a_b − (1+α) F_b(q, v).
     let body_residual = |qq: &[f64], vv: &[f64]| -> Vec<f64> {
         let ma = pat.mass_times(system, qq, &[], a);
-        let f = system.body_forces(qq, vv, t);
+        let mut f = system.body_forces(qq, vv, t);
+        if !system.force_elements.is_empty() {
+            let fe = system.element_forces(qq, vv);
+            for (b, fb) in f.iter_mut().enumerate() {
+                let first = system.body_first(b);
+                for (i, x) in fb.iter_mut().enumerate() {
+                    *x += fe[first + i];
+                }
+            }
+        }
         (0..nb)
             .flat_map(|b| (0..7).map(move |i| (b, i)))
             .map(|(b, i)| ma[nf + 7 * b + i] - (1.0 + alpha) * f[b][i])

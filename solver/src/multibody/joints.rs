@@ -105,11 +105,11 @@ pub struct Row {
 
 /// A vector quantity of an endpoint with its derivatives: value, time derivative,
 /// velocity-only second derivative, and ∂/∂q as (coordinate, column) pairs.
-struct Kin {
-    value: Vector3<f64>,
-    rate: Vector3<f64>,
+pub(crate) struct Kin {
+    pub(crate) value: Vector3<f64>,
+    pub(crate) rate: Vector3<f64>,
     accel: Vector3<f64>,
-    jac: Vec<(usize, Vector3<f64>)>,
+    pub(crate) jac: Vec<(usize, Vector3<f64>)>,
 }
 
 fn theta(q: &[f64], first: usize) -> (Vector4<f64>, Vector3<f64>) {
@@ -146,7 +146,7 @@ fn body_vector(q: &[f64], v: &[f64], first: usize, bar: &Vector3<f64>, point: bo
 }
 
 /// Position (`vector` = 0) or gradient `vector` of an endpoint; axes use `axis`.
-fn endpoint_point(e: &Endpoint, q: &[f64], v: &[f64]) -> Kin {
+pub(crate) fn endpoint_point(e: &Endpoint, q: &[f64], v: &[f64]) -> Kin {
     match e {
         Endpoint::Ground { point, .. } => Kin {
             value: *point,
@@ -168,7 +168,7 @@ fn node_vector(q: &[f64], v: &[f64], first: usize) -> Kin {
     }
 }
 
-fn endpoint_axis(e: &Endpoint, q: &[f64], v: &[f64], k: usize) -> Kin {
+pub(crate) fn endpoint_axis(e: &Endpoint, q: &[f64], v: &[f64], k: usize) -> Kin {
     match e {
         Endpoint::Ground { axes, .. } => Kin {
             value: axes.column(k).into(),

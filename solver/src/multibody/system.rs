@@ -30,6 +30,8 @@ pub struct MultibodySystem {
     pub bodies: Vec<RigidBody>,
     pub joints: Vec<Joint>,
     pub body_loads: Vec<BodyLoad>,
+    /// Spring–dampers.
+    pub force_elements: Vec<super::forces::ForceElement>,
     /// Gravity on rigid bodies (m/s²); ANCF gravity is the structural model's.
     pub gravity: Vector3<f64>,
 }
@@ -42,6 +44,7 @@ impl MultibodySystem {
             bodies: vec![],
             joints: vec![],
             body_loads: vec![],
+            force_elements: vec![],
             gravity: Vector3::zeros(),
         }
     }
@@ -128,6 +131,15 @@ impl MultibodySystem {
         out
     }
 
+    /// Generalized forces of the spring–dampers (system coordinates).
+    pub fn element_forces(&self, q: &[f64], v: &[f64]) -> Vec<f64> {
+        let mut out = vec![0.0; q.len()];
+        for f in &self.force_elements {
+            f.add_forces(q, v, &mut out);
+        }
+        out
+    }
+
     /// Kinetic energy of the bodies (J).
     pub fn body_kinetic_energy(&self, q: &[f64], v: &[f64]) -> f64 {
         (0..self.bodies.len())
@@ -138,14 +150,20 @@ impl MultibodySystem {
             .sum()
     }
 
-    /// Gravitational potential energy of the bodies, −Σ m g·r (J).
+    /// Potential energy of gravity on the bodies (−Σ m g·r) and of the springs (J).
     pub fn body_potential_energy(&self, q: &[f64]) -> f64 {
-        (0..self.bodies.len())
-            .map(|b| {
-                let f = self.body_first(b);
-                -self.bodies[b].mass * self.gravity.dot(&Vector3::from_column_slice(&q[f..f + 3]))
-            })
-            .sum()
+        let zeros = vec![0.0; q.len()];
+        self.force_elements
+            .iter()
+            .map(|f| f.potential(q, &zeros))
+            .sum::<f64>()
+            + (0..self.bodies.len())
+                .map(|b| {
+                    let f = self.body_first(b);
+                    -self.bodies[b].mass
+                        * self.gravity.dot(&Vector3::from_column_slice(&q[f..f + 3]))
+                })
+                .sum::<f64>()
     }
 
     /// Endpoint names for reports.
