@@ -161,7 +161,7 @@ fn run(cli: Cli) -> anyhow::Result<()> {
                         };
                         println!(
                             "  {:<6} {:<22} {:<7} {:>7}  {:<8} {:>14}  ref {:>14}  [{}]{}",
-                            r.formulation,
+                            r.formulation.as_deref().unwrap_or("-"),
                             r.element,
                             r.plane.as_deref().unwrap_or("-"),
                             r.mesh

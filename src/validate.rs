@@ -9,8 +9,10 @@ use serde::Serialize;
 
 #[derive(Debug, Clone, Serialize)]
 pub struct ResultReport {
-    /// Table 14 name: the formulation, or HOEL for the higher-order element.
-    pub formulation: String,
+    /// Table 14 name: the formulation, or HOEL for the higher-order element (absent for
+    /// rigid-body cases).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub formulation: Option<String>,
     pub element: String,
     #[serde(skip_serializing_if = "Option::is_none")]
     pub plane: Option<String>,
@@ -94,7 +96,7 @@ pub fn run_one(case: &Case, run: &Run) -> ResultReport {
         _ => None,
     };
     ResultReport {
-        formulation: label,
+        formulation: (element != "rigid").then_some(label),
         element,
         plane: run.plane.map(str::to_string),
         elements: run.elements,

@@ -20,7 +20,7 @@ fn assert_table(case_name: &str, source: &str) {
         let r = run_one(&c, run);
         let value = r.value.unwrap_or_else(|| {
             panic!(
-                "{} {} {:?} failed: {:?}",
+                "{:?} {} {:?} failed: {:?}",
                 r.formulation, r.element, r.elements, r.error
             )
         });
@@ -29,7 +29,7 @@ fn assert_table(case_name: &str, source: &str) {
         let rel = ((value - reference) / reference).abs();
         assert!(
             rel <= tol,
-            "{source}: {} {} plane {:?}, {:?} elements: {value:.10} vs {reference} (rel {rel:.2e} > {tol:.0e})",
+            "{source}: {:?} {} plane {:?}, {:?} elements: {value:.10} vs {reference} (rel {rel:.2e} > {tol:.0e})",
             r.formulation,
             r.element,
             r.plane,
@@ -62,7 +62,7 @@ fn held_out_cases_run_for_every_formulation_and_mesh() {
                 (Some(v), None) => assert!(v.is_finite()),
                 (None, Some(e)) if eas2_breakdown => assert!(e.contains("no convergence"), "{e}"),
                 other => panic!(
-                    "{name} {} {:?} elements: {other:?}",
+                    "{name} {:?} {:?} elements: {other:?}",
                     r.formulation, r.elements
                 ),
             }

@@ -244,7 +244,10 @@ pub fn build_system(
     }
     for (i, sp) in m.springs.iter().enumerate() {
         let at = |k: &str| root("spring").index(i).key(k);
-        if !(sp.stiffness >= 0.0 && sp.stiffness.is_finite() && sp.damping >= 0.0 && sp.damping.is_finite())
+        if !(sp.stiffness >= 0.0
+            && sp.stiffness.is_finite()
+            && sp.damping >= 0.0
+            && sp.damping.is_finite())
         {
             return Err(err(
                 root("spring").index(i),
