@@ -505,6 +505,15 @@ fn multibody_input_errors_are_reported() {
         e.contains("dynamics.t_end") && e.contains("after the start"),
         "{e}"
     );
+    let e = bad_run(
+        "mb-rho",
+        &PENDULUM.replace("step = 1e-3", "step = 1e-3\nrho_inf = 0.2"),
+        &[],
+    );
+    assert!(
+        e.contains("dynamics.rho_inf") && e.contains("[0.5, 1]"),
+        "{e}"
+    );
     let e = bad_run("mb-dt-cli", PENDULUM, &["--dt", "-0.001"]);
     assert!(e.contains("--dt"), "{e}");
 }

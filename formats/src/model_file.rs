@@ -467,6 +467,9 @@ pub struct DynamicsInput {
     /// HHT α ∈ [−1/3, 0]; 0 is the trapezoidal rule.
     #[serde(default)]
     pub alpha: f64,
+    /// Alternatively the spectral radius at infinity ρ∞ ∈ [0.5, 1] (α = (ρ∞ − 1)/(ρ∞ + 1)).
+    #[serde(default)]
+    pub rho_inf: Option<f64>,
     /// Interval between recorded samples (s); default every step.
     #[serde(default)]
     pub output_interval: Option<f64>,

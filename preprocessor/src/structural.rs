@@ -1070,7 +1070,17 @@ fn dynamic_settings(d: &DynamicsInput) -> Result<DynamicSettings, (&'static str,
             format!("end time must be after the start (0 s), got {}", d.t_end),
         ));
     }
-    if !(-1.0 / 3.0 - 1e-12..=0.0).contains(&d.alpha) {
+    let alpha = match d.rho_inf {
+        Some(r) if !(0.5..=1.0).contains(&r) => {
+            return Err(("rho_inf", format!("must lie in [0.5, 1], got {r}")))
+        }
+        Some(_) if d.alpha != 0.0 => {
+            return Err(("rho_inf", "give either alpha or rho_inf".to_string()))
+        }
+        Some(r) => (r - 1.0) / (r + 1.0),
+        None => d.alpha,
+    };
+    if !(-1.0 / 3.0 - 1e-12..=0.0).contains(&alpha) {
         return Err((
             "alpha",
             format!("HHT α must lie in [-1/3, 0], got {}", d.alpha),
@@ -1090,7 +1100,7 @@ fn dynamic_settings(d: &DynamicsInput) -> Result<DynamicSettings, (&'static str,
     Ok(DynamicSettings {
         t_end: d.t_end,
         step: d.step,
-        alpha: d.alpha,
+        alpha,
         output_interval: d.output_interval,
         tolerance: d.tolerance,
         ..DynamicSettings::default()
