@@ -150,29 +150,9 @@ impl Assembler {
         y
     }
 
-    /// Symmetric diagonal equilibration d_i = 1/√|K_ii| of the tangent (1 where K_ii = 0),
-    /// applied in place to the values: K̃ = D K D.
+    /// Symmetric diagonal equilibration of the tangent values, see [`equilibrate`].
     pub fn equilibrate(&self, values: &mut [f64]) -> Vec<f64> {
-        let mut diag = vec![0.0; self.free.len()];
-        for (&(r, c), v) in self.slots.iter().zip(values.iter()) {
-            if r == c {
-                diag[r] += v;
-            }
-        }
-        let d: Vec<f64> = diag
-            .iter()
-            .map(|&k| {
-                if k.abs() > 0.0 && k.is_finite() {
-                    1.0 / k.abs().sqrt()
-                } else {
-                    1.0
-                }
-            })
-            .collect();
-        for (&(r, c), v) in self.slots.iter().zip(values.iter_mut()) {
-            *v *= d[r] * d[c];
-        }
-        d
+        equilibrate(&self.slots, self.free.len(), values)
     }
 
     /// Sparse matrix from values in pattern order (duplicates summed).
@@ -180,4 +160,29 @@ impl Assembler {
         SparseColMat::new_from_argsort(self.symbolic.clone(), &self.argsort, values)
             .expect("values match the pattern")
     }
+}
+
+/// Symmetric diagonal equilibration d_i = 1/√|A_ii| (1 where A_ii = 0) of a matrix given by
+/// values on `(row, column)` slots (duplicates summed), in place: Ã = D A D. Returns d.
+pub fn equilibrate(slots: &[(usize, usize)], n: usize, values: &mut [f64]) -> Vec<f64> {
+    let mut diag = vec![0.0; n];
+    for (&(r, c), v) in slots.iter().zip(values.iter()) {
+        if r == c {
+            diag[r] += v;
+        }
+    }
+    let d: Vec<f64> = diag
+        .iter()
+        .map(|&k| {
+            if k.abs() > 0.0 && k.is_finite() {
+                1.0 / k.abs().sqrt()
+            } else {
+                1.0
+            }
+        })
+        .collect();
+    for (&(r, c), v) in slots.iter().zip(values.iter_mut()) {
+        *v *= d[r] * d[c];
+    }
+    d
 }

@@ -56,6 +56,16 @@ fn add_torque(e: &Endpoint, q: &[f64], torque: &Vector3<f64>, out: &mut [f64]) {
     }
 }
 
+/// Relative rotation φ = atan2((x_i × x_j)·z_i, x_i·x_j) about z_i and the axis z_i.
+fn torsion_angle(i: &Endpoint, j: &Endpoint, q: &[f64], v: &[f64]) -> (f64, Vector3<f64>) {
+    let (xi, zi) = (
+        endpoint_axis(i, q, v, 0).value,
+        endpoint_axis(i, q, v, 2).value,
+    );
+    let xj = endpoint_axis(j, q, v, 0).value;
+    (xi.cross(&xj).dot(&zi).atan2(xi.dot(&xj)), zi)
+}
+
 impl ForceElement {
     /// Adds the generalized forces (system coordinates) at q, v to `out`.
     pub fn add_forces(&self, q: &[f64], v: &[f64], out: &mut [f64]) {
@@ -85,12 +95,7 @@ impl ForceElement {
                 damping,
                 angle0,
             } => {
-                let (xi, zi) = (
-                    endpoint_axis(&self.i, q, v, 0).value,
-                    endpoint_axis(&self.i, q, v, 2).value,
-                );
-                let xj = endpoint_axis(&self.j, q, v, 0).value;
-                let phi = xi.cross(&xj).dot(&zi).atan2(xi.dot(&xj));
+                let (phi, zi) = torsion_angle(&self.i, &self.j, q, v);
                 let rate = (body_world_angular_velocity(&self.j, q, v)
                     - body_world_angular_velocity(&self.i, q, v))
                 .dot(&zi);
@@ -115,12 +120,7 @@ impl ForceElement {
             ForceKind::Torsional {
                 stiffness, angle0, ..
             } => {
-                let (xi, zi) = (
-                    endpoint_axis(&self.i, q, v, 0).value,
-                    endpoint_axis(&self.i, q, v, 2).value,
-                );
-                let xj = endpoint_axis(&self.j, q, v, 0).value;
-                let phi = xi.cross(&xj).dot(&zi).atan2(xi.dot(&xj));
+                let (phi, _) = torsion_angle(&self.i, &self.j, q, v);
                 0.5 * stiffness * (phi - angle0).powi(2)
             }
         }

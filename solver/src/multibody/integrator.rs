@@ -14,6 +14,7 @@
 //! mass-orthogonal projection of q̇ onto Φ_q q̇ = 0.
 
 use super::system::{MultibodySystem, RigidTangent, SystemPattern};
+use crate::assembly::equilibrate;
 use crate::dynamics::{DynamicError, DynamicSettings, DynamicSolution, Sample};
 use faer::linalg::solvers::SolveCore;
 use faer::sparse::linalg::solvers::{Lu, SymbolicLu};
@@ -31,30 +32,6 @@ struct Factor {
     lu: Lu<usize, f64>,
     scale: Vec<f64>,
     h: f64,
-}
-
-/// Symmetric diagonal equilibration of values on `pairs` (1 where the diagonal is zero).
-fn equilibrate(pairs: &[(usize, usize)], n: usize, values: &mut [f64]) -> Vec<f64> {
-    let mut diag = vec![0.0; n];
-    for (&(r, c), v) in pairs.iter().zip(values.iter()) {
-        if r == c {
-            diag[r] += v;
-        }
-    }
-    let d: Vec<f64> = diag
-        .iter()
-        .map(|&k| {
-            if k.abs() > 0.0 && k.is_finite() {
-                1.0 / k.abs().sqrt()
-            } else {
-                1.0
-            }
-        })
-        .collect();
-    for (&(r, c), v) in pairs.iter().zip(values.iter_mut()) {
-        *v *= d[r] * d[c];
-    }
-    d
 }
 
 /// Solves (D A D) y = D b, returns D y.
