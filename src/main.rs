@@ -75,10 +75,7 @@ fn run(cli: Cli) -> anyhow::Result<()> {
             let (built, solution) = run_static::solve_file(&model, &Overrides::default())?;
             let report = run_static::report(&built, &solution);
             if json {
-                println!(
-                    "{}",
-                    serde_json::to_string_pretty(&report).context("serializing report")?
-                );
+                print_json(&report)?;
             } else {
                 println!(
                     "{}: converged in {} load step(s), {} Newton iterations ({} coordinates, {} free, {} elements)",
@@ -113,10 +110,7 @@ fn run(cli: Cli) -> anyhow::Result<()> {
             }
             let report = run_dynamic::report(&built, &settings, &solution, wall);
             if json {
-                println!(
-                    "{}",
-                    serde_json::to_string_pretty(&report).context("serializing report")?
-                );
+                print_json(&report)?;
             } else {
                 println!(
                     "{}: {} steps to t = {} s, {} Newton iterations, {} Jacobians, {:.3} s",
@@ -139,10 +133,7 @@ fn run(cli: Cli) -> anyhow::Result<()> {
         Command::Validate { cases, json } => {
             let report = validate::validate(&cases)?;
             if json {
-                println!(
-                    "{}",
-                    serde_json::to_string_pretty(&report).context("serializing report")?
-                );
+                print_json(&report)?;
             } else {
                 for case in &report.cases {
                     println!(
@@ -179,6 +170,15 @@ fn run(cli: Cli) -> anyhow::Result<()> {
             }
         }
     }
+    Ok(())
+}
+
+/// Prints one JSON document on stdout.
+fn print_json(report: &impl serde::Serialize) -> anyhow::Result<()> {
+    println!(
+        "{}",
+        serde_json::to_string_pretty(report).context("serializing report")?
+    );
     Ok(())
 }
 

@@ -327,12 +327,7 @@ pub fn build_structural(
                     ("height", q.height),
                     ("width", q.width),
                 ] {
-                    if !(1..=20).contains(&n) {
-                        return Err(err(
-                            at("quadrature").key(key),
-                            format!("must be between 1 and 20 points, got {n}"),
-                        ));
-                    }
+                    check_points(&err, at("quadrature").key(key), n)?;
                 }
                 QuadratureOrder {
                     length: q.length as usize,
@@ -532,12 +527,7 @@ pub fn build_structural(
                     ("thickness", q.thickness),
                     ("reduced_thickness", q.reduced_thickness),
                 ] {
-                    if !(1..=20).contains(&v) {
-                        return Err(err(
-                            at("quadrature").key(key),
-                            format!("must be between 1 and 20 points, got {v}"),
-                        ));
-                    }
+                    check_points(&err, at("quadrature").key(key), v)?;
                 }
                 PlateQuadrature {
                     in_plane: [q.in_plane[0] as usize, q.in_plane[1] as usize],
@@ -1105,4 +1095,20 @@ fn dynamic_settings(d: &DynamicsInput) -> Result<DynamicSettings, (&'static str,
         tolerance: d.tolerance,
         ..DynamicSettings::default()
     })
+}
+
+/// A Gauss-point count in 1..=20, or an error at `path`.
+fn check_points(
+    err: &impl Fn(KeyPath, String) -> InputError,
+    path: KeyPath,
+    n: i64,
+) -> Result<(), InputError> {
+    if (1..=20).contains(&n) {
+        Ok(())
+    } else {
+        Err(err(
+            path,
+            format!("must be between 1 and 20 points, got {n}"),
+        ))
+    }
 }
