@@ -100,7 +100,7 @@ fn run(cli: Cli) -> anyhow::Result<()> {
             output,
         } => {
             let (built, settings, solution, wall) =
-                run_dynamic::run_file(&model, &Overrides::default(), t_end, dt)?;
+                run_dynamic::run_file(&model, &Overrides::default(), t_end, dt, false)?;
             if let Some(path) = csv {
                 std::fs::write(&path, run_dynamic::csv(&built, &solution))
                     .with_context(|| format!("writing {}", path.display()))?;

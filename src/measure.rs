@@ -5,7 +5,7 @@
 use crate::run_static::solve_file;
 use icada_formats::model_file::read_model;
 use icada_preprocessor::structural::{build_structural, Overrides};
-use icada_samples::Measure;
+use icada_samples::{EnergyStatistic, Measure};
 use std::path::Path;
 
 /// A measured value with the solver effort behind it.
@@ -39,7 +39,8 @@ pub fn measure(
             })
         }
         Measure::FinalPosition { component, step } => {
-            let (built, _, sol, _) = crate::run_dynamic::run_file(path, overrides, None, step)?;
+            let (built, _, sol, _) =
+                crate::run_dynamic::run_file(path, overrides, None, step, false)?;
             let index = built
                 .system
                 .structural
@@ -55,7 +56,8 @@ pub fn measure(
             })
         }
         Measure::BodyRotation { t, axis } => {
-            let (_, _, sol, _) = crate::run_dynamic::run_file(path, overrides, Some(t), None)?;
+            let (_, _, sol, _) =
+                crate::run_dynamic::run_file(path, overrides, Some(t), None, false)?;
             let q = &sol.samples.last().expect("samples").bodies[0];
             Ok(Measured {
                 value: 2.0 * q[3 + axis].atan2(q[3]),
@@ -64,7 +66,8 @@ pub fn measure(
             })
         }
         Measure::BodyAngle { t, body, axis } => {
-            let (_, _, sol, _) = crate::run_dynamic::run_file(path, overrides, Some(t), None)?;
+            let (_, _, sol, _) =
+                crate::run_dynamic::run_file(path, overrides, Some(t), None, false)?;
             let q = &sol.samples.last().expect("samples").bodies[body];
             Ok(Measured {
                 value: 2.0 * q[3 + axis].atan2(q[3]),
@@ -73,7 +76,8 @@ pub fn measure(
             })
         }
         Measure::BodyPosition { t, body, component } => {
-            let (_, _, sol, _) = crate::run_dynamic::run_file(path, overrides, Some(t), None)?;
+            let (_, _, sol, _) =
+                crate::run_dynamic::run_file(path, overrides, Some(t), None, false)?;
             let q = &sol.samples.last().expect("samples").bodies[body];
             Ok(Measured {
                 value: q[component],
@@ -81,20 +85,27 @@ pub fn measure(
                 element: "rigid".into(),
             })
         }
-        Measure::EnergyDrift { t_end, step } => {
+        Measure::Energy {
+            t_end,
+            step,
+            statistic,
+        } => {
             let (_, _, sol, _) =
-                crate::run_dynamic::run_file(path, overrides, Some(t_end), Some(step))?;
-            let drift = crate::run_dynamic::energy_drift(&sol).ok_or_else(|| {
+                crate::run_dynamic::run_file(path, overrides, Some(t_end), Some(step), true)?;
+            let stats = crate::run_dynamic::energy_statistics(&sol).ok_or_else(|| {
                 anyhow::anyhow!("{}: no strain energy for this formulation", path.display())
             })?;
             Ok(Measured {
-                value: drift,
+                value: match statistic {
+                    EnergyStatistic::Drift => stats.drift,
+                    EnergyStatistic::MaxDeviation => stats.max_deviation,
+                },
                 iterations: Some(sol.newton_iterations),
                 element: "rigid".into(),
             })
         }
         Measure::AngularMomentumDrift => {
-            let (_, _, sol, _) = crate::run_dynamic::run_file(path, overrides, None, None)?;
+            let (_, _, sol, _) = crate::run_dynamic::run_file(path, overrides, None, None, false)?;
             let h0 = nalgebra::Vector3::from(sol.samples[0].angular_momenta[0]);
             let worst = sol
                 .samples
@@ -108,7 +119,8 @@ pub fn measure(
             })
         }
         Measure::AngularVelocityError { t, reference } => {
-            let (_, _, sol, _) = crate::run_dynamic::run_file(path, overrides, Some(t), None)?;
+            let (_, _, sol, _) =
+                crate::run_dynamic::run_file(path, overrides, Some(t), None, false)?;
             let w =
                 nalgebra::Vector3::from(sol.samples.last().expect("samples").angular_velocities[0]);
             let r = nalgebra::Vector3::from(reference);
@@ -123,7 +135,8 @@ pub fn measure(
             component,
             displacement,
         } => {
-            let (built, _, sol, _) = crate::run_dynamic::run_file(path, overrides, Some(t), None)?;
+            let (built, _, sol, _) =
+                crate::run_dynamic::run_file(path, overrides, Some(t), None, false)?;
             let model = &built.system.structural;
             let index = model
                 .probes
@@ -142,7 +155,7 @@ pub fn measure(
             })
         }
         Measure::ConstraintViolation { velocity } => {
-            let (_, _, sol, _) = crate::run_dynamic::run_file(path, overrides, None, None)?;
+            let (_, _, sol, _) = crate::run_dynamic::run_file(path, overrides, None, None, false)?;
             let v = if velocity {
                 sol.max_velocity_violation
             } else {

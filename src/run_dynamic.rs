@@ -27,8 +27,10 @@ pub struct RunReport {
     /// Final rigid-body poses: position (m) and Euler parameters.
     pub final_bodies: Vec<FinalBody>,
     pub max_kinetic_energy: f64,
-    /// max |E(t) − E(0)| / max(|E(0)|, max T) for E = T + U + V − W (when U exists).
+    /// Secular energy drift over the output samples (see [`EnergyStatistics`]).
     pub energy_drift: Option<f64>,
+    /// Largest energy deviation over the output samples (see [`EnergyStatistics`]).
+    pub energy_error_max: Option<f64>,
     pub max_position_violation: f64,
     pub max_velocity_violation: f64,
 }
@@ -40,25 +42,54 @@ pub struct FinalBody {
     pub euler_parameters: Vec<f64>,
 }
 
-/// Relative drift of the mechanical energy T + U + V − W over the samples.
-pub fn energy_drift(sol: &DynamicSolution) -> Option<f64> {
-    let energies: Option<Vec<f64>> = sol
+/// Conservation of the mechanical energy E = T + U + V − W over a run's samples.
+///
+/// With e(t) = (E(t) − E(0)) / s, s = max(|E(0)|, max T):
+/// - `max_deviation` = max |e| (the amplitude of the bounded O(h²) oscillation a
+///   conservative scheme such as the trapezoidal rule leaves),
+/// - `drift` = 2 |max_{t ≥ T/2} |e| − max_{t < T/2} |e||, the secular part: growth of the
+///   error envelope from the first half of the run to the second, scaled so that a linear
+///   drift e = c t gives c T. It needs samples dense enough to resolve the oscillation.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct EnergyStatistics {
+    pub max_deviation: f64,
+    pub drift: f64,
+}
+
+pub fn energy_statistics(sol: &DynamicSolution) -> Option<EnergyStatistics> {
+    let energies: Option<Vec<(f64, f64)>> = sol
         .samples
         .iter()
         .map(|s| {
-            s.strain_energy
-                .map(|u| s.kinetic_energy + u + s.potential_energy - s.external_work)
+            s.strain_energy.map(|u| {
+                (
+                    s.t,
+                    s.kinetic_energy + u + s.potential_energy - s.external_work,
+                )
+            })
         })
         .collect();
     let energies = energies?;
-    let e0 = energies[0];
+    let (t0, e0) = *energies.first()?;
+    let t_mid = 0.5 * (t0 + energies.last()?.0);
     let scale = sol
         .samples
         .iter()
         .map(|s| s.kinetic_energy)
         .fold(e0.abs(), f64::max)
         .max(f64::MIN_POSITIVE);
-    Some(energies.iter().map(|e| (e - e0).abs()).fold(0.0, f64::max) / scale)
+    let envelope = |second_half: bool| {
+        energies
+            .iter()
+            .filter(|(t, _)| (*t >= t_mid) == second_half)
+            .map(|(_, e)| (e - e0).abs() / scale)
+            .fold(0.0, f64::max)
+    };
+    let (first, second) = (envelope(false), envelope(true));
+    Some(EnergyStatistics {
+        max_deviation: first.max(second),
+        drift: 2.0 * (second - first).abs(),
+    })
 }
 
 #[derive(Debug, Clone, Serialize)]
@@ -67,12 +98,14 @@ pub struct FinalProbe {
     pub position: Vec<f64>,
 }
 
-/// Reads, builds and integrates a model file; `t_end`/`dt` override its `[dynamics]`.
+/// Reads, builds and integrates a model file; `t_end`/`dt` override its `[dynamics]`, and
+/// `every_step` records a sample after every step instead of at its output interval.
 pub fn run_file(
     path: &Path,
     overrides: &Overrides,
     t_end: Option<f64>,
     dt: Option<f64>,
+    every_step: bool,
 ) -> anyhow::Result<(BuiltSystem, DynamicSettings, DynamicSolution, f64)> {
     let loaded = read_model(path)?;
     let built = build_system(&loaded, overrides)?;
@@ -93,6 +126,9 @@ pub fn run_file(
     if let Some(h) = dt {
         anyhow::ensure!(h > 0.0 && h.is_finite(), "--dt must be positive, got {h}");
         settings.step = h;
+    }
+    if every_step {
+        settings.output_interval = None;
     }
     let start = std::time::Instant::now();
     // A progress bar on stderr, shown once a run has taken more than a second.
@@ -131,6 +167,7 @@ pub fn report(
 ) -> RunReport {
     let last = sol.samples.last().expect("at least the initial sample");
     let model = &built.system.structural;
+    let energy = energy_statistics(sol);
     RunReport {
         model: model.name.clone(),
         t_end: settings.t_end,
@@ -166,7 +203,8 @@ pub fn report(
             .iter()
             .map(|s| s.kinetic_energy)
             .fold(0.0, f64::max),
-        energy_drift: energy_drift(sol),
+        energy_drift: energy.map(|e| e.drift),
+        energy_error_max: energy.map(|e| e.max_deviation),
         max_position_violation: sol.max_position_violation,
         max_velocity_violation: sol.max_velocity_violation,
     }

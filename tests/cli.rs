@@ -365,6 +365,7 @@ fn run_writes_mcap_readable_by_the_python_reader_and_deterministic() {
             "wall_time_s",
             "final_bodies",
             "energy_drift",
+            "energy_error_max",
             "max_position_violation",
             "max_velocity_violation",
         ] {

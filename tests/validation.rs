@@ -222,7 +222,7 @@ fn dynamics_energy_balance_of_step_loaded_cantilever() {
     use icada_preprocessor::structural::Overrides;
     let path = icada_samples::cases_dir().join("beam3d_step.toml");
     let (_, _, sol, _) =
-        icada::run_dynamic::run_file(&path, &Overrides::default(), None, None).unwrap();
+        icada::run_dynamic::run_file(&path, &Overrides::default(), None, None, false).unwrap();
     let peak = sol
         .samples
         .iter()
@@ -297,8 +297,10 @@ fn plate_cantilever_runs_every_mesh_and_is_step_converged() {
 
 /// Rigid pendulum (revolute joint, Euler parameters, index-3 HHT α = 0 with velocity
 /// projection, h = 1e-3 s): the angle below the horizontal at t = 0.5, 1, 1.5, 2 s matches
-/// the RK4 solution of θ'' = (3g/2L) cos θ within 5e-5 rad; the energy drift over 10 s is
-/// second order in h (1.0e-5 at 1e-3 s, 6.3e-7 at 2.5e-4 s).
+/// the RK4 solution of θ'' = (3g/2L) cos θ within 5e-5 rad. Energy over 10 s (issue 4):
+/// secular drift below 1e-6 at h = 1e-3 s; the bounded oscillation the trapezoidal rule
+/// leaves is second order in h (1.0e-5 at 1e-3 s, 6.3e-7 at 2.5e-4 s measured; the same
+/// rule on the minimal-coordinate ODE gives 1.2e-6 at 1e-3 s).
 #[test]
 fn rigid_pendulum_matches_ode_reference_and_conserves_energy() {
     let runs = run_values("rigid-pendulum", |_| true);
@@ -308,16 +310,18 @@ fn rigid_pendulum_matches_ode_reference_and_conserves_energy() {
             Some("angle below horizontal") => {
                 assert!((v - r).abs() < 5e-5, "t = {:?}: {v} vs {r}", run.time)
             }
-            Some(q) if q.contains("1e-3") => assert!(*v < 2e-5, "{q}: {v}"),
-            Some(q) if q.contains("2.5e-4") => assert!(*v < 1e-6, "{q}: {v}"),
+            Some("energy drift h = 1e-3 s") => assert!(*v < 1e-6, "drift {v}"),
+            Some(q) if q.contains("amplitude h = 1e-3") => assert!(*v < 2e-5, "{q}: {v}"),
+            Some(q) if q.contains("amplitude h = 2.5e-4") => assert!(*v < 1e-6, "{q}: {v}"),
             _ => {}
         }
     }
-    let drift = |q: &str| runs.iter().find(|(r, _)| r.quantity == Some(q)).unwrap().1;
-    let ratio = drift("energy drift h = 1e-3 s") / drift("energy drift h = 5e-4 s");
+    let amplitude = |q: &str| runs.iter().find(|(r, _)| r.quantity == Some(q)).unwrap().1;
+    let ratio = amplitude("energy error amplitude h = 1e-3 s")
+        / amplitude("energy error amplitude h = 5e-4 s");
     assert!(
         (3.5..4.5).contains(&ratio),
-        "energy drift should be second order, ratio {ratio}"
+        "energy error should be second order, ratio {ratio}"
     );
 }
 
@@ -339,7 +343,7 @@ fn free_body_conserves_angular_momentum_and_follows_euler_equations() {
 fn double_pendulum_keeps_constraints_and_energy() {
     for (run, v) in run_values("double-pendulum-spherical", |_| true) {
         match run.quantity {
-            Some("energy drift") => assert!(v < 1e-3, "energy drift {v}"),
+            Some("energy error amplitude") => assert!(v < 1e-3, "energy error {v}"),
             _ => assert!(v < 1e-10, "{:?}: {v}", run.quantity),
         }
     }

@@ -61,8 +61,13 @@ pub enum Measure {
         body: usize,
         component: usize,
     },
-    /// Dynamics to `t_end` at `step`; relative drift of T + U + V − W.
-    EnergyDrift { t_end: f64, step: f64 },
+    /// Dynamics to `t_end` at `step`, sampled every step; a statistic of the relative
+    /// deviation of T + U + V − W from its initial value.
+    Energy {
+        t_end: f64,
+        step: f64,
+        statistic: EnergyStatistic,
+    },
     /// Dynamics; max |H(t) − H(0)| / |H(0)| of body 0's angular momentum.
     AngularMomentumDrift,
     /// Dynamics to `t`; |ω'(t) − ω_ref| / |ω_ref| of body 0, ω_ref given.
@@ -672,20 +677,44 @@ fn rigid_pendulum_runs() -> Vec<Run> {
             )
         })
         .collect();
+    runs.push(rigid_run(
+        "rigid_pendulum.toml",
+        Measure::Energy {
+            t_end: 10.0,
+            step: 1e-3,
+            statistic: EnergyStatistic::Drift,
+        },
+        Some(0.0),
+        "energy conservation, HHT α = 0 (trapezoidal), 10 s",
+        Some("energy drift h = 1e-3 s"),
+    ));
     for step in [1e-3, 5e-4, 2.5e-4] {
         runs.push(rigid_run(
             "rigid_pendulum.toml",
-            Measure::EnergyDrift { t_end: 10.0, step },
+            Measure::Energy {
+                t_end: 10.0,
+                step,
+                statistic: EnergyStatistic::MaxDeviation,
+            },
             Some(0.0),
-            "energy conservation, HHT α = 0 (trapezoidal), 10 s",
+            "bounded O(h²) energy oscillation of the trapezoidal rule, 10 s",
             Some(match step {
-                s if s > 7e-4 => "energy drift h = 1e-3 s",
-                s if s > 3e-4 => "energy drift h = 5e-4 s",
-                _ => "energy drift h = 2.5e-4 s",
+                s if s > 7e-4 => "energy error amplitude h = 1e-3 s",
+                s if s > 3e-4 => "energy error amplitude h = 5e-4 s",
+                _ => "energy error amplitude h = 2.5e-4 s",
             }),
         ));
     }
     runs
+}
+
+/// Which energy-conservation figure a [`Measure::Energy`] run reports.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum EnergyStatistic {
+    /// Secular growth of the error envelope from the first to the second half of the run.
+    Drift,
+    /// Largest deviation over the run (bounded oscillation plus drift).
+    MaxDeviation,
 }
 
 /// All validation cases, in the order `icada validate` runs them.
@@ -731,7 +760,7 @@ pub fn cases() -> Vec<Case> {
             runs: vec![
                 rigid_run("double_pendulum.toml", Measure::ConstraintViolation { velocity: false }, Some(0.0), "index-3: position constraints hold to the Newton tolerance", Some("max |Φ|")),
                 rigid_run("double_pendulum.toml", Measure::ConstraintViolation { velocity: true }, Some(0.0), "velocity constraints (not enforced by index 3)", Some("max |Φ_q q̇|")),
-                rigid_run("double_pendulum.toml", Measure::EnergyDrift { t_end: 2.0, step: 1e-3 }, Some(0.0), "energy conservation, HHT α = 0", Some("energy drift")),
+                rigid_run("double_pendulum.toml", Measure::Energy { t_end: 2.0, step: 1e-3, statistic: EnergyStatistic::MaxDeviation }, Some(0.0), "energy conservation, HHT α = 0", Some("energy error amplitude")),
             ],
         },
         Case {
