@@ -184,6 +184,11 @@ pub fn empty_model(name: &str, dimension: usize) -> StructuralModel {
         load_sets: Vec::new(),
         gravity: None,
         probes: Vec::new(),
+        linear_rows: Vec::new(),
+        reduction: Default::default(),
+        eliminated: true,
+        rigidity: Vec::new(),
+        initial_velocity: Vec::new(),
     }
 }
 

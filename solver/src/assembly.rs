@@ -1,6 +1,8 @@
-//! Global assembly of elastic forces and tangents over the free coordinates, on a sparsity
-//! pattern fixed once per model (faer symbolic structure and value order), element loops in
-//! parallel (rayon); each element's kept entries land at a fixed offset of the value array.
+//! Global assembly of elastic forces and tangents over the independent coordinates q, on a
+//! sparsity pattern fixed once per model (faer symbolic structure and value order), element
+//! loops in parallel (rayon). With constant linear constraints eliminated (p = B q + D p_x,
+//! [`crate::reduction`]) each element block maps through its rows of B: f_q = B_eᵀ Q_e,
+//! K_q = B_eᵀ K_e B_e, M_q = B_eᵀ M_e B_e; without them B_e is a selection.
 
 use crate::model::StructuralModel;
 use faer::sparse::{Argsort, Pair, SparseColMat, SymbolicSparseColMat};
@@ -9,17 +11,29 @@ use rayon::prelude::*;
 /// Element count from which element loops run on the rayon pool.
 const PARALLEL_ELEMENTS: usize = 64;
 
-/// Free-coordinate numbering and the fixed sparsity pattern of the tangent.
+/// Element block in the reduced coordinates: its q columns and the local rows of B.
+#[derive(Debug)]
+struct BlockMap {
+    /// Offset of the block's m × m values in the value array.
+    offset: usize,
+    /// q indices the element touches (m of them).
+    columns: Vec<usize>,
+    /// Per local coordinate: (position in `columns`, coefficient).
+    rows: Vec<Vec<(usize, f64)>>,
+}
+
+/// Independent-coordinate numbering and the fixed sparsity pattern of the tangent.
 #[derive(Debug)]
 pub struct Assembler {
-    /// Global coordinate → free index.
+    /// Global coordinate → index in q when the coordinate is independent.
     pub free_index: Vec<Option<usize>>,
-    /// Free index → global coordinate.
+    /// q index → global coordinate (independent coordinates are a subset of p).
     pub free: Vec<usize>,
+    /// Per global coordinate: its row of B as (q index, coefficient); empty when fixed.
+    pub expansion: Vec<Vec<(usize, f64)>>,
     symbolic: SymbolicSparseColMat<usize>,
     argsort: Argsort<usize>,
-    /// Per element: offset into the value array and the local entries (r·n + c) kept.
-    layout: Vec<(usize, Vec<usize>)>,
+    layout: Vec<BlockMap>,
     /// (row, column) of every value slot, in pattern order.
     slots: Vec<(usize, usize)>,
     value_count: usize,
@@ -27,29 +41,61 @@ pub struct Assembler {
 
 impl Assembler {
     pub fn new(model: &StructuralModel) -> Self {
-        let mut free_index = vec![None; model.coordinate_count()];
+        let n = model.coordinate_count();
+        let mut dependent = vec![false; n];
+        for d in &model.reduction.dependents {
+            dependent[d.coordinate] = true;
+        }
+        let mut free_index = vec![None; n];
         let mut free = Vec::new();
-        for (i, fixed) in model.fixed.iter().enumerate() {
-            if !fixed {
+        for i in 0..n {
+            if !model.fixed[i] && !dependent[i] {
                 free_index[i] = Some(free.len());
                 free.push(i);
             }
         }
+        let mut expansion: Vec<Vec<(usize, f64)>> = free_index
+            .iter()
+            .map(|f| f.map(|j| vec![(j, 1.0)]).unwrap_or_default())
+            .collect();
+        for d in &model.reduction.dependents {
+            expansion[d.coordinate] = d
+                .independent
+                .iter()
+                .filter_map(|&(i, c)| free_index[i].map(|j| (j, c)))
+                .collect();
+        }
         let mut pairs = Vec::new();
         let mut layout = Vec::with_capacity(model.elements.len());
         for rec in &model.elements {
-            let n = rec.coordinates.len();
+            let mut columns: Vec<usize> = Vec::new();
+            let rows: Vec<Vec<(usize, f64)>> = rec
+                .coordinates
+                .iter()
+                .map(|&g| {
+                    expansion[g]
+                        .iter()
+                        .map(|&(j, c)| {
+                            let pos = columns.iter().position(|&x| x == j).unwrap_or_else(|| {
+                                columns.push(j);
+                                columns.len() - 1
+                            });
+                            (pos, c)
+                        })
+                        .collect()
+                })
+                .collect();
             let offset = pairs.len();
-            let mut kept = Vec::new();
-            for (r, &gr) in rec.coordinates.iter().enumerate() {
-                for (c, &gc) in rec.coordinates.iter().enumerate() {
-                    if let (Some(fr), Some(fc)) = (free_index[gr], free_index[gc]) {
-                        pairs.push(Pair { row: fr, col: fc });
-                        kept.push(r * n + c);
-                    }
+            for &r in &columns {
+                for &c in &columns {
+                    pairs.push(Pair { row: r, col: c });
                 }
             }
-            layout.push((offset, kept));
+            layout.push(BlockMap {
+                offset,
+                columns,
+                rows,
+            });
         }
         let nfree = free.len();
         let (symbolic, argsort) = SymbolicSparseColMat::try_new_from_indices(nfree, nfree, &pairs)
@@ -59,11 +105,44 @@ impl Assembler {
         Assembler {
             free_index,
             free,
+            expansion,
             symbolic,
             argsort,
             layout,
             slots,
             value_count,
+        }
+    }
+
+    /// Bᵀ f: a force on the full coordinates mapped onto q.
+    pub fn reduce(&self, f: &[f64]) -> Vec<f64> {
+        let mut out = vec![0.0; self.free.len()];
+        for (fi, exp) in f.iter().zip(&self.expansion) {
+            for &(j, c) in exp {
+                out[j] += c * fi;
+            }
+        }
+        out
+    }
+
+    /// Adds B_eᵀ a_e B_e (a_e row-major n × n) to the block values of element `e`.
+    fn scatter_block(&self, e: usize, local: &[f64], values: &mut [f64]) {
+        let map = &self.layout[e];
+        let m = map.columns.len();
+        let n = map.rows.len();
+        let block = &mut values[map.offset..map.offset + m * m];
+        for (r, row) in map.rows.iter().enumerate() {
+            for (c, col) in map.rows.iter().enumerate() {
+                let k = local[r * n + c];
+                if k == 0.0 {
+                    continue;
+                }
+                for &(a, ca) in row {
+                    for &(b, cb) in col {
+                        block[a * m + b] += ca * cb * k;
+                    }
+                }
+            }
         }
     }
 
@@ -105,38 +184,38 @@ impl Assembler {
             model.elements.iter().map(local).collect()
         };
         let mut force = vec![0.0; self.free.len()];
-        for (rec, (q, _)) in model.elements.iter().zip(&locals) {
-            for (qi, &gi) in q.iter().zip(&rec.coordinates) {
-                if let Some(f) = self.free_index[gi] {
-                    force[f] += qi;
+        for (map, (q, _)) in self.layout.iter().zip(&locals) {
+            for (qi, row) in q.iter().zip(&map.rows) {
+                for &(a, c) in row {
+                    force[map.columns[a]] += c * qi;
                 }
             }
         }
         if let Some(values) = values {
+            values.clear();
             values.resize(self.value_count, 0.0);
-            for ((offset, kept), (_, k)) in self.layout.iter().zip(&locals) {
-                for (slot, &local) in kept.iter().enumerate() {
-                    values[offset + slot] = k[local];
-                }
+            for (e, (_, k)) in locals.iter().enumerate() {
+                self.scatter_block(e, k, values);
             }
         }
         force
     }
 
-    /// Constant mass matrix M = Σ m_e ⊗ I in pattern order (free coordinates only).
+    /// Constant mass matrix Bᵀ (Σ m_e ⊗ I) B in pattern order.
     pub fn mass_values(&self, model: &StructuralModel) -> Vec<f64> {
         let mut values = vec![0.0; self.value_count];
         let d = model.dimension;
-        for ((offset, kept), rec) in self.layout.iter().zip(&model.elements) {
+        for (e, rec) in model.elements.iter().enumerate() {
             let n = rec.coordinates.len();
             let nshape = n / d;
             let m = rec.element.scalar_mass();
-            for (slot, &local) in kept.iter().enumerate() {
-                let (r, c) = (local / n, local % n);
-                if r % d == c % d {
-                    values[offset + slot] = m[(r / d) * nshape + c / d];
+            let mut local = vec![0.0; n * n];
+            for r in 0..n {
+                for c in (r % d..n).step_by(d) {
+                    local[r * n + c] = m[(r / d) * nshape + c / d];
                 }
             }
+            self.scatter_block(e, &local, &mut values);
         }
         values
     }

@@ -9,5 +9,6 @@ pub mod material;
 pub mod model;
 pub mod multibody;
 pub mod quadrature;
+pub mod reduction;
 pub mod statics;
 pub mod time_function;

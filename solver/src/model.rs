@@ -47,6 +47,14 @@ pub struct LoadSet {
     pub forces: Vec<(usize, f64)>,
 }
 
+/// The six (or fewer) rigidity conditions of an ANCF reference node (§2.3.3):
+/// r_a·r_b = δ_ab for the listed pairs of its gradient vectors (1-based vector indices).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Rigidity {
+    pub node: usize,
+    pub pairs: Vec<(usize, usize)>,
+}
+
 /// The assembled structural model.
 #[derive(Debug, Clone)]
 pub struct StructuralModel {
@@ -74,11 +82,26 @@ pub struct StructuralModel {
     /// Uniform gravitational acceleration (m/s²), if any.
     pub gravity: Option<Vec<f64>>,
     pub probes: Vec<Probe>,
+    /// Every constant linear constraint row C_p p = 0 (connections, discontinuities).
+    pub linear_rows: Vec<crate::reduction::LinearRow>,
+    /// The rows' elimination p = B q + D p_x; empty when they are enforced by multipliers.
+    pub reduction: crate::reduction::Reduction,
+    /// Whether `linear_rows` are eliminated (true) or kept as multiplier constraints.
+    pub eliminated: bool,
+    /// Rigidity constraints of reference nodes, kept nonlinear in the solver.
+    pub rigidity: Vec<Rigidity>,
+    /// Initial rates ṗ(0) (empty: at rest); dependent entries are recomputed.
+    pub initial_velocity: Vec<f64>,
 }
 
 impl StructuralModel {
     pub fn coordinate_count(&self) -> usize {
         self.reference.len()
+    }
+
+    /// Sets the dependent coordinates of `p` (full length or longer) from the others.
+    pub fn fill_dependents(&self, p: &mut [f64]) {
+        self.reduction.fill_dependents(p);
     }
 
     /// Human-readable name of a coordinate, e.g. `beam/3 r_y[1]`.

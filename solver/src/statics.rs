@@ -70,6 +70,12 @@ pub enum StaticError {
     },
     #[error("model `{model}` has no free coordinates")]
     NothingToSolve { model: String },
+    #[error("model `{model}` has {count} nonlinear constraint(s) ({what}); statics has no multipliers: clamp those nodes or use `icada run`")]
+    NonlinearConstraints {
+        model: String,
+        count: usize,
+        what: String,
+    },
     #[error("no convergence at load factor {load_factor:.6} (increment {increment:.3e}), iteration {iteration}: residual {residual:.3e}; residual history {history:?}")]
     NoConvergence {
         load_factor: f64,
@@ -156,6 +162,21 @@ pub fn solve_static(
             modes: rigid.join(", "),
         });
     }
+    let kept_rows = if model.eliminated {
+        0
+    } else {
+        model.linear_rows.len()
+    };
+    let rigidity: usize = model.rigidity.iter().map(|r| r.pairs.len()).sum();
+    if kept_rows + rigidity > 0 {
+        return Err(StaticError::NonlinearConstraints {
+            model: model.name.clone(),
+            count: kept_rows + rigidity,
+            what: format!(
+                "{rigidity} reference-node rigidity, {kept_rows} linear rows not eliminated"
+            ),
+        });
+    }
     let asm = Assembler::new(model);
     if asm.free_count() == 0 {
         return Err(StaticError::NothingToSolve {
@@ -165,7 +186,7 @@ pub fn solve_static(
     let symbolic_lu =
         SymbolicLu::try_new(asm.symbolic().as_ref()).expect("symbolic LU of a valid pattern");
     let f_full = model.external_load();
-    let f: Vec<f64> = asm.free.iter().map(|&i| f_full[i]).collect();
+    let f = asm.reduce(&f_full);
     let f_norm = norm2(&f);
     let mut p = model.reference.clone();
     let mut values = Vec::new();
@@ -246,11 +267,12 @@ fn newton(
             p[i] = model.reference[i] + lambda * model.prescribed[i];
         }
     }
+    model.fill_dependents(&mut p);
     let mut history = Vec::new();
     let scale = if f_norm > 0.0 {
         lambda * f_norm
     } else {
-        reaction_scale(model, asm, &p)
+        reaction_scale(model, &p)
     };
     for it in 1..=settings.max_iterations {
         let q = asm.internal(model, &p, Some(values));
@@ -283,6 +305,7 @@ fn newton(
             p[gi] -= du;
             du_max = du_max.max((du * model.coordinate_scale[gi]).abs());
         }
+        model.fill_dependents(&mut p);
         if !du_max.is_finite() {
             return Attempt {
                 iterations: it,
@@ -310,14 +333,14 @@ fn newton(
 
 /// Force scale of a displacement-driven step: the norm of the internal forces on the fixed
 /// coordinates (the reactions) at the step's start, so residuals stay relative.
-fn reaction_scale(model: &StructuralModel, asm: &Assembler, p: &[f64]) -> f64 {
+fn reaction_scale(model: &StructuralModel, p: &[f64]) -> f64 {
     let mut total = 0.0;
     for rec in &model.elements {
         let e: Vec<f64> = rec.coordinates.iter().map(|&i| p[i]).collect();
         let mut q = vec![0.0; e.len()];
         rec.element.add_elastic(&e, &mut q, None);
         for (qi, &gi) in q.iter().zip(&rec.coordinates) {
-            if asm.free_index[gi].is_none() {
+            if model.fixed[gi] {
                 total += qi * qi;
             }
         }

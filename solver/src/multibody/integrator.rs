@@ -56,17 +56,21 @@ fn applied_minus_internal(
     let nf = pat.asm.free_count();
     let ns = system.structural_count();
     let qint = pat.asm.internal(s, &q[..ns], k_values);
-    let fext = s.external_load_at(t);
+    let fext = pat.asm.reduce(&s.external_load_at(t));
     let mut out = vec![0.0; pat.n_q];
     for j in 0..nf {
-        out[j] = fext[pat.asm.free[j]] - qint[j];
+        out[j] = fext[j] - qint[j];
     }
     for (b, f) in system.body_forces(q, v, t).iter().enumerate() {
         out[nf + 7 * b..nf + 7 * b + 7].copy_from_slice(f);
     }
     if !system.force_elements.is_empty() {
         for (c, f) in system.element_forces(q, v).iter().enumerate() {
-            if let Some(u) = pat.unknown_of[c] {
+            if c < ns {
+                for &(u, coef) in &pat.asm.expansion[c] {
+                    out[u] += coef * f;
+                }
+            } else if let Some(u) = pat.unknown_of[c] {
                 out[u] += f;
             }
         }
@@ -169,8 +173,7 @@ fn rigid_tangent(
 
 /// The ANCF external load at time t on the free structural coordinates.
 fn free_external(system: &MultibodySystem, pat: &SystemPattern, t: f64) -> Vec<f64> {
-    let f = system.structural.external_load_at(t);
-    pat.asm.free.iter().map(|&i| f[i]).collect()
+    pat.asm.reduce(&system.structural.external_load_at(t))
 }
 
 /// Integrates the system from its initial state.
@@ -334,6 +337,11 @@ pub fn solve_system_with_progress(
                 q1[c] = q_pred[j] + beta * ht * ht * a1[j];
                 v1_full[c] = v_pred[j] + gamma * ht * a1[j];
             }
+            system.structural.reduction.fill_dependents(&mut q1);
+            system
+                .structural
+                .reduction
+                .fill_dependent_rates(&mut v1_full);
             let need_k = factor
                 .as_ref()
                 .is_none_or(|f| (f.h - ht).abs() > 1e-14 * ht);
@@ -476,6 +484,10 @@ pub fn solve_system_with_progress(
                     v1[j] += dv[j];
                     v1_full[pat.coordinate_of[j]] = v1[j];
                 }
+                system
+                    .structural
+                    .reduction
+                    .fill_dependent_rates(&mut v1_full);
             }
         }
         // Work of the ANCF applied loads (trapezoidal); gravity on bodies is a potential.

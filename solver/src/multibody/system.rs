@@ -60,13 +60,23 @@ impl MultibodySystem {
 
     /// Initial q and q̇.
     pub fn initial_state(&self) -> (Vec<f64>, Vec<f64>) {
-        let mut q = self.structural.reference.clone();
-        for (i, fixed) in self.structural.fixed.iter().enumerate() {
+        let s = &self.structural;
+        let mut q = s.reference.clone();
+        for (i, fixed) in s.fixed.iter().enumerate() {
             if *fixed {
-                q[i] += self.structural.prescribed[i];
+                q[i] += s.prescribed[i];
             }
         }
+        s.fill_dependents(&mut q);
         let mut v = vec![0.0; q.len()];
+        if s.initial_velocity.len() == v.len() {
+            for (i, (vi, &x)) in v.iter_mut().zip(&s.initial_velocity).enumerate() {
+                if !s.fixed[i] {
+                    *vi = x;
+                }
+            }
+            s.reduction.fill_dependent_rates(&mut v);
+        }
         for b in &self.bodies {
             let (qb, vb) = b.initial_state();
             q.extend_from_slice(&qb);
@@ -75,7 +85,9 @@ impl MultibodySystem {
         (q, v)
     }
 
-    /// All constraint rows: joints, then the normalization θᵀθ − 1 of each body.
+    /// All constraint rows: joints, the normalization θᵀθ − 1 of each body, the
+    /// reference-node rigidity conditions r_a·r_b − δ_ab, and the constant linear rows
+    /// when they are not eliminated.
     pub fn constraint_rows(&self, q: &[f64], v: &[f64]) -> Vec<Row> {
         let mut rows = Vec::new();
         for j in &self.joints {
@@ -90,6 +102,39 @@ impl MultibodySystem {
                 jacobian: (0..4).map(|k| (f + k, 2.0 * t[k])).collect(),
                 gamma: -2.0 * td.norm_squared(),
             });
+        }
+        let s = &self.structural;
+        let d = s.dimension;
+        for rig in &s.rigidity {
+            let first = s.nodes[rig.node].first_coordinate;
+            for &(a, b) in &rig.pairs {
+                let (ia, ib) = (first + a * d, first + b * d);
+                let dot = |x: &[f64], i: usize, j: usize| {
+                    (0..d).map(|k| x[i + k] * x[j + k]).sum::<f64>()
+                };
+                let target = if a == b { 1.0 } else { 0.0 };
+                let mut jacobian: Vec<(usize, f64)> = Vec::with_capacity(2 * d);
+                if a == b {
+                    jacobian.extend((0..d).map(|k| (ia + k, 2.0 * q[ia + k])));
+                } else {
+                    jacobian.extend((0..d).map(|k| (ia + k, q[ib + k])));
+                    jacobian.extend((0..d).map(|k| (ib + k, q[ia + k])));
+                }
+                rows.push(Row {
+                    value: dot(q, ia, ib) - target,
+                    jacobian,
+                    gamma: -2.0 * dot(v, ia, ib),
+                });
+            }
+        }
+        if !s.eliminated {
+            for r in &s.linear_rows {
+                rows.push(Row {
+                    value: r.entries.iter().map(|&(i, c)| c * q[i]).sum(),
+                    jacobian: r.entries.clone(),
+                    gamma: 0.0,
+                });
+            }
         }
         rows
     }
@@ -106,6 +151,20 @@ impl MultibodySystem {
         for b in &self.bodies {
             out.push((b.name.clone(), "euler-normalization", r..r + 1));
             r += 1;
+        }
+        let s = &self.structural;
+        for rig in &s.rigidity {
+            let n = rig.pairs.len();
+            out.push((
+                s.nodes[rig.node].name.clone(),
+                "reference-node-rigidity",
+                r..r + n,
+            ));
+            r += n;
+        }
+        if !s.eliminated && !s.linear_rows.is_empty() {
+            let n = s.linear_rows.len();
+            out.push(("linear constraints".to_string(), "linear", r..r + n));
         }
         out
     }
@@ -192,8 +251,10 @@ pub struct SystemPattern {
     argsort: Argsort<usize>,
     /// Slot ranges: structural values first, then body blocks, then constraint entries.
     structural_slots: usize,
-    /// Per constraint row: the unknown columns of its Jacobian entries (None if fixed).
-    row_columns: Vec<Vec<Option<usize>>>,
+    /// Per constraint row: the distinct unknown columns of its Jacobian.
+    row_columns: Vec<Vec<usize>>,
+    /// Per constraint row: (Jacobian entry, position in `row_columns`, coefficient of B).
+    row_terms: Vec<Vec<(usize, usize, f64)>>,
     /// Ordered body pairs (i ≠ j) that share a joint: their 7 × 7 coupling blocks.
     pub couplings: Vec<(usize, usize)>,
     /// (row, column) of every value slot, in value order.
@@ -223,10 +284,29 @@ impl SystemPattern {
         let (q, v) = system.initial_state();
         let rows = system.constraint_rows(&q, &v);
         let n_c = rows.len();
-        let row_columns: Vec<Vec<Option<usize>>> = rows
-            .iter()
-            .map(|r| r.jacobian.iter().map(|&(c, _)| unknown_of[c]).collect())
-            .collect();
+        // A Jacobian entry on a structural coordinate spreads over its row of B.
+        let mut row_columns: Vec<Vec<usize>> = Vec::with_capacity(n_c);
+        let mut row_terms: Vec<Vec<(usize, usize, f64)>> = Vec::with_capacity(n_c);
+        for r in &rows {
+            let mut cols: Vec<usize> = Vec::new();
+            let mut terms = Vec::new();
+            for (e, &(c, _)) in r.jacobian.iter().enumerate() {
+                let expansion: Vec<(usize, f64)> = if c < ns {
+                    asm.expansion[c].clone()
+                } else {
+                    vec![(nf + c - ns, 1.0)]
+                };
+                for (u, coef) in expansion {
+                    let pos = cols.iter().position(|&x| x == u).unwrap_or_else(|| {
+                        cols.push(u);
+                        cols.len() - 1
+                    });
+                    terms.push((e, pos, coef));
+                }
+            }
+            row_columns.push(cols);
+            row_terms.push(terms);
+        }
         let mut pairs: Vec<Pair<usize, usize>> = asm
             .slots()
             .iter()
@@ -268,13 +348,13 @@ impl SystemPattern {
             }
         }
         for (r, cols) in row_columns.iter().enumerate() {
-            for c in cols.iter().flatten() {
+            for &c in cols {
                 pairs.push(Pair {
                     row: n_q + r,
-                    col: *c,
+                    col: c,
                 });
                 pairs.push(Pair {
-                    row: *c,
+                    row: c,
                     col: n_q + r,
                 });
             }
@@ -300,6 +380,7 @@ impl SystemPattern {
             argsort,
             structural_slots,
             row_columns,
+            row_terms,
             couplings,
             pairs,
         }
@@ -351,12 +432,10 @@ impl SystemPattern {
                 values.push(rigid.map_or(0.0, |r| r.coupling[c][k]));
             }
         }
-        for (row, cols) in rows.iter().zip(&self.row_columns) {
-            for (&(_, x), c) in row.jacobian.iter().zip(cols) {
-                if c.is_some() {
-                    values.push(x);
-                    values.push(c_l * x);
-                }
+        for (r, row) in rows.iter().enumerate() {
+            for x in self.reduced_row(r, row) {
+                values.push(x);
+                values.push(c_l * x);
             }
         }
         values.extend(std::iter::repeat_n(0.0, self.n_c));
@@ -373,14 +452,21 @@ impl SystemPattern {
         self.coordinate_of.iter().map(|&i| full[i]).collect()
     }
 
+    /// Row `r` of Φ_q B (the Jacobian on the unknowns), on its distinct columns.
+    fn reduced_row(&self, r: usize, row: &Row) -> Vec<f64> {
+        let mut acc = vec![0.0; self.row_columns[r].len()];
+        for &(e, pos, coef) in &self.row_terms[r] {
+            acc[pos] += coef * row.jacobian[e].1;
+        }
+        acc
+    }
+
     /// Φ_qᵀ μ on the coordinate unknowns.
     pub fn constraint_force(&self, rows: &[Row], mu: &[f64]) -> Vec<f64> {
         let mut out = vec![0.0; self.n_q];
-        for ((row, cols), m) in rows.iter().zip(&self.row_columns).zip(mu) {
-            for (&(_, x), c) in row.jacobian.iter().zip(cols) {
-                if let Some(c) = c {
-                    out[*c] += x * m;
-                }
+        for (r, (row, m)) in rows.iter().zip(mu).enumerate() {
+            for (x, &c) in self.reduced_row(r, row).iter().zip(&self.row_columns[r]) {
+                out[c] += x * m;
             }
         }
         out
