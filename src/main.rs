@@ -99,8 +99,15 @@ fn run(cli: Cli) -> anyhow::Result<()> {
             csv,
             output,
         } => {
-            let (built, settings, solution, wall) =
-                run_dynamic::run_file(&model, &Overrides::default(), t_end, dt, false)?;
+            let (built, settings, solution, wall) = run_dynamic::run_file(
+                &model,
+                &Overrides::default(),
+                &run_dynamic::RunOptions {
+                    t_end,
+                    dt,
+                    ..Default::default()
+                },
+            )?;
             if let Some(path) = csv {
                 std::fs::write(&path, run_dynamic::csv(&built, &solution))
                     .with_context(|| format!("writing {}", path.display()))?;

@@ -2,6 +2,7 @@
 //! static solve, mesh mass against an exact volume, forces after a rigid motion, and the
 //! volume ratio J over every integration point.
 
+use crate::run_dynamic::RunOptions;
 use crate::run_static::solve_file;
 use icada_formats::model_file::read_model;
 use icada_preprocessor::structural::{build_structural, Overrides};
@@ -39,8 +40,14 @@ pub fn measure(
             })
         }
         Measure::FinalPosition { component, step } => {
-            let (built, _, sol, _) =
-                crate::run_dynamic::run_file(path, overrides, None, step, false)?;
+            let (built, _, sol, _) = crate::run_dynamic::run_file(
+                path,
+                overrides,
+                &RunOptions {
+                    dt: step,
+                    ..Default::default()
+                },
+            )?;
             let index = built
                 .system
                 .structural
@@ -56,8 +63,14 @@ pub fn measure(
             })
         }
         Measure::BodyRotation { t, axis } => {
-            let (_, _, sol, _) =
-                crate::run_dynamic::run_file(path, overrides, Some(t), None, false)?;
+            let (_, _, sol, _) = crate::run_dynamic::run_file(
+                path,
+                overrides,
+                &RunOptions {
+                    t_end: Some(t),
+                    ..Default::default()
+                },
+            )?;
             let q = &sol.samples.last().expect("samples").bodies[0];
             Ok(Measured {
                 value: 2.0 * q[3 + axis].atan2(q[3]),
@@ -66,8 +79,14 @@ pub fn measure(
             })
         }
         Measure::BodyAngle { t, body, axis } => {
-            let (_, _, sol, _) =
-                crate::run_dynamic::run_file(path, overrides, Some(t), None, false)?;
+            let (_, _, sol, _) = crate::run_dynamic::run_file(
+                path,
+                overrides,
+                &RunOptions {
+                    t_end: Some(t),
+                    ..Default::default()
+                },
+            )?;
             let q = &sol.samples.last().expect("samples").bodies[body];
             Ok(Measured {
                 value: 2.0 * q[3 + axis].atan2(q[3]),
@@ -76,8 +95,14 @@ pub fn measure(
             })
         }
         Measure::BodyPosition { t, body, component } => {
-            let (_, _, sol, _) =
-                crate::run_dynamic::run_file(path, overrides, Some(t), None, false)?;
+            let (_, _, sol, _) = crate::run_dynamic::run_file(
+                path,
+                overrides,
+                &RunOptions {
+                    t_end: Some(t),
+                    ..Default::default()
+                },
+            )?;
             let q = &sol.samples.last().expect("samples").bodies[body];
             Ok(Measured {
                 value: q[component],
@@ -90,8 +115,16 @@ pub fn measure(
             step,
             statistic,
         } => {
-            let (_, _, sol, _) =
-                crate::run_dynamic::run_file(path, overrides, Some(t_end), Some(step), true)?;
+            let (_, _, sol, _) = crate::run_dynamic::run_file(
+                path,
+                overrides,
+                &RunOptions {
+                    t_end: Some(t_end),
+                    dt: Some(step),
+                    every_step: true,
+                    ..Default::default()
+                },
+            )?;
             let stats = crate::run_dynamic::energy_statistics(&sol).ok_or_else(|| {
                 anyhow::anyhow!("{}: no strain energy for this formulation", path.display())
             })?;
@@ -105,7 +138,8 @@ pub fn measure(
             })
         }
         Measure::AngularMomentumDrift => {
-            let (_, _, sol, _) = crate::run_dynamic::run_file(path, overrides, None, None, false)?;
+            let (_, _, sol, _) =
+                crate::run_dynamic::run_file(path, overrides, &RunOptions::default())?;
             let h0 = nalgebra::Vector3::from(sol.samples[0].angular_momenta[0]);
             let worst = sol
                 .samples
@@ -119,8 +153,14 @@ pub fn measure(
             })
         }
         Measure::AngularVelocityError { t, reference } => {
-            let (_, _, sol, _) =
-                crate::run_dynamic::run_file(path, overrides, Some(t), None, false)?;
+            let (_, _, sol, _) = crate::run_dynamic::run_file(
+                path,
+                overrides,
+                &RunOptions {
+                    t_end: Some(t),
+                    ..Default::default()
+                },
+            )?;
             let w =
                 nalgebra::Vector3::from(sol.samples.last().expect("samples").angular_velocities[0]);
             let r = nalgebra::Vector3::from(reference);
@@ -135,8 +175,14 @@ pub fn measure(
             component,
             displacement,
         } => {
-            let (built, _, sol, _) =
-                crate::run_dynamic::run_file(path, overrides, Some(t), None, false)?;
+            let (built, _, sol, _) = crate::run_dynamic::run_file(
+                path,
+                overrides,
+                &RunOptions {
+                    t_end: Some(t),
+                    ..Default::default()
+                },
+            )?;
             let model = &built.system.structural;
             let index = model
                 .probes
@@ -155,7 +201,8 @@ pub fn measure(
             })
         }
         Measure::ConstraintViolation { velocity } => {
-            let (_, _, sol, _) = crate::run_dynamic::run_file(path, overrides, None, None, false)?;
+            let (_, _, sol, _) =
+                crate::run_dynamic::run_file(path, overrides, &RunOptions::default())?;
             let v = if velocity {
                 sol.max_velocity_violation
             } else {
@@ -165,6 +212,130 @@ pub fn measure(
                 value: v,
                 iterations: Some(sol.newton_iterations),
                 element: "rigid".into(),
+            })
+        }
+        Measure::RigidDeviation { rigid, body_point } => {
+            let (built, _, sol, _) =
+                crate::run_dynamic::run_file(path, overrides, &RunOptions::default())?;
+            let rigid_path = path.with_file_name(rigid);
+            let (_, _, rsol, _) =
+                crate::run_dynamic::run_file(&rigid_path, overrides, &RunOptions::default())?;
+            let model = &built.system.structural;
+            let index = model
+                .probes
+                .iter()
+                .position(|p| p.name == probe)
+                .ok_or_else(|| anyhow::anyhow!("{}: no probe named `{probe}`", path.display()))?;
+            anyhow::ensure!(
+                sol.samples.len() == rsol.samples.len(),
+                "{} and {} sample different times",
+                path.display(),
+                rigid_path.display()
+            );
+            let s_bar = nalgebra::Vector3::from(body_point);
+            let mut worst: f64 = 0.0;
+            for (a, b) in sol.samples.iter().zip(&rsol.samples) {
+                anyhow::ensure!(
+                    (a.t - b.t).abs() < 1e-9,
+                    "sample times differ at t = {}",
+                    a.t
+                );
+                let q = &b.bodies[0];
+                let th = nalgebra::Vector4::new(q[3], q[4], q[5], q[6]);
+                let tip = nalgebra::Vector3::new(q[0], q[1], q[2])
+                    + icada_solver::multibody::rigid::rotation(&th) * s_bar;
+                let p = nalgebra::Vector3::from_column_slice(&a.probes[index]);
+                worst = worst.max((p - tip).norm());
+            }
+            Ok(Measured {
+                value: worst,
+                iterations: Some(sol.newton_iterations),
+                element: first_kind(model),
+            })
+        }
+        Measure::NodalDots { a, b, c, d } => {
+            let (built, _, sol, _) = crate::run_dynamic::run_file(
+                path,
+                overrides,
+                &RunOptions {
+                    record_coordinates: true,
+                    ..Default::default()
+                },
+            )?;
+            let model = &built.system.structural;
+            let locate = |(node, vector): (&str, &str)| -> anyhow::Result<usize> {
+                let n =
+                    model.nodes.iter().find(|n| n.name == node).ok_or_else(|| {
+                        anyhow::anyhow!("{}: no node named `{node}`", path.display())
+                    })?;
+                let v = n.vectors.iter().position(|x| x == vector).ok_or_else(|| {
+                    anyhow::anyhow!("{}: node `{node}` has no vector `{vector}`", path.display())
+                })?;
+                Ok(n.first_coordinate + v * model.dimension)
+            };
+            let d3 = model.dimension;
+            let dot =
+                |p: &[f64], i: usize, j: usize| (0..d3).map(|k| p[i + k] * p[j + k]).sum::<f64>();
+            let (ia, ib) = (locate(a)?, locate(b)?);
+            let second = match (c, d) {
+                (Some(c), Some(d)) => Some((locate(c)?, locate(d)?)),
+                _ => None,
+            };
+            let worst = sol
+                .samples
+                .iter()
+                .map(|smp| {
+                    let p = &smp.coordinates;
+                    let first = dot(p, ia, ib);
+                    match second {
+                        Some((ic, id)) => (first - dot(p, ic, id)).abs(),
+                        None => first.abs(),
+                    }
+                })
+                .fold(0.0, f64::max);
+            Ok(Measured {
+                value: worst,
+                iterations: Some(sol.newton_iterations),
+                element: first_kind(model),
+            })
+        }
+        Measure::RadialDeviation { prefix } => {
+            let (built, _, sol, _) = crate::run_dynamic::run_file(
+                path,
+                overrides,
+                &RunOptions {
+                    record_coordinates: true,
+                    ..Default::default()
+                },
+            )?;
+            let model = &built.system.structural;
+            let firsts: Vec<usize> = model
+                .nodes
+                .iter()
+                .filter(|n| n.name.starts_with(prefix))
+                .map(|n| n.first_coordinate)
+                .collect();
+            anyhow::ensure!(
+                !firsts.is_empty(),
+                "{}: no node named `{prefix}…`",
+                path.display()
+            );
+            let radius = |p: &[f64], f: usize| p[f].hypot(p[f + 1]);
+            let p0 = &sol.samples[0].coordinates;
+            let worst = sol
+                .samples
+                .iter()
+                .flat_map(|smp| {
+                    firsts
+                        .iter()
+                        .map(|&f| (radius(&smp.coordinates, f) / radius(p0, f) - 1.0).abs())
+                        .collect::<Vec<_>>()
+                })
+                .fold(0.0, f64::max);
+            Ok(Measured {
+                value: worst,
+                iterations: Some(sol.newton_iterations),
+                element: first_kind(model),
             })
         }
         Measure::VolumeRatioDeviation => {

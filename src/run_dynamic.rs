@@ -98,15 +98,26 @@ pub struct FinalProbe {
     pub position: Vec<f64>,
 }
 
-/// Reads, builds and integrates a model file; `t_end`/`dt` override its `[dynamics]`, and
-/// `every_step` records a sample after every step instead of at its output interval.
+/// Options of [`run_file`] beyond the model's own `[dynamics]`.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct RunOptions {
+    /// End time override (s).
+    pub t_end: Option<f64>,
+    /// Step override (s).
+    pub dt: Option<f64>,
+    /// Record a sample after every step instead of at the output interval.
+    pub every_step: bool,
+    /// Keep the structural coordinates in every sample.
+    pub record_coordinates: bool,
+}
+
+/// Reads, builds and integrates a model file with `options`.
 pub fn run_file(
     path: &Path,
     overrides: &Overrides,
-    t_end: Option<f64>,
-    dt: Option<f64>,
-    every_step: bool,
+    options: &RunOptions,
 ) -> anyhow::Result<(BuiltSystem, DynamicSettings, DynamicSolution, f64)> {
+    let (t_end, dt, every_step) = (options.t_end, options.dt, options.every_step);
     let loaded = read_model(path)?;
     let built = build_system(&loaded, overrides)?;
     let mut settings = built.dynamics.clone().unwrap_or_default();
@@ -130,6 +141,7 @@ pub fn run_file(
     if every_step {
         settings.output_interval = None;
     }
+    settings.record_coordinates = options.record_coordinates;
     let start = std::time::Instant::now();
     // A progress bar on stderr, shown once a run has taken more than a second.
     let mut bar: Option<indicatif::ProgressBar> = None;

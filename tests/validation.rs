@@ -221,8 +221,12 @@ fn mooney_rivlin_block_volume_ratio_matches_homogeneous_solution() {
 fn dynamics_energy_balance_of_step_loaded_cantilever() {
     use icada_preprocessor::structural::Overrides;
     let path = icada_samples::cases_dir().join("beam3d_step.toml");
-    let (_, _, sol, _) =
-        icada::run_dynamic::run_file(&path, &Overrides::default(), None, None, false).unwrap();
+    let (_, _, sol, _) = icada::run_dynamic::run_file(
+        &path,
+        &Overrides::default(),
+        &icada::run_dynamic::RunOptions::default(),
+    )
+    .unwrap();
     let peak = sol
         .samples
         .iter()

@@ -72,6 +72,16 @@ pub struct ModelFile {
     pub springs: Vec<SpringInput>,
     #[serde(default, rename = "body_load")]
     pub body_loads: Vec<BodyLoadInput>,
+    #[serde(default, rename = "reference_node")]
+    pub reference_nodes: Vec<ReferenceNodeInput>,
+    #[serde(default, rename = "connection")]
+    pub connections: Vec<ConnectionInput>,
+    /// Automatic connectivity of meshes that meet (structural discontinuities, §5.2.2).
+    #[serde(default)]
+    pub connectivity: ConnectivityInput,
+    /// A rigid motion given to every ANCF coordinate at t = 0.
+    #[serde(default)]
+    pub initial_motion: Option<InitialMotionInput>,
     #[serde(default, rename = "static")]
     pub statics: StaticInput,
     #[serde(default)]
@@ -195,10 +205,23 @@ fn one_point() -> i64 {
 pub struct RectangleInput {
     #[serde(default)]
     pub origin: [f64; 3],
-    /// Extent along +X (m).
+    /// Extent along `length_direction` (m).
     pub length: f64,
-    /// Extent along +Y (m).
+    /// Extent along `width_direction` (m).
     pub width: f64,
+    /// Direction of the length (x) edges; default +X.
+    #[serde(default = "x_axis")]
+    pub length_direction: [f64; 3],
+    /// Direction of the width (y) edges, orthogonal to the length; default +Y.
+    #[serde(default = "y_axis")]
+    pub width_direction: [f64; 3],
+}
+
+fn x_axis() -> [f64; 3] {
+    [1.0, 0.0, 0.0]
+}
+fn y_axis() -> [f64; 3] {
+    [0.0, 1.0, 0.0]
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -377,6 +400,100 @@ pub struct BodyInput {
     pub angular_velocity: [f64; 3],
 }
 
+/// An ANCF reference node (§2.3): r, r_x, r_y, r_z not belonging to any element, carrying
+/// a rigid body's inertia (eq. 8) and kept rigid by nonlinear constraints (§2.3.3).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ReferenceNodeInput {
+    pub name: String,
+    /// Node position (m), world frame.
+    pub position: [f64; 3],
+    /// Node axes (its reference gradients) as a rotation of the world axes.
+    #[serde(default)]
+    pub orientation: Option<AxisAngleInput>,
+    /// Mass of the rigid body the node carries (kg).
+    pub mass: f64,
+    /// Centre of mass relative to the node, in the node axes (m).
+    #[serde(default)]
+    pub center_of_mass: [f64; 3],
+    /// Inertia about the centre of mass in the node axes [Ixx, Iyy, Izz, Ixy, Ixz, Iyz] (kg m²).
+    pub inertia: [f64; 6],
+}
+
+/// A constant linear connection (eq. 7) between a reference node and mesh nodes, or
+/// between two reference nodes.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ConnectionInput {
+    pub name: String,
+    /// rigid (position and gradients) | position (position only) | revolute (ref ↔ ref:
+    /// position and the `axis` gradient shared).
+    pub kind: String,
+    /// The reference node the others are connected to.
+    pub reference: String,
+    /// Mesh whose `nodes` are connected.
+    #[serde(default)]
+    pub mesh: Option<String>,
+    #[serde(default)]
+    pub nodes: Option<NodeRef>,
+    /// A second reference node connected to `reference`.
+    #[serde(default)]
+    pub child: Option<String>,
+    /// Revolute axis: the child's gradient (`r_x`, `r_y`, `r_z`) kept equal to the parent's.
+    #[serde(default)]
+    pub axis: Option<String>,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ConnectivityInput {
+    /// Nodes of different meshes closer than this are joined (m).
+    #[serde(default = "position_tolerance")]
+    pub position_tolerance: f64,
+    /// Coordinate lines differing by more than this angle (rad) make a discontinuity.
+    #[serde(default = "angle_tolerance")]
+    pub angle_tolerance: f64,
+    /// Eliminate the constant linear constraints (true) or keep them with multipliers.
+    #[serde(default = "yes")]
+    pub eliminate: bool,
+    /// Also join a mesh node lying inside another mesh's element (arbitrary point, eq. 53).
+    #[serde(default = "yes")]
+    pub interior_points: bool,
+}
+
+fn position_tolerance() -> f64 {
+    1e-9
+}
+fn angle_tolerance() -> f64 {
+    1e-6
+}
+fn yes() -> bool {
+    true
+}
+
+impl Default for ConnectivityInput {
+    fn default() -> Self {
+        ConnectivityInput {
+            position_tolerance: position_tolerance(),
+            angle_tolerance: angle_tolerance(),
+            eliminate: true,
+            interior_points: true,
+        }
+    }
+}
+
+/// Initial rigid motion of the ANCF coordinates: ṙ = v + ω × (r − origin), ṙ_a = ω × r_a.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct InitialMotionInput {
+    #[serde(default)]
+    pub velocity: [f64; 3],
+    #[serde(default)]
+    pub angular_velocity: [f64; 3],
+    #[serde(default)]
+    pub origin: [f64; 3],
+}
+
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct AxisAngleInput {
@@ -476,6 +593,9 @@ pub struct DynamicsInput {
     /// Relative residual tolerance of the Newton iterations.
     #[serde(default = "dynamic_tolerance")]
     pub tolerance: f64,
+    /// Project the velocities onto Φ_q q̇ = 0 after every step.
+    #[serde(default = "yes")]
+    pub project_velocities: bool,
 }
 
 fn dynamic_tolerance() -> f64 {

@@ -187,6 +187,7 @@ pub fn empty_model(name: &str, dimension: usize) -> StructuralModel {
         linear_rows: Vec::new(),
         reduction: Default::default(),
         eliminated: true,
+        redundant_rows: Vec::new(),
         rigidity: Vec::new(),
         initial_velocity: Vec::new(),
     }

@@ -2,6 +2,8 @@
 //! boundary conditions, loads, probes).
 
 pub mod beam_mesh;
+pub mod connectivity;
+pub mod elimination;
 pub mod multibody_build;
 pub mod plate_mesh;
 pub mod structural;

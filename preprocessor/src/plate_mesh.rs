@@ -12,11 +12,13 @@ use std::f64::consts::PI;
 /// Exact mid-surface geometry.
 #[derive(Debug, Clone, PartialEq)]
 pub enum Surface {
-    /// Flat rectangle from `origin` along +X (`length`) and +Y (`width`), normal +Z.
+    /// Flat rectangle from `origin` along the unit `axes[0]` (`length`) and the unit,
+    /// orthogonal `axes[1]` (`width`), normal axes[0] × axes[1].
     Rectangle {
         origin: [f64; 3],
         length: f64,
         width: f64,
+        axes: [[f64; 3]; 2],
     },
     /// Cylindrical panel about the Z axis: θ from `start_deg` over `sweep_deg` (u), axial
     /// extent `length` from z = 0 (v), outward normal. 360° closes the panel.
@@ -85,11 +87,15 @@ impl Surface {
                 origin,
                 length,
                 width,
-            } => (
-                Vector3::new(origin[0] + u * length, origin[1] + v * width, origin[2]),
-                Vector3::new(length, 0.0, 0.0),
-                Vector3::new(0.0, width, 0.0),
-            ),
+                axes,
+            } => {
+                let (a, b) = (Vector3::from(axes[0]), Vector3::from(axes[1]));
+                (
+                    Vector3::from(origin) + a * (u * length) + b * (v * width),
+                    a * length,
+                    b * width,
+                )
+            }
             Surface::Cylinder {
                 radius,
                 length,

@@ -2,6 +2,10 @@
 //! meshes the beams (`beam_mesh`), applies clamps, loads and probes.
 
 use crate::beam_mesh::{add_beam, empty_model, CentreLine};
+use crate::connectivity::{
+    add_reference_node, connect_meshes, connect_to_reference, finish, ConstraintRecord,
+    Discontinuity, EliminationSummary, MeshExtent, Options, Tie,
+};
 use crate::plate_mesh::{add_plate, PlateMesh, Surface};
 use icada_formats::model_file::{DynamicsInput, TimeFunctionInput};
 use icada_formats::model_file::{LoadedModel, NodeRef};
@@ -34,6 +38,10 @@ pub struct BuiltModel {
     pub model: StructuralModel,
     pub settings: StaticSettings,
     pub dynamics: Option<DynamicSettings>,
+    /// Sources of the constant linear rows (connections, connectivity, discontinuities).
+    pub constraints: Vec<ConstraintRecord>,
+    pub discontinuities: Vec<Discontinuity>,
+    pub elimination: EliminationSummary,
     /// Meshes by name, for selecting nodes later (joints).
     meshes: HashMap<String, MeshInfo>,
 }
@@ -46,11 +54,12 @@ struct BeamInfo {
     element_length: f64,
 }
 
-/// A meshed beam or plate, by name.
+/// A meshed beam or plate, or a reference node, by name.
 #[derive(Debug)]
 enum MeshInfo {
     Beam(BeamInfo),
     Plate(PlateMesh),
+    Reference { node: usize, element: usize },
 }
 
 impl MeshInfo {
@@ -58,6 +67,29 @@ impl MeshInfo {
         match self {
             MeshInfo::Beam(b) => b.kind,
             MeshInfo::Plate(_) => ElementKind::Plate3443,
+            MeshInfo::Reference { .. } => ElementKind::ReferenceNode,
+        }
+    }
+
+    /// Nodes and elements of a mesh (None for reference nodes).
+    fn extent(&self, name: &str) -> Option<MeshExtent> {
+        match self {
+            MeshInfo::Beam(b) => Some(MeshExtent {
+                name: name.to_string(),
+                nodes: b.nodes.clone(),
+                elements: (b.first_element..b.first_element + b.nodes.len() - 1).collect(),
+            }),
+            MeshInfo::Plate(p) => {
+                let mut nodes: Vec<usize> = p.grid.iter().flatten().copied().collect();
+                nodes.sort_unstable();
+                nodes.dedup();
+                Some(MeshExtent {
+                    name: name.to_string(),
+                    nodes,
+                    elements: p.elements.iter().flatten().copied().collect(),
+                })
+            }
+            MeshInfo::Reference { .. } => None,
         }
     }
 }
@@ -546,10 +578,25 @@ pub fn build_structural(
         let surface = match (pl.rectangle, pl.cylinder, pl.torus) {
             (Some(r), None, None) => {
                 positive("rectangle", r.length.min(r.width))?;
+                let (a, b) = (
+                    nalgebra::Vector3::from(r.length_direction),
+                    nalgebra::Vector3::from(r.width_direction),
+                );
+                if !(a.norm() > 0.0 && b.norm() > 0.0)
+                    || a.normalize().dot(&b.normalize()).abs() > 1e-9
+                {
+                    return Err(err(
+                        at("rectangle"),
+                        "`length_direction` and `width_direction` must be non-zero and orthogonal"
+                            .to_string(),
+                    ));
+                }
+                let (a, b) = (a.normalize(), b.normalize());
                 Surface::Rectangle {
                     origin: r.origin,
                     length: r.length,
                     width: r.width,
+                    axes: [[a[0], a[1], a[2]], [b[0], b[1], b[2]]],
                 }
             }
             (None, Some(c), None) => {
@@ -626,6 +673,67 @@ pub fn build_structural(
                 format!("duplicate mesh name `{}`", pl.name),
             ));
         }
+    }
+    let mut reference_nodes: Vec<(usize, String)> = Vec::new();
+    for (i, rn) in m.reference_nodes.iter().enumerate() {
+        let at = |k: &str| root("reference_node").index(i).key(k);
+        if model.dimension != 3 && !(m.beams.is_empty() && m.plates.is_empty()) {
+            return Err(err(
+                root("reference_node").index(i),
+                "reference nodes need a 3-D model (plates or 3-D beams)".to_string(),
+            ));
+        }
+        model.dimension = 3;
+        let finite = |v: &[f64]| v.iter().all(|x| x.is_finite());
+        if !finite(&rn.position) || !finite(&rn.center_of_mass) || !finite(&rn.inertia) {
+            return Err(err(
+                root("reference_node").index(i),
+                "position, center_of_mass and inertia must be finite".to_string(),
+            ));
+        }
+        let axes = match &rn.orientation {
+            None => nalgebra::Matrix3::identity(),
+            Some(o) => {
+                let axis = nalgebra::Vector3::from(o.axis);
+                if axis.norm() == 0.0 || !axis.norm().is_finite() || !o.angle_deg.is_finite() {
+                    return Err(err(
+                        at("orientation"),
+                        "needs a non-zero axis and a finite angle".to_string(),
+                    ));
+                }
+                *nalgebra::Rotation3::from_axis_angle(
+                    &nalgebra::Unit::new_normalize(axis),
+                    o.angle_deg.to_radians(),
+                )
+                .matrix()
+            }
+        };
+        let [ixx, iyy, izz, ixy, ixz, iyz] = rn.inertia;
+        let inertia = [[ixx, ixy, ixz], [ixy, iyy, iyz], [ixz, iyz, izz]];
+        let node = add_reference_node(
+            &mut model,
+            &rn.name,
+            nalgebra::Vector3::from(rn.position),
+            axes,
+            rn.mass,
+            rn.center_of_mass,
+            inertia,
+        )
+        .map_err(|e| {
+            let key = if rn.mass > 0.0 { "inertia" } else { "mass" };
+            err(at(key), e.to_string())
+        })?;
+        let element = model.elements.len() - 1;
+        if beams
+            .insert(rn.name.clone(), MeshInfo::Reference { node, element })
+            .is_some()
+        {
+            return Err(err(
+                at("name"),
+                format!("duplicate mesh or reference-node name `{}`", rn.name),
+            ));
+        }
+        reference_nodes.push((node, rn.name.clone()));
     }
     let beam_of = |path: KeyPath, name: &str| {
         beams
@@ -759,6 +867,197 @@ pub fn build_structural(
         });
     }
 
+    let mut records: Vec<ConstraintRecord> = Vec::new();
+    let mut discontinuities: Vec<Discontinuity> = Vec::new();
+    let mut parent_of: HashMap<usize, usize> = HashMap::new();
+    let mut rigid_children = Vec::new();
+    let mut axis_children = Vec::new();
+    let mut connection_names = std::collections::HashSet::new();
+    for (i, c) in m.connections.iter().enumerate() {
+        let at = |k: &str| root("connection").index(i).key(k);
+        if !connection_names.insert(c.name.clone()) {
+            return Err(err(
+                at("name"),
+                format!("duplicate connection name `{}`", c.name),
+            ));
+        }
+        let reference = match beams.get(&c.reference) {
+            Some(MeshInfo::Reference { node, .. }) => *node,
+            _ => {
+                return Err(err(
+                    at("reference"),
+                    format!("no reference node named `{}`", c.reference),
+                ))
+            }
+        };
+        let owner = records.len();
+        let start = model.linear_rows.len();
+        let mut entities = vec![c.reference.clone()];
+        match (&c.mesh, &c.nodes, &c.child) {
+            (Some(mesh), Some(nodes), None) => {
+                let tie = match c.kind.as_str() {
+                    "rigid" => Tie::Rigid,
+                    "position" => Tie::Position,
+                    other => {
+                        return Err(err(
+                            at("kind"),
+                            format!(
+                            "unknown kind `{other}` for mesh nodes (expected rigid or position)"
+                        ),
+                        ))
+                    }
+                };
+                let info = match beams.get(mesh) {
+                    Some(info @ (MeshInfo::Beam(_) | MeshInfo::Plate(_))) => info,
+                    _ => return Err(err(at("mesh"), format!("no beam or plate named `{mesh}`"))),
+                };
+                let selected = select_nodes(info, nodes).map_err(|msg| err(at("nodes"), msg))?;
+                for node in selected {
+                    entities.push(model.nodes[node].name.clone());
+                    connect_to_reference(&mut model, owner, reference, node, tie)
+                        .map_err(|e| err(root("connection").index(i), e.to_string()))?;
+                }
+            }
+            (None, None, Some(child_name)) => {
+                let child = match beams.get(child_name) {
+                    Some(MeshInfo::Reference { node, .. }) if *node != reference => *node,
+                    _ => {
+                        return Err(err(
+                            at("child"),
+                            format!("no other reference node named `{child_name}`"),
+                        ))
+                    }
+                };
+                if parent_of.insert(child, reference).is_some() {
+                    return Err(err(
+                        at("child"),
+                        format!("reference node `{child_name}` is already connected to a parent"),
+                    ));
+                }
+                let tie = match (c.kind.as_str(), c.axis.as_deref()) {
+                    ("rigid", None) => {
+                        rigid_children.push(child);
+                        Tie::Rigid
+                    }
+                    ("revolute", Some(axis)) => {
+                        let a = ["r_x", "r_y", "r_z"].iter().position(|n| *n == axis).ok_or_else(|| {
+                            err(at("axis"), format!("unknown axis `{axis}` (expected r_x, r_y or r_z)"))
+                        })? + 1;
+                        axis_children.push((child, a));
+                        Tie::Axis(a)
+                    }
+                    ("revolute", None) => return Err(err(at("axis"), "a revolute connection needs `axis` (r_x, r_y or r_z)".to_string())),
+                    ("rigid", Some(_)) => return Err(err(at("axis"), "`axis` is only for revolute connections".to_string())),
+                    (other, _) => return Err(err(at("kind"), format!("unknown kind `{other}` between reference nodes (expected rigid or revolute)"))),
+                };
+                entities.push(child_name.clone());
+                connect_to_reference(&mut model, owner, reference, child, tie)
+                    .map_err(|e| err(root("connection").index(i), e.to_string()))?;
+            }
+            _ => {
+                return Err(err(
+                    root("connection").index(i),
+                    "give either `mesh` and `nodes`, or `child` (a reference node)".to_string(),
+                ))
+            }
+        }
+        records.push(ConstraintRecord {
+            name: c.name.clone(),
+            kind: format!("connection-{}", c.kind),
+            entities,
+            rows: start..model.linear_rows.len(),
+        });
+    }
+    // Depth of each reference node in the connection tree (cycles are reported).
+    let mut depth = Vec::new();
+    for (node, name) in &reference_nodes {
+        let mut k = 0_i64;
+        let mut at = *node;
+        while let Some(&p) = parent_of.get(&at) {
+            k += 1;
+            at = p;
+            if k as usize > reference_nodes.len() {
+                return Err(err(
+                    root("connection"),
+                    format!("reference-node connections form a cycle through `{name}`"),
+                ));
+            }
+        }
+        depth.push((*node, k));
+    }
+    let conn = &m.connectivity;
+    for (key, v) in [
+        ("position_tolerance", conn.position_tolerance),
+        ("angle_tolerance", conn.angle_tolerance),
+    ] {
+        if !(v > 0.0 && v.is_finite()) {
+            return Err(err(
+                root("connectivity").key(key),
+                format!("must be positive, got {v}"),
+            ));
+        }
+    }
+    let mut names: Vec<&String> = beams.keys().collect();
+    names.sort();
+    let extents: Vec<MeshExtent> = names.iter().filter_map(|n| beams[*n].extent(n)).collect();
+    connect_meshes(
+        &mut model,
+        &extents,
+        &Options {
+            position_tolerance: conn.position_tolerance,
+            angle_tolerance: conn.angle_tolerance,
+            interior_points: conn.interior_points,
+        },
+        &mut records,
+        &mut discontinuities,
+    )
+    .map_err(|e| err(KeyPath::default(), e.to_string()))?;
+    let reference_list: Vec<usize> = reference_nodes.iter().map(|(n, _)| *n).collect();
+    let elimination = finish(
+        &mut model,
+        &reference_list,
+        &depth,
+        &rigid_children,
+        &axis_children,
+        &records,
+        conn.eliminate,
+    )
+    .map_err(|e| err(KeyPath::default(), e.to_string()))?;
+    if let Some(motion) = &m.initial_motion {
+        let all = motion
+            .velocity
+            .iter()
+            .chain(&motion.angular_velocity)
+            .chain(&motion.origin);
+        if model.dimension != 3 || !all.clone().all(|x| x.is_finite()) {
+            return Err(err(
+                root("initial_motion"),
+                "needs a 3-D model and finite values".to_string(),
+            ));
+        }
+        let (v0, w, o) = (
+            nalgebra::Vector3::from(motion.velocity),
+            nalgebra::Vector3::from(motion.angular_velocity),
+            nalgebra::Vector3::from(motion.origin),
+        );
+        let mut rates = vec![0.0; model.coordinate_count()];
+        for node in &model.nodes {
+            let f = node.first_coordinate;
+            for v in 0..node.vectors.len() {
+                let x = nalgebra::Vector3::from_column_slice(
+                    &model.reference[f + 3 * v..f + 3 * v + 3],
+                );
+                let rate = if v == 0 {
+                    v0 + w.cross(&(x - o))
+                } else {
+                    w.cross(&x)
+                };
+                rates[f + 3 * v..f + 3 * v + 3].copy_from_slice(rate.as_slice());
+            }
+        }
+        model.initial_velocity = rates;
+    }
+
     let s = &m.statics;
     let at = |k: &str| root("static").key(k);
     if !(1..=100_000).contains(&s.load_steps) {
@@ -798,6 +1097,9 @@ pub fn build_structural(
         model,
         settings,
         dynamics,
+        constraints: records,
+        discontinuities,
+        elimination,
         meshes: beams,
     })
 }
@@ -860,6 +1162,11 @@ fn select_nodes(info: &MeshInfo, node: &NodeRef) -> Result<Vec<usize>, String> {
             };
             Ok(vec![b.nodes[index]])
         }
+        MeshInfo::Reference { node: r, .. } => match node {
+            NodeRef::Named(s) if s == "all" || s == "first" => Ok(vec![*r]),
+            NodeRef::Index(0) => Ok(vec![*r]),
+            _ => Err("a reference node has one node: use \"all\" or 0".to_string()),
+        },
         MeshInfo::Plate(p) => {
             let mut out = Vec::new();
             let mut push = |i: usize, j: usize| {
@@ -982,6 +1289,7 @@ fn probe_location(
             let (xi, eta) = (fraction("xi", p.xi)?, fraction("eta", p.eta)?);
             Ok((pm.elements[*i as usize][*j as usize], [xi * l, eta * w, p.z]))
         }
+        (MeshInfo::Reference { element, .. }, Some(_), None) => Ok((*element, [0.0, p.y, p.z])),
         _ => Err((None, "give either `node`, or `element` (an index for beams, [i, j] for plates) with optional `xi`/`eta`".to_string())),
     }
 }
@@ -1093,6 +1401,7 @@ fn dynamic_settings(d: &DynamicsInput) -> Result<DynamicSettings, (&'static str,
         alpha,
         output_interval: d.output_interval,
         tolerance: d.tolerance,
+        project_velocities: d.project_velocities,
         ..DynamicSettings::default()
     })
 }

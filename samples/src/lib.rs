@@ -81,6 +81,24 @@ pub enum Measure {
     },
     /// Dynamics; max constraint violation over the run, position (false) or velocity (true).
     ConstraintViolation { velocity: bool },
+    /// Dynamics of the case sample and of `rigid` (same output times); max over time of
+    /// |r_probe − (r_body + A(θ) s̄)| (m) with s̄ = `body_point` from body 0's centre of
+    /// mass, body frame.
+    RigidDeviation {
+        rigid: &'static str,
+        body_point: [f64; 3],
+    },
+    /// Dynamics; max over time of |a·b − c·d| for nodal vectors named (node, vector); with
+    /// `c` = `d` = None, max |a·b|.
+    NodalDots {
+        a: (&'static str, &'static str),
+        b: (&'static str, &'static str),
+        c: Option<(&'static str, &'static str)>,
+        d: Option<(&'static str, &'static str)>,
+    },
+    /// Dynamics; max over time and over the nodes whose name starts with `prefix` of
+    /// |ρ(t) − ρ(0)| / ρ(0), ρ the distance of the node position from the Z axis.
+    RadialDeviation { prefix: &'static str },
 }
 
 /// A validation case.
@@ -986,6 +1004,110 @@ pub fn cases() -> Vec<Case> {
                 &[(2, None, beam_theory::gravity())],
                 "Timoshenko beam theory: q L^4/(8 E I) + q L^2/(2 k_s G A)",
             ),
+        },
+        Case {
+            name: "l-pendulum",
+            sample: "l_pendulum.toml",
+            quantity: "tip deviation from the rigid L (E = 2e12 Pa); invariants at the discontinuity (E = 2e7 Pa)",
+            unit: "m; –",
+            probe: "tip",
+            runs: vec![
+                rigid_run(
+                    "l_pendulum.toml",
+                    Measure::RigidDeviation {
+                        rigid: "l_pendulum_rigid.toml",
+                        body_point: [0.25, 0.0, 0.75],
+                    },
+                    Some(0.0),
+                    "same geometry as one rigid body, 1 s (thesis Fig. 47: the curves overlap)",
+                    Some("tip_deviation_vs_rigid_max"),
+                ),
+                rigid_run(
+                    "l_pendulum_soft.toml",
+                    Measure::NodalDots {
+                        a: ("arm/1", "r_x"),
+                        b: ("leg/0", "r_x"),
+                        c: Some(("arm/1", "r_x")),
+                        d: Some(("arm/1", "r_z")),
+                    },
+                    Some(0.0),
+                    "r_x1ᵀr_x2 − r_x1ᵀr_z1 ≡ 0 at the discontinuity node (thesis Fig. 48)",
+                    Some("invariant_difference_max"),
+                ),
+                rigid_run(
+                    "l_pendulum_soft.toml",
+                    Measure::NodalDots {
+                        a: ("arm/1", "r_x"),
+                        b: ("arm/1", "r_z"),
+                        c: None,
+                        d: None,
+                    },
+                    None,
+                    "max |r_x1ᵀr_z1| (shear at the discontinuity, E = 2e7 Pa); thesis Fig. 48 plots it",
+                    Some("shear_at_discontinuity_max"),
+                ),
+                rigid_run(
+                    "l_pendulum_soft.toml",
+                    Measure::RigidDeviation {
+                        rigid: "l_pendulum_rigid.toml",
+                        body_point: [0.25, 0.0, 0.75],
+                    },
+                    None,
+                    "soft model vs rigid (thesis Fig. 47: \"some difference\")",
+                    Some("soft_tip_deviation_vs_rigid_max"),
+                ),
+            ],
+        },
+        Case {
+            name: "y-pendulum",
+            sample: "y_pendulum.toml",
+            quantity: "upper-branch tip deviation from the rigid Y (E = 2e12 Pa)",
+            unit: "m",
+            probe: "tip",
+            runs: vec![rigid_run(
+                "y_pendulum.toml",
+                Measure::RigidDeviation {
+                    rigid: "y_pendulum_rigid.toml",
+                    body_point: [0.6380711874577, -0.5, std::f64::consts::FRAC_1_SQRT_2],
+                },
+                Some(0.0),
+                "same geometry as one rigid body, 1 s (thesis Fig. 50: the curves overlap)",
+                Some("tip_deviation_vs_rigid_max"),
+            )],
+        },
+        Case {
+            name: "tire-rim-ring",
+            sample: "tire_rim_ring.toml",
+            quantity: "ring spinning at 50 rad/s on a reference-node rim (HHT α = 0, h = 1e-3 s, 0.5 s)",
+            unit: "–",
+            probe: "tread",
+            runs: vec![
+                rigid_run(
+                    "tire_rim_ring.toml",
+                    Measure::RadialDeviation { prefix: "ring/" },
+                    Some(0.0),
+                    "shape kept: max |ρ/ρ₀ − 1| over the ring nodes",
+                    Some("radial_deviation_max"),
+                ),
+                rigid_run(
+                    "tire_rim_ring.toml",
+                    Measure::Energy {
+                        t_end: 0.5,
+                        step: 1e-3,
+                        statistic: EnergyStatistic::MaxDeviation,
+                    },
+                    Some(0.0),
+                    "energy conservation (T + U), trapezoidal rule",
+                    Some("energy_error_max"),
+                ),
+                rigid_run(
+                    "tire_rim_ring.toml",
+                    Measure::ConstraintViolation { velocity: false },
+                    Some(0.0),
+                    "rim rigidity residuals r_a·r_b − δ_ab (§2.3.3)",
+                    Some("rigidity_residual_max"),
+                ),
+            ],
         },
     ]
 }

@@ -19,8 +19,10 @@ use crate::model::StructuralModel;
 pub struct DynamicSettings {
     pub t_end: f64,
     pub step: f64,
-    /// HHT α ∈ [−⅓, 0].
+    /// HHT α ∈ [−⅓, 0]: the force weight α_f = −α of the generalized-α scheme.
     pub alpha: f64,
+    /// Inertia weight α_m of the generalized-α scheme (0 for HHT).
+    pub alpha_m: f64,
     /// Sampling interval of the recorded history (every step when `None`).
     pub output_interval: Option<f64>,
     /// Relative residual tolerance.
@@ -31,6 +33,8 @@ pub struct DynamicSettings {
     pub min_step: f64,
     /// Project velocities onto the velocity constraints after each step.
     pub project_velocities: bool,
+    /// Keep the full structural coordinates p in every sample.
+    pub record_coordinates: bool,
 }
 
 impl Default for DynamicSettings {
@@ -39,12 +43,14 @@ impl Default for DynamicSettings {
             t_end: 1.0,
             step: 1e-3,
             alpha: -0.05,
+            alpha_m: 0.0,
             output_interval: None,
             tolerance: 1e-8,
             constraint_tolerance: 1e-10,
             max_iterations: 20,
             min_step: 1e-9,
             project_velocities: true,
+            record_coordinates: false,
         }
     }
 }
@@ -77,6 +83,8 @@ pub struct Sample {
     /// max |Φ| and max |Φ_q q̇| of the constraints at this sample.
     pub position_violation: f64,
     pub velocity_violation: f64,
+    /// Structural coordinates p (when `record_coordinates` is set; empty otherwise).
+    pub coordinates: Vec<f64>,
 }
 
 /// Result of a run.

@@ -88,6 +88,8 @@ pub struct StructuralModel {
     pub reduction: crate::reduction::Reduction,
     /// Whether `linear_rows` are eliminated (true) or kept as multiplier constraints.
     pub eliminated: bool,
+    /// Rows found redundant (skipped when the rows are kept with multipliers).
+    pub redundant_rows: Vec<usize>,
     /// Rigidity constraints of reference nodes, kept nonlinear in the solver.
     pub rigidity: Vec<Rigidity>,
     /// Initial rates ṗ(0) (empty: at rest); dependent entries are recomputed.

@@ -165,7 +165,7 @@ pub fn solve_static(
     let kept_rows = if model.eliminated {
         0
     } else {
-        model.linear_rows.len()
+        model.linear_rows.len() - model.redundant_rows.len()
     };
     let rigidity: usize = model.rigidity.iter().map(|r| r.pairs.len()).sum();
     if kept_rows + rigidity > 0 {

@@ -66,7 +66,11 @@ pub(super) fn build(spec: &BeamSpec, e0: &[f64]) -> Result<(Kernel, Vec<MassPoin
     if spec.kind == ElementKind::Cable2d && spec.formulation == Formulation::Gcm {
         return cable(spec, e0);
     }
-    if !spec.kind.formulations().contains(&spec.formulation) || spec.kind == ElementKind::Plate3443
+    if !spec.kind.formulations().contains(&spec.formulation)
+        || matches!(
+            spec.kind,
+            ElementKind::Plate3443 | ElementKind::ReferenceNode
+        )
     {
         return Err(ElementError::Unsupported {
             kind: spec.kind.name(),
@@ -89,7 +93,9 @@ pub(super) fn build(spec: &BeamSpec, e0: &[f64]) -> Result<(Kernel, Vec<MassPoin
             Kernel::Planar8(planar_law(spec, e0, |x| beam2d_ho::shape(l, x[0], x[1]))?)
         }
         ElementKind::Beam3dYakoubShabana => Kernel::Spatial8(Box::new(spatial_law(spec, e0)?)),
-        ElementKind::Plate3443 | ElementKind::Cable2d => unreachable!("handled above"),
+        ElementKind::Plate3443 | ElementKind::Cable2d | ElementKind::ReferenceNode => {
+            unreachable!("handled above")
+        }
     };
     let width = if spec.kind.dimension() == 2 {
         spec.width

@@ -59,6 +59,9 @@ pub enum ElementKind {
     Plate3443,
     /// `cable2d`: planar gradient-deficient cable, 2 × [r, r_x], elastic-line energy.
     Cable2d,
+    /// ANCF reference node (§2.3): one node [r, r_x, r_y, r_z] carrying a rigid body's
+    /// inertia through r(x) = r + [r_x r_y r_z] x (eq. 8); no elastic energy.
+    ReferenceNode,
 }
 
 impl ElementKind {
@@ -78,13 +81,16 @@ impl ElementKind {
             ElementKind::Beam3dYakoubShabana => "beam3d-yakoub-shabana",
             ElementKind::Plate3443 => "plate-3443",
             ElementKind::Cable2d => "cable2d",
+            ElementKind::ReferenceNode => "reference-node",
         }
     }
 
     /// Spatial dimension of the nodal vectors.
     pub fn dimension(self) -> usize {
         match self {
-            ElementKind::Beam3dYakoubShabana | ElementKind::Plate3443 => 3,
+            ElementKind::Beam3dYakoubShabana
+            | ElementKind::Plate3443
+            | ElementKind::ReferenceNode => 3,
             _ => 2,
         }
     }
@@ -97,6 +103,7 @@ impl ElementKind {
             ElementKind::Beam3dYakoubShabana => &beam3d_3333::VECTOR_NAMES,
             ElementKind::Plate3443 => &plate_3443::VECTOR_NAMES,
             ElementKind::Cable2d => &cable2d::VECTOR_NAMES,
+            ElementKind::ReferenceNode => &plate_3443::VECTOR_NAMES,
         }
     }
 
@@ -104,6 +111,7 @@ impl ElementKind {
     pub fn nodes(self) -> usize {
         match self {
             ElementKind::Plate3443 => 4,
+            ElementKind::ReferenceNode => 1,
             _ => 2,
         }
     }
@@ -136,6 +144,7 @@ impl ElementKind {
             ElementKind::Beam3dYakoubShabana | ElementKind::Plate3443 => &[Gcm, Ecm, Ssm],
             // The cable has one (elastic-line) energy; it is selected as GCM.
             ElementKind::Cable2d => &[Gcm],
+            ElementKind::ReferenceNode => &[],
         }
     }
 }
@@ -217,6 +226,8 @@ enum Kernel {
     Spatial8(Box<Law<3, 8, 6>>),
     Plate16(Box<Law<3, 16, 6>>),
     Cable(cable2d::CableLaw),
+    /// No elastic energy (reference node).
+    Rigid,
 }
 
 /// Element dimensions entering the shape functions.
@@ -262,6 +273,60 @@ impl Element {
             &mass_rule,
             e0,
         ))
+    }
+
+    /// An ANCF reference node (eq. 8) at reference coordinates e₀ = [r, r_x, r_y, r_z]
+    /// carrying a rigid body of mass `mass` with centre of mass `centre` and inertia tensor
+    /// `inertia` about the centre of mass, both in the node's material coordinates x (the
+    /// frame of its reference gradients). The scalar mass matrix is
+    /// [[m, sᵀ], [s, Q]] with s = m c and Q = m c cᵀ + ½ tr(I_c) 1 − I_c (second moments
+    /// ∫ρ x xᵀ dV), positive definite when every second moment about the centre is.
+    pub fn reference_node(
+        mass: f64,
+        centre: [f64; 3],
+        inertia: [[f64; 3]; 3],
+        e0: &[f64],
+    ) -> Result<Self, ElementError> {
+        if !(mass > 0.0 && mass.is_finite()) {
+            return Err(ElementError::NonPositive {
+                what: "reference-node mass",
+                value: mass,
+            });
+        }
+        let i_c = nalgebra::Matrix3::from_fn(|r, c| inertia[r][c]);
+        let q_c = nalgebra::Matrix3::identity() * (0.5 * i_c.trace()) - i_c;
+        let eig = nalgebra::SymmetricEigen::new(0.5 * (q_c + q_c.transpose()));
+        let smallest = eig.eigenvalues.min();
+        let scale = i_c.norm().max(f64::MIN_POSITIVE);
+        if smallest.is_nan()
+            || smallest <= 1e-12 * scale
+            || (i_c - i_c.transpose()).norm() > 1e-9 * scale
+        {
+            return Err(ElementError::NonPositive {
+                what: "smallest second moment of the reference-node inertia (kg·m²; needs a symmetric inertia tensor with strict triangle inequalities)",
+                value: smallest,
+            });
+        }
+        let c = nalgebra::Vector3::from(centre);
+        let q = c * c.transpose() * mass + q_c;
+        let mut m = vec![0.0; 16];
+        m[0] = mass;
+        for a in 0..3 {
+            m[a + 1] = mass * c[a];
+            m[(a + 1) * 4] = mass * c[a];
+            for b in 0..3 {
+                m[(a + 1) * 4 + b + 1] = q[(a, b)];
+            }
+        }
+        Ok(Element {
+            kind: ElementKind::ReferenceNode,
+            formulation: Formulation::Gcm,
+            dims: Dimensions { l: 1.0, w: 1.0 },
+            kernel: Kernel::Rigid,
+            mass_moments: vec![mass, mass * c[0], mass * c[1], mass * c[2]],
+            mass: m,
+            reference: e0.to_vec(),
+        })
     }
 
     /// A plate element from its spec and reference coordinates e₀ (48 values).
@@ -345,6 +410,7 @@ impl Element {
             Kernel::Spatial8(law) => law.add_elastic(e, u, q, k),
             Kernel::Plate16(law) => law.add_elastic(e, u, q, k),
             Kernel::Cable(law) => law.add_elastic(e, u, q, k),
+            Kernel::Rigid => {}
         }
     }
 
@@ -362,6 +428,7 @@ impl Element {
             Kernel::Spatial8(law) => law.strain_energy(u),
             Kernel::Plate16(law) => law.strain_energy(u),
             Kernel::Cable(law) => Some(law.strain_energy(e)),
+            Kernel::Rigid => Some(0.0),
         }
     }
 
@@ -373,6 +440,7 @@ impl Element {
             Kernel::Spatial8(law) => law.volume_ratios(e),
             Kernel::Plate16(law) => law.volume_ratios(e),
             Kernel::Cable(law) => law.points.iter().map(|_| 1.0).collect(),
+            Kernel::Rigid => Vec::new(),
         }
     }
 
@@ -411,6 +479,56 @@ impl Element {
     }
 }
 
+impl Element {
+    /// Element parameter extents (l, w) (m); w is 0 for beams.
+    pub fn extents(&self) -> (f64, f64) {
+        (self.dims.l, self.dims.w)
+    }
+
+    /// Shape functions s_k and their gradients ∂s_k/∂x (one entry per dimension) at
+    /// physical local coordinates x.
+    pub fn shape_at(&self, x: [f64; 3]) -> (Vec<f64>, Vec<Vec<f64>>) {
+        let (l, w) = (self.dims.l, self.dims.w);
+        fn v2(g: &[nalgebra::Vector2<f64>]) -> Vec<Vec<f64>> {
+            g.iter().map(|g| vec![g[0], g[1]]).collect()
+        }
+        fn v3(g: &[nalgebra::Vector3<f64>]) -> Vec<Vec<f64>> {
+            g.iter().map(|g| vec![g[0], g[1], g[2]]).collect()
+        }
+        match self.kind {
+            ElementKind::Beam2dOmarShabana => {
+                let (s, g) = beam2d_3122::shape(l, x[0], x[1]);
+                (s.to_vec(), v2(&g))
+            }
+            ElementKind::Beam2dHigherOrder => {
+                let (s, g) = beam2d_ho::shape(l, x[0], x[1]);
+                (s.to_vec(), v2(&g))
+            }
+            ElementKind::Beam3dYakoubShabana => {
+                let (s, g) = beam3d_3333::shape(l, x[0], x[1], x[2]);
+                (s.to_vec(), v3(&g))
+            }
+            ElementKind::Plate3443 => {
+                let (s, g) = plate_3443::shape(l, w, x[0], x[1], x[2]);
+                (s.to_vec(), v3(&g))
+            }
+            ElementKind::Cable2d => {
+                let (s, sx, _) = cable2d::shape(l, x[0]);
+                (s.to_vec(), sx.iter().map(|d| vec![*d]).collect())
+            }
+            ElementKind::ReferenceNode => (
+                vec![1.0, x[0], x[1], x[2]],
+                vec![
+                    vec![0.0, 0.0, 0.0],
+                    vec![1.0, 0.0, 0.0],
+                    vec![0.0, 1.0, 0.0],
+                    vec![0.0, 0.0, 1.0],
+                ],
+            ),
+        }
+    }
+}
+
 fn shape_values(kind: ElementKind, dims: Dimensions, x: [f64; 3]) -> Vec<f64> {
     let l = dims.l;
     match kind {
@@ -419,6 +537,7 @@ fn shape_values(kind: ElementKind, dims: Dimensions, x: [f64; 3]) -> Vec<f64> {
         ElementKind::Beam3dYakoubShabana => beam3d_3333::shape(l, x[0], x[1], x[2]).0.to_vec(),
         ElementKind::Plate3443 => plate_3443::shape(l, dims.w, x[0], x[1], x[2]).0.to_vec(),
         ElementKind::Cable2d => cable2d::shape(l, x[0]).0.to_vec(),
+        ElementKind::ReferenceNode => vec![1.0, x[0], x[1], x[2]],
     }
 }
 

@@ -1,17 +1,25 @@
-//! Index-3 HHT-α integration of M(q) q̈ + Q(q) + Φ_qᵀλ = F(q, q̇, t), Φ(q) = 0 (eq. 55).
-//!
-//! Newmark update with β = (1−α)²/4, γ = ½ − α; at each step the unknowns are the
-//! accelerations a₁ and multipliers λ₁ of
-//!   r = M a₁ + (1+α)(Q − F + Φ_qᵀλ)₁ − α(Q − F + Φ_qᵀλ)₀ = 0,   Φ(q₁)/(βh²) = 0
-//! (the constraint scaled by 1/(βh²) so both blocks have comparable size). Newton uses the
-//! iteration matrix [[M + (1+α)βh²K, (1+α)Φ_qᵀ], [Φ_q, 0]] on the fixed sparse pattern of
-//! [`SystemPattern`] with one symbolic LU; modified Newton keeps the factorization while the
-//! increments contract by at least half and refreshes it otherwise. A step that fails is
-//! halved down to `min_step`, then reported with time, step and residual history. The
-//! initial accelerations are consistent: [[M, Φ_qᵀ], [Φ_q, 0]][a₀; λ₀] = [F − Q; γ].
-//! Index-3 constraints leave the velocities free to drift (and the trapezoidal rule, α = 0,
-//! does not damp that drift); with `project_velocities` each step ends with the
-//! mass-orthogonal projection of q̇ onto Φ_q q̇ = 0.
+//! Index-3 generalized-α integration (HHT-α as a special case) of
+//! M(q) q̈ + Q(q) + Φ_qᵀλ = F(q, q̇, t), Φ(q) = 0 (eq. 55), in the form of Arnold & Brüls
+//! (2007): the equations of motion hold exactly at t₁ for the true accelerations q̈₁, and the
+//! Newmark update uses the acceleration-like variable a,
+//!   (1−α_m) a₁ + α_m a₀ = (1−α_f) q̈₁ + α_f q̈₀,
+//!   q₁ = q₀ + h v₀ + h²[(½−β) a₀ + β a₁],  v₁ = v₀ + h[(1−γ) a₀ + γ a₁],
+//! with γ = ½ + α_f − α_m and β = ¼(γ + ½)². This stays second order when the mass matrix
+//! depends on q (Euler-parameter bodies), where weighting only the forces (the classical HHT
+//! form) drops to first order. HHT-α is α_m = 0, α_f = −α; generalized-α from ρ∞ is
+//! α_m = (2ρ∞−1)/(ρ∞+1), α_f = ρ∞/(ρ∞+1); α_f = α_m = 0 is the trapezoidal rule.
+//! At each step the unknowns are q̈₁ and λ₁ of
+//!   r = M(q₁) q̈₁ + Q₁ − F₁ + Φ_qᵀλ₁ = 0,   Φ(q₁)/(βh²) = 0
+//! (the constraint scaled so both blocks have comparable size). Newton uses the iteration
+//! matrix [[M + c βh² K + c γh D, Φ_qᵀ], [Φ_q, 0]], c = (1−α_f)/(1−α_m), on the fixed
+//! sparse pattern of [`SystemPattern`] with one symbolic LU; modified Newton keeps the
+//! factorization while the increments contract by at least half and refreshes it otherwise.
+//! A step that fails is halved down to `min_step`, then reported with time, step and
+//! residual history. The initial accelerations are consistent:
+//! [[M, Φ_qᵀ], [Φ_q, 0]][q̈₀; λ₀] = [F − Q; γ], and a₀ = q̈₀.
+//! Index-3 constraints leave the velocities free to drift (and the trapezoidal rule does
+//! not damp that drift); with `project_velocities` each step ends with the mass-orthogonal
+//! projection of q̇ onto Φ_q q̇ = 0.
 
 use super::system::{MultibodySystem, RigidTangent, SystemPattern};
 use crate::assembly::equilibrate;
@@ -93,7 +101,6 @@ fn rigid_tangent(
     t: f64,
     c_q: f64,
     c_v: f64,
-    alpha: f64,
 ) -> RigidTangent {
     let nb = system.bodies.len();
     let nf = pat.asm.free_count();
@@ -119,7 +126,7 @@ fn rigid_tangent(
         }
         (0..nb)
             .flat_map(|b| (0..7).map(move |i| (b, i)))
-            .map(|(b, i)| ma[nf + 7 * b + i] - (1.0 + alpha) * f[b][i])
+            .map(|(b, i)| ma[nf + 7 * b + i] - f[b][i])
             .collect()
     };
     // Multiplier force on the rigid coordinates, (Φ_qᵀλ) restricted to bodies.
@@ -152,7 +159,7 @@ fn rigid_tangent(
             let dl: Vec<f64> = multiplier_force(&qp)
                 .iter()
                 .zip(multiplier_force(&qm))
-                .map(|(x, y)| (1.0 + alpha) * (x - y) / (2.0 * h))
+                .map(|(x, y)| (x - y) / (2.0 * h))
                 .collect();
             for i in 0..7 {
                 let row = 7 * b + i;
@@ -205,9 +212,12 @@ pub fn solve_system_with_progress(
             .map(|lu| Factor { lu, scale, h })
     };
     let smass = pat.asm.mass_values(&system.structural);
-    let (alpha, h0) = (settings.alpha, settings.step);
-    let beta = 0.25 * (1.0 - alpha) * (1.0 - alpha);
-    let gamma = 0.5 - alpha;
+    let h0 = settings.step;
+    let (alpha_m, alpha_f) = (settings.alpha_m, -settings.alpha);
+    let gamma = 0.5 + alpha_f - alpha_m;
+    let beta = 0.25 * (gamma + 0.5) * (gamma + 0.5);
+    // a₁ = c q̈₁ + (α_f q̈₀ − α_m a₀)/(1−α_m).
+    let c_acc = (1.0 - alpha_f) / (1.0 - alpha_m);
     let (mut q, mut v_full) = system.initial_state();
     let n_q = pat.n_q;
     let n_c = pat.n_c;
@@ -226,14 +236,10 @@ pub fn solve_system_with_progress(
     if sol.iter().any(|x| !x.is_finite()) {
         return Err(DynamicError::SingularMass { model: name });
     }
-    let mut a = sol[..n_q].to_vec();
+    // True accelerations q̈ and the Newmark acceleration-like variable a.
+    let mut qdd = sol[..n_q].to_vec();
+    let mut a = qdd.clone();
     let mut lambda = sol[n_q..].to_vec();
-    // (Q − F + Φ_qᵀλ) at the current step, for the α term.
-    let old_of = |f: &[f64], rows: &[super::joints::Row], lam: &[f64]| -> Vec<f64> {
-        let cf = pat.constraint_force(rows, lam);
-        (0..n_q).map(|j| -f[j] + cf[j]).collect()
-    };
-    let mut old = old_of(&f0, &rows0, &lambda);
 
     let sample = |t: f64,
                   q: &[f64],
@@ -292,6 +298,11 @@ pub fn solve_system_with_progress(
             external_work: work,
             position_violation: phi,
             velocity_violation: phid,
+            coordinates: if settings.record_coordinates {
+                q[..ns].to_vec()
+            } else {
+                Vec::new()
+            },
         }
     };
     let violations = |q: &[f64], v_full: &[f64]| {
@@ -322,7 +333,10 @@ pub fn solve_system_with_progress(
             .map(|j| q[pat.coordinate_of[j]] + ht * v[j] + ht * ht * (0.5 - beta) * a[j])
             .collect();
         let v_pred: Vec<f64> = (0..n_q).map(|j| v[j] + ht * (1.0 - gamma) * a[j]).collect();
-        let (mut a1, mut l1) = (a.clone(), lambda.clone());
+        let a_off: Vec<f64> = (0..n_q)
+            .map(|j| (alpha_f * qdd[j] - alpha_m * a[j]) / (1.0 - alpha_m))
+            .collect();
+        let (mut qdd1, mut l1) = (qdd.clone(), lambda.clone());
         let mut q1 = q.clone();
         let mut v1_full = v_full.clone();
         let mut history = Vec::new();
@@ -334,8 +348,9 @@ pub fn solve_system_with_progress(
         for it in 0..settings.max_iterations {
             for j in 0..n_q {
                 let c = pat.coordinate_of[j];
-                q1[c] = q_pred[j] + beta * ht * ht * a1[j];
-                v1_full[c] = v_pred[j] + gamma * ht * a1[j];
+                let a1 = c_acc * qdd1[j] + a_off[j];
+                q1[c] = q_pred[j] + beta * ht * ht * a1;
+                v1_full[c] = v_pred[j] + gamma * ht * a1;
             }
             system.structural.reduction.fill_dependents(&mut q1);
             system
@@ -355,15 +370,12 @@ pub fn solve_system_with_progress(
             );
             rows1 = system.constraint_rows(&q1, &v1_full);
             iterations += 1;
-            let ma = pat.mass_times(system, &q1, &smass, &a1);
+            let ma = pat.mass_times(system, &q1, &smass, &qdd1);
             let cf = pat.constraint_force(&rows1, &l1);
-            let mut r: Vec<f64> = (0..n_q)
-                .map(|j| ma[j] + (1.0 + alpha) * (-f1[j] + cf[j]) - alpha * old[j])
-                .collect();
+            let mut r: Vec<f64> = (0..n_q).map(|j| ma[j] - f1[j] + cf[j]).collect();
             let scale = norm2(&f1)
                 .max(norm2(&ma))
                 .max(norm2(&cf))
-                .max(norm2(&old))
                 .max(f64::MIN_POSITIVE);
             let phi = max_abs(rows1.iter().map(|r| r.value));
             let rel = norm2(&r) / scale;
@@ -386,18 +398,17 @@ pub fn solve_system_with_progress(
                 break;
             }
             if need_k {
-                let c = (1.0 + alpha) * beta * ht * ht;
+                let c = c_acc * beta * ht * ht;
                 let rigid = rigid_tangent(
                     system,
                     &pat,
                     &q1,
                     &v1_full,
-                    &a1,
+                    &qdd1,
                     &l1,
                     t1,
-                    beta * ht * ht,
-                    gamma * ht,
-                    alpha,
+                    c_acc * beta * ht * ht,
+                    c_acc * gamma * ht,
                 );
                 let mut vals = pat.values(
                     system,
@@ -408,7 +419,7 @@ pub fn solve_system_with_progress(
                     Some(&rigid),
                     1.0,
                     c,
-                    1.0 + alpha,
+                    1.0,
                 );
                 match factor_of(&mut vals, ht) {
                     Some(f) => factor = Some(f),
@@ -422,14 +433,14 @@ pub fn solve_system_with_progress(
             let d = solve(fct, r);
             let mut inc: f64 = 0.0;
             for j in 0..n_q {
-                a1[j] -= d[j];
+                qdd1[j] -= d[j];
                 let scale_c = system
                     .structural
                     .coordinate_scale
                     .get(pat.coordinate_of[j])
                     .copied()
                     .unwrap_or(1.0);
-                inc = inc.max((beta * ht * ht * d[j] * scale_c).abs());
+                inc = inc.max((c_acc * beta * ht * ht * d[j] * scale_c).abs());
             }
             for k in 0..n_c {
                 l1[k] -= d[n_q + k];
@@ -465,6 +476,7 @@ pub fn solve_system_with_progress(
             halvings += 1;
             continue;
         }
+        let a1: Vec<f64> = (0..n_q).map(|j| c_acc * qdd1[j] + a_off[j]).collect();
         let mut v1: Vec<f64> = (0..n_q).map(|j| v_pred[j] + gamma * ht * a1[j]).collect();
         if settings.project_velocities && n_c > 0 {
             // Mass-orthogonal projection onto Φ_q q̇ = 0: [[M, Φ_qᵀ], [Φ_q, 0]][Δv; μ] = [0; −Φ_q v].
@@ -496,8 +508,8 @@ pub fn solve_system_with_progress(
             work += 0.5 * (fe0[j] + fe1[j]) * (q1[c] - q[c]);
         }
         fe0 = fe1;
-        old = old_of(&f1, &rows1, &l1);
         a = a1;
+        qdd = qdd1;
         lambda = l1;
         q = q1;
         v = v1;

@@ -128,7 +128,10 @@ impl MultibodySystem {
             }
         }
         if !s.eliminated {
-            for r in &s.linear_rows {
+            for (k, r) in s.linear_rows.iter().enumerate() {
+                if s.redundant_rows.binary_search(&k).is_ok() {
+                    continue;
+                }
                 rows.push(Row {
                     value: r.entries.iter().map(|&(i, c)| c * q[i]).sum(),
                     jacobian: r.entries.clone(),
@@ -163,7 +166,7 @@ impl MultibodySystem {
             r += n;
         }
         if !s.eliminated && !s.linear_rows.is_empty() {
-            let n = s.linear_rows.len();
+            let n = s.linear_rows.len() - s.redundant_rows.len();
             out.push(("linear constraints".to_string(), "linear", r..r + n));
         }
         out
