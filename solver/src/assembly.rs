@@ -126,6 +126,10 @@ impl Assembler {
     }
 
     /// Adds B_eᵀ a_e B_e (a_e row-major n × n) to the block values of element `e`.
+    pub fn add_element_block(&self, e: usize, local: &[f64], values: &mut [f64]) {
+        self.scatter_block(e, local, values);
+    }
+
     fn scatter_block(&self, e: usize, local: &[f64], values: &mut [f64]) {
         let map = &self.layout[e];
         let m = map.columns.len();

@@ -178,6 +178,53 @@ fn rigid_tangent(
     out
 }
 
+/// Adds λ ∂²Φ/∂p² of the reference-node rigidity rows r_a·r_b − δ_ab (λ I on the (a, b)
+/// and (b, a) gradient blocks, 2λ I when a = b) to the structural tangent values.
+fn add_rigidity_hessian(
+    system: &MultibodySystem,
+    pat: &SystemPattern,
+    lambda: &[f64],
+    k: &mut [f64],
+) {
+    let s = &system.structural;
+    if s.rigidity.is_empty() {
+        return;
+    }
+    let mut row = system
+        .joints
+        .iter()
+        .map(|j| j.kind.equations())
+        .sum::<usize>()
+        + system.bodies.len();
+    for rig in &s.rigidity {
+        let first = s.nodes[rig.node].first_coordinate;
+        let Some(e) = s
+            .elements
+            .iter()
+            .position(|r| r.coordinates.first() == Some(&first))
+        else {
+            row += rig.pairs.len();
+            continue;
+        };
+        let n = s.elements[e].coordinates.len();
+        let mut local = vec![0.0; n * n];
+        for &(a, b) in &rig.pairs {
+            let l = lambda[row];
+            row += 1;
+            for c in 0..3 {
+                let (ia, ib) = (3 * a + c, 3 * b + c);
+                if a == b {
+                    local[ia * n + ia] += 2.0 * l;
+                } else {
+                    local[ia * n + ib] += l;
+                    local[ib * n + ia] += l;
+                }
+            }
+        }
+        pat.asm.add_element_block(e, &local, k);
+    }
+}
+
 /// The ANCF external load at time t on the free structural coordinates.
 fn free_external(system: &MultibodySystem, pat: &SystemPattern, t: f64) -> Vec<f64> {
     pat.asm.reduce(&system.structural.external_load_at(t))
@@ -326,6 +373,9 @@ pub fn solve_system_with_progress(
     let mut work = 0.0;
     let mut fe0 = free_external(system, &pat, 0.0);
     let fixed_tol = settings.tolerance;
+    // Residuals below 1e-9 N per kg of the system are round-off (a model at rest, unloaded).
+    let total_mass = system.structural.mass() + system.bodies.iter().map(|b| b.mass).sum::<f64>();
+    let force_floor = (1e-9 * total_mass).max(f64::MIN_POSITIVE);
     while t < settings.t_end - 1e-12 * settings.t_end {
         let ht = h.min(settings.t_end - t);
         let t1 = t + ht;
@@ -373,10 +423,7 @@ pub fn solve_system_with_progress(
             let ma = pat.mass_times(system, &q1, &smass, &qdd1);
             let cf = pat.constraint_force(&rows1, &l1);
             let mut r: Vec<f64> = (0..n_q).map(|j| ma[j] - f1[j] + cf[j]).collect();
-            let scale = norm2(&f1)
-                .max(norm2(&ma))
-                .max(norm2(&cf))
-                .max(f64::MIN_POSITIVE);
+            let scale = norm2(&f1).max(norm2(&ma)).max(norm2(&cf)).max(force_floor);
             let phi = max_abs(rows1.iter().map(|r| r.value));
             let rel = norm2(&r) / scale;
             history.push(rel.max(phi));
@@ -410,11 +457,13 @@ pub fn solve_system_with_progress(
                     c_acc * beta * ht * ht,
                     c_acc * gamma * ht,
                 );
+                let mut k_total = k_values.clone();
+                add_rigidity_hessian(system, &pat, &l1, &mut k_total);
                 let mut vals = pat.values(
                     system,
                     &q1,
                     &smass,
-                    Some(&k_values),
+                    Some(&k_total),
                     &rows1,
                     Some(&rigid),
                     1.0,
