@@ -421,3 +421,168 @@ fn spring_dampers_match_harmonic_oscillators() {
         );
     }
 }
+
+/// L-shaped beam pendulum (§5.4.1, Fig. 47–48). The stiff model follows the rigid L within
+/// 2e-5 m over 1 s (measured 5.6e-6 m at h = 1e-3 s: the two models converge to each other
+/// at second order in h down to ≈3e-6 m of elastic deflection), and at the discontinuity node
+/// of the soft model r_x1ᵀr_x2 − r_x1ᵀr_z1 stays zero to round-off while the shear
+/// r_x1ᵀr_z1 itself does not (it reaches 1e-2).
+#[test]
+fn l_pendulum_follows_the_rigid_body_and_keeps_the_discontinuity() {
+    for (run, v) in run_values("l-pendulum", |_| true) {
+        match run.quantity {
+            Some("tip_deviation_vs_rigid_max") => assert!(v < 2e-5, "stiff L deviates {v} m"),
+            Some("invariant_difference_max") => assert!(v <= 1e-12, "invariant {v}"),
+            Some("shear_at_discontinuity_max") => assert!(v > 1e-3, "soft L barely shears: {v}"),
+            _ => {}
+        }
+    }
+}
+
+/// Y-shaped plate pendulum (§5.4.1, Fig. 50): three plates meeting at two discontinuity
+/// nodes each; the stiff model follows the rigid Y within 1e-5 m over 1 s (measured 1.5e-6).
+#[test]
+fn y_pendulum_follows_the_rigid_body() {
+    let runs = run_values("y-pendulum", |_| true);
+    assert!(runs[0].1 < 1e-5, "stiff Y deviates {} m", runs[0].1);
+}
+
+/// Ring on a reference-node rim spinning at 50 rad/s: it keeps its shape (max radial change
+/// 1.1e-3 of the radius: centrifugal stretch between the tied edges), the energy oscillation
+/// stays at the trapezoidal rule's O((ωh)²) level (9e-4 at 0.05 rad per step) and the rim
+/// rigidity residuals stay below 1e-9.
+#[test]
+fn tire_rim_ring_spins_rigidly() {
+    for (run, v) in run_values("tire-rim-ring", |_| true) {
+        match run.quantity {
+            Some("radial_deviation_max") => assert!(v < 2e-3, "ring shape {v}"),
+            Some("energy_error_max") => assert!(v < 2e-3, "energy {v}"),
+            Some("rigidity_residual_max") => assert!(v < 1e-9, "rigidity {v}"),
+            _ => {}
+        }
+    }
+}
+
+/// A copy of sample `name` with extra TOML appended and `[dynamics]` keys replaced.
+fn variant(name: &str, edits: &[(&str, &str)], extra: &str) -> std::path::PathBuf {
+    let src = icada_samples::cases_dir().join(name);
+    let mut text = std::fs::read_to_string(&src).unwrap();
+    for (from, to) in edits {
+        assert!(text.contains(from), "{name} lacks `{from}`");
+        text = text.replace(from, to);
+    }
+    text.push_str(extra);
+    let dir = std::env::temp_dir().join(format!("icada-variant-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let tag: String = extra
+        .chars()
+        .filter(|c| c.is_alphanumeric())
+        .take(12)
+        .collect();
+    let path = dir.join(format!("{tag}-{name}"));
+    std::fs::write(&path, text).unwrap();
+    path
+}
+
+/// The velocity transformation (eq. 47–54, §2.3.1): C_p B = 0 to round-off, rank(C_p) +
+/// dim q + fixed = dim p, and the thesis counts for these models.
+#[test]
+fn elimination_is_exact_and_counts_add_up() {
+    use icada_formats::model_file::read_model;
+    use icada_preprocessor::structural::{build_structural, Overrides};
+    // (sample, coordinates, linear equations, rank, redundant, rigidity equations)
+    let expected = [
+        ("l_pendulum.toml", 48, 12, 12, 0, 0),
+        ("y_pendulum.toml", 144, 48, 48, 0, 0),
+        ("tire_rim_ring.toml", 36 * 12 + 12, 24 * 12, 24 * 12, 0, 6),
+    ];
+    for (name, n, eq, rank, redundant, rigidity) in expected {
+        let path = icada_samples::cases_dir().join(name);
+        let built = build_structural(&read_model(&path).unwrap(), &Overrides::default()).unwrap();
+        let m = &built.model;
+        let e = &built.elimination;
+        assert_eq!(m.coordinate_count(), n, "{name} coordinates");
+        assert_eq!(e.equations, eq, "{name} equations");
+        assert_eq!(e.rank, rank, "{name} rank");
+        assert_eq!(e.redundant.len(), redundant, "{name} redundant");
+        assert!(e.max_cb <= 1e-14, "{name}: |C_p B| = {}", e.max_cb);
+        let fixed = m.fixed.iter().filter(|f| **f).count();
+        let independent = icada_solver::assembly::Assembler::new(m).free_count();
+        assert_eq!(
+            rank + independent + fixed,
+            n,
+            "{name}: rank + dim q + fixed"
+        );
+        let rig: usize = m.rigidity.iter().map(|r| r.pairs.len()).sum();
+        assert_eq!(rig, rigidity, "{name} rigidity equations");
+    }
+}
+
+/// The same models solved with the constant constraints eliminated and kept with Lagrange
+/// multipliers give the same motion to 1e-8 relative (tight Newton tolerance in both).
+#[test]
+fn eliminated_and_multiplier_constraints_give_the_same_motion() {
+    use icada::run_dynamic::{run_file, RunOptions};
+    use icada_preprocessor::structural::Overrides;
+    for (name, t_end) in [("l_pendulum_soft.toml", 0.3), ("tire_rim_ring.toml", 0.05)] {
+        let tight = [(
+            "output_interval = 0.01",
+            "output_interval = 0.01\ntolerance = 1e-12",
+        )];
+        let a = variant(name, &tight, "\n[connectivity]\neliminate = true\n");
+        let b = variant(name, &tight, "\n[connectivity]\neliminate = false\n");
+        let opts = RunOptions {
+            t_end: Some(t_end),
+            ..Default::default()
+        };
+        let (_, _, sa, _) = run_file(&a, &Overrides::default(), &opts).unwrap();
+        let (_, _, sb, _) = run_file(&b, &Overrides::default(), &opts).unwrap();
+        assert_eq!(sa.samples.len(), sb.samples.len());
+        let mut worst: f64 = 0.0;
+        let mut size: f64 = 0.0;
+        for (x, y) in sa.samples.iter().zip(&sb.samples) {
+            for (p, q) in x.probes.iter().zip(&y.probes) {
+                for (u, w) in p.iter().zip(q) {
+                    worst = worst.max((u - w).abs());
+                    size = size.max(u.abs());
+                }
+            }
+        }
+        assert!(
+            worst <= 1e-8 * size,
+            "{name}: eliminated vs multipliers differ by {worst:.3e} (size {size})"
+        );
+    }
+}
+
+/// HHT-α with α ≠ 0 stays second order with Euler-parameter bodies (Arnold–Brüls form):
+/// the rigid pendulum at α = −0.1 against the RK4 reference, halving h cuts the error ≥ 3×.
+#[test]
+fn hht_with_damping_is_second_order_for_rigid_bodies() {
+    use icada::run_dynamic::{run_file, RunOptions};
+    use icada_preprocessor::structural::Overrides;
+    let path = variant(
+        "rigid_pendulum.toml",
+        &[("alpha = 0.0", "alpha = -0.1")],
+        "",
+    );
+    let reference = icada_samples::rigid_theory::pendulum_angle(2.0);
+    let error = |h: f64| {
+        let (_, _, sol, _) = run_file(
+            &path,
+            &Overrides::default(),
+            &RunOptions {
+                dt: Some(h),
+                ..Default::default()
+            },
+        )
+        .unwrap();
+        let q = &sol.samples.last().unwrap().bodies[0];
+        (2.0 * q[5].atan2(q[3]) - reference).abs()
+    };
+    let (e1, e2) = (error(2e-3), error(1e-3));
+    assert!(
+        e1 / e2 > 3.0,
+        "error {e1:.3e} at 2e-3 s, {e2:.3e} at 1e-3 s"
+    );
+}
