@@ -474,11 +474,8 @@ fn variant(name: &str, edits: &[(&str, &str)], extra: &str) -> std::path::PathBu
     text.push_str(extra);
     let dir = std::env::temp_dir().join(format!("icada-variant-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
-    let tag: String = extra
-        .chars()
-        .filter(|c| c.is_alphanumeric())
-        .take(12)
-        .collect();
+    static COUNTER: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(0);
+    let tag = COUNTER.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
     let path = dir.join(format!("{tag}-{name}"));
     std::fs::write(&path, text).unwrap();
     path
@@ -548,6 +545,9 @@ fn eliminated_and_multiplier_constraints_give_the_same_motion() {
                 }
             }
         }
+        eprintln!(
+            "{name}: eliminated vs multipliers max difference {worst:.3e} m (size {size:.3})"
+        );
         assert!(
             worst <= 1e-8 * size,
             "{name}: eliminated vs multipliers differ by {worst:.3e} (size {size})"
