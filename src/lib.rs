@@ -2,6 +2,7 @@
 //! shaping their reports. Numerics live in the member crates.
 
 pub mod measure;
+pub mod package_io;
 pub mod run_dynamic;
 pub mod run_static;
 pub mod validate;

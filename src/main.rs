@@ -2,7 +2,7 @@
 
 use anyhow::Context;
 use clap::{Parser, Subcommand};
-use icada::{run_dynamic, run_static, validate};
+use icada::{package_io, run_dynamic, run_static, validate};
 use icada_preprocessor::structural::Overrides;
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -22,7 +22,7 @@ struct Cli {
 enum Command {
     /// Solve the static equilibrium of a model file and report its probes.
     Static {
-        /// Model file (TOML).
+        /// Model: a package or an assembly file (TOML).
         model: PathBuf,
         /// Print one JSON document on stdout.
         #[arg(long)]
@@ -30,7 +30,7 @@ enum Command {
     },
     /// Integrate a model in time (implicit HHT-α) and report its probes.
     Run {
-        /// Model file (TOML) with a [dynamics] table, or give --t-end and --dt.
+        /// Package or assembly (TOML) with a [dynamics] table, or give --t-end and --dt.
         model: PathBuf,
         /// End time (s), overriding the model's.
         #[arg(long, allow_negative_numbers = true)]
@@ -47,6 +47,38 @@ enum Command {
         /// Write results as MCAP (probes, energies, constraint residuals, solver statistics, body poses).
         #[arg(short = 'o', long = "output")]
         output: Option<PathBuf>,
+    },
+    /// Preprocess an assembly into a package: meshes, connections, discontinuities and
+    /// the elimination of the constant linear constraints.
+    Build {
+        /// Assembly file (TOML).
+        assembly: PathBuf,
+        /// Package to write.
+        #[arg(short = 'o', long = "output")]
+        output: PathBuf,
+        /// Also write the package's JSON view.
+        #[arg(long)]
+        json_view: Option<PathBuf>,
+        /// Print the inspection summary as JSON.
+        #[arg(long)]
+        json: bool,
+    },
+    /// Summarize a package (or an assembly): bodies, joints, elements, coordinates,
+    /// constraints and their elimination, discontinuities.
+    Inspect {
+        /// Package or assembly file.
+        model: PathBuf,
+        /// Print one JSON document on stdout.
+        #[arg(long)]
+        json: bool,
+    },
+    /// Export a package's (or an assembly's) reference mesh.
+    Export {
+        /// Package or assembly file.
+        model: PathBuf,
+        /// Mesh file to write (.vtu, VTK XML unstructured grid).
+        #[arg(long)]
+        mesh: PathBuf,
     },
     /// Run validation cases against the thesis and analytic solutions.
     Validate {
@@ -137,6 +169,51 @@ fn run(cli: Cli) -> anyhow::Result<()> {
                 }
             }
         }
+        Command::Build {
+            assembly,
+            output,
+            json_view,
+            json,
+        } => {
+            let summary = package_io::build(&assembly, &output, json_view.as_deref())?;
+            if json {
+                print_json(&summary)?;
+            } else {
+                println!(
+                    "{}: wrote {} ({} coordinates, {} independent; {} linear equations eliminated, rank {}, {} redundant; {} nonlinear; {} discontinuities; hash {})",
+                    summary.model,
+                    output.display(),
+                    summary.coordinates.full,
+                    summary.coordinates.independent,
+                    summary.linear_constraints.equations,
+                    summary.linear_constraints.rank,
+                    summary.linear_constraints.redundant,
+                    summary.nonlinear_constraints.equations,
+                    summary.discontinuities.len(),
+                    &summary.content_hash[..16]
+                );
+            }
+        }
+        Command::Inspect { model, json } => {
+            let (pkg, hash) = package_io::load_package(&model)?;
+            let summary = package_io::inspect(&pkg, &hash);
+            if json {
+                print_json(&summary)?;
+            } else {
+                print_inspection(&summary);
+            }
+        }
+        Command::Export { model, mesh } => {
+            let ext = mesh.extension().and_then(|e| e.to_str()).unwrap_or("");
+            anyhow::ensure!(
+                ext == "vtu",
+                "{}: unsupported mesh format `.{ext}` (use .vtu)",
+                mesh.display()
+            );
+            let (pkg, _) = package_io::load_package(&model)?;
+            package_io::export_vtu(&pkg, &mesh)?;
+            eprintln!("wrote {}", mesh.display());
+        }
         Command::Validate { cases, json } => {
             let report = validate::validate(&cases)?;
             if json {
@@ -178,6 +255,66 @@ fn run(cli: Cli) -> anyhow::Result<()> {
         }
     }
     Ok(())
+}
+
+fn print_inspection(s: &package_io::Inspection) {
+    println!(
+        "{} (package format {}, hash {})",
+        s.model,
+        s.format_version,
+        &s.content_hash[..16]
+    );
+    println!("  total mass {:.6} kg", s.total_mass);
+    for b in &s.bodies {
+        println!("  body {:<20} {:<24} {:.6} kg", b.name, b.kind, b.mass);
+    }
+    for j in &s.joints {
+        println!(
+            "  joint {:<19} {:<12} {} -> {}",
+            j.name, j.kind, j.parent, j.child
+        );
+    }
+    for (k, n) in &s.elements {
+        println!("  elements {k}: {n}");
+    }
+    println!(
+        "  coordinates: {} full, {} independent, {} fixed",
+        s.coordinates.full, s.coordinates.independent, s.coordinates.fixed
+    );
+    let l = &s.linear_constraints;
+    println!(
+        "  linear constraints: {} equations, rank {}, {} redundant, |C_p B| {:.1e}, {}",
+        l.equations,
+        l.rank,
+        l.redundant,
+        l.max_cb,
+        if l.eliminated {
+            "eliminated"
+        } else {
+            "kept with multipliers"
+        }
+    );
+    for (k, n) in &l.by_kind {
+        println!("    {k}: {n}");
+    }
+    for (row, owner) in &l.redundant_rows {
+        println!("    redundant row {row} ({owner})");
+    }
+    println!(
+        "  nonlinear constraints: {}",
+        s.nonlinear_constraints.equations
+    );
+    for (k, n) in &s.nonlinear_constraints.by_kind {
+        println!("    {k}: {n}");
+    }
+    for d in &s.discontinuities {
+        println!(
+            "  discontinuity at {:?}: {:.4} rad between {}",
+            d.location,
+            d.angle,
+            d.elements.join(", ")
+        );
+    }
 }
 
 /// Prints one JSON document on stdout.

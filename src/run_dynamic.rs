@@ -1,8 +1,7 @@
 //! `icada run`: implicit dynamics of a model file, with a JSON summary and a CSV history.
 
-use icada_formats::model_file::read_model;
 use icada_formats::results::ResultsWriter;
-use icada_preprocessor::multibody_build::{build_system, BuiltSystem};
+use icada_preprocessor::multibody_build::BuiltSystem;
 use icada_preprocessor::structural::Overrides;
 use icada_solver::dynamics::{DynamicSettings, DynamicSolution};
 use icada_solver::multibody::integrator::solve_system_with_progress;
@@ -118,8 +117,7 @@ pub fn run_file(
     options: &RunOptions,
 ) -> anyhow::Result<(BuiltSystem, DynamicSettings, DynamicSolution, f64)> {
     let (t_end, dt, every_step) = (options.t_end, options.dt, options.every_step);
-    let loaded = read_model(path)?;
-    let built = build_system(&loaded, overrides)?;
+    let built = crate::package_io::load(path, overrides)?;
     let mut settings = built.dynamics.clone().unwrap_or_default();
     if built.dynamics.is_none() && (t_end.is_none() || dt.is_none()) {
         anyhow::bail!(

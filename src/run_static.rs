@@ -36,8 +36,11 @@ pub fn solve_file(
     path: &Path,
     overrides: &Overrides,
 ) -> anyhow::Result<(BuiltModel, StaticSolution)> {
-    let loaded = read_model(path)?;
-    let built = build_structural(&loaded, overrides)?;
+    let built = if icada_formats::package::is_package(path) {
+        crate::package_io::load(path, overrides)?.structural
+    } else {
+        build_structural(&read_model(path)?, overrides)?
+    };
     let solution = solve_static(&built.model, &built.settings)
         .map_err(|e| anyhow::anyhow!("{}: {e}", path.display()))?;
     Ok((built, solution))

@@ -558,3 +558,204 @@ step = 1e-3
         "{e}"
     );
 }
+
+/// `icada build` then `icada run PKG` gives MCAP payloads bit-identical to running the
+/// assembly, for ANCF meshes with eliminated constraints and for rigid bodies.
+#[test]
+fn package_runs_bit_identically_to_its_assembly() {
+    let dir = std::env::temp_dir().join(format!("icada-pkg-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    for name in [
+        "l_pendulum_soft.toml",
+        "double_pendulum.toml",
+        "tire_rim_ring.toml",
+    ] {
+        let model = sample(name);
+        let pkg = dir.join(format!("{name}.icpkg"));
+        let view = dir.join(format!("{name}.json"));
+        let (code, _, err) = icada(&[
+            "build",
+            model.to_str().unwrap(),
+            "-o",
+            pkg.to_str().unwrap(),
+            "--json-view",
+            view.to_str().unwrap(),
+        ]);
+        assert_eq!(code, 0, "{err}");
+        let v: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(&view).unwrap()).unwrap();
+        assert_eq!(v["format_version"], 1);
+        assert!(v["content"]["system"]["structural"]["reference"].is_array());
+        let (a, b) = (
+            dir.join(format!("{name}-a.mcap")),
+            dir.join(format!("{name}-b.mcap")),
+        );
+        for (input, out) in [(&model, &a), (&pkg, &b)] {
+            let (code, _, err) = icada(&[
+                "run",
+                input.to_str().unwrap(),
+                "--t-end",
+                "0.02",
+                "-o",
+                out.to_str().unwrap(),
+            ]);
+            assert_eq!(code, 0, "{name}: {err}");
+        }
+        let (pa, pb) = (payloads(&a), payloads(&b));
+        assert!(!pa.is_empty());
+        assert!(pa == pb, "{name}: package and assembly runs differ");
+    }
+}
+
+/// A damaged package is refused with one line naming the file; a newer format too.
+#[test]
+fn damaged_packages_are_refused() {
+    let dir = std::env::temp_dir().join(format!("icada-badpkg-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let pkg = dir.join("y.icpkg");
+    let model = sample("y_pendulum.toml");
+    let (code, _, err) = icada(&[
+        "build",
+        model.to_str().unwrap(),
+        "-o",
+        pkg.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let bytes = std::fs::read(&pkg).unwrap();
+    let cases: [(&str, Vec<u8>, &str); 3] = [
+        ("truncated", bytes[..bytes.len() / 2].to_vec(), "truncated"),
+        (
+            "corrupted",
+            {
+                let mut b = bytes.clone();
+                let k = b.len() - 10;
+                b[k] ^= 0x55;
+                b
+            },
+            "corrupted",
+        ),
+        (
+            "newer",
+            {
+                let mut b = bytes.clone();
+                b[8..12].copy_from_slice(&99u32.to_le_bytes());
+                b
+            },
+            "newer",
+        ),
+    ];
+    for (tag, data, expect) in cases {
+        let path = dir.join(format!("{tag}.icpkg"));
+        std::fs::write(&path, data).unwrap();
+        for cmd in ["run", "inspect"] {
+            let (code, _, err) = icada(&[cmd, path.to_str().unwrap()]);
+            assert_ne!(code, 0, "{tag} {cmd} accepted");
+            assert!(
+                err.contains(expect) && err.contains(&format!("{tag}.icpkg")),
+                "{tag} {cmd}: {err}"
+            );
+            assert_eq!(err.trim().lines().count(), 1, "{err}");
+        }
+    }
+}
+
+/// `icada inspect --json` has the ARCHITECTURE keys and the counts of the Y pendulum.
+#[test]
+fn inspect_json_reports_constraints_and_discontinuities() {
+    let model = sample("y_pendulum.toml");
+    let (code, out, err) = icada(&["inspect", model.to_str().unwrap(), "--json"]);
+    assert_eq!(code, 0, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    for key in [
+        "bodies",
+        "joints",
+        "total_mass",
+        "elements",
+        "coordinates",
+        "linear_constraints",
+        "nonlinear_constraints",
+        "discontinuities",
+    ] {
+        assert!(v.get(key).is_some(), "inspect lacks {key}");
+    }
+    assert_eq!(v["coordinates"]["full"], 144);
+    assert_eq!(v["coordinates"]["independent"], 144 - 48 - 6);
+    assert_eq!(v["linear_constraints"]["equations"], 48);
+    assert_eq!(v["linear_constraints"]["rank"], 48);
+    assert_eq!(v["linear_constraints"]["by_kind"]["discontinuity"], 48);
+    let discs = v["discontinuities"].as_array().unwrap();
+    assert_eq!(discs.len(), 4);
+    for d in discs {
+        let angle = d["angle"].as_f64().unwrap();
+        assert!(
+            (angle - std::f64::consts::FRAC_PI_4).abs() < 1e-12,
+            "{angle}"
+        );
+    }
+    assert!((v["total_mass"].as_f64().unwrap() - 300.0).abs() < 1e-9);
+    let dir = std::env::temp_dir().join(format!("icada-vtu-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let vtu = dir.join("y.vtu");
+    let (code, _, err) = icada(&[
+        "export",
+        model.to_str().unwrap(),
+        "--mesh",
+        vtu.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let text = std::fs::read_to_string(&vtu).unwrap();
+    assert!(text.contains("NumberOfPoints=\"12\" NumberOfCells=\"3\""));
+    assert!(text.contains("Name=\"discontinuity\""));
+}
+
+/// Connection and reference-node errors name the entity.
+#[test]
+fn connection_errors_name_the_entities() {
+    let ring = std::fs::read_to_string(sample("tire_rim_ring.toml")).unwrap();
+    let cases = [
+        (
+            ring.replace("nodes = \"v0\"", "nodes = [0, 9]"),
+            "node [0, 9] does not exist",
+        ),
+        (
+            ring.replace(
+                "reference = \"rim\"\nmesh = \"ring\"\nnodes = \"v1\"",
+                "reference = \"hub\"\nmesh = \"ring\"\nnodes = \"v1\"",
+            ),
+            "no reference node named `hub`",
+        ),
+        (
+            ring.replace(
+                "inertia = [0.17, 0.17, 0.3, 0.0, 0.0, 0.0]",
+                "inertia = [0.0, 0.0, 0.0, 0.0, 0.0, 0.0]",
+            ),
+            "reference node `rim`",
+        ),
+        (
+            ring.replace("mass = 5.0", "mass = -1.0"),
+            "reference-node mass must be positive",
+        ),
+    ];
+    for (i, (text, expect)) in cases.iter().enumerate() {
+        let path = write_temp(&format!("conn{i}"), text);
+        let (code, _, err) = icada(&["inspect", path.to_str().unwrap()]);
+        assert_ne!(code, 0, "case {i} accepted");
+        assert!(err.contains(expect), "case {i}: {err}");
+        assert!(
+            err.contains("model.toml:"),
+            "case {i} lacks a location: {err}"
+        );
+    }
+    // Two coincident nodes of different meshes joined, clamped to different displacements.
+    let l = std::fs::read_to_string(sample("l_pendulum.toml")).unwrap();
+    let conflicting = format!(
+        "{l}\n[[clamp]]\nbeam = \"arm\"\nnode = \"last\"\ncoordinates = [\"r\"]\n\n[[clamp]]\nbeam = \"leg\"\nnode = \"first\"\ncoordinates = [\"r\"]\ndisplacement = [0.1, 0.0, 0.0]\n"
+    );
+    let path = write_temp("conflict", &conflicting);
+    let (code, _, err) = icada(&["inspect", path.to_str().unwrap()]);
+    assert_ne!(code, 0);
+    assert!(
+        err.contains("inconsistent") && err.contains("arm/1"),
+        "{err}"
+    );
+}

@@ -3,6 +3,7 @@
 
 pub mod diagnostic;
 pub mod model_file;
+pub mod package;
 pub mod results;
 
 pub use diagnostic::{InputError, KeyPath};

@@ -24,10 +24,11 @@ use icada_solver::elements::{Element, ElementError, ElementKind};
 use icada_solver::model::{Coordinate, ElementRecord, Node, Rigidity, StructuralModel};
 use icada_solver::reduction::LinearRow;
 use nalgebra::{DMatrix, Matrix3, Vector3};
+use serde::{Deserialize, Serialize};
 use std::ops::Range;
 
 /// One source of constant linear rows, for reports.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct ConstraintRecord {
     pub name: String,
     /// connection-rigid | connection-position | connection-revolute | connectivity |
@@ -40,7 +41,7 @@ pub struct ConstraintRecord {
 }
 
 /// A detected structural discontinuity.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Discontinuity {
     /// Location in the reference configuration (m).
     pub location: Vec<f64>,
@@ -57,7 +58,7 @@ pub struct Discontinuity {
 }
 
 /// Summary of the elimination.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct EliminationSummary {
     pub equations: usize,
     pub rank: usize,

@@ -5,5 +5,6 @@ pub mod beam_mesh;
 pub mod connectivity;
 pub mod elimination;
 pub mod multibody_build;
+pub mod package;
 pub mod plate_mesh;
 pub mod structural;

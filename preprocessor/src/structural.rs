@@ -19,6 +19,7 @@ use icada_solver::material::{LinearElastic, Plane};
 use icada_solver::model::{LoadSet, Probe, StructuralModel};
 use icada_solver::statics::StaticSettings;
 use icada_solver::time_function::TimeFunction;
+use serde::{Deserialize, Serialize};
 use std::collections::HashMap;
 
 /// Changes applied to every beam, used by validation sweeps over one sample.
@@ -52,6 +53,69 @@ struct BeamInfo {
     nodes: Vec<usize>,
     first_element: usize,
     element_length: f64,
+}
+
+/// One mesh or reference node of a built model, for reports.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct MeshSummary {
+    pub name: String,
+    /// Element kind (`reference-node` for reference nodes).
+    pub kind: String,
+    pub elements: usize,
+    pub nodes: usize,
+    /// Mass of its elements (kg).
+    pub mass: f64,
+}
+
+impl BuiltModel {
+    /// The meshes and reference nodes, sorted by name.
+    pub fn mesh_summaries(&self) -> Vec<MeshSummary> {
+        let mut names: Vec<&String> = self.meshes.keys().collect();
+        names.sort();
+        names
+            .into_iter()
+            .map(|name| {
+                let info = &self.meshes[name];
+                let (elements, nodes): (Vec<usize>, usize) = match info {
+                    MeshInfo::Reference { element, .. } => (vec![*element], 1),
+                    _ => {
+                        let ext = info.extent(name).expect("a mesh");
+                        (ext.elements, ext.nodes.len())
+                    }
+                };
+                MeshSummary {
+                    name: name.clone(),
+                    kind: info.kind().name().to_string(),
+                    mass: elements
+                        .iter()
+                        .map(|&e| self.model.elements[e].element.mass())
+                        .sum(),
+                    elements: elements.len(),
+                    nodes,
+                }
+            })
+            .collect()
+    }
+
+    /// A model rebuilt from a package's parts (no mesh lookup for joints).
+    pub fn from_parts(
+        model: StructuralModel,
+        settings: StaticSettings,
+        dynamics: Option<DynamicSettings>,
+        constraints: Vec<ConstraintRecord>,
+        discontinuities: Vec<Discontinuity>,
+        elimination: EliminationSummary,
+    ) -> Self {
+        BuiltModel {
+            model,
+            settings,
+            dynamics,
+            constraints,
+            discontinuities,
+            elimination,
+            meshes: HashMap::new(),
+        }
+    }
 }
 
 /// A meshed beam or plate, or a reference node, by name.

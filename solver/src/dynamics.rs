@@ -13,9 +13,10 @@
 //! acceleration is consistent: M a₀ = F(0) − Q(q₀).
 
 use crate::model::StructuralModel;
+use serde::{Deserialize, Serialize};
 
 /// Integrator settings.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct DynamicSettings {
     pub t_end: f64,
     pub step: f64,

@@ -3,9 +3,10 @@
 //! Built by the preprocessor; the solver only reads it.
 
 use crate::elements::Element;
+use serde::{Deserialize, Serialize};
 
 /// One generalized coordinate: component `component` of vector `vector` at node `node`.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Coordinate {
     pub node: usize,
     /// Index of the nodal vector (0 = r, then the gradients and curvatures in kind order).
@@ -14,7 +15,7 @@ pub struct Coordinate {
 }
 
 /// A node: its name for reports, the names of its vectors, its first coordinate.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Node {
     pub name: String,
     pub vectors: Vec<String>,
@@ -22,7 +23,7 @@ pub struct Node {
 }
 
 /// An element and the global coordinates its local coordinates map to.
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct ElementRecord {
     pub name: String,
     pub element: Element,
@@ -31,7 +32,7 @@ pub struct ElementRecord {
 }
 
 /// A named output point: a material point of an element at physical local coordinates.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Probe {
     pub name: String,
     pub element: usize,
@@ -40,7 +41,7 @@ pub struct Probe {
 }
 
 /// Nodal forces scaled by one time function.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct LoadSet {
     pub function: crate::time_function::TimeFunction,
     /// (coordinate, force at f = 1) pairs (N).
@@ -49,14 +50,14 @@ pub struct LoadSet {
 
 /// The six (or fewer) rigidity conditions of an ANCF reference node (§2.3.3):
 /// r_a·r_b = δ_ab for the listed pairs of its gradient vectors (1-based vector indices).
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Rigidity {
     pub node: usize,
     pub pairs: Vec<(usize, usize)>,
 }
 
 /// The assembled structural model.
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct StructuralModel {
     pub name: String,
     /// Dimension of the nodal vectors (2 or 3).

@@ -9,8 +9,9 @@
 //! forces map by Bᵀ, and the full p is recovered by [`Reduction::fill_dependents`].
 //! The partition itself is chosen by the preprocessor; this type only applies it.
 
+use serde::{Deserialize, Serialize};
 /// A dependent coordinate and its combination of independent and fixed coordinates.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Dependent {
     /// Full coordinate index.
     pub coordinate: usize,
@@ -21,7 +22,7 @@ pub struct Dependent {
 }
 
 /// A constant linear constraint row kept for reports and for the multiplier alternative.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct LinearRow {
     /// Index of the constraint record (connection, discontinuity) that emitted it.
     pub owner: usize,
@@ -30,7 +31,7 @@ pub struct LinearRow {
 }
 
 /// p = B q + D p_x over the structural coordinates.
-#[derive(Debug, Clone, PartialEq, Default)]
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
 pub struct Reduction {
     /// Dependent coordinates in evaluation order.
     pub dependents: Vec<Dependent>,

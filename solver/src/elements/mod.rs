@@ -239,9 +239,55 @@ struct Dimensions {
     w: f64,
 }
 
+/// What an element was built from; an element serializes as its source and e₀ and is
+/// rebuilt by the same constructor on reading, so a package gives bit-identical kernels.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub enum ElementSource {
+    Beam(BeamSpec),
+    Plate(PlateSpec),
+    ReferenceNode {
+        mass: f64,
+        centre: [f64; 3],
+        inertia: [[f64; 3]; 3],
+    },
+}
+
+/// Serialized form of an [`Element`].
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub struct ElementData {
+    pub source: ElementSource,
+    pub reference: Vec<f64>,
+}
+
+impl From<Element> for ElementData {
+    fn from(e: Element) -> Self {
+        ElementData {
+            source: e.source,
+            reference: e.reference,
+        }
+    }
+}
+
+impl TryFrom<ElementData> for Element {
+    type Error = ElementError;
+    fn try_from(d: ElementData) -> Result<Self, ElementError> {
+        match d.source {
+            ElementSource::Beam(spec) => Element::beam(&spec, &d.reference),
+            ElementSource::Plate(spec) => Element::plate(&spec, &d.reference),
+            ElementSource::ReferenceNode {
+                mass,
+                centre,
+                inertia,
+            } => Element::reference_node(mass, centre, inertia, &d.reference),
+        }
+    }
+}
+
 /// An element with its precomputed quadrature data; pure functions of e.
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, Serialize, Deserialize)]
+#[serde(into = "ElementData", try_from = "ElementData")]
 pub struct Element {
+    source: ElementSource,
     kind: ElementKind,
     formulation: Formulation,
     dims: Dimensions,
@@ -266,6 +312,7 @@ impl Element {
             w: 0.0,
         };
         Ok(Element::assemble(
+            ElementSource::Beam(spec.clone()),
             spec.kind,
             spec.formulation,
             dims,
@@ -319,6 +366,11 @@ impl Element {
             }
         }
         Ok(Element {
+            source: ElementSource::ReferenceNode {
+                mass,
+                centre,
+                inertia,
+            },
             kind: ElementKind::ReferenceNode,
             formulation: Formulation::Gcm,
             dims: Dimensions { l: 1.0, w: 1.0 },
@@ -338,6 +390,7 @@ impl Element {
         };
         let kernel = Kernel::Plate16(Box::new(law));
         Ok(Element::assemble(
+            ElementSource::Plate(spec.clone()),
             ElementKind::Plate3443,
             spec.formulation,
             dims,
@@ -348,6 +401,7 @@ impl Element {
     }
 
     fn assemble(
+        source: ElementSource,
         kind: ElementKind,
         formulation: Formulation,
         dims: Dimensions,
@@ -368,6 +422,7 @@ impl Element {
             }
         }
         Element {
+            source,
             kind,
             formulation,
             dims,

@@ -10,9 +10,10 @@
 use super::joints::{endpoint_axis, endpoint_point, Endpoint};
 use super::rigid::{g_bar, rotation};
 use nalgebra::{Vector3, Vector4};
+use serde::{Deserialize, Serialize};
 
 /// Force element kinds.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub enum ForceKind {
     Linear {
         stiffness: f64,
@@ -27,7 +28,7 @@ pub enum ForceKind {
 }
 
 /// A force element between two endpoints.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct ForceElement {
     pub name: String,
     pub kind: ForceKind,

@@ -19,9 +19,10 @@
 use super::rigid::g_bar;
 use super::rigid::{bilinear, point_jacobian, rotation};
 use nalgebra::{Matrix3, Vector3, Vector4};
+use serde::{Deserialize, Serialize};
 
 /// Where a joint attaches.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub enum Endpoint {
     /// The fixed world: a point and axes (columns x, y, z).
     Ground {
@@ -41,7 +42,7 @@ pub enum Endpoint {
 }
 
 /// Joint kinds.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 pub enum JointKind {
     Fixed,
     Spherical,
@@ -85,7 +86,7 @@ impl JointKind {
 }
 
 /// A joint between two endpoints.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Joint {
     pub name: String,
     pub kind: JointKind,

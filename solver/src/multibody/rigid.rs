@@ -9,6 +9,7 @@
 //! (Shabana, Computational Dynamics, ch. 7; written here by hand.)
 
 use nalgebra::{Matrix3, Matrix3x4, Matrix4, Rotation3, UnitQuaternion, Vector3, Vector4};
+use serde::{Deserialize, Serialize};
 
 /// Ḡ(θ): ω' = 2Ḡθ̇.
 pub fn g_bar(t: &Vector4<f64>) -> Matrix3x4<f64> {
@@ -67,7 +68,7 @@ pub fn from_rotation(r: &Matrix3<f64>) -> Vector4<f64> {
 }
 
 /// A rigid body: inertia about its centre of mass, initial pose and twist.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct RigidBody {
     pub name: String,
     /// m (kg).

@@ -13,9 +13,10 @@ use crate::model::StructuralModel;
 use crate::time_function::TimeFunction;
 use faer::sparse::{Argsort, Pair, SparseColMat, SymbolicSparseColMat};
 use nalgebra::{Vector3, Vector4};
+use serde::{Deserialize, Serialize};
 
 /// A force (world frame, at the centre of mass) and torque (world frame) on a body.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct BodyLoad {
     pub body: usize,
     pub force: Vector3<f64>,
@@ -24,7 +25,7 @@ pub struct BodyLoad {
 }
 
 /// The described system.
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct MultibodySystem {
     pub structural: StructuralModel,
     pub bodies: Vec<RigidBody>,

@@ -1,0 +1,325 @@
+//! Models from either an assembly file or a package, `icada build`, and `icada inspect`.
+
+use icada_formats::model_file::read_model;
+use icada_formats::package;
+use icada_preprocessor::multibody_build::{build_system, BuiltSystem};
+use icada_preprocessor::package::Package;
+use icada_preprocessor::structural::Overrides;
+use serde::Serialize;
+use std::collections::BTreeMap;
+use std::path::Path;
+
+/// Reads a package, or reads and preprocesses an assembly (with `overrides`).
+pub fn load(path: &Path, overrides: &Overrides) -> anyhow::Result<BuiltSystem> {
+    if package::is_package(path) {
+        anyhow::ensure!(
+            *overrides == Overrides::default(),
+            "{}: a package is already built; element or mesh overrides need the assembly",
+            path.display()
+        );
+        let (pkg, _): (Package, String) = package::read(path)?;
+        return Ok(pkg.into_built());
+    }
+    let loaded = read_model(path)?;
+    Ok(build_system(&loaded, overrides)?)
+}
+
+/// Reads a package or builds one from an assembly; with its content hash.
+pub fn load_package(path: &Path) -> anyhow::Result<(Package, String)> {
+    if package::is_package(path) {
+        return Ok(package::read(path)?);
+    }
+    let pkg = Package::build(&read_model(path)?)?;
+    let (_, hash) = package::encode(&pkg)?;
+    Ok((pkg, hash))
+}
+
+/// `icada build`: preprocesses `assembly` and writes the package (and its JSON view).
+pub fn build(
+    assembly: &Path,
+    output: &Path,
+    json_view: Option<&Path>,
+) -> anyhow::Result<Inspection> {
+    let pkg = Package::build(&read_model(assembly)?)?;
+    let hash = package::write(output, &pkg)?;
+    if let Some(view) = json_view {
+        let text = serde_json::to_string_pretty(&package::json_view(&pkg, &hash))?;
+        std::fs::write(view, text).map_err(|e| anyhow::anyhow!("{}: {e}", view.display()))?;
+    }
+    Ok(inspect(&pkg, &hash))
+}
+
+#[derive(Debug, Clone, Serialize)]
+pub struct BodyEntry {
+    pub name: String,
+    /// rigid | reference-node | the element kind of an ANCF mesh
+    pub kind: String,
+    pub mass: f64,
+}
+
+#[derive(Debug, Clone, Serialize)]
+pub struct JointEntry {
+    pub name: String,
+    pub kind: String,
+    pub parent: String,
+    pub child: String,
+}
+
+#[derive(Debug, Clone, Serialize)]
+pub struct Coordinates {
+    /// All structural coordinates p plus 7 per rigid body.
+    pub full: usize,
+    /// Unknown coordinates the solver integrates (independent p, rigid bodies).
+    pub independent: usize,
+    /// Clamped or prescribed structural coordinates.
+    pub fixed: usize,
+}
+
+#[derive(Debug, Clone, Serialize)]
+pub struct LinearConstraints {
+    pub equations: usize,
+    pub rank: usize,
+    pub redundant: usize,
+    /// (row, constraint) of every redundant row.
+    pub redundant_rows: Vec<(usize, String)>,
+    pub by_kind: BTreeMap<String, usize>,
+    pub eliminated: bool,
+    /// max |C_p B|.
+    pub max_cb: f64,
+}
+
+#[derive(Debug, Clone, Serialize)]
+pub struct NonlinearConstraints {
+    pub equations: usize,
+    pub by_kind: BTreeMap<String, usize>,
+}
+
+#[derive(Debug, Clone, Serialize)]
+pub struct DiscontinuityEntry {
+    pub location: Vec<f64>,
+    /// rad
+    pub angle: f64,
+    pub elements: Vec<String>,
+    pub nodes: Vec<String>,
+    pub interior: bool,
+}
+
+/// `icada inspect --json`.
+#[derive(Debug, Clone, Serialize)]
+pub struct Inspection {
+    pub model: String,
+    pub format_version: u32,
+    pub content_hash: String,
+    pub bodies: Vec<BodyEntry>,
+    pub joints: Vec<JointEntry>,
+    pub elements: BTreeMap<String, usize>,
+    pub reference_nodes: Vec<String>,
+    pub coordinates: Coordinates,
+    pub linear_constraints: LinearConstraints,
+    pub nonlinear_constraints: NonlinearConstraints,
+    pub discontinuities: Vec<DiscontinuityEntry>,
+    pub total_mass: f64,
+}
+
+/// The inspection summary of a package.
+pub fn inspect(pkg: &Package, hash: &str) -> Inspection {
+    let sys = &pkg.system;
+    let s = &sys.structural;
+    let mut bodies: Vec<BodyEntry> = pkg
+        .meshes
+        .iter()
+        .map(|m| BodyEntry {
+            name: m.name.clone(),
+            kind: m.kind.clone(),
+            mass: m.mass,
+        })
+        .collect();
+    bodies.extend(sys.bodies.iter().map(|b| BodyEntry {
+        name: b.name.clone(),
+        kind: "rigid".into(),
+        mass: b.mass,
+    }));
+    let joints = sys
+        .joints
+        .iter()
+        .map(|j| JointEntry {
+            name: j.name.clone(),
+            kind: j.kind.name().to_string(),
+            parent: sys.endpoint_name(&j.i),
+            child: sys.endpoint_name(&j.j),
+        })
+        .collect();
+    let mut elements = BTreeMap::new();
+    for rec in &s.elements {
+        *elements
+            .entry(rec.element.kind().name().to_string())
+            .or_insert(0) += 1;
+    }
+    let reference_nodes = s
+        .elements
+        .iter()
+        .filter(|r| r.element.kind() == icada_solver::elements::ElementKind::ReferenceNode)
+        .map(|r| r.name.clone())
+        .collect();
+    let asm = icada_solver::assembly::Assembler::new(s);
+    let fixed = s.fixed.iter().filter(|f| **f).count();
+    let mut by_kind = BTreeMap::new();
+    for c in &pkg.constraints {
+        *by_kind.entry(c.kind.clone()).or_insert(0) += c.rows.len();
+    }
+    let mut nonlinear = BTreeMap::new();
+    for (_, kind, rows) in sys.constraint_owners() {
+        *nonlinear.entry(kind.to_string()).or_insert(0) += rows.len();
+    }
+    let e = &pkg.elimination;
+    Inspection {
+        model: pkg.name.clone(),
+        format_version: package::FORMAT_VERSION,
+        content_hash: hash.to_string(),
+        bodies,
+        joints,
+        elements,
+        reference_nodes,
+        coordinates: Coordinates {
+            full: s.coordinate_count() + 7 * sys.bodies.len(),
+            independent: asm.free_count() + 7 * sys.bodies.len(),
+            fixed,
+        },
+        linear_constraints: LinearConstraints {
+            equations: e.equations,
+            rank: e.rank,
+            redundant: e.redundant.len(),
+            redundant_rows: e.redundant.clone(),
+            by_kind,
+            eliminated: e.eliminated,
+            max_cb: e.max_cb,
+        },
+        nonlinear_constraints: NonlinearConstraints {
+            equations: nonlinear.values().sum(),
+            by_kind: nonlinear,
+        },
+        discontinuities: pkg
+            .discontinuities
+            .iter()
+            .map(|d| DiscontinuityEntry {
+                location: d.location.clone(),
+                angle: d.angle,
+                elements: d.elements.clone(),
+                nodes: d.nodes.clone(),
+                interior: d.interior,
+            })
+            .collect(),
+        total_mass: s.mass() + sys.bodies.iter().map(|b| b.mass).sum::<f64>(),
+    }
+}
+
+/// `icada export --mesh OUT.vtu`: the reference mesh as a VTK XML unstructured grid (beams
+/// as lines, plates as quads, reference nodes as vertices), with node and element ids,
+/// a discontinuity flag per node and the element kind per cell.
+pub fn export_vtu(pkg: &Package, out: &Path) -> anyhow::Result<()> {
+    let s = &pkg.system.structural;
+    let d = s.dimension;
+    let mut discontinuity = vec![0u8; s.nodes.len()];
+    for disc in &pkg.discontinuities {
+        for name in &disc.nodes {
+            if let Some(k) = s.nodes.iter().position(|n| &n.name == name) {
+                discontinuity[k] = 1;
+            }
+        }
+    }
+    let node_of_coordinate = |c: usize| s.coordinates[c].node;
+    let mut connectivity = Vec::new();
+    let mut offsets = Vec::new();
+    let mut types = Vec::new();
+    let mut kinds = Vec::new();
+    for rec in &s.elements {
+        let kind = rec.element.kind();
+        let per = kind.coordinates_per_node();
+        let nodes: Vec<usize> = rec
+            .coordinates
+            .chunks(per)
+            .map(|c| node_of_coordinate(c[0]))
+            .collect();
+        connectivity.extend(&nodes);
+        offsets.push(connectivity.len());
+        types.push(match nodes.len() {
+            1 => 1, // VTK_VERTEX
+            2 => 3, // VTK_LINE
+            4 => 9, // VTK_QUAD
+            _ => 7, // VTK_POLYGON
+        });
+        kinds.push(kind.name());
+    }
+    let join = |v: &[String]| v.join(" ");
+    let points: Vec<String> = s
+        .nodes
+        .iter()
+        .map(|n| {
+            let f = n.first_coordinate;
+            let z = if d == 3 { s.reference[f + 2] } else { 0.0 };
+            format!("{:e} {:e} {:e}", s.reference[f], s.reference[f + 1], z)
+        })
+        .collect();
+    let ints = |v: &[usize]| v.iter().map(|x| x.to_string()).collect::<Vec<_>>();
+    let mut kind_ids: Vec<&str> = kinds.clone();
+    kind_ids.sort();
+    kind_ids.dedup();
+    let kind_index: Vec<usize> = kinds
+        .iter()
+        .map(|k| kind_ids.iter().position(|x| x == k).unwrap_or(0))
+        .collect();
+    let text = format!(
+        r#"<?xml version="1.0"?>
+<!-- icada reference mesh of `{name}`; element_kind codes: {codes} -->
+<VTKFile type="UnstructuredGrid" version="1.0" byte_order="LittleEndian">
+  <UnstructuredGrid>
+    <Piece NumberOfPoints="{np}" NumberOfCells="{nc}">
+      <PointData Scalars="node_id">
+        <DataArray type="Int64" Name="node_id" format="ascii">{node_ids}</DataArray>
+        <DataArray type="UInt8" Name="discontinuity" format="ascii">{disc}</DataArray>
+      </PointData>
+      <CellData Scalars="element_id">
+        <DataArray type="Int64" Name="element_id" format="ascii">{element_ids}</DataArray>
+        <DataArray type="Int32" Name="element_kind" format="ascii">{kind_index}</DataArray>
+      </CellData>
+      <Points>
+        <DataArray type="Float64" NumberOfComponents="3" format="ascii">{points}</DataArray>
+      </Points>
+      <Cells>
+        <DataArray type="Int64" Name="connectivity" format="ascii">{conn}</DataArray>
+        <DataArray type="Int64" Name="offsets" format="ascii">{offs}</DataArray>
+        <DataArray type="UInt8" Name="types" format="ascii">{types}</DataArray>
+      </Cells>
+    </Piece>
+  </UnstructuredGrid>
+</VTKFile>
+"#,
+        name = pkg.name,
+        codes = kind_ids
+            .iter()
+            .enumerate()
+            .map(|(i, k)| format!("{i} = {k}"))
+            .collect::<Vec<_>>()
+            .join(", "),
+        np = s.nodes.len(),
+        nc = s.elements.len(),
+        node_ids = join(&ints(&(0..s.nodes.len()).collect::<Vec<_>>())),
+        disc = discontinuity
+            .iter()
+            .map(|x| x.to_string())
+            .collect::<Vec<_>>()
+            .join(" "),
+        element_ids = join(&ints(&(0..s.elements.len()).collect::<Vec<_>>())),
+        kind_index = join(&ints(&kind_index)),
+        points = points.join(" "),
+        conn = join(&ints(&connectivity)),
+        offs = join(&ints(&offsets)),
+        types = types
+            .iter()
+            .map(|x: &u8| x.to_string())
+            .collect::<Vec<_>>()
+            .join(" "),
+    );
+    std::fs::write(out, text).map_err(|e| anyhow::anyhow!("{}: {e}", out.display()))?;
+    Ok(())
+}
