@@ -80,6 +80,17 @@ enum Command {
         #[arg(long)]
         mesh: PathBuf,
     },
+    /// Natural modes about the reference configuration (structural models).
+    Modes {
+        /// Package or assembly file.
+        model: PathBuf,
+        /// Number of modes.
+        #[arg(long, default_value_t = 10)]
+        count: usize,
+        /// Print one JSON document on stdout.
+        #[arg(long)]
+        json: bool,
+    },
     /// Run validation cases against the thesis and analytic solutions.
     Validate {
         /// Case names (all when none): slender-cantilever, thick-cantilever, curved-cantilever, beam3d-cantilever, beam3d-gravity.
@@ -213,6 +224,38 @@ fn run(cli: Cli) -> anyhow::Result<()> {
             let (pkg, _) = package_io::load_package(&model)?;
             package_io::export_vtu(&pkg, &mesh)?;
             eprintln!("wrote {}", mesh.display());
+        }
+        Command::Modes { model, count, json } => {
+            let built = package_io::load(&model, &Overrides::default())?;
+            anyhow::ensure!(
+                built.system.bodies.is_empty() && built.system.joints.is_empty(),
+                "{}: modes of systems with rigid bodies or joints are not supported yet",
+                model.display()
+            );
+            anyhow::ensure!(count > 0, "--count must be at least 1");
+            let modes = icada_solver::modes::modes(&built.system.structural, count)
+                .map_err(|e| anyhow::anyhow!("{}: {e}", model.display()))?;
+            let list: Vec<serde_json::Value> = modes
+                .iter()
+                .enumerate()
+                .map(|(i, m)| serde_json::json!({"mode": i + 1, "frequency_hz": m.frequency, "omega": m.omega}))
+                .collect();
+            if json {
+                print_json(&serde_json::json!({
+                    "model": built.system.structural.name,
+                    "modes": list,
+                }))?;
+            } else {
+                println!("{}: {} modes", built.system.structural.name, modes.len());
+                for (i, m) in modes.iter().enumerate() {
+                    println!(
+                        "  mode {:>3}  {:>14.6} Hz  ω = {:.6} rad/s",
+                        i + 1,
+                        m.frequency,
+                        m.omega
+                    );
+                }
+            }
         }
         Command::Validate { cases, json } => {
             let report = validate::validate(&cases)?;

@@ -338,6 +338,19 @@ pub fn measure(
                 element: first_kind(model),
             })
         }
+        Measure::ModeFrequency { index } => {
+            let built = crate::package_io::load(path, overrides)?;
+            let modes = icada_solver::modes::modes(&built.system.structural, index)
+                .map_err(|e| anyhow::anyhow!("{}: {e}", path.display()))?;
+            let mode = modes
+                .get(index - 1)
+                .ok_or_else(|| anyhow::anyhow!("{}: only {} modes", path.display(), modes.len()))?;
+            Ok(Measured {
+                value: mode.frequency,
+                iterations: None,
+                element: first_kind(&built.system.structural),
+            })
+        }
         Measure::VolumeRatioDeviation => {
             let (built, solution) = solve_file(path, overrides)?;
             let m = &built.model;

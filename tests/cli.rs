@@ -759,3 +759,19 @@ fn connection_errors_name_the_entities() {
         "{err}"
     );
 }
+
+#[test]
+fn modes_json_lists_frequencies() {
+    let model = sample("cable_cantilever.toml");
+    let (code, out, err) = icada(&["modes", model.to_str().unwrap(), "--count", "3", "--json"]);
+    assert_eq!(code, 0, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    let modes = v["modes"].as_array().unwrap();
+    assert_eq!(modes.len(), 3);
+    let f1 = modes[0]["frequency_hz"].as_f64().unwrap();
+    // Euler–Bernoulli: 8.179899 Hz.
+    assert!((f1 - 8.179899304).abs() < 1e-6, "{f1}");
+    let (code, _, err) = icada(&["modes", sample("double_pendulum.toml").to_str().unwrap()]);
+    assert_ne!(code, 0);
+    assert!(err.contains("not supported"), "{err}");
+}

@@ -586,3 +586,32 @@ fn hht_with_damping_is_second_order_for_rigid_bodies() {
         "error {e1:.3e} at 2e-3 s, {e2:.3e} at 1e-3 s"
     );
 }
+
+/// Natural frequencies of the clamped 30-element cable against Euler–Bernoulli theory
+/// (β₁L = 1.8751, β₂L = 4.6941, β₃L = 7.8548): within 1e-5 (measured 1.0e-8, 4.2e-7, 3.3e-6).
+#[test]
+fn cantilever_frequencies_match_euler_bernoulli() {
+    assert_table(
+        "cantilever-modes",
+        "Euler–Bernoulli cantilever: f = (β L)² / (2π L²) √(EI/(ρA))",
+    );
+}
+
+/// The free tire–rim assembly (rim rigidity imposed through the constraint null space) has
+/// exactly six rigid-body modes, then elastic ones.
+#[test]
+fn free_tire_rim_assembly_has_six_rigid_modes() {
+    use icada_formats::model_file::read_model;
+    use icada_preprocessor::structural::{build_structural, Overrides};
+    let path = icada_samples::cases_dir().join("tire_rim_ring.toml");
+    let built = build_structural(&read_model(&path).unwrap(), &Overrides::default()).unwrap();
+    let modes = icada_solver::modes::modes(&built.model, 8).unwrap();
+    for m in &modes[..6] {
+        assert!(m.omega.abs() < 1e-2, "rigid mode ω = {}", m.omega);
+    }
+    assert!(
+        modes[6].omega > 100.0,
+        "first elastic ω = {}",
+        modes[6].omega
+    );
+}

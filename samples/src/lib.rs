@@ -96,6 +96,8 @@ pub enum Measure {
         c: Option<(&'static str, &'static str)>,
         d: Option<(&'static str, &'static str)>,
     },
+    /// Modal analysis about the reference; frequency of mode `index` (1-based, Hz).
+    ModeFrequency { index: usize },
     /// Dynamics; max over time and over the nodes whose name starts with `prefix` of
     /// |ρ(t) − ρ(0)| / ρ(0), ρ the distance of the node position from the Z axis.
     RadialDeviation { prefix: &'static str },
@@ -278,6 +280,29 @@ fn held_out(formulations: &[&'static str], source: &'static str, component: usiz
 
 /// Beam-theory tip displacements of the spatial cantilever samples.
 pub mod beam_theory {
+    /// Roots β_n L of the clamped–free Euler–Bernoulli beam, 1 + cos βL cosh βL = 0.
+    pub const CANTILEVER_ROOTS: [f64; 3] = [
+        1.875_104_068_711_961,
+        4.694_091_132_974_175,
+        7.854_757_438_237_613,
+    ];
+
+    /// Natural frequency (Hz) of cantilever bending mode n (1-based) for a rectangular
+    /// section height × width bending about the width axis.
+    pub fn cantilever_frequency(
+        n: usize,
+        e: f64,
+        rho: f64,
+        length: f64,
+        height: f64,
+        width: f64,
+    ) -> f64 {
+        let i = width * height.powi(3) / 12.0;
+        let a = width * height;
+        let bl = CANTILEVER_ROOTS[n - 1];
+        bl * bl / (2.0 * std::f64::consts::PI * length * length) * (e * i / (rho * a)).sqrt()
+    }
+
     pub const E: f64 = 2.0e11;
     pub const NU: f64 = 0.3;
     pub const L: f64 = 1.0;
@@ -1108,6 +1133,26 @@ pub fn cases() -> Vec<Case> {
                     Some("rigidity_residual_max"),
                 ),
             ],
+        },
+        Case {
+            name: "cantilever-modes",
+            sample: "cable_cantilever.toml",
+            quantity: "natural frequencies of the clamped cable (30 elements)",
+            unit: "Hz",
+            probe: "tip",
+            runs: (1..=3)
+                .map(|k| Run {
+                    tolerance: Some(1e-5),
+                    time: None,
+                    ..rigid_run(
+                        "cable_cantilever.toml",
+                        Measure::ModeFrequency { index: k },
+                        Some(beam_theory::cantilever_frequency(k, 2.0e11, 7800.0, 1.0, 0.01, 0.01)),
+                        "Euler–Bernoulli cantilever: f = (β L)² / (2π L²) √(EI/(ρA))",
+                        Some(["mode 1", "mode 2", "mode 3"][k - 1]),
+                    )
+                })
+                .collect(),
         },
     ]
 }

@@ -7,6 +7,7 @@ pub mod elements;
 pub mod hyperelastic;
 pub mod material;
 pub mod model;
+pub mod modes;
 pub mod multibody;
 pub mod quadrature;
 pub mod reduction;
