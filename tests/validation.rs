@@ -615,3 +615,248 @@ fn free_tire_rim_assembly_has_six_rigid_modes() {
         modes[6].omega
     );
 }
+
+/// Chassis, axle and rim reference nodes (§2.5.2 pattern): the axle tied rigidly to the
+/// chassis keeps no rigidity equation, the rim on a revolute connection about r_z keeps
+/// five, the chassis six (11 in all); a torque on the rim spins it about the axle while the
+/// chassis stays put and every rigidity residual stays below 1e-9.
+#[test]
+fn chassis_axle_rim_keep_the_minimal_rigidity_set() {
+    use icada::run_dynamic::{run_file, RunOptions};
+    use icada_preprocessor::structural::Overrides;
+    let text = r#"
+name = "axle-rim"
+[[material]]
+name = "rubber"
+youngs_modulus = 5.0e7
+poisson_ratio = 0.3
+density = 1100.0
+[[plate]]
+name = "tire"
+formulation = "GCM"
+material = "rubber"
+thickness = 0.01
+mesh = [8, 1]
+cylinder = { radius = 0.3, length = 0.2, sweep_deg = 360.0 }
+[[reference_node]]
+name = "chassis"
+position = [0.0, 0.0, 0.1]
+mass = 50.0
+inertia = [5.0, 5.0, 5.0, 0.0, 0.0, 0.0]
+[[reference_node]]
+name = "axle"
+position = [0.0, 0.0, 0.1]
+mass = 2.0
+inertia = [0.1, 0.1, 0.1, 0.0, 0.0, 0.0]
+[[reference_node]]
+name = "rim"
+position = [0.0, 0.0, 0.1]
+mass = 5.0
+inertia = [0.17, 0.17, 0.3, 0.0, 0.0, 0.0]
+[[connection]]
+name = "axle-mount"
+kind = "rigid"
+reference = "chassis"
+child = "axle"
+[[connection]]
+name = "bearing"
+kind = "revolute"
+reference = "axle"
+child = "rim"
+axis = "r_z"
+[[connection]]
+name = "bead-0"
+kind = "rigid"
+reference = "rim"
+mesh = "tire"
+nodes = "v0"
+[[connection]]
+name = "bead-1"
+kind = "rigid"
+reference = "rim"
+mesh = "tire"
+nodes = "v1"
+[[load]]
+beam = "rim"
+node = "all"
+coordinate = "r_x"
+force = [0.0, 1.0, 0.0]
+[dynamics]
+t_end = 0.2
+step = 1.0e-3
+alpha = -0.05
+output_interval = 0.05
+"#;
+    let dir = std::env::temp_dir().join(format!("icada-axle-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("axle.toml");
+    std::fs::write(&path, text).unwrap();
+    let (built, _, sol, _) = run_file(
+        &path,
+        &Overrides::default(),
+        &RunOptions {
+            record_coordinates: true,
+            ..Default::default()
+        },
+    )
+    .unwrap();
+    let s = &built.system.structural;
+    let counts: Vec<(String, usize)> = s
+        .rigidity
+        .iter()
+        .map(|r| (s.nodes[r.node].name.clone(), r.pairs.len()))
+        .collect();
+    assert_eq!(
+        counts,
+        vec![("chassis".to_string(), 6), ("rim".to_string(), 5)]
+    );
+    let node = |name: &str| {
+        s.nodes
+            .iter()
+            .find(|n| n.name == name)
+            .unwrap()
+            .first_coordinate
+    };
+    let p = &sol.samples.last().unwrap().coordinates;
+    let (rim, chassis) = (node("rim"), node("chassis"));
+    assert!(
+        p[rim + 4] > 1e-3,
+        "rim did not turn: r_x = {:?}",
+        &p[rim + 3..rim + 6]
+    );
+    assert!(
+        (p[chassis + 3] - 1.0).abs() < 1e-6 && p[chassis + 4].abs() < 1e-6,
+        "chassis turned"
+    );
+    assert!(
+        sol.max_position_violation < 1e-9,
+        "rigidity residual {}",
+        sol.max_position_violation
+    );
+}
+
+/// Golden comparison of packages: a round trip through the binary file is identical to the
+/// original (no first difference); a changed modulus is named by its field path.
+#[test]
+fn package_round_trip_and_first_difference() {
+    use icada_formats::model_file::read_model;
+    use icada_formats::package;
+    use icada_preprocessor::package::Package;
+    let path = icada_samples::cases_dir().join("y_pendulum.toml");
+    let pkg = Package::build(&read_model(&path).unwrap()).unwrap();
+    let (bytes, hash) = package::encode(&pkg).unwrap();
+    let (back, hash2): (Package, String) = package::decode(&path, &bytes).unwrap();
+    assert_eq!(hash, hash2);
+    let (a, b) = (
+        package::json_view(&pkg, &hash),
+        package::json_view(&back, &hash2),
+    );
+    assert_eq!(package::first_difference(&a, &b), None);
+    let text = std::fs::read_to_string(&path)
+        .unwrap()
+        .replace("2.0e12", "2.1e12");
+    let dir = std::env::temp_dir().join(format!("icada-golden-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let other = dir.join("y.toml");
+    std::fs::write(&other, text).unwrap();
+    let mut changed = Package::build(&read_model(&other).unwrap()).unwrap();
+    assert!(
+        package::first_difference(&package::json_view(&changed, &hash), &a)
+            .unwrap()
+            .starts_with("content.source")
+    );
+    changed.source = pkg.source.clone();
+    let c = package::json_view(&changed, &hash);
+    let diff = package::first_difference(&a, &c).unwrap();
+    assert!(diff.contains("youngs_modulus"), "{diff}");
+}
+
+/// T pendulum: beam 2 stands on an interior material point of beam 1 (eq. 53 with S(P));
+/// the stiff model follows the rigid T within 2e-5 m over 1 s (measured 4.7e-6).
+#[test]
+fn t_pendulum_joined_at_an_interior_point_follows_the_rigid_body() {
+    let runs = run_values("t-pendulum", |_| true);
+    assert!(runs[0].1 < 2e-5, "stiff T deviates {} m", runs[0].1);
+}
+
+/// The rigid reference bodies of the L, T and Y pendulums carry the mass, centre of mass and
+/// inertia of their ANCF geometry (bars m(L² + a²)/12, plates m(b² + t²)/12 …, rotated and
+/// shifted with the parallel-axis theorem).
+#[test]
+fn rigid_reference_bodies_match_their_geometry() {
+    use icada_formats::model_file::read_model;
+    use nalgebra::{Matrix3, Vector3};
+    // (mass, centroid, axes u v n, extents a b t)
+    type Part = (f64, Vector3<f64>, [Vector3<f64>; 3], [f64; 3]);
+    let bar_x = |c: [f64; 3]| -> Part {
+        (
+            10.0,
+            Vector3::from(c),
+            [Vector3::x(), Vector3::y(), Vector3::z()],
+            [1.0, 0.1, 0.1],
+        )
+    };
+    let bar_z = |c: [f64; 3]| -> Part {
+        (
+            10.0,
+            Vector3::from(c),
+            [Vector3::z(), Vector3::y(), -Vector3::x()],
+            [1.0, 0.1, 0.1],
+        )
+    };
+    let s = std::f64::consts::FRAC_1_SQRT_2;
+    let plate = |u: Vector3<f64>, c: Vector3<f64>| -> Part {
+        let v = Vector3::y();
+        (100.0, c, [u, v, u.cross(&v)], [1.0, 1.0, 0.1])
+    };
+    let cases: [(&str, Vec<Part>); 3] = [
+        (
+            "l_pendulum_rigid.toml",
+            vec![bar_x([0.5, 0.0, 0.0]), bar_z([1.0, 0.0, 0.5])],
+        ),
+        (
+            "t_pendulum_rigid.toml",
+            vec![bar_x([0.5, 0.0, 0.0]), bar_z([0.5, 0.0, 0.5])],
+        ),
+        (
+            "y_pendulum_rigid.toml",
+            vec![
+                plate(Vector3::x(), Vector3::new(-0.5, 0.5, 0.0)),
+                plate(Vector3::new(s, 0.0, s), Vector3::new(0.5 * s, 0.5, 0.5 * s)),
+                plate(
+                    Vector3::new(s, 0.0, -s),
+                    Vector3::new(0.5 * s, 0.5, -0.5 * s),
+                ),
+            ],
+        ),
+    ];
+    for (name, parts) in cases {
+        let mass: f64 = parts.iter().map(|p| p.0).sum();
+        let com = parts.iter().map(|p| p.1 * p.0).sum::<Vector3<f64>>() / mass;
+        let mut inertia = Matrix3::zeros();
+        for (m, c, axes, [a, b, t]) in &parts {
+            let r = Matrix3::from_columns(axes);
+            let local = Matrix3::from_diagonal(&Vector3::new(
+                m * (b * b + t * t) / 12.0,
+                m * (a * a + t * t) / 12.0,
+                m * (a * a + b * b) / 12.0,
+            ));
+            let d = c - com;
+            inertia += r * local * r.transpose()
+                + (Matrix3::identity() * d.norm_squared() - d * d.transpose()) * *m;
+        }
+        let file = read_model(&icada_samples::cases_dir().join(name)).unwrap();
+        let body = &file.model.bodies[0];
+        let [ixx, iyy, izz, ixy, ixz, iyz] = body.inertia;
+        let given = Matrix3::new(ixx, ixy, ixz, ixy, iyy, iyz, ixz, iyz, izz);
+        assert!((body.mass - mass).abs() < 1e-12, "{name} mass");
+        assert!(
+            (Vector3::from(body.position) - com).norm() < 1e-12,
+            "{name} centre of mass"
+        );
+        assert!(
+            (given - inertia).norm() < 1e-10,
+            "{name} inertia {given} vs {inertia}"
+        );
+    }
+}

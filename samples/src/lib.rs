@@ -1101,6 +1101,23 @@ pub fn cases() -> Vec<Case> {
             )],
         },
         Case {
+            name: "t-pendulum",
+            sample: "t_pendulum.toml",
+            quantity: "tip deviation from the rigid T (E = 2e12 Pa; joint at an interior material point)",
+            unit: "m",
+            probe: "tip",
+            runs: vec![rigid_run(
+                "t_pendulum.toml",
+                Measure::RigidDeviation {
+                    rigid: "t_pendulum_rigid.toml",
+                    body_point: [0.0, 0.0, 0.75],
+                },
+                Some(0.0),
+                "same geometry as one rigid body, 1 s (eq. 53 at an arbitrary point)",
+                Some("tip_deviation_vs_rigid_max"),
+            )],
+        },
+        Case {
             name: "tire-rim-ring",
             sample: "tire_rim_ring.toml",
             quantity: "ring spinning at 50 rad/s on a reference-node rim (HHT α = 0, h = 1e-3 s, 0.5 s)",
