@@ -18,6 +18,38 @@ pub struct Measured {
     pub element: String,
 }
 
+/// A dynamic run keeping the structural coordinates of every sample.
+fn run_recording(
+    path: &Path,
+    overrides: &Overrides,
+) -> anyhow::Result<(
+    icada_preprocessor::multibody_build::BuiltSystem,
+    icada_solver::dynamics::DynamicSolution,
+)> {
+    let (built, _, sol, _) = crate::run_dynamic::run_file(
+        path,
+        overrides,
+        &RunOptions {
+            record_coordinates: true,
+            ..Default::default()
+        },
+    )?;
+    Ok((built, sol))
+}
+
+/// A value measured on a dynamic run.
+fn from_run(
+    value: f64,
+    sol: &icada_solver::dynamics::DynamicSolution,
+    model: &icada_solver::model::StructuralModel,
+) -> Measured {
+    Measured {
+        value,
+        iterations: Some(sol.newton_iterations),
+        element: first_kind(model),
+    }
+}
+
 /// Evaluates `measure` on the model file at `path`.
 pub fn measure(
     path: &Path,
@@ -247,21 +279,10 @@ pub fn measure(
                 let p = nalgebra::Vector3::from_column_slice(&a.probes[index]);
                 worst = worst.max((p - tip).norm());
             }
-            Ok(Measured {
-                value: worst,
-                iterations: Some(sol.newton_iterations),
-                element: first_kind(model),
-            })
+            Ok(from_run(worst, &sol, model))
         }
         Measure::NodalDots { a, b, c, d } => {
-            let (built, _, sol, _) = crate::run_dynamic::run_file(
-                path,
-                overrides,
-                &RunOptions {
-                    record_coordinates: true,
-                    ..Default::default()
-                },
-            )?;
+            let (built, sol) = run_recording(path, overrides)?;
             let model = &built.system.structural;
             let locate = |(node, vector): (&str, &str)| -> anyhow::Result<usize> {
                 let n =
@@ -293,21 +314,10 @@ pub fn measure(
                     }
                 })
                 .fold(0.0, f64::max);
-            Ok(Measured {
-                value: worst,
-                iterations: Some(sol.newton_iterations),
-                element: first_kind(model),
-            })
+            Ok(from_run(worst, &sol, model))
         }
         Measure::RadialDeviation { prefix } => {
-            let (built, _, sol, _) = crate::run_dynamic::run_file(
-                path,
-                overrides,
-                &RunOptions {
-                    record_coordinates: true,
-                    ..Default::default()
-                },
-            )?;
+            let (built, sol) = run_recording(path, overrides)?;
             let model = &built.system.structural;
             let firsts: Vec<usize> = model
                 .nodes
@@ -332,11 +342,7 @@ pub fn measure(
                         .collect::<Vec<_>>()
                 })
                 .fold(0.0, f64::max);
-            Ok(Measured {
-                value: worst,
-                iterations: Some(sol.newton_iterations),
-                element: first_kind(model),
-            })
+            Ok(from_run(worst, &sol, model))
         }
         Measure::ModeFrequency { index } => {
             let built = crate::package_io::load(path, overrides)?;

@@ -489,7 +489,6 @@ pub fn connect_meshes(
         connect_interior_points(
             model,
             meshes,
-            &mesh_of,
             &matched,
             options,
             records,
@@ -563,7 +562,6 @@ fn locate(rec: &ElementRecord, target: &[f64]) -> Option<([f64; 3], f64)> {
 fn connect_interior_points(
     model: &mut StructuralModel,
     meshes: &[MeshExtent],
-    mesh_of: &[usize],
     matched: &[bool],
     options: &Options,
     records: &mut Vec<ConstraintRecord>,
@@ -691,7 +689,6 @@ fn connect_interior_points(
                     ],
                     interior: true,
                 });
-                let _ = mesh_of;
                 break;
             }
         }
