@@ -1,16 +1,9 @@
 //! Implicit dynamics settings and results, and the entry point for structural models. The
-//! integrator itself (HHT-α, index 3, with rigid bodies and joints) is
-//! [`crate::multibody::integrator`]; a structural model is a system without bodies. The
-//! method (Hilber, Hughes & Taylor 1977):
-//!
-//! Newmark update with β = (1−α)²/4, γ = ½ − α, α ∈ [−⅓, 0] (α = 0: trapezoidal rule):
-//! q₁ = q₀ + h v₀ + h²[(½−β) a₀ + β a₁], v₁ = v₀ + h[(1−γ) a₀ + γ a₁]; the equilibrium
-//! r(a₁) = M a₁ + (1+α)(Q(q₁) − F₁) − α(Q(q₀) − F₀) = 0 is solved for a₁ by Newton with the
-//! iteration matrix M + (1+α)βh² K (sparse LU, symbolic analysis once). Modified Newton keeps
-//! the factorization across iterations and steps while the increments contract by at least
-//! half per iteration, and refreshes it otherwise; a step that still fails is halved down to
-//! `min_step`, then reported with the time, step size and residual history. The initial
-//! acceleration is consistent: M a₀ = F(0) − Q(q₀).
+//! integrator itself (index-3 generalized-α in the Arnold–Brüls form, HHT-α when α_m = 0,
+//! with rigid bodies and joints) is [`crate::multibody::integrator`], whose module doc
+//! states the method; a structural model is a system without bodies. Settings: HHT
+//! α ∈ [−⅓, 0] (the force weight α_f = −α; α = 0 is the trapezoidal rule) and the inertia
+//! weight α_m (0 for HHT; from ρ∞ for generalized-α).
 
 use crate::model::StructuralModel;
 use serde::{Deserialize, Serialize};

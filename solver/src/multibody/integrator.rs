@@ -86,11 +86,11 @@ fn applied_minus_internal(
     out
 }
 
-/// Rigid-body tangent blocks of the step residual with respect to the accelerations, by
-/// central differences over each body's 7 coordinates (q₁ = q̃ + βh²a₁, v₁ = ṽ + γh a₁):
-/// ∂(M a)/∂q·βh² − (1+α)(∂F/∂q·βh² + ∂F/∂v·γh) on each body, and the multiplier term
-/// (1+α)∂(Φ_qᵀλ)/∂q·βh² on each body and each jointed body pair. These make Newton
-/// converge quadratically despite the configuration-dependent Euler-parameter mass.
+/// Rigid-body tangent blocks of the step residual with respect to the accelerations q̈₁, by
+/// central differences over each body's 7 coordinates (∂q₁/∂q̈₁ = c_q, ∂v₁/∂q̈₁ = c_v):
+/// ∂(M q̈)/∂q·c_q − ∂F/∂q·c_q − ∂F/∂v·c_v on each body, and the multiplier term
+/// ∂(Φ_qᵀλ)/∂q·c_q on each body and each jointed body pair. These make Newton converge
+/// quadratically despite the configuration-dependent Euler-parameter mass.
 fn rigid_tangent(
     system: &MultibodySystem,
     pat: &SystemPattern,
@@ -111,7 +111,7 @@ fn rigid_tangent(
     if nb == 0 {
         return out;
     }
-    // Body residual part ρ_b(q, v) = M_b(q) a_b − (1+α) F_b(q, v).
+    // Body residual part ρ_b(q, v) = M_b(q) q̈_b − F_b(q, v).
     let body_residual = |qq: &[f64], vv: &[f64]| -> Vec<f64> {
         let ma = pat.mass_times(system, qq, &[], a);
         let mut f = system.body_forces(qq, vv, t);
