@@ -15,7 +15,10 @@ pub struct RunReport {
     pub model: String,
     pub t_end: f64,
     pub step: f64,
+    /// HHT α (= −α_f of the generalized-α scheme).
     pub alpha: f64,
+    /// Inertia weight α_m (0 for HHT).
+    pub alpha_m: f64,
     pub steps: usize,
     pub newton_iterations: usize,
     pub jacobian_evaluations: usize,
@@ -183,6 +186,7 @@ pub fn report(
         t_end: settings.t_end,
         step: settings.step,
         alpha: settings.alpha,
+        alpha_m: settings.alpha_m,
         steps: sol.steps,
         newton_iterations: sol.newton_iterations,
         jacobian_evaluations: sol.jacobian_evaluations,

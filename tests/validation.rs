@@ -860,3 +860,44 @@ fn rigid_reference_bodies_match_their_geometry() {
         );
     }
 }
+
+/// Generalized-α (Chung–Hulbert weights, Arnold–Brüls form): ρ∞ = 1 is the trapezoidal rule
+/// (same angle as α = 0 to 1e-12), and ρ∞ = 0.8 is second order on the rigid pendulum.
+#[test]
+fn generalized_alpha_is_second_order_and_reduces_to_trapezoidal() {
+    use icada::run_dynamic::{run_file, RunOptions};
+    use icada_preprocessor::structural::Overrides;
+    let reference = icada_samples::rigid_theory::pendulum_angle(2.0);
+    let angle = |path: &std::path::Path, h: f64| {
+        let (_, _, sol, _) = run_file(
+            path,
+            &Overrides::default(),
+            &RunOptions {
+                dt: Some(h),
+                ..Default::default()
+            },
+        )
+        .unwrap();
+        let q = &sol.samples.last().unwrap().bodies[0];
+        2.0 * q[5].atan2(q[3])
+    };
+    let ga = |rho: &str| {
+        variant(
+            "rigid_pendulum.toml",
+            &[(
+                "alpha = 0.0",
+                &format!("method = \"generalized-alpha\"\nrho_inf = {rho}"),
+            )],
+            "",
+        )
+    };
+    let trapezoidal = icada_samples::cases_dir().join("rigid_pendulum.toml");
+    let (a, b) = (angle(&ga("1.0"), 1e-3), angle(&trapezoidal, 1e-3));
+    assert!((a - b).abs() < 1e-12, "ρ∞ = 1: {a} vs trapezoidal {b}");
+    let damped = ga("0.8");
+    let (e1, e2) = (
+        (angle(&damped, 2e-3) - reference).abs(),
+        (angle(&damped, 1e-3) - reference).abs(),
+    );
+    assert!(e1 / e2 > 3.0, "generalized-α errors {e1:.3e}, {e2:.3e}");
+}

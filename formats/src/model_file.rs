@@ -584,9 +584,13 @@ pub struct DynamicsInput {
     /// HHT α ∈ [−1/3, 0]; 0 is the trapezoidal rule.
     #[serde(default)]
     pub alpha: f64,
-    /// Alternatively the spectral radius at infinity ρ∞ ∈ [0.5, 1] (α = (ρ∞ − 1)/(ρ∞ + 1)).
+    /// Alternatively the spectral radius at infinity ρ∞: HHT needs ρ∞ ∈ [0.5, 1]
+    /// (α = (ρ∞ − 1)/(ρ∞ + 1)); generalized-α takes ρ∞ ∈ [0, 1].
     #[serde(default)]
     pub rho_inf: Option<f64>,
+    /// `hht` (default) or `generalized-alpha` (Chung–Hulbert weights from `rho_inf`).
+    #[serde(default = "hht")]
+    pub method: String,
     /// Interval between recorded samples (s); default every step.
     #[serde(default)]
     pub output_interval: Option<f64>,
@@ -596,6 +600,10 @@ pub struct DynamicsInput {
     /// Project the velocities onto Φ_q q̇ = 0 after every step.
     #[serde(default = "yes")]
     pub project_velocities: bool,
+}
+
+fn hht() -> String {
+    "hht".to_string()
 }
 
 fn dynamic_tolerance() -> f64 {

@@ -486,14 +486,7 @@ pub fn connect_meshes(
         });
     }
     if options.interior_points {
-        connect_interior_points(
-            model,
-            meshes,
-            &matched,
-            options,
-            records,
-            discontinuities,
-        )?;
+        connect_interior_points(model, meshes, &matched, options, records, discontinuities)?;
     }
     Ok(())
 }

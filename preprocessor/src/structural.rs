@@ -1432,6 +1432,36 @@ fn dynamic_settings(d: &DynamicsInput) -> Result<DynamicSettings, (&'static str,
             format!("end time must be after the start (0 s), got {}", d.t_end),
         ));
     }
+    if d.method == "generalized-alpha" {
+        let r = d.rho_inf.ok_or((
+            "rho_inf",
+            "generalized-alpha needs `rho_inf` in [0, 1]".to_string(),
+        ))?;
+        if !(0.0..=1.0).contains(&r) {
+            return Err(("rho_inf", format!("must lie in [0, 1], got {r}")));
+        }
+        if d.alpha != 0.0 {
+            return Err((
+                "alpha",
+                "generalized-alpha takes `rho_inf`, not `alpha`".to_string(),
+            ));
+        }
+        // Chung & Hulbert (1993) in the Arnold–Brüls convention.
+        let (alpha_m, alpha_f) = ((2.0 * r - 1.0) / (r + 1.0), r / (r + 1.0));
+        return checked_common(d).map(|base| DynamicSettings {
+            alpha: -alpha_f,
+            alpha_m,
+            ..base
+        });
+    } else if d.method != "hht" {
+        return Err((
+            "method",
+            format!(
+                "unknown method `{}` (expected hht or generalized-alpha)",
+                d.method
+            ),
+        ));
+    }
     let alpha = match d.rho_inf {
         Some(r) if !(0.5..=1.0).contains(&r) => {
             return Err(("rho_inf", format!("must lie in [0.5, 1], got {r}")))
@@ -1448,6 +1478,11 @@ fn dynamic_settings(d: &DynamicsInput) -> Result<DynamicSettings, (&'static str,
             format!("HHT α must lie in [-1/3, 0], got {}", d.alpha),
         ));
     }
+    checked_common(d).map(|base| DynamicSettings { alpha, ..base })
+}
+
+/// Output interval and tolerance checks, and the settings shared by both methods.
+fn checked_common(d: &DynamicsInput) -> Result<DynamicSettings, (&'static str, String)> {
     if let Some(o) = d.output_interval {
         if !(o > 0.0 && o.is_finite()) {
             return Err(("output_interval", format!("must be positive, got {o}")));
@@ -1462,7 +1497,6 @@ fn dynamic_settings(d: &DynamicsInput) -> Result<DynamicSettings, (&'static str,
     Ok(DynamicSettings {
         t_end: d.t_end,
         step: d.step,
-        alpha,
         output_interval: d.output_interval,
         tolerance: d.tolerance,
         project_velocities: d.project_velocities,
