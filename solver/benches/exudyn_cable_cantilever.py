@@ -7,6 +7,7 @@ clamped (x, y and slope y of the first node), gravity -9.81 m/s^2 along y, from 
 HHT alpha = -0.05). Prints the tip position at t = 1 s.
 
     python3 solver/benches/exudyn_cable_cantilever.py
+    icada run samples/cases/cable_cantilever_gen_alpha.toml --json   # the same scheme in icada
 """
 import exudyn as exu
 from exudyn.itemInterface import (NodePointGround, NodePoint2DSlope1, ObjectANCFCable2D,
