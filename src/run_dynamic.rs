@@ -87,6 +87,13 @@ pub fn energy_statistics(sol: &DynamicSolution) -> Option<EnergyStatistics> {
             .map(|(_, e)| (e - e0).abs() / scale)
             .fold(0.0, f64::max)
     };
+    if scale <= 1e-20 {
+        // No energy to conserve (a model at rest).
+        return Some(EnergyStatistics {
+            max_deviation: 0.0,
+            drift: 0.0,
+        });
+    }
     let (first, second) = (envelope(false), envelope(true));
     Some(EnergyStatistics {
         max_deviation: first.max(second),

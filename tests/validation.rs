@@ -901,3 +901,40 @@ fn generalized_alpha_is_second_order_and_reduces_to_trapezoidal() {
     );
     assert!(e1 / e2 > 3.0, "generalized-α errors {e1:.3e}, {e2:.3e}");
 }
+
+/// An unloaded model at rest with reference-node rigidity constraints steps without
+/// trouble (the residual is round-off; increments at round-off end the iterations) and
+/// stays where it is.
+#[test]
+fn unloaded_model_at_rest_stays_at_rest() {
+    use icada::run_dynamic::{run_file, RunOptions};
+    use icada_preprocessor::structural::Overrides;
+    let path = variant(
+        "tire_rim_ring.toml",
+        &[(
+            "angular_velocity = [0.0, 0.0, 50.0]",
+            "angular_velocity = [0.0, 0.0, 0.0]",
+        )],
+        "",
+    );
+    let (_, _, sol, _) = run_file(
+        &path,
+        &Overrides::default(),
+        &RunOptions {
+            t_end: Some(0.02),
+            ..Default::default()
+        },
+    )
+    .unwrap();
+    assert_eq!(sol.step_halvings, 0);
+    let (p0, p1) = (
+        &sol.samples[0].probes[0],
+        &sol.samples.last().unwrap().probes[0],
+    );
+    let moved: f64 = p0
+        .iter()
+        .zip(p1)
+        .map(|(a, b)| (a - b).abs())
+        .fold(0.0, f64::max);
+    assert!(moved < 1e-12, "moved {moved} m");
+}

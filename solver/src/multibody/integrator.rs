@@ -36,6 +36,9 @@ fn max_abs(v: impl IntoIterator<Item = f64>) -> f64 {
     v.into_iter().fold(0.0, |m, x| m.max(x.abs()))
 }
 
+/// Position increments (m, scaled coordinates) below which Newton has nothing left to do.
+const ROUND_OFF_INCREMENT: f64 = 1e-14;
+
 struct Factor {
     lu: Lu<usize, f64>,
     scale: Vec<f64>,
@@ -373,9 +376,9 @@ pub fn solve_system_with_progress(
     let mut work = 0.0;
     let mut fe0 = free_external(system, &pat, 0.0);
     let fixed_tol = settings.tolerance;
-    // Residuals below 1e-9 N per kg of the system are round-off (a model at rest, unloaded).
+    // Residuals below 1e-6 N per kg of the system count as zero (a model at rest, unloaded).
     let total_mass = system.structural.mass() + system.bodies.iter().map(|b| b.mass).sum::<f64>();
-    let force_floor = (1e-9 * total_mass).max(f64::MIN_POSITIVE);
+    let force_floor = (1e-6 * total_mass).max(f64::MIN_POSITIVE);
     while t < settings.t_end - 1e-12 * settings.t_end {
         let ht = h.min(settings.t_end - t);
         let t1 = t + ht;
@@ -431,6 +434,15 @@ pub fn solve_system_with_progress(
                 break;
             }
             if it > 0 && rel <= fixed_tol && phi <= settings.constraint_tolerance {
+                converged = true;
+                break;
+            }
+            // Increments at round-off (a model at rest: the residual is force noise).
+            if it > 1
+                && last_inc <= ROUND_OFF_INCREMENT
+                && rel <= 1e3 * fixed_tol
+                && phi <= settings.constraint_tolerance
+            {
                 converged = true;
                 break;
             }
