@@ -9,6 +9,19 @@ use serde::Serialize;
 use std::collections::BTreeMap;
 use std::path::Path;
 
+/// Reads an assembly (TOML) or a URDF (by extension) into a model file; URDF import
+/// warnings go to stderr.
+pub fn read_input(path: &Path) -> anyhow::Result<icada_formats::model_file::LoadedModel> {
+    if path.extension().and_then(|e| e.to_str()) == Some("urdf") {
+        let (loaded, report) = icada_preprocessor::urdf::read_urdf(path)?;
+        for w in &report.warnings {
+            eprintln!("warning: {w}");
+        }
+        return Ok(loaded);
+    }
+    Ok(read_model(path)?)
+}
+
 /// Reads a package, or reads and preprocesses an assembly (with `overrides`).
 pub fn load(path: &Path, overrides: &Overrides) -> anyhow::Result<BuiltSystem> {
     if package::is_package(path) {
@@ -20,7 +33,7 @@ pub fn load(path: &Path, overrides: &Overrides) -> anyhow::Result<BuiltSystem> {
         let (pkg, _): (Package, String) = package::read(path)?;
         return Ok(pkg.into_built());
     }
-    let loaded = read_model(path)?;
+    let loaded = read_input(path)?;
     Ok(build_system(&loaded, overrides)?)
 }
 
@@ -29,7 +42,7 @@ pub fn load_package(path: &Path) -> anyhow::Result<(Package, String)> {
     if package::is_package(path) {
         return Ok(package::read(path)?);
     }
-    let pkg = Package::build(&read_model(path)?)?;
+    let pkg = Package::build(&read_input(path)?)?;
     let (_, hash) = package::encode(&pkg)?;
     Ok((pkg, hash))
 }
@@ -40,7 +53,7 @@ pub fn build(
     output: &Path,
     json_view: Option<&Path>,
 ) -> anyhow::Result<Inspection> {
-    let pkg = Package::build(&read_model(assembly)?)?;
+    let pkg = Package::build(&read_input(assembly)?)?;
     let hash = package::write(output, &pkg)?;
     if let Some(view) = json_view {
         let text = serde_json::to_string_pretty(&package::json_view(&pkg, &hash))?;

@@ -775,3 +775,147 @@ fn modes_json_lists_frequencies() {
     assert_ne!(code, 0);
     assert!(err.contains("not supported"), "{err}");
 }
+
+fn shared_data(rel: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../shared/data")
+        .join(rel)
+}
+
+/// Sum of `<mass value="…"/>` in a URDF, read independently of the importer.
+fn file_mass(path: &Path) -> f64 {
+    let text = std::fs::read_to_string(path).unwrap();
+    text.split("<mass")
+        .skip(1)
+        .map(|rest| {
+            let v = rest.split("value=").nth(1).unwrap();
+            let q = v.chars().next().unwrap();
+            v[1..]
+                .split(q)
+                .next()
+                .unwrap()
+                .trim()
+                .parse::<f64>()
+                .unwrap()
+        })
+        .sum()
+}
+
+/// Real vehicle URDFs build into packages and inspect with the total mass of their
+/// inertial elements (massless moving links get 1e-6 of the robot's mass, with a warning).
+#[test]
+fn real_urdfs_build_with_their_total_mass() {
+    let files = [
+        "husky_bullet3/husky_fixed.urdf",
+        "clearpath_jackal/jackal.urdf",
+        "cifasis_weed_robot/weed_robot.urdf",
+        "urdf_rs_sample/sample.urdf",
+        "clearpath_warthog/warthog.urdf",
+        "audibot/audibot.urdf",
+        "mit_racecar_bullet3/racecar_fixed.urdf",
+    ];
+    let dir = std::env::temp_dir().join(format!("icada-urdf-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    for rel in files {
+        let path = shared_data(rel);
+        if !path.exists() {
+            panic!("missing shared data file {}", path.display());
+        }
+        let pkg = dir.join("robot.icpkg");
+        let (code, out, err) = icada(&[
+            "build",
+            path.to_str().unwrap(),
+            "-o",
+            pkg.to_str().unwrap(),
+            "--json",
+        ]);
+        assert_eq!(code, 0, "{rel}: {err}");
+        let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+        let expected = file_mass(&path);
+        let total = v["total_mass"].as_f64().unwrap();
+        assert!(
+            (total - expected).abs() <= 1e-5 * expected,
+            "{rel}: {total} vs {expected}"
+        );
+        assert!(!v["bodies"].as_array().unwrap().is_empty());
+        let (code, _, err) = icada(&["inspect", pkg.to_str().unwrap()]);
+        assert_eq!(code, 0, "{rel}: {err}");
+    }
+}
+
+/// Broken URDFs give one-line errors with file and line, never a panic.
+#[test]
+fn broken_urdfs_are_reported_with_file_and_line() {
+    let cases = [
+        ("husky_bullet3/husky.urdf", "unexpanded xacro", true),
+        (
+            "bad_inputs_urdfdom_2012/fail_pr2_desc_double.urdf",
+            "duplicate link name",
+            true,
+        ),
+        (
+            "bad_inputs_urdfdom_2012/fail_pr2_desc_double_joint.urdf",
+            "duplicate joint name",
+            true,
+        ),
+        (
+            "bad_inputs_urdfdom_2012/fail_pr2_desc_loop.urdf",
+            "kinematic loop",
+            false,
+        ),
+        (
+            "bad_inputs_urdfdom_2012/fail_pr2_desc_parent_itself.urdf",
+            "to itself",
+            true,
+        ),
+        (
+            "bad_inputs_urdfdom_2012/fail_pr2_desc_bracket.urdf",
+            "missing parent link",
+            true,
+        ),
+        (
+            "bad_inputs_urdfdom_2012/fail_pr2_desc_no_joint2.urdf",
+            "not well-formed XML",
+            true,
+        ),
+        ("bad_inputs_drake/bad.urdf", "not well-formed XML", true),
+    ];
+    for (rel, expect, with_line) in cases {
+        let path = shared_data(rel);
+        let (code, _, err) = icada(&["inspect", path.to_str().unwrap()]);
+        assert_ne!(code, 0, "{rel} accepted");
+        assert!(err.contains(expect), "{rel}: {err}");
+        assert!(
+            err.contains(path.file_name().unwrap().to_str().unwrap()),
+            "{rel}: {err}"
+        );
+        if with_line {
+            let name = path.file_name().unwrap().to_str().unwrap();
+            let after = err.split(name).nth(1).unwrap_or("");
+            assert!(
+                after.starts_with(':') && after[1..].chars().next().unwrap().is_ascii_digit(),
+                "{rel} lacks a line: {err}"
+            );
+        }
+        assert_eq!(err.trim().lines().count(), 1, "{rel}: {err}");
+    }
+}
+
+/// A free-floating URDF vehicle under gravity conserves energy (rigid bodies, joints).
+#[test]
+fn urdf_vehicle_runs() {
+    let path = shared_data("clearpath_jackal/jackal.urdf");
+    let (code, out, err) = icada(&[
+        "run",
+        path.to_str().unwrap(),
+        "--t-end",
+        "0.1",
+        "--dt",
+        "1e-3",
+        "--json",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    assert!(v["energy_error_max"].as_f64().unwrap() < 1e-9, "{v}");
+    assert!(v["max_position_violation"].as_f64().unwrap() < 1e-9, "{v}");
+}

@@ -8,3 +8,4 @@ pub mod multibody_build;
 pub mod package;
 pub mod plate_mesh;
 pub mod structural;
+pub mod urdf;

@@ -1,0 +1,395 @@
+//! URDF → rigid multibody model (urdf-rs for the content, roxmltree a second time for line
+//! numbers). urdf-rs accepts many broken files silently, so the tree is checked here:
+//! unexpanded xacro, duplicate link or joint names, joints naming missing links or their own
+//! link, links with two parents, kinematic loops, several roots, zero axes, negative mass or
+//! non-positive-definite inertia on moving links, and missing mesh files (a warning: the
+//! geometry is dropped). Each error names the file and line.
+//!
+//! Links joined by `fixed` joints are lumped into one rigid body (mass, centre of mass and
+//! inertia combined with the parallel-axis theorem); `revolute` and `continuous` joints become
+//! revolute joints, `prismatic` prismatic ones, `floating` leaves the child free. The body
+//! frame is the frame of the group's first link at the zero joint configuration (link poses
+//! chained from the root through the joint origins, rpy as fixed-axis roll–pitch–yaw). A
+//! root link named `world` is the ground. Gravity is −9.81 m/s² along Z (the URDF convention).
+
+use icada_formats::model_file::LoadedModel;
+use icada_formats::model_file::{parse_model, AxisAngleInput, BodyInput, JointEnd, JointInput};
+use icada_formats::InputError;
+use nalgebra::{Matrix3, Rotation3, Vector3};
+use std::collections::{BTreeMap, HashMap};
+use std::path::Path;
+
+/// A lumped group: name, mass, first moment Σm c, second moment about the origin, links.
+type Group = (String, f64, Vector3<f64>, Matrix3<f64>, Vec<String>);
+
+/// Mass given to a massless moving link, as a fraction of the robot's mass.
+const MASSLESS_FRACTION: f64 = 1e-6;
+/// Radius of gyration of that mass (m).
+const MASSLESS_RADIUS: f64 = 0.01;
+
+/// What an import found besides the model.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct UrdfReport {
+    pub robot: String,
+    pub links: usize,
+    pub joints: usize,
+    /// Sum of the file's inertial masses (kg).
+    pub total_mass: f64,
+    /// (joint, lower, upper, effort, velocity) of joints with limits.
+    pub limits: Vec<(String, f64, f64, f64, f64)>,
+    /// Rigid bodies and the links lumped into each.
+    pub bodies: Vec<(String, Vec<String>)>,
+    pub warnings: Vec<String>,
+}
+
+fn rotation(rpy: [f64; 3]) -> Matrix3<f64> {
+    Rotation3::from_euler_angles(rpy[0], rpy[1], rpy[2]).into_inner()
+}
+
+/// Reads a URDF into a model the multibody builder takes, with a report.
+pub fn read_urdf(path: &Path) -> Result<(LoadedModel, UrdfReport), InputError> {
+    let fail = |position: Option<(usize, usize)>, message: String| InputError {
+        file: path.to_path_buf(),
+        position,
+        key: String::new(),
+        message,
+    };
+    let text =
+        std::fs::read_to_string(path).map_err(|e| fail(None, format!("cannot read: {e}")))?;
+    let line_of = |offset: usize| {
+        let before = &text[..offset];
+        let line = before.matches('\n').count() + 1;
+        let col = before.len() - before.rfind('\n').map_or(0, |i| i + 1) + 1;
+        (line, col)
+    };
+    for token in ["$(", "${"] {
+        if let Some(at) = text.find(token) {
+            return Err(fail(
+                Some(line_of(at)),
+                format!("unexpanded xacro `{token}…`: expand the file with xacro first"),
+            ));
+        }
+    }
+    let doc = roxmltree::Document::parse(&text).map_err(|e| {
+        fail(
+            Some((e.pos().row as usize, e.pos().col as usize)),
+            format!("not well-formed XML: {e}"),
+        )
+    })?;
+    // Positions of <link> and <joint> elements (direct children of <robot>), in order.
+    let mut link_at: Vec<(String, (usize, usize))> = Vec::new();
+    let mut joint_at: Vec<(String, (usize, usize))> = Vec::new();
+    for node in doc.root_element().children().filter(|n| n.is_element()) {
+        let name = node.attribute("name").unwrap_or("").to_string();
+        let pos = line_of(node.range().start);
+        match node.tag_name().name() {
+            "link" => link_at.push((name, pos)),
+            "joint" => joint_at.push((name, pos)),
+            _ => {}
+        }
+    }
+    let mut seen = HashMap::new();
+    for (name, pos) in &link_at {
+        if seen.insert(name.clone(), *pos).is_some() {
+            return Err(fail(Some(*pos), format!("duplicate link name `{name}`")));
+        }
+    }
+    let link_pos: HashMap<String, (usize, usize)> = seen;
+    let mut joint_pos = HashMap::new();
+    for (name, pos) in &joint_at {
+        if joint_pos.insert(name.clone(), *pos).is_some() {
+            return Err(fail(Some(*pos), format!("duplicate joint name `{name}`")));
+        }
+    }
+    let mut robot =
+        urdf_rs::read_from_string(&text).map_err(|e| fail(None, format!("URDF: {e}")))?;
+    // `world` named as a parent but not declared is the ground (Drake, Gazebo convention).
+    if robot.joints.iter().any(|j| j.parent.link == "world")
+        && !robot.links.iter().any(|l| l.name == "world")
+    {
+        robot.links.push(urdf_rs::Link {
+            name: "world".to_string(),
+            inertial: Default::default(),
+            visual: vec![],
+            collision: vec![],
+        });
+    }
+    let jpos = |name: &str| joint_pos.get(name).copied();
+    let lpos = |name: &str| link_pos.get(name).copied();
+    let links: HashMap<&str, &urdf_rs::Link> =
+        robot.links.iter().map(|l| (l.name.as_str(), l)).collect();
+    let mut parent_joint: HashMap<&str, &urdf_rs::Joint> = HashMap::new();
+    for j in &robot.joints {
+        let (p, c) = (j.parent.link.as_str(), j.child.link.as_str());
+        for (role, l) in [("parent", p), ("child", c)] {
+            if !links.contains_key(l) {
+                return Err(fail(
+                    jpos(&j.name),
+                    format!("joint `{}` names a missing {role} link `{l}`", j.name),
+                ));
+            }
+        }
+        if p == c {
+            return Err(fail(
+                jpos(&j.name),
+                format!("joint `{}` connects link `{p}` to itself", j.name),
+            ));
+        }
+        if let Some(other) = parent_joint.insert(c, j) {
+            return Err(fail(
+                jpos(&j.name),
+                format!(
+                    "link `{c}` has two parents (joints `{}` and `{}`)",
+                    other.name, j.name
+                ),
+            ));
+        }
+        let moving = !matches!(
+            j.joint_type,
+            urdf_rs::JointType::Fixed | urdf_rs::JointType::Floating
+        );
+        if moving && Vector3::from(j.axis.xyz.0).norm() == 0.0 {
+            return Err(fail(
+                jpos(&j.name),
+                format!("joint `{}` has a zero axis", j.name),
+            ));
+        }
+    }
+    let roots: Vec<&str> = robot
+        .links
+        .iter()
+        .map(|l| l.name.as_str())
+        .filter(|l| !parent_joint.contains_key(l))
+        .collect();
+    if roots.is_empty() {
+        return Err(fail(
+            None,
+            "the links form a kinematic loop (no root link)".to_string(),
+        ));
+    }
+    if roots.len() > 1 {
+        return Err(fail(
+            lpos(roots[1]),
+            format!(
+                "several root links ({}): a URDF is one tree",
+                roots.join(", ")
+            ),
+        ));
+    }
+    let root = roots[0];
+    // World poses at the zero configuration, by walking down from the root.
+    let mut children: HashMap<&str, Vec<&urdf_rs::Joint>> = HashMap::new();
+    for j in &robot.joints {
+        children.entry(j.parent.link.as_str()).or_default().push(j);
+    }
+    let mut pose: HashMap<&str, (Matrix3<f64>, Vector3<f64>)> = HashMap::new();
+    pose.insert(root, (Matrix3::identity(), Vector3::zeros()));
+    let mut order = vec![root];
+    let mut k = 0;
+    while k < order.len() {
+        let l = order[k];
+        let (r, x) = pose[l];
+        for j in children.get(l).map(|v| v.as_slice()).unwrap_or(&[]) {
+            let c = j.child.link.as_str();
+            let rj = rotation(j.origin.rpy.0);
+            pose.insert(c, (r * rj, x + r * Vector3::from(j.origin.xyz.0)));
+            order.push(c);
+        }
+        k += 1;
+    }
+    if let Some(l) = robot
+        .links
+        .iter()
+        .find(|l| !pose.contains_key(l.name.as_str()))
+    {
+        return Err(fail(
+            lpos(&l.name),
+            format!("link `{}` is on a kinematic loop", l.name),
+        ));
+    }
+    // Groups of links joined by fixed joints; the group's first link names the body.
+    let mut group: HashMap<&str, &str> = HashMap::new();
+    for &l in &order {
+        let g = match parent_joint.get(l) {
+            Some(j) if j.joint_type == urdf_rs::JointType::Fixed => group[j.parent.link.as_str()],
+            _ => l,
+        };
+        group.insert(l, g);
+    }
+    let mut report = UrdfReport {
+        robot: robot.name.clone(),
+        links: robot.links.len(),
+        joints: robot.joints.len(),
+        ..Default::default()
+    };
+    let base = path.parent().unwrap_or(Path::new("."));
+    for l in &robot.links {
+        for g in l
+            .visual
+            .iter()
+            .map(|v| &v.geometry)
+            .chain(l.collision.iter().map(|c| &c.geometry))
+        {
+            if let urdf_rs::Geometry::Mesh { filename, .. } = g {
+                let local = filename.strip_prefix("file://").unwrap_or(filename);
+                let exists = if let Some(pkg) = local.strip_prefix("package://") {
+                    // package://name/rest: look beside the file and one level up.
+                    let rest = pkg.split_once('/').map_or(pkg, |(_, r)| r);
+                    [base.join(pkg), base.join(rest), base.join("..").join(pkg)]
+                        .iter()
+                        .any(|p| p.exists())
+                } else {
+                    base.join(local).exists()
+                };
+                if !exists {
+                    report.warnings.push(format!(
+                        "{}:{}: mesh `{filename}` of link `{}` not found; geometry dropped",
+                        path.display(),
+                        lpos(&l.name).map_or(0, |p| p.0),
+                        l.name
+                    ));
+                }
+            }
+        }
+    }
+    // Lump each group: mass, centre of mass and inertia (world), then in the body frame.
+    let ground = root == "world" && links[root].inertial.mass.value == 0.0;
+    let mut bodies: BTreeMap<usize, Group> = BTreeMap::new();
+    let index_of: HashMap<&str, usize> = order.iter().enumerate().map(|(i, l)| (*l, i)).collect();
+    for &l in &order {
+        let link = links[l];
+        let m = link.inertial.mass.value;
+        let ine = &link.inertial.inertia;
+        let i_local = Matrix3::new(
+            ine.ixx, ine.ixy, ine.ixz, ine.ixy, ine.iyy, ine.iyz, ine.ixz, ine.iyz, ine.izz,
+        );
+        if m < 0.0 || !m.is_finite() {
+            return Err(fail(lpos(l), format!("link `{l}` has a negative mass {m}")));
+        }
+        report.total_mass += m;
+        let g = group[l];
+        let entry = bodies.entry(index_of[g]).or_insert_with(|| {
+            (
+                g.to_string(),
+                0.0,
+                Vector3::zeros(),
+                Matrix3::zeros(),
+                vec![],
+            )
+        });
+        entry.4.push(l.to_string());
+        if m == 0.0 {
+            continue;
+        }
+        let (r, x) = pose[l];
+        let ri = r * rotation(link.inertial.origin.rpy.0);
+        let c = x + r * Vector3::from(link.inertial.origin.xyz.0);
+        // Accumulate first and second moments in the world: Σm, Σm c, Σ(R I Rᵀ + m (|c|² 1 − c cᵀ)).
+        entry.1 += m;
+        entry.2 += m * c;
+        entry.3 += ri * i_local * ri.transpose()
+            + (Matrix3::identity() * c.norm_squared() - c * c.transpose()) * m;
+    }
+    let mut model = parse_model(path, format!("name = {:?}\n", robot.name))?;
+    let lm = &mut model.model;
+    lm.description = format!("URDF robot `{}`", robot.name);
+    lm.gravity = Some(vec![0.0, 0.0, -9.81]);
+    let body_name = |g: &str| {
+        if ground && g == root {
+            "ground".to_string()
+        } else {
+            g.to_string()
+        }
+    };
+    for (name, m, mc, second, members) in bodies.values() {
+        if ground && name == root {
+            continue;
+        }
+        let (r, x) = pose[name.as_str()];
+        let (m, c, i_body) = if *m == 0.0 {
+            // A massless moving link (kinematic frames, steering knuckles without inertial):
+            // a regularizing point-like mass keeps the iteration matrix regular.
+            let m_reg = MASSLESS_FRACTION * report.total_mass.max(1.0);
+            let i_reg = m_reg * MASSLESS_RADIUS * MASSLESS_RADIUS;
+            report.warnings.push(format!(
+                "{}:{}: link `{name}` moves but carries no mass; given {m_reg:.3e} kg and {i_reg:.3e} kg m² to keep the model regular",
+                path.display(),
+                lpos(name).map_or(0, |p| p.0)
+            ));
+            (m_reg, x, Matrix3::identity() * i_reg)
+        } else {
+            let c = mc / *m;
+            let i_world =
+                second - (Matrix3::identity() * c.norm_squared() - c * c.transpose()) * *m;
+            (*m, c, r.transpose() * i_world * r)
+        };
+        let m = &m;
+        let eig = nalgebra::SymmetricEigen::new(0.5 * (i_body + i_body.transpose())).eigenvalues;
+        let (a, b, d) = (eig[0], eig[1], eig[2]);
+        let tol = 1e-12 * (a.abs() + b.abs() + d.abs());
+        if eig.iter().any(|&l| l <= 0.0) || a > b + d + tol || b > a + d + tol || d > a + b + tol {
+            return Err(fail(
+                lpos(name),
+                format!("link `{name}` (with {members:?}) has a non-positive-definite inertia (principal moments {a:.4e}, {b:.4e}, {d:.4e})"),
+            ));
+        }
+        let rot = Rotation3::from_matrix(&r);
+        let orientation = rot.axis_angle().map(|(axis, angle)| AxisAngleInput {
+            axis: [axis[0], axis[1], axis[2]],
+            angle_deg: angle.to_degrees(),
+        });
+        lm.bodies.push(BodyInput {
+            name: name.clone(),
+            mass: *m,
+            inertia: [
+                i_body[(0, 0)],
+                i_body[(1, 1)],
+                i_body[(2, 2)],
+                i_body[(0, 1)],
+                i_body[(0, 2)],
+                i_body[(1, 2)],
+            ],
+            position: [c[0], c[1], c[2]],
+            orientation,
+            velocity: [0.0; 3],
+            angular_velocity: [0.0; 3],
+        });
+        report.bodies.push((name.clone(), members.clone()));
+    }
+    for j in &robot.joints {
+        let kind = match j.joint_type {
+            urdf_rs::JointType::Fixed | urdf_rs::JointType::Floating => continue,
+            urdf_rs::JointType::Revolute | urdf_rs::JointType::Continuous => "revolute",
+            urdf_rs::JointType::Prismatic => "prismatic",
+            urdf_rs::JointType::Spherical => "spherical",
+            urdf_rs::JointType::Planar => {
+                return Err(fail(
+                    jpos(&j.name),
+                    format!("joint `{}`: planar joints are not supported yet", j.name),
+                ))
+            }
+        };
+        if matches!(
+            j.joint_type,
+            urdf_rs::JointType::Revolute | urdf_rs::JointType::Prismatic
+        ) {
+            let l = &j.limit;
+            report
+                .limits
+                .push((j.name.clone(), l.lower, l.upper, l.effort, l.velocity));
+        }
+        let c = j.child.link.as_str();
+        let (r, x) = pose[c];
+        let axis = r * Vector3::from(j.axis.xyz.0).normalize();
+        lm.joints.push(JointInput {
+            name: j.name.clone(),
+            kind: kind.to_string(),
+            parent: JointEnd::Named(body_name(group[j.parent.link.as_str()])),
+            child: JointEnd::Named(body_name(group[c])),
+            position: Some([x[0], x[1], x[2]]),
+            axis: Some([axis[0], axis[1], axis[2]]),
+            gradients: false,
+        });
+    }
+    Ok((model, report))
+}
