@@ -10,6 +10,8 @@ use rayon::prelude::*;
 
 /// Element count from which element loops run on the rayon pool.
 const PARALLEL_ELEMENTS: usize = 64;
+/// Or total Σ ndof² (a proxy for the tangent work) from which they do: 16 plates.
+const PARALLEL_WORK: usize = 16 * 48 * 48;
 
 /// Element block in the reduced coordinates: its q columns and the local rows of B.
 #[derive(Debug)]
@@ -182,7 +184,13 @@ impl Assembler {
             (q, k)
         };
         // Small meshes are cheaper on one thread than the pool's hand-off.
-        let locals: Vec<(Vec<f64>, Vec<f64>)> = if model.elements.len() >= PARALLEL_ELEMENTS {
+        let work: usize = model
+            .elements
+            .iter()
+            .map(|r| r.coordinates.len().pow(2))
+            .sum();
+        let parallel = model.elements.len() >= PARALLEL_ELEMENTS || work >= PARALLEL_WORK;
+        let locals: Vec<(Vec<f64>, Vec<f64>)> = if parallel {
             model.elements.par_iter().map(local).collect()
         } else {
             model.elements.iter().map(local).collect()
