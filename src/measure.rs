@@ -37,6 +37,30 @@ fn run_recording(
     Ok((built, sol))
 }
 
+/// Dynamics to `t`; `value` of body `body`'s final coordinates [r, θ].
+fn body_at(
+    path: &Path,
+    overrides: &Overrides,
+    t: f64,
+    body: usize,
+    value: impl Fn(&[f64]) -> f64,
+) -> anyhow::Result<Measured> {
+    let (_, _, sol, _) = crate::run_dynamic::run_file(
+        path,
+        overrides,
+        &RunOptions {
+            t_end: Some(t),
+            ..Default::default()
+        },
+    )?;
+    let q = &sol.samples.last().expect("samples").bodies[body];
+    Ok(Measured {
+        value: value(q),
+        iterations: Some(sol.newton_iterations),
+        element: "rigid".into(),
+    })
+}
+
 /// A value measured on a dynamic run.
 fn from_run(
     value: f64,
@@ -95,52 +119,13 @@ pub fn measure(
             })
         }
         Measure::BodyRotation { t, axis } => {
-            let (_, _, sol, _) = crate::run_dynamic::run_file(
-                path,
-                overrides,
-                &RunOptions {
-                    t_end: Some(t),
-                    ..Default::default()
-                },
-            )?;
-            let q = &sol.samples.last().expect("samples").bodies[0];
-            Ok(Measured {
-                value: 2.0 * q[3 + axis].atan2(q[3]),
-                iterations: Some(sol.newton_iterations),
-                element: "rigid".into(),
-            })
+            body_at(path, overrides, t, 0, |q| 2.0 * q[3 + axis].atan2(q[3]))
         }
         Measure::BodyAngle { t, body, axis } => {
-            let (_, _, sol, _) = crate::run_dynamic::run_file(
-                path,
-                overrides,
-                &RunOptions {
-                    t_end: Some(t),
-                    ..Default::default()
-                },
-            )?;
-            let q = &sol.samples.last().expect("samples").bodies[body];
-            Ok(Measured {
-                value: 2.0 * q[3 + axis].atan2(q[3]),
-                iterations: Some(sol.newton_iterations),
-                element: "rigid".into(),
-            })
+            body_at(path, overrides, t, body, |q| 2.0 * q[3 + axis].atan2(q[3]))
         }
         Measure::BodyPosition { t, body, component } => {
-            let (_, _, sol, _) = crate::run_dynamic::run_file(
-                path,
-                overrides,
-                &RunOptions {
-                    t_end: Some(t),
-                    ..Default::default()
-                },
-            )?;
-            let q = &sol.samples.last().expect("samples").bodies[body];
-            Ok(Measured {
-                value: q[component],
-                iterations: Some(sol.newton_iterations),
-                element: "rigid".into(),
-            })
+            body_at(path, overrides, t, body, |q| q[component])
         }
         Measure::Energy {
             t_end,

@@ -559,27 +559,13 @@ fn eliminated_and_multiplier_constraints_give_the_same_motion() {
 /// the rigid pendulum at α = −0.1 against the RK4 reference, halving h cuts the error ≥ 3×.
 #[test]
 fn hht_with_damping_is_second_order_for_rigid_bodies() {
-    use icada::run_dynamic::{run_file, RunOptions};
-    use icada_preprocessor::structural::Overrides;
     let path = variant(
         "rigid_pendulum.toml",
         &[("alpha = 0.0", "alpha = -0.1")],
         "",
     );
     let reference = icada_samples::rigid_theory::pendulum_angle(2.0);
-    let error = |h: f64| {
-        let (_, _, sol, _) = run_file(
-            &path,
-            &Overrides::default(),
-            &RunOptions {
-                dt: Some(h),
-                ..Default::default()
-            },
-        )
-        .unwrap();
-        let q = &sol.samples.last().unwrap().bodies[0];
-        (2.0 * q[5].atan2(q[3]) - reference).abs()
-    };
+    let error = |h: f64| (pendulum_angle_at(&path, h) - reference).abs();
     let (e1, e2) = (error(2e-3), error(1e-3));
     assert!(
         e1 / e2 > 3.0,
@@ -865,22 +851,8 @@ fn rigid_reference_bodies_match_their_geometry() {
 /// (same angle as α = 0 to 1e-12), and ρ∞ = 0.8 is second order on the rigid pendulum.
 #[test]
 fn generalized_alpha_is_second_order_and_reduces_to_trapezoidal() {
-    use icada::run_dynamic::{run_file, RunOptions};
-    use icada_preprocessor::structural::Overrides;
     let reference = icada_samples::rigid_theory::pendulum_angle(2.0);
-    let angle = |path: &std::path::Path, h: f64| {
-        let (_, _, sol, _) = run_file(
-            path,
-            &Overrides::default(),
-            &RunOptions {
-                dt: Some(h),
-                ..Default::default()
-            },
-        )
-        .unwrap();
-        let q = &sol.samples.last().unwrap().bodies[0];
-        2.0 * q[5].atan2(q[3])
-    };
+    let angle = pendulum_angle_at;
     let ga = |rho: &str| {
         variant(
             "rigid_pendulum.toml",
@@ -937,4 +909,21 @@ fn unloaded_model_at_rest_stays_at_rest() {
         .map(|(a, b)| (a - b).abs())
         .fold(0.0, f64::max);
     assert!(moved < 1e-12, "moved {moved} m");
+}
+
+/// Rigid-pendulum angle below the horizontal at the sample's end time, step `h`.
+fn pendulum_angle_at(path: &std::path::Path, h: f64) -> f64 {
+    use icada::run_dynamic::{run_file, RunOptions};
+    use icada_preprocessor::structural::Overrides;
+    let (_, _, sol, _) = run_file(
+        path,
+        &Overrides::default(),
+        &RunOptions {
+            dt: Some(h),
+            ..Default::default()
+        },
+    )
+    .unwrap();
+    let q = &sol.samples.last().unwrap().bodies[0];
+    2.0 * q[5].atan2(q[3])
 }
