@@ -190,6 +190,7 @@ pub fn empty_model(name: &str, dimension: usize) -> StructuralModel {
         redundant_rows: Vec::new(),
         rigidity: Vec::new(),
         initial_velocity: Vec::new(),
+        pressures: Vec::new(),
     }
 }
 

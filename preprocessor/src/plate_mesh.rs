@@ -153,13 +153,53 @@ pub fn add_plate(
     spec: &PlateSpec,
 ) -> Result<PlateMesh, (usize, usize, ElementError)> {
     let (lu, lv) = surface.parameter_lengths();
-    let (closed_u, closed_v) = surface.closed();
     let mut spec = spec.clone();
     spec.length = lu / n as f64;
     spec.width = lv / m as f64;
+    let grid = PlateGrid {
+        n,
+        m,
+        closed: surface.closed(),
+    };
+    add_plate_grid(
+        model,
+        name,
+        &grid,
+        |i, j| {
+            let [x, xu, xv, normal] = surface.evaluate(i as f64 / n as f64, j as f64 / m as f64);
+            [x, xu / lu, xv / lv, normal]
+        },
+        |_, _| spec.clone(),
+    )
+}
+
+/// Grid of a structured plate mesh: n × m elements, seams shared where closed.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PlateGrid {
+    pub n: usize,
+    pub m: usize,
+    pub closed: (bool, bool),
+}
+
+/// Appends a structured plate mesh whose node (i, j) has the vectors `node(i, j)` =
+/// [r, r_x, r_y, r_z] and whose element (i, j) the spec `spec(i, j)` (with its l, w, t set).
+pub fn add_plate_grid(
+    model: &mut StructuralModel,
+    name: &str,
+    grid_size: &PlateGrid,
+    node: impl Fn(usize, usize) -> [Vector3<f64>; 4],
+    spec: impl Fn(usize, usize) -> PlateSpec,
+) -> Result<PlateMesh, (usize, usize, ElementError)> {
+    let PlateGrid {
+        n,
+        m,
+        closed: (closed_u, closed_v),
+    } = *grid_size;
     let names = ["r", "r_x", "r_y", "r_z"];
-    let scales = [1.0, spec.length, spec.width, 0.5 * spec.thickness];
     let mut grid = vec![vec![usize::MAX; m + 1]; n + 1];
+    let specs: Vec<Vec<PlateSpec>> = (0..n)
+        .map(|i| (0..m).map(|j| spec(i, j)).collect())
+        .collect();
     for i in 0..=n {
         for j in 0..=m {
             if closed_u && i == n {
@@ -170,15 +210,16 @@ pub fn add_plate(
                 grid[i][j] = grid[i][0];
                 continue;
             }
-            let [x, xu, xv, normal] = surface.evaluate(i as f64 / n as f64, j as f64 / m as f64);
-            let vectors = [x, xu / lu, xv / lv, normal];
+            let vectors = node(i, j);
+            let near = &specs[i.min(n - 1)][j.min(m - 1)];
+            let scales = [1.0, near.length, near.width, 0.5 * near.thickness];
             let first = model.reference.len();
-            let node = model.nodes.len();
+            let id = model.nodes.len();
             for (v, vec) in vectors.iter().enumerate() {
                 for c in 0..3 {
                     model.reference.push(vec[c]);
                     model.coordinates.push(Coordinate {
-                        node,
+                        node: id,
                         vector: v,
                         component: c,
                     });
@@ -193,7 +234,7 @@ pub fn add_plate(
                 vectors: names.iter().map(|s| s.to_string()).collect(),
                 first_coordinate: first,
             });
-            grid[i][j] = node;
+            grid[i][j] = id;
         }
     }
     let mut elements = vec![vec![0; m]; n];
@@ -213,7 +254,7 @@ pub fn add_plate(
                 })
                 .collect();
             let e0: Vec<f64> = coordinates.iter().map(|&c| model.reference[c]).collect();
-            let element = Element::plate(&spec, &e0).map_err(|e| (i, j, e))?;
+            let element = Element::plate(&specs[i][j], &e0).map_err(|e| (i, j, e))?;
             elements[i][j] = model.elements.len();
             model.elements.push(ElementRecord {
                 name: format!("{name}[{i},{j}]"),
@@ -222,12 +263,13 @@ pub fn add_plate(
             });
         }
     }
+    let first = &specs[0][0];
     Ok(PlateMesh {
         grid,
         elements,
         n,
         m,
-        element_size: (spec.length, spec.width),
+        element_size: (first.length, first.width),
     })
 }
 

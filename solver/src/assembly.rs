@@ -213,6 +213,61 @@ impl Assembler {
         force
     }
 
+    /// Follower pressure forces Σ Q_p (§2.2.1, [`crate::pressure`]) on the free coordinates at
+    /// `p`, each load scaled by `scale(load)` (Pa); with `values`, their load stiffness is
+    /// subtracted from the (internal-force) tangent values.
+    pub fn follower(
+        &self,
+        model: &StructuralModel,
+        p: &[f64],
+        scale: impl Fn(&crate::pressure::PressureLoad) -> f64,
+        mut values: Option<&mut [f64]>,
+    ) -> Vec<f64> {
+        let mut force = vec![0.0; self.free.len()];
+        for load in &model.pressures {
+            let pressure = scale(load);
+            if pressure == 0.0 {
+                continue;
+            }
+            let want_k = values.is_some();
+            let blocks: Vec<(usize, Vec<f64>, Vec<f64>)> = load
+                .elements
+                .par_iter()
+                .map(|&e| {
+                    let rec = &model.elements[e];
+                    let n = rec.coordinates.len();
+                    let local: Vec<f64> = rec.coordinates.iter().map(|&i| p[i]).collect();
+                    let mut q = vec![0.0; n];
+                    let mut k = if want_k { vec![0.0; n * n] } else { Vec::new() };
+                    let z = load.surface.z(rec.element.thickness());
+                    crate::pressure::add_plate_pressure(
+                        &rec.element,
+                        &local,
+                        pressure,
+                        z,
+                        load.points,
+                        &mut q,
+                        want_k.then_some(k.as_mut_slice()),
+                    );
+                    k.iter_mut().for_each(|v| *v = -*v);
+                    (e, q, k)
+                })
+                .collect();
+            for (e, q, k) in blocks {
+                let map = &self.layout[e];
+                for (qi, row) in q.iter().zip(&map.rows) {
+                    for &(a, c) in row {
+                        force[map.columns[a]] += c * qi;
+                    }
+                }
+                if let Some(values) = values.as_deref_mut() {
+                    self.scatter_block(e, &k, values);
+                }
+            }
+        }
+        force
+    }
+
     /// Constant mass matrix Bᵀ (Σ m_e ⊗ I) B in pattern order.
     pub fn mass_values(&self, model: &StructuralModel) -> Vec<f64> {
         let mut values = vec![0.0; self.value_count];

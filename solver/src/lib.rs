@@ -9,6 +9,7 @@ pub mod material;
 pub mod model;
 pub mod modes;
 pub mod multibody;
+pub mod pressure;
 pub mod quadrature;
 pub mod reduction;
 pub mod statics;

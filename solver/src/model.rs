@@ -95,6 +95,8 @@ pub struct StructuralModel {
     pub rigidity: Vec<Rigidity>,
     /// Initial rates ṗ(0) (empty: at rest); dependent entries are recomputed.
     pub initial_velocity: Vec<f64>,
+    /// Follower pressures on plate surfaces (§2.2.1).
+    pub pressures: Vec<crate::pressure::PressureLoad>,
 }
 
 impl StructuralModel {

@@ -277,7 +277,13 @@ fn newton(
     };
     for it in 1..=settings.max_iterations {
         let q = asm.internal(model, &p, Some(values));
-        let mut r: Vec<f64> = q.iter().zip(f).map(|(qi, fi)| qi - lambda * fi).collect();
+        let qp = asm.follower(model, &p, |l| lambda * l.pressure, Some(values));
+        let mut r: Vec<f64> = q
+            .iter()
+            .zip(f)
+            .zip(&qp)
+            .map(|((qi, fi), pi)| qi - lambda * fi - pi)
+            .collect();
         let rel = norm2(&r) / scale;
         history.push(rel);
         if !rel.is_finite() || (it > 3 && rel > 1e3 * history[0].max(1.0)) {
@@ -315,7 +321,13 @@ fn newton(
         }
         if du_max <= settings.increment_tolerance && rel <= settings.residual_tolerance.sqrt() {
             let q = asm.internal(model, &p, None);
-            let r: Vec<f64> = q.iter().zip(f).map(|(qi, fi)| qi - lambda * fi).collect();
+            let qp = asm.follower(model, &p, |l| lambda * l.pressure, None);
+            let r: Vec<f64> = q
+                .iter()
+                .zip(f)
+                .zip(&qp)
+                .map(|((qi, fi), pi)| qi - lambda * fi - pi)
+                .collect();
             let rel = norm2(&r) / scale;
             history.push(rel);
             if rel <= settings.residual_tolerance || du_max <= 1e-3 * settings.increment_tolerance {

@@ -540,6 +540,22 @@ impl Element {
         (self.dims.l, self.dims.w)
     }
 
+    /// Plate thickness parameter t (m); 0 for other kinds.
+    pub fn thickness(&self) -> f64 {
+        match &self.source {
+            ElementSource::Plate(spec) => spec.thickness,
+            _ => 0.0,
+        }
+    }
+
+    /// The spec of a plate element.
+    pub fn plate_spec(&self) -> Option<&PlateSpec> {
+        match &self.source {
+            ElementSource::Plate(spec) => Some(spec),
+            _ => None,
+        }
+    }
+
     /// Shape functions s_k and their gradients ∂s_k/∂x (one entry per dimension) at
     /// physical local coordinates x.
     pub fn shape_at(&self, x: [f64; 3]) -> (Vec<f64>, Vec<Vec<f64>>) {

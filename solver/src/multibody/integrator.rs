@@ -66,8 +66,18 @@ fn applied_minus_internal(
     let s = &system.structural;
     let nf = pat.asm.free_count();
     let ns = system.structural_count();
-    let qint = pat.asm.internal(s, &q[..ns], k_values);
-    let fext = pat.asm.reduce(&s.external_load_at(t));
+    let mut k_values = k_values;
+    let qint = pat.asm.internal(s, &q[..ns], k_values.as_deref_mut());
+    let mut fext = pat.asm.reduce(&s.external_load_at(t));
+    if !s.pressures.is_empty() {
+        let qp = pat.asm.follower(
+            s,
+            &q[..ns],
+            |l| l.function.value(t) * l.pressure,
+            k_values.map(|v| v.as_mut_slice()),
+        );
+        fext.iter_mut().zip(&qp).for_each(|(f, p)| *f += p);
+    }
     let mut out = vec![0.0; pat.n_q];
     for j in 0..nf {
         out[j] = fext[j] - qint[j];
@@ -228,9 +238,19 @@ fn add_rigidity_hessian(
     }
 }
 
-/// The ANCF external load at time t on the free structural coordinates.
-fn free_external(system: &MultibodySystem, pat: &SystemPattern, t: f64) -> Vec<f64> {
-    pat.asm.reduce(&system.structural.external_load_at(t))
+/// The ANCF external load at time t on the free structural coordinates, with the
+/// pressures at the configuration q.
+fn free_external(system: &MultibodySystem, pat: &SystemPattern, t: f64, q: &[f64]) -> Vec<f64> {
+    let s = &system.structural;
+    let mut f = pat.asm.reduce(&s.external_load_at(t));
+    if !s.pressures.is_empty() {
+        let ns = system.structural_count();
+        let qp = pat
+            .asm
+            .follower(s, &q[..ns], |l| l.function.value(t) * l.pressure, None);
+        f.iter_mut().zip(&qp).for_each(|(a, b)| *a += b);
+    }
+    f
 }
 
 /// Integrates the system from its initial state.
@@ -374,7 +394,7 @@ pub fn solve_system_with_progress(
     let mut k_values = Vec::new();
     let (mut steps, mut iterations, mut jacobians, mut halvings) = (0, 0, 0, 0);
     let mut work = 0.0;
-    let mut fe0 = free_external(system, &pat, 0.0);
+    let mut fe0 = free_external(system, &pat, 0.0, &q);
     let fixed_tol = settings.tolerance;
     // Residuals below 1e-6 N per kg of the system count as zero (a model at rest, unloaded).
     let total_mass = system.structural.mass() + system.bodies.iter().map(|b| b.mass).sum::<f64>();
@@ -564,7 +584,7 @@ pub fn solve_system_with_progress(
             }
         }
         // Work of the ANCF applied loads (trapezoidal); gravity on bodies is a potential.
-        let fe1 = free_external(system, &pat, t1);
+        let fe1 = free_external(system, &pat, t1, &q1);
         for (j, &c) in pat.asm.free.iter().enumerate() {
             work += 0.5 * (fe0[j] + fe1[j]) * (q1[c] - q[c]);
         }

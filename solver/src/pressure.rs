@@ -1,0 +1,236 @@
+//! Follower pressure on plate surfaces (thesis §2.2.1, Nanson's formula).
+//!
+//! A pressure p acts along the current unit normal n of a surface of the element. The
+//! thesis writes its virtual work with Nanson's formula on the reference area,
+//! Q_p = ∫_{S₀} Sᵀ (J p n / √(nᵀ J Jᵀ n)) dS₀. Using the element's own coordinates (x, y) as
+//! surface parameters (α₁ = x, α₂ = y, as the thesis does), the current area element is
+//! n ds = r_x × r_y dx dy exactly, so the same integral is
+//!
+//!   Q_p = p ∫∫ Sᵀ(x, y, z_s) (r_x × r_y) dx dy,
+//!
+//! with r_x, r_y the derivatives of r = S e at the loaded surface z = z_s. The load depends
+//! on e, so it brings a (non-symmetric) load stiffness
+//!
+//!   ∂Q_p/∂e = p ∫∫ Sᵀ ( −[r_y]× S_x + [r_x]× S_y ) dx dy.
+//!
+//! Positive p pushes along +r_x × r_y (the meshers' outward r_z), i.e. the pressurized
+//! cavity is on the −z side. This module is the project's own; a unit test checks Q_p against
+//! the thesis' Nanson form and the stiffness against finite differences.
+
+use crate::elements::{Element, ElementKind};
+use crate::quadrature::gauss_legendre;
+use crate::time_function::TimeFunction;
+use nalgebra::Vector3;
+use serde::{Deserialize, Serialize};
+
+/// Which surface of the plate the pressure acts on.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+pub enum PressureSurface {
+    /// z = −t/2.
+    Bottom,
+    /// z = 0.
+    #[default]
+    Mid,
+    /// z = +t/2.
+    Top,
+}
+
+impl PressureSurface {
+    pub fn parse(s: &str) -> Option<Self> {
+        match s {
+            "bottom" | "inner" => Some(PressureSurface::Bottom),
+            "mid" => Some(PressureSurface::Mid),
+            "top" | "outer" => Some(PressureSurface::Top),
+            _ => None,
+        }
+    }
+
+    /// z of the surface for a plate of thickness t (m).
+    pub fn z(self, thickness: f64) -> f64 {
+        match self {
+            PressureSurface::Bottom => -0.5 * thickness,
+            PressureSurface::Mid => 0.0,
+            PressureSurface::Top => 0.5 * thickness,
+        }
+    }
+}
+
+/// A pressure on a set of plate elements: p(t) = f(t)·pressure.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct PressureLoad {
+    pub name: String,
+    /// Model element indices (plates).
+    pub elements: Vec<usize>,
+    /// Pressure at f = 1 (Pa).
+    pub pressure: f64,
+    pub surface: PressureSurface,
+    /// Gauss points per in-plane direction (the thesis uses 10 × 10).
+    pub points: usize,
+    pub function: TimeFunction,
+}
+
+/// Adds the generalized pressure force of `pressure` (Pa) on the surface at `z` of a plate
+/// element at coordinates `e` to `q`, and its derivative ∂Q_p/∂e to `k` (row-major n × n).
+pub fn add_plate_pressure(
+    element: &Element,
+    e: &[f64],
+    pressure: f64,
+    z: f64,
+    points: usize,
+    q: &mut [f64],
+    mut k: Option<&mut [f64]>,
+) {
+    debug_assert_eq!(element.kind(), ElementKind::Plate3443);
+    let (l, w) = element.extents();
+    let n = e.len();
+    let xs = gauss_legendre(points, 0.0, l);
+    let ys = gauss_legendre(points, 0.0, w);
+    for &(x, wx) in &xs {
+        for &(y, wy) in &ys {
+            let (s, g) = element.shape_at([x, y, z]);
+            let mut rx = Vector3::zeros();
+            let mut ry = Vector3::zeros();
+            for (kk, gk) in g.iter().enumerate() {
+                let ek = Vector3::new(e[3 * kk], e[3 * kk + 1], e[3 * kk + 2]);
+                rx += gk[0] * ek;
+                ry += gk[1] * ek;
+            }
+            let pw = pressure * wx * wy;
+            let area = rx.cross(&ry);
+            for (kk, sk) in s.iter().enumerate() {
+                for a in 0..3 {
+                    q[3 * kk + a] += pw * sk * area[a];
+                }
+            }
+            if let Some(k) = k.as_deref_mut() {
+                for (m, gm) in g.iter().enumerate() {
+                    for d in 0..3 {
+                        let mut unit = Vector3::zeros();
+                        unit[d] = 1.0;
+                        let da = gm[0] * unit.cross(&ry) + gm[1] * rx.cross(&unit);
+                        let col = 3 * m + d;
+                        for (kk, sk) in s.iter().enumerate() {
+                            for a in 0..3 {
+                                k[(3 * kk + a) * n + col] += pw * sk * da[a];
+                            }
+                        }
+                    }
+                }
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::elements::{Formulation, PlateMaterial, PlateQuadrature, PlateSpec};
+    use crate::material::LinearElastic;
+    use nalgebra::Matrix3;
+
+    fn curved_plate() -> (Element, Vec<f64>, f64) {
+        let t = 0.02;
+        let spec = PlateSpec {
+            formulation: Formulation::Gcm,
+            material: PlateMaterial::Isotropic(LinearElastic {
+                youngs_modulus: 1e7,
+                poisson_ratio: 0.3,
+                density: 1000.0,
+            }),
+            length: 0.5,
+            width: 0.3,
+            thickness: t,
+            shear_correction: 1.0,
+            quadrature: PlateQuadrature::default(),
+            rule: None,
+        };
+        // A cylindrical panel (radius 1, axis y): nodes at θ = 0, 0.5 and y = 0, 0.3.
+        let mut e0 = Vec::new();
+        for (th, y) in [(0.0f64, 0.0), (0.5, 0.0), (0.5, 0.3), (0.0, 0.3)] {
+            let r = [th.sin(), y, th.cos()];
+            let rx = [th.cos(), 0.0, -th.sin()];
+            let ry = [0.0, 1.0, 0.0];
+            let rz = [th.sin(), 0.0, th.cos()];
+            for v in [r, rx, ry, rz] {
+                e0.extend_from_slice(&v);
+            }
+        }
+        let el = Element::plate(&spec, &e0).unwrap();
+        // A deformed state: stretch and shear the reference.
+        let e: Vec<f64> = e0
+            .iter()
+            .enumerate()
+            .map(|(i, v)| v * (1.0 + 0.05 * ((i % 7) as f64 - 3.0) / 3.0) + 0.01 * (i as f64).sin())
+            .collect();
+        (el, e, t)
+    }
+
+    #[test]
+    fn matches_the_nanson_form_of_the_thesis() {
+        let (el, e, t) = curved_plate();
+        let z = -0.5 * t;
+        let mut q = vec![0.0; 48];
+        add_plate_pressure(&el, &e, 2e5, z, 6, &mut q, None);
+        // Thesis form: ∫ Sᵀ J p n/√(nᵀJJᵀn) dS₀ with J = J_e J₀⁻¹, n₀ the reference normal
+        // and dS₀ = |X_x × X_y| dx dy.
+        let e0 = el.reference().to_vec();
+        let (l, w) = el.extents();
+        let mut nanson = vec![0.0; 48];
+        for &(x, wx) in &gauss_legendre(6, 0.0, l) {
+            for &(y, wy) in &gauss_legendre(6, 0.0, w) {
+                let (s, g) = el.shape_at([x, y, z]);
+                let grad = |c: &[f64]| -> Matrix3<f64> {
+                    let mut m: Matrix3<f64> = Matrix3::zeros();
+                    for (kk, gk) in g.iter().enumerate() {
+                        for a in 0..3 {
+                            for b in 0..3 {
+                                m[(a, b)] += c[3 * kk + a] * gk[b];
+                            }
+                        }
+                    }
+                    m
+                };
+                let (je, j0) = (grad(&e), grad(&e0));
+                let j = je * j0.try_inverse().unwrap();
+                let a0 = j0.column(0).cross(&j0.column(1));
+                let n0 = a0.normalize();
+                let cof = j.determinant() * j.try_inverse().unwrap().transpose() * n0;
+                // n ds = J F⁻ᵀ n₀ dS₀ (Nanson): the thesis' J n/√(nᵀJJᵀn) with n current.
+                let n = cof.normalize();
+                let ratio = j.determinant() / (n.transpose() * j * j.transpose() * n)[0].sqrt();
+                let f = 2e5 * ratio * n * a0.norm() * wx * wy;
+                for (kk, sk) in s.iter().enumerate() {
+                    for a in 0..3 {
+                        nanson[3 * kk + a] += sk * f[a];
+                    }
+                }
+            }
+        }
+        let scale = q.iter().map(|v| v.abs()).fold(0.0, f64::max);
+        for (a, b) in q.iter().zip(&nanson) {
+            assert!((a - b).abs() < 1e-9 * scale, "{a} vs {b}");
+        }
+    }
+
+    #[test]
+    fn load_stiffness_matches_finite_differences() {
+        let (el, e, t) = curved_plate();
+        let mut q = vec![0.0; 48];
+        let mut k = vec![0.0; 48 * 48];
+        add_plate_pressure(&el, &e, 1e5, 0.5 * t, 4, &mut q, Some(&mut k));
+        let h = 1e-6;
+        for col in 0..48 {
+            let mut ep = e.clone();
+            let mut em = e.clone();
+            ep[col] += h;
+            em[col] -= h;
+            let (mut qp, mut qm) = (vec![0.0; 48], vec![0.0; 48]);
+            add_plate_pressure(&el, &ep, 1e5, 0.5 * t, 4, &mut qp, None);
+            add_plate_pressure(&el, &em, 1e5, 0.5 * t, 4, &mut qm, None);
+            for row in 0..48 {
+                let fd = (qp[row] - qm[row]) / (2.0 * h);
+                assert!((fd - k[row * 48 + col]).abs() < 1e-4 * (1.0 + fd.abs()));
+            }
+        }
+    }
+}
