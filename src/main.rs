@@ -358,6 +358,31 @@ fn print_inspection(s: &package_io::Inspection) {
             d.elements.join(", ")
         );
     }
+    for t in &s.tires {
+        println!(
+            "  tire {} ({}): {} x {} = {} elements, {:.6} kg, {} grooved",
+            t.name, t.kind, t.around, t.across, t.elements, t.mass, t.grooved_elements
+        );
+        if let (Some(max), Some(rms)) = (t.fit_max_error, t.fit_rms_error) {
+            println!("    profile fit: max {max:.3e} m, rms {rms:.3e} m");
+        }
+        if t.max_surface_distance.is_finite() {
+            println!(
+                "    mid-surface vs exact: max {:.3e} m, mean {:.3e} m",
+                t.max_surface_distance, t.mean_surface_distance
+            );
+        }
+        println!(
+            "    volume: ANCF {:.6e} m3, exact {:.6e} m3, error {:+.3e}",
+            t.ancf_volume, t.exact_volume, t.volume_error
+        );
+    }
+    for p in &s.pressures {
+        println!(
+            "  {}: {:.4e} Pa on {} elements",
+            p.name, p.pressure, p.elements
+        );
+    }
 }
 
 /// Prints one JSON document on stdout.

@@ -131,7 +131,18 @@ pub struct Inspection {
     pub linear_constraints: LinearConstraints,
     pub nonlinear_constraints: NonlinearConstraints,
     pub discontinuities: Vec<DiscontinuityEntry>,
+    /// Meshed tires: size, fit and geometric errors, grooves.
+    pub tires: Vec<icada_preprocessor::tire_input::TireReport>,
+    /// Follower pressures: mesh, Pa, elements.
+    pub pressures: Vec<PressureEntry>,
     pub total_mass: f64,
+}
+
+#[derive(Debug, Clone, Serialize)]
+pub struct PressureEntry {
+    pub name: String,
+    pub pressure: f64,
+    pub elements: usize,
 }
 
 /// The inspection summary of a package.
@@ -220,6 +231,16 @@ pub fn inspect(pkg: &Package, hash: &str) -> Inspection {
                 elements: d.elements.clone(),
                 nodes: d.nodes.clone(),
                 interior: d.interior,
+            })
+            .collect(),
+        tires: pkg.tires.clone(),
+        pressures: s
+            .pressures
+            .iter()
+            .map(|p| PressureEntry {
+                name: p.name.clone(),
+                pressure: p.pressure,
+                elements: p.elements.len(),
             })
             .collect(),
         total_mass: s.mass() + sys.bodies.iter().map(|b| b.mass).sum::<f64>(),

@@ -569,6 +569,7 @@ fn package_runs_bit_identically_to_its_assembly() {
         "l_pendulum_soft.toml",
         "double_pendulum.toml",
         "tire_rim_ring.toml",
+        "airless_tire.toml",
     ] {
         let model = sample(name);
         let pkg = dir.join(format!("{name}.icpkg"));
@@ -584,7 +585,7 @@ fn package_runs_bit_identically_to_its_assembly() {
         assert_eq!(code, 0, "{err}");
         let v: serde_json::Value =
             serde_json::from_str(&std::fs::read_to_string(&view).unwrap()).unwrap();
-        assert_eq!(v["format_version"], 1);
+        assert_eq!(v["format_version"], icada_formats::package::FORMAT_VERSION);
         assert!(v["content"]["system"]["structural"]["reference"].is_array());
         let (a, b) = (
             dir.join(format!("{name}-a.mcap")),

@@ -13,7 +13,7 @@ use sha2::{Digest, Sha256};
 use std::path::{Path, PathBuf};
 
 /// Version written by this build; readers accept this and older ones.
-pub const FORMAT_VERSION: u32 = 1;
+pub const FORMAT_VERSION: u32 = 2;
 const MAGIC: &[u8; 8] = b"ICADAPKG";
 const HEADER: usize = 8 + 4 + 32 + 8;
 
@@ -29,6 +29,12 @@ pub enum PackageError {
     NotAPackage { path: PathBuf },
     #[error("{path}: package format version {found} is newer than this icada supports ({supported}); rebuild it or update icada")]
     NewerVersion {
+        path: PathBuf,
+        found: u32,
+        supported: u32,
+    },
+    #[error("{path}: package format version {found} is older than this icada reads ({supported}); rebuild it from its assembly with `icada build`")]
+    OlderVersion {
         path: PathBuf,
         found: u32,
         supported: u32,
@@ -107,6 +113,13 @@ pub fn decode<T: DeserializeOwned>(path: &Path, bytes: &[u8]) -> Result<(T, Stri
     let version = u32::from_le_bytes(bytes[8..12].try_into().expect("4 bytes"));
     if version > FORMAT_VERSION {
         return Err(PackageError::NewerVersion {
+            path: path_buf(),
+            found: version,
+            supported: FORMAT_VERSION,
+        });
+    }
+    if version < FORMAT_VERSION {
+        return Err(PackageError::OlderVersion {
             path: path_buf(),
             found: version,
             supported: FORMAT_VERSION,
@@ -239,6 +252,9 @@ mod tests {
         let mut newer = bytes.clone();
         newer[8..12].copy_from_slice(&(FORMAT_VERSION + 1).to_le_bytes());
         assert!(err(&newer).contains("newer"));
+        let mut older = bytes.clone();
+        older[8..12].copy_from_slice(&(FORMAT_VERSION - 1).to_le_bytes());
+        assert!(err(&older).contains("older"));
         assert!(err(b"not a package").contains("not an icada package"));
     }
 

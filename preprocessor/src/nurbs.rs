@@ -176,6 +176,17 @@ impl Curve {
         Ok(Curve { curve })
     }
 
+    /// The same curve moved by (dx, dy) in its plane.
+    pub fn translated(&self, dx: f64, dy: f64) -> Self {
+        let mut curve = self.curve.clone();
+        for p in curve.control_points_iter_mut() {
+            let w = p.w;
+            p.x += dx * w;
+            p.y += dy * w;
+        }
+        Curve { curve }
+    }
+
     /// Parameter domain [u₀, u₁].
     pub fn domain(&self) -> (f64, f64) {
         self.curve.knots_domain()
@@ -278,7 +289,12 @@ impl Curve {
                 best = (d, u);
             }
         }
-        let mut u = best.1;
+        self.closest_parameter_from(p, best.1)
+    }
+
+    /// Closest parameter to `p` by Newton from the guess `u`.
+    pub fn closest_parameter_from(&self, p: &Vector3<f64>, mut u: f64) -> f64 {
+        let (a, b) = self.domain();
         for _ in 0..50 {
             let [c, d1, d2] = self.derivatives(u);
             let r = c - p;

@@ -30,6 +30,8 @@ pub struct Package {
     pub discontinuities: Vec<Discontinuity>,
     pub elimination: EliminationSummary,
     pub meshes: Vec<MeshSummary>,
+    /// Meshed tires with their geometric error reports.
+    pub tires: Vec<crate::tire_input::TireReport>,
 }
 
 impl Package {
@@ -57,6 +59,7 @@ impl Package {
             discontinuities: s.discontinuities.clone(),
             elimination: s.elimination.clone(),
             meshes: s.mesh_summaries(),
+            tires: s.tires.clone(),
         }
     }
 
@@ -69,6 +72,7 @@ impl Package {
             self.constraints,
             self.discontinuities,
             self.elimination,
+            self.tires,
         );
         BuiltSystem {
             system: self.system,

@@ -43,6 +43,8 @@ pub struct BuiltModel {
     pub constraints: Vec<ConstraintRecord>,
     pub discontinuities: Vec<Discontinuity>,
     pub elimination: EliminationSummary,
+    /// Meshed tires: geometry and fit errors, grooves, mass.
+    pub tires: Vec<crate::tire_input::TireReport>,
     /// Meshes by name, for selecting nodes later (joints).
     meshes: HashMap<String, MeshInfo>,
 }
@@ -105,6 +107,7 @@ impl BuiltModel {
         constraints: Vec<ConstraintRecord>,
         discontinuities: Vec<Discontinuity>,
         elimination: EliminationSummary,
+        tires: Vec<crate::tire_input::TireReport>,
     ) -> Self {
         BuiltModel {
             model,
@@ -113,6 +116,7 @@ impl BuiltModel {
             constraints,
             discontinuities,
             elimination,
+            tires,
             meshes: HashMap::new(),
         }
     }
@@ -305,10 +309,16 @@ pub fn build_structural(
             },
         );
     }
-    if m.beams.is_empty() && m.plates.is_empty() && m.bodies.is_empty() {
+    if m.beams.is_empty()
+        && m.plates.is_empty()
+        && m.bodies.is_empty()
+        && m.tires.is_empty()
+        && m.airless_tires.is_empty()
+    {
         return Err(err(
             KeyPath::default(),
-            "the model has no [[beam]], [[plate]] or [[body]]".to_string(),
+            "the model has no [[beam]], [[plate]], [[tire]], [[airless_tire]] or [[body]]"
+                .to_string(),
         ));
     }
 
@@ -738,6 +748,48 @@ pub fn build_structural(
             ));
         }
     }
+    let tables = crate::tire_input::Materials {
+        isotropic: &materials,
+        laminates: &laminates,
+        rubbers: &rubbers,
+    };
+    if !(m.tires.is_empty() && m.airless_tires.is_empty()) {
+        match dimension {
+            None | Some(3) => {}
+            Some(d) => {
+                return Err(err(
+                    KeyPath::default(),
+                    format!("tires are 3-D but earlier beams are {d}-D"),
+                ))
+            }
+        }
+        model.dimension = 3;
+    }
+    let mut tires =
+        crate::tire_input::add_tires(loaded, &mut model, &tables, overrides.mesh, |name, mesh| {
+            beams
+                .insert(name.to_string(), MeshInfo::Plate(mesh))
+                .is_none()
+        })?;
+    tires.extend(crate::tire_input::add_airless_tires(
+        loaded,
+        &mut model,
+        &tables,
+        |name, mesh| {
+            beams
+                .insert(name.to_string(), MeshInfo::Plate(mesh))
+                .is_none()
+        },
+    )?);
+    crate::tire_input::add_pressures(
+        loaded,
+        &mut model,
+        |name| match beams.get(name) {
+            Some(MeshInfo::Plate(p)) => Some(p.elements.iter().flatten().copied().collect()),
+            _ => None,
+        },
+        time_function_of,
+    )?;
     let mut reference_nodes: Vec<(usize, String)> = Vec::new();
     for (i, rn) in m.reference_nodes.iter().enumerate() {
         let at = |k: &str| root("reference_node").index(i).key(k);
@@ -1164,6 +1216,7 @@ pub fn build_structural(
         constraints: records,
         discontinuities,
         elimination,
+        tires,
         meshes: beams,
     })
 }

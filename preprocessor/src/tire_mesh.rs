@@ -55,6 +55,9 @@ pub struct PneumaticTire {
     pub across: usize,
     /// Sections from the first profile end to the last.
     pub sections: Vec<TireSection>,
+    /// Per column across, an explicit quadrature rule (tread grooves, [`crate::tread`]);
+    /// empty or None for the section's Gauss rule.
+    pub rules: Vec<Option<Vec<icada_solver::elements::RulePoint>>>,
 }
 
 /// The meshed tire: the plate grid, its bead node rows and each column's section.
@@ -183,15 +186,29 @@ impl RevolvedProfile {
 
     /// Distance of a world point from the surface of revolution (m).
     pub fn distance(&self, p: &Vector3<f64>) -> f64 {
+        let q = self.meridian(p);
+        self.profile.distance(&q)
+    }
+
+    /// Distance from a world point near the profile parameter `u` (Newton from there).
+    pub fn distance_near(&self, p: &Vector3<f64>, u: f64) -> f64 {
+        let q = self.meridian(p);
+        let u = self.profile.closest_parameter_from(&q, u);
+        (self.profile.point(u) - q).norm()
+    }
+
+    /// (ρ, y, 0) of a world point in the meridian plane.
+    fn meridian(&self, p: &Vector3<f64>) -> Vector3<f64> {
         let local = self.rotation.transpose() * (p - self.origin);
         let rho = (local.x * local.x + local.z * local.z).sqrt();
-        self.profile.distance(&Vector3::new(rho, local.y, 0.0))
+        Vector3::new(rho, local.y, 0.0)
     }
 }
 
 /// Section index of each of `m` columns (by the column centre's arc-length fraction) and
-/// the sections' arc-length ranges.
-fn section_layout(sections: &[TireSection], m: usize) -> (Vec<usize>, Vec<(f64, f64)>) {
+/// the sections' arc-length ranges. Section edges that fall inside a column move to its
+/// edge; the volume report therefore compares with the design as meshed.
+pub(crate) fn section_layout(sections: &[TireSection], m: usize) -> (Vec<usize>, Vec<(f64, f64)>) {
     let total: f64 = sections.iter().map(|s| s.share).sum();
     let mut ranges = Vec::new();
     let mut s = 0.0;
@@ -277,6 +294,9 @@ pub fn add_pneumatic_tire(
             let mut spec = tire.sections[section_of[j]].spec.clone();
             spec.length = l;
             spec.width = w;
+            if let Some(Some(rule)) = tire.rules.get(j) {
+                spec.rule = Some(rule.clone());
+            }
             spec
         },
     )
@@ -334,8 +354,16 @@ pub fn geometry_report(
     let mut sum = 0.0;
     let mut count = 0;
     let mut ancf_volume = 0.0;
+    let m = tire.across;
+    let fractions: Vec<f64> = (0..m * samples)
+        .map(|k| (k as f64 + 0.5) / (m * samples) as f64)
+        .collect();
+    let guesses = tire
+        .geometry
+        .profile
+        .parameters_at_length_fractions(&fractions);
     for row in &mesh.mesh.elements {
-        for &e in row {
+        for (j, &e) in row.iter().enumerate() {
             let el = &model.elements[e].element;
             let (l, w) = el.extents();
             for a in 0..samples {
@@ -343,7 +371,10 @@ pub fn geometry_report(
                     let x = l * (a as f64 + 0.5) / samples as f64;
                     let y = w * (b as f64 + 0.5) / samples as f64;
                     let p = el.position(el.reference(), [x, y, 0.0]);
-                    let d = tire.geometry.distance(&Vector3::new(p[0], p[1], p[2]));
+                    let guess = guesses[j * samples + b];
+                    let d = tire
+                        .geometry
+                        .distance_near(&Vector3::new(p[0], p[1], p[2]), guess);
                     max = max.max(d);
                     sum += d;
                     count += 1;
@@ -352,11 +383,17 @@ pub fn geometry_report(
             ancf_volume += element_volume(el);
         }
     }
-    let (_, ranges) = section_layout(&tire.sections, tire.across);
-    let exact_volume = ranges
+    // Exact volume of the design as meshed: each column's arc-length range with the
+    // thickness of the section it was assigned to.
+    let exact_volume = mesh
+        .section_of
         .iter()
-        .zip(&tire.sections)
-        .map(|(&r, s)| tire.geometry.shell_volume(r, s.spec.thickness))
+        .enumerate()
+        .map(|(j, &sec)| {
+            let range = (j as f64 / m as f64, (j + 1) as f64 / m as f64);
+            tire.geometry
+                .shell_volume(range, tire.sections[sec].spec.thickness)
+        })
         .sum();
     GeometryReport {
         elements: mesh.mesh.n * mesh.mesh.m,
@@ -426,6 +463,7 @@ mod tests {
                     rule: None,
                 },
             }],
+            rules: Vec::new(),
         }
     }
 

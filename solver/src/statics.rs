@@ -270,8 +270,13 @@ fn newton(
     }
     model.fill_dependents(&mut p);
     let mut history = Vec::new();
-    let scale = if f_norm > 0.0 {
-        lambda * f_norm
+    let follower_norm = if model.pressures.is_empty() {
+        0.0
+    } else {
+        norm2(&asm.follower(model, &p, |l| lambda * l.pressure, None))
+    };
+    let scale = if f_norm > 0.0 || follower_norm > 0.0 {
+        (lambda * f_norm).max(follower_norm)
     } else {
         reaction_scale(model, &p)
     };

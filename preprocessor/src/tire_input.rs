@@ -1,0 +1,909 @@
+//! Model-file tires: `[[tire]]` (pneumatic, from a NURBS profile or a Chrono `ANCFTire`
+//! JSON file, with tread grooves), `[[airless_tire]]` (tread ring, hub ring and spokes) and
+//! `[[pressure]]` (follower pressure on a mesh). Checks every input with file:line
+//! diagnostics and meshes with [`crate::tire_mesh`], [`crate::tread`] and
+//! [`crate::plate_mesh`].
+
+use crate::nurbs::{select_columns, Curve, FitReport, Geometry};
+use crate::plate_mesh::{add_plate_grid, PlateGrid, PlateMesh};
+use crate::tire_mesh::{
+    add_pneumatic_tire, geometry_report, GeometryReport, PneumaticTire, RevolvedProfile,
+    TireSection,
+};
+use crate::tread::{band_on_column, element_rule, Band, Integration, Method, Shape, Side};
+use icada_formats::model_file::{AirlessTireInput, LoadedModel, PressureInput, TireInput};
+use icada_formats::{InputError, KeyPath};
+use icada_solver::elements::{
+    Formulation, Layer, Orthotropic, PlateMaterial, PlateQuadrature, PlateSpec, RulePoint,
+};
+use icada_solver::material::LinearElastic;
+use icada_solver::model::StructuralModel;
+use icada_solver::pressure::{PressureLoad, PressureSurface};
+use nalgebra::{Matrix3, Vector3};
+use serde::{Deserialize, Serialize};
+use std::collections::HashMap;
+use std::f64::consts::PI;
+use std::path::{Path, PathBuf};
+
+/// The material tables of a model file.
+pub(crate) struct Materials<'a> {
+    pub isotropic: &'a HashMap<String, LinearElastic>,
+    pub laminates: &'a HashMap<String, Vec<Layer>>,
+    pub rubbers: &'a HashMap<String, PlateMaterial>,
+}
+
+/// What the preprocessor reports about a meshed tire.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct TireReport {
+    pub name: String,
+    pub kind: String,
+    pub around: usize,
+    pub across: usize,
+    pub elements: usize,
+    /// Profile fit to points: max and RMS distance (m), if the profile was fitted.
+    pub fit_max_error: Option<f64>,
+    pub fit_rms_error: Option<f64>,
+    /// Largest and mean distance of the ANCF mid-surface from the exact surface (m).
+    pub max_surface_distance: f64,
+    pub mean_surface_distance: f64,
+    pub ancf_volume: f64,
+    pub exact_volume: f64,
+    pub volume_error: f64,
+    /// Elements whose quadrature includes a groove or rib.
+    pub grooved_elements: usize,
+    /// Total mass of the tire's elements (kg).
+    pub mass: f64,
+}
+
+fn root(key: &str) -> KeyPath {
+    KeyPath::default().key(key)
+}
+
+/// `rel` relative to the model file's directory.
+pub fn relative_to(model_file: &Path, rel: &str) -> PathBuf {
+    model_file
+        .parent()
+        .unwrap_or_else(|| Path::new("."))
+        .join(rel)
+}
+
+/// Wheel frame with the spin axis as its y column.
+pub fn wheel_frame(axis: Vector3<f64>) -> Option<Matrix3<f64>> {
+    let y = axis.try_normalize(1e-300)?;
+    let seed = if y.z.abs() < 0.9 {
+        Vector3::z()
+    } else {
+        Vector3::x()
+    };
+    let z = (seed - y * y.dot(&seed)).normalize();
+    let x = y.cross(&z);
+    Some(Matrix3::from_columns(&[x, y, z]))
+}
+
+/// A Chrono `ANCFTire` JSON file's geometry and layup.
+struct ChronoTire {
+    rim_radius: f64,
+    around: usize,
+    /// (name, elements, layers).
+    sections: Vec<(String, usize, Vec<Layer>)>,
+    profile: Vec<Vector3<f64>>,
+}
+
+fn read_chrono(path: &Path) -> Result<ChronoTire, String> {
+    let text = std::fs::read_to_string(path).map_err(|e| format!("cannot read: {e}"))?;
+    let v: serde_json::Value = serde_json::from_str(&text).map_err(|e| format!("not JSON: {e}"))?;
+    let num = |v: &serde_json::Value, key: &str| -> Result<f64, String> {
+        v.get(key)
+            .and_then(|x| x.as_f64())
+            .filter(|x| x.is_finite())
+            .ok_or_else(|| format!("missing number `{key}`"))
+    };
+    let list = |v: &serde_json::Value, key: &str| -> Result<Vec<f64>, String> {
+        v.get(key)
+            .and_then(|x| x.as_array())
+            .ok_or_else(|| format!("missing list `{key}`"))?
+            .iter()
+            .map(|x| {
+                x.as_f64()
+                    .ok_or_else(|| format!("`{key}` holds a non-number"))
+            })
+            .collect()
+    };
+    if v.get("Template").and_then(|t| t.as_str()) != Some("ANCFTire") {
+        return Err("not a Chrono ANCFTire file (`Template` is not \"ANCFTire\")".into());
+    }
+    let mut materials = Vec::new();
+    for (k, m) in v
+        .get("Materials")
+        .and_then(|m| m.as_array())
+        .ok_or("missing list `Materials`")?
+        .iter()
+        .enumerate()
+    {
+        let three = |key: &str| -> Result<[f64; 3], String> {
+            let l = list(m, key).map_err(|e| format!("Materials[{k}]: {e}"))?;
+            l.try_into()
+                .map_err(|_| format!("Materials[{k}]: `{key}` needs 3 values"))
+        };
+        materials.push(Orthotropic {
+            youngs_moduli: three("E")?,
+            poisson_ratios: three("nu")?,
+            shear_moduli: three("G")?,
+            density: num(m, "Density").map_err(|e| format!("Materials[{k}]: {e}"))?,
+        });
+    }
+    let mut layup = HashMap::new();
+    for key in ["Bead Section", "Sidewall Section", "Tread Section"] {
+        let s = v.get(key).ok_or_else(|| format!("missing `{key}`"))?;
+        let at = |e: String| format!("{key}: {e}");
+        let thickness = list(s, "Layer Thickness").map_err(at)?;
+        let angle = list(s, "Ply Angle").map_err(at)?;
+        let ids = list(s, "Material ID").map_err(at)?;
+        if thickness.len() != angle.len() || thickness.len() != ids.len() || thickness.is_empty() {
+            return Err(format!(
+                "{key}: `Layer Thickness`, `Ply Angle` and `Material ID` differ in length"
+            ));
+        }
+        let mut layers = Vec::new();
+        for ((t, a), id) in thickness.iter().zip(&angle).zip(&ids) {
+            let material = materials
+                .get(*id as usize)
+                .filter(|_| *id >= 0.0 && id.fract() == 0.0)
+                .ok_or_else(|| format!("{key}: no material {id}"))?;
+            if t.is_nan() || *t <= 0.0 {
+                return Err(format!("{key}: layer thickness {t} is not positive"));
+            }
+            layers.push(Layer {
+                thickness: *t,
+                material: *material,
+                angle_deg: *a,
+            });
+        }
+        let count = num(s, "Number Elements").map_err(at)?;
+        if !(count >= 1.0 && count.fract() == 0.0) {
+            return Err(format!(
+                "{key}: `Number Elements` must be a positive integer"
+            ));
+        }
+        layup.insert(key, (count as usize, layers));
+    }
+    let rows: Vec<Vec<f64>> = v
+        .get("Profile")
+        .and_then(|p| p.as_array())
+        .ok_or("missing list `Profile`")?
+        .iter()
+        .map(|r| {
+            r.as_array()
+                .map(|r| r.iter().filter_map(|x| x.as_f64()).collect())
+                .unwrap_or_default()
+        })
+        .collect();
+    let profile = select_columns("Profile", &rows, &[1, 2]).map_err(|e| e.to_string())?;
+    let around = num(&v, "Number Elements Circumference")?;
+    let mut sections = Vec::new();
+    for (name, key) in [
+        ("bead-1", "Bead Section"),
+        ("sidewall-1", "Sidewall Section"),
+        ("tread", "Tread Section"),
+        ("sidewall-2", "Sidewall Section"),
+        ("bead-2", "Bead Section"),
+    ] {
+        let (n, layers) = layup[key].clone();
+        sections.push((name.to_string(), n, layers));
+    }
+    Ok(ChronoTire {
+        rim_radius: num(&v, "Rim Radius")?,
+        around: around as usize,
+        sections,
+        profile,
+    })
+}
+
+fn default_groove_shape() -> Shape {
+    Shape {
+        curve: Curve::new(
+            "default groove",
+            2,
+            vec![0.0, 0.0, 0.0, 0.5, 1.0, 1.0, 1.0],
+            &[
+                vec![0.0, 0.0],
+                vec![0.1, 1.0],
+                vec![0.9, 1.0],
+                vec![1.0, 0.0],
+            ],
+            None,
+        )
+        .expect("valid default groove"),
+    }
+}
+
+fn formulation_of(s: &str) -> Option<Formulation> {
+    Formulation::parse(s).filter(|f| {
+        icada_solver::elements::ElementKind::Plate3443
+            .formulations()
+            .contains(f)
+    })
+}
+
+fn quadrature_of(
+    loaded: &LoadedModel,
+    at: &KeyPath,
+    q: &Option<icada_formats::model_file::PlateQuadratureInput>,
+) -> Result<PlateQuadrature, InputError> {
+    let Some(q) = q else {
+        return Ok(PlateQuadrature::default());
+    };
+    for v in [
+        q.in_plane[0],
+        q.in_plane[1],
+        q.thickness,
+        q.reduced_thickness,
+    ] {
+        if !(1..=20).contains(&v) {
+            return Err(loaded.error(
+                &at.clone().key("quadrature"),
+                format!("points must be 1 to 20, got {v}"),
+            ));
+        }
+    }
+    Ok(PlateQuadrature {
+        in_plane: [q.in_plane[0] as usize, q.in_plane[1] as usize],
+        thickness: q.thickness as usize,
+        reduced_thickness: q.reduced_thickness as usize,
+    })
+}
+
+/// Builds the `[[tire]]` entries.
+pub(crate) fn add_tires(
+    loaded: &LoadedModel,
+    model: &mut StructuralModel,
+    tables: &Materials<'_>,
+    mesh_override: Option<[usize; 2]>,
+    mut register: impl FnMut(&str, PlateMesh) -> bool,
+) -> Result<Vec<TireReport>, InputError> {
+    let mut reports = Vec::new();
+    for (i, tin) in loaded.model.tires.iter().enumerate() {
+        let at = |k: &str| root("tire").index(i).key(k);
+        let here = root("tire").index(i);
+        let err = |path: KeyPath, msg: String| loaded.error(&path, msg);
+        let (tire, fit) = pneumatic_input(loaded, i, tin, tables, mesh_override)?;
+        let start = model.elements.len();
+        let mesh = add_pneumatic_tire(model, &tin.name, &tire)
+            .map_err(|e| err(here.clone(), e.to_string()))?;
+        let geometry: GeometryReport = geometry_report(model, &mesh, &tire, 4);
+        let grooved = model.elements[start..]
+            .iter()
+            .filter(|r| r.element.plate_spec().is_some_and(|s| s.rule.is_some()))
+            .count();
+        let mass = model.elements[start..]
+            .iter()
+            .map(|r| r.element.mass())
+            .sum();
+        reports.push(TireReport {
+            name: tin.name.clone(),
+            kind: "pneumatic".into(),
+            around: tire.around,
+            across: tire.across,
+            elements: tire.around * tire.across,
+            fit_max_error: fit.map(|f| f.max_error),
+            fit_rms_error: fit.map(|f| f.rms_error),
+            max_surface_distance: geometry.max_distance,
+            mean_surface_distance: geometry.mean_distance,
+            ancf_volume: geometry.ancf_volume,
+            exact_volume: geometry.exact_volume,
+            volume_error: geometry.volume_error(),
+            grooved_elements: grooved,
+            mass,
+        });
+        if !register(&tin.name, mesh.mesh) {
+            return Err(err(
+                at("name"),
+                format!("duplicate mesh name `{}`", tin.name),
+            ));
+        }
+    }
+    Ok(reports)
+}
+
+/// The mesher input of one `[[tire]]`.
+fn pneumatic_input(
+    loaded: &LoadedModel,
+    i: usize,
+    tin: &TireInput,
+    tables: &Materials<'_>,
+    mesh_override: Option<[usize; 2]>,
+) -> Result<(PneumaticTire, Option<FitReport>), InputError> {
+    let at = |k: &str| root("tire").index(i).key(k);
+    let err = |path: KeyPath, msg: String| loaded.error(&path, msg);
+    let formulation = formulation_of(&tin.formulation).ok_or_else(|| {
+        err(
+            at("formulation"),
+            format!(
+                "unknown or unavailable formulation `{}` for plate-3443 (GCM, ECM, SSM)",
+                tin.formulation
+            ),
+        )
+    })?;
+    let shear_correction = tin.shear_correction.unwrap_or(1.0);
+    if !(shear_correction > 0.0 && shear_correction.is_finite()) {
+        return Err(err(at("shear_correction"), "must be positive".into()));
+    }
+    let quadrature = quadrature_of(loaded, &root("tire").index(i), &tin.quadrature)?;
+    let spec = |thickness: f64, material: PlateMaterial| PlateSpec {
+        formulation,
+        material,
+        length: 1.0,
+        width: 1.0,
+        thickness,
+        shear_correction,
+        quadrature,
+        rule: None,
+    };
+    let fit_count = tin.fit_control_points.unwrap_or(24);
+    if !(4..=1000).contains(&fit_count) {
+        return Err(err(
+            at("fit_control_points"),
+            format!("must be 4 to 1000, got {fit_count}"),
+        ));
+    }
+    let (mut profile_points, mut curve, mut sections, mut around, mut across, mut offset) =
+        (None, None, Vec::new(), None, None, 0.0);
+    match (&tin.profile, &tin.chrono) {
+        (Some(p), None) => {
+            let path = relative_to(&loaded.path, p);
+            match Geometry::read(&path).map_err(|e| err(at("profile"), e.to_string()))? {
+                Geometry::Curve(c) => curve = Some(c),
+                Geometry::Fitted(c, _) => {
+                    // Refit below with the offset applied to the points.
+                    curve = Some(c);
+                }
+                Geometry::Surface(_) => {
+                    return Err(err(
+                        at("profile"),
+                        format!(
+                            "{} holds a surface; a tire profile is a curve",
+                            path.display()
+                        ),
+                    ))
+                }
+            }
+        }
+        (None, Some(c)) => {
+            let path = relative_to(&loaded.path, c);
+            let ch = read_chrono(&path)
+                .map_err(|e| err(at("chrono"), format!("{}: {e}", path.display())))?;
+            offset = ch.rim_radius;
+            profile_points = Some(ch.profile);
+            around = Some(ch.around);
+            across = Some(ch.sections.iter().map(|s| s.1).sum::<usize>());
+            for (name, n, layers) in ch.sections {
+                let t: f64 = layers.iter().map(|l| l.thickness).sum();
+                sections.push(TireSection {
+                    name,
+                    share: n as f64,
+                    spec: spec(t, PlateMaterial::Layered(layers)),
+                });
+            }
+        }
+        _ => {
+            return Err(err(
+                root("tire").index(i),
+                "give exactly one of `profile` (NURBS JSON) or `chrono` (ANCFTire JSON)".into(),
+            ))
+        }
+    }
+    if let Some(o) = tin.radial_offset {
+        if !o.is_finite() {
+            return Err(err(at("radial_offset"), "must be finite".into()));
+        }
+        offset = o;
+    }
+    let mut fit = None;
+    let profile = match (profile_points, curve) {
+        (Some(points), _) => {
+            let shifted: Vec<Vector3<f64>> = points
+                .iter()
+                .map(|p| Vector3::new(p.x + offset, p.y, 0.0))
+                .collect();
+            let (c, report) = Curve::fit(
+                &tin.name,
+                &shifted,
+                (fit_count as usize).min(shifted.len()),
+                3,
+            )
+            .map_err(|e| err(at("chrono"), e.to_string()))?;
+            fit = Some(report);
+            c
+        }
+        (None, Some(c)) => c.translated(offset, 0.0),
+        (None, None) => unreachable!("one of profile or chrono was given"),
+    };
+    if !tin.sections.is_empty() {
+        sections.clear();
+        for (k, s) in tin.sections.iter().enumerate() {
+            let sat = |key: &str| root("tire").index(i).key("section").index(k).key(key);
+            if !(s.thickness > 0.0 && s.thickness.is_finite()) {
+                return Err(err(sat("thickness"), "must be positive".into()));
+            }
+            if !(s.share > 0.0 && s.share.is_finite()) {
+                return Err(err(sat("share"), "must be positive".into()));
+            }
+            let material = match (&s.material, &s.laminate, &s.mooney_rivlin) {
+                (Some(n), None, None) => PlateMaterial::Isotropic(
+                    *tables
+                        .isotropic
+                        .get(n)
+                        .ok_or_else(|| err(sat("material"), format!("no material `{n}`")))?,
+                ),
+                (None, Some(n), None) => {
+                    let layers = tables
+                        .laminates
+                        .get(n)
+                        .ok_or_else(|| err(sat("laminate"), format!("no laminate `{n}`")))?;
+                    let total: f64 = layers.iter().map(|l| l.thickness).sum();
+                    if (total - s.thickness).abs() > 1e-9 * s.thickness {
+                        return Err(err(
+                            sat("thickness"),
+                            format!(
+                                "is {} m but laminate `{n}` adds up to {total} m",
+                                s.thickness
+                            ),
+                        ));
+                    }
+                    PlateMaterial::Layered(layers.clone())
+                }
+                (None, None, Some(n)) => tables.rubbers.get(n).cloned().ok_or_else(|| {
+                    err(
+                        sat("mooney_rivlin"),
+                        format!("no Mooney–Rivlin material `{n}`"),
+                    )
+                })?,
+                _ => {
+                    return Err(err(
+                        root("tire").index(i).key("section").index(k),
+                        "give exactly one of `material`, `laminate` or `mooney_rivlin`".into(),
+                    ))
+                }
+            };
+            sections.push(TireSection {
+                name: s.name.clone(),
+                share: s.share,
+                spec: spec(s.thickness, material),
+            });
+        }
+    }
+    if sections.is_empty() {
+        return Err(err(
+            root("tire").index(i),
+            "needs [[tire.section]] entries (or a `chrono` file)".into(),
+        ));
+    }
+    let [n, m] = match (mesh_override, tin.mesh, around, across) {
+        (Some([a, b]), _, _, _) => [a as i64, b as i64],
+        (None, Some(mesh), _, _) => mesh,
+        (None, None, Some(a), Some(b)) => [a as i64, b as i64],
+        _ => return Err(err(at("mesh"), "missing: elements [around, across]".into())),
+    };
+    if !(3..=10_000).contains(&n) || !(1..=10_000).contains(&m) {
+        return Err(err(
+            at("mesh"),
+            format!("needs 3 to 10000 around and 1 to 10000 across, got [{n}, {m}]"),
+        ));
+    }
+    let rotation = wheel_frame(Vector3::from(tin.axis))
+        .ok_or_else(|| err(at("axis"), "must be a non-zero vector".into()))?;
+    let mut tire = PneumaticTire {
+        geometry: RevolvedProfile {
+            profile,
+            origin: Vector3::from(tin.center),
+            rotation,
+        },
+        around: n as usize,
+        across: m as usize,
+        sections,
+        rules: Vec::new(),
+    };
+    tire.rules = groove_rules(loaded, i, tin, &tire)?;
+    Ok((tire, fit))
+}
+
+/// Per column across, the explicit quadrature rule of the grooves that cross it.
+fn groove_rules(
+    loaded: &LoadedModel,
+    i: usize,
+    tin: &TireInput,
+    tire: &PneumaticTire,
+) -> Result<Vec<Option<Vec<RulePoint>>>, InputError> {
+    if tin.grooves.is_empty() {
+        return Ok(Vec::new());
+    }
+    let err = |path: KeyPath, msg: String| loaded.error(&path, msg);
+    let length = tire.geometry.profile.length();
+    let m = tire.across;
+    let w = length / m as f64;
+    let (section_of, _) = crate::tire_mesh::section_layout(&tire.sections, m);
+    let mut bands = Vec::new();
+    for (k, g) in tin.grooves.iter().enumerate() {
+        let gat = |key: &str| root("tire").index(i).key("groove").index(k).key(key);
+        if !(g.width > 0.0 && g.depth > 0.0 && g.width.is_finite() && g.depth.is_finite()) {
+            return Err(err(gat("width"), "width and depth must be positive".into()));
+        }
+        let span = (g.center - 0.5 * g.width, g.center + 0.5 * g.width);
+        if span.0 < 0.0 || span.1 > length {
+            return Err(err(
+                gat("center"),
+                format!(
+                    "the groove [{:.4}, {:.4}] m leaves the profile's arc length [0, {length:.4}] m",
+                    span.0, span.1
+                ),
+            ));
+        }
+        let method = match g.method.as_deref().unwrap_or("trim") {
+            "trim" => Method::Trim,
+            "overlap" => Method::Overlap,
+            other => {
+                return Err(err(
+                    gat("method"),
+                    format!("`{other}`: use `trim` or `overlap`"),
+                ))
+            }
+        };
+        let side = match g.side.as_deref().unwrap_or("outer") {
+            "outer" => Side::Top,
+            "inner" => Side::Bottom,
+            other => {
+                return Err(err(
+                    gat("side"),
+                    format!("`{other}`: use `outer` or `inner`"),
+                ))
+            }
+        };
+        let shape = match &g.shape {
+            None => default_groove_shape(),
+            Some(p) => {
+                let path = relative_to(&loaded.path, p);
+                match Geometry::read(&path).map_err(|e| err(gat("shape"), e.to_string()))? {
+                    Geometry::Curve(c) | Geometry::Fitted(c, _) => Shape { curve: c },
+                    Geometry::Surface(_) => {
+                        return Err(err(gat("shape"), "a groove shape is a curve".into()))
+                    }
+                }
+            }
+        };
+        let points = g.points.unwrap_or(3);
+        let subdomains = g.subdomains.unwrap_or(3);
+        if !(1..=20).contains(&points) || !(1..=20).contains(&subdomains) {
+            return Err(err(
+                gat("points"),
+                "points and subdomains must be 1 to 20".into(),
+            ));
+        }
+        let integration = match g.integration.as_deref().unwrap_or("subdomain") {
+            "subdomain" => Integration::Subdomain {
+                points: points as usize,
+                subdomains: subdomains as usize,
+            },
+            "global" => Integration::Global {
+                points: points as usize,
+            },
+            other => {
+                return Err(err(
+                    gat("integration"),
+                    format!("`{other}`: use `subdomain` or `global`"),
+                ))
+            }
+        };
+        bands.push((
+            k,
+            Band {
+                shape,
+                side,
+                method,
+                amplitude: g.depth,
+                span,
+            },
+            integration,
+        ));
+    }
+    let mut rules = vec![None; m];
+    for j in 0..m {
+        let spec = &tire.sections[section_of[j]].spec;
+        let mut features = Vec::new();
+        let mut integration = None;
+        for (k, band, integ) in &bands {
+            if let Some(f) = band_on_column(band, j as f64 * w, w, spec.thickness) {
+                if f.method == Method::Trim && f.amplitude >= 1.0 {
+                    return Err(err(
+                        root("tire").index(i).key("groove").index(*k).key("depth"),
+                        format!(
+                            "{} m cuts through the {} m section",
+                            band.amplitude, spec.thickness
+                        ),
+                    ));
+                }
+                features.push(f);
+                integration = Some(*integ);
+            }
+        }
+        if features.is_empty() {
+            continue;
+        }
+        if !matches!(
+            spec.material,
+            PlateMaterial::Isotropic(_) | PlateMaterial::MooneyRivlin { .. }
+        ) {
+            let section = &tire.sections[section_of[j]].name;
+            return Err(err(
+                root("tire").index(i).key("groove"),
+                format!("a groove crosses the layered section `{section}`; grooves need a single-material section"),
+            ));
+        }
+        let q = spec.quadrature;
+        rules[j] = Some(element_rule(
+            &features,
+            integration.expect("set with features"),
+            q.in_plane[0],
+            q.thickness,
+        ));
+    }
+    Ok(rules)
+}
+
+/// Builds the `[[airless_tire]]` entries; returns their meshes' names.
+pub(crate) fn add_airless_tires(
+    loaded: &LoadedModel,
+    model: &mut StructuralModel,
+    tables: &Materials<'_>,
+    mut register: impl FnMut(&str, PlateMesh) -> bool,
+) -> Result<Vec<TireReport>, InputError> {
+    let mut reports = Vec::new();
+    for (i, a) in loaded.model.airless_tires.iter().enumerate() {
+        let at = |k: &str| root("airless_tire").index(i).key(k);
+        let err = |path: KeyPath, msg: String| loaded.error(&path, msg);
+        let start = model.elements.len();
+        let meshes = airless_meshes(loaded, i, a, tables, model)?;
+        for (name, mesh) in meshes {
+            if !register(&name, mesh) {
+                return Err(err(at("name"), format!("duplicate mesh name `{name}`")));
+            }
+        }
+        let elements = model.elements.len() - start;
+        let mass = model.elements[start..]
+            .iter()
+            .map(|r| r.element.mass())
+            .sum();
+        let ancf_volume = model.elements[start..]
+            .iter()
+            .map(|r| crate::tire_mesh::element_volume(&r.element))
+            .sum::<f64>();
+        let exact_volume = 2.0
+            * PI
+            * a.width
+            * (a.outer_radius * a.tread_thickness + a.hub_radius * a.hub_thickness)
+            + a.spokes as f64 * (a.outer_radius - a.hub_radius) * a.width * a.spoke_thickness;
+        reports.push(TireReport {
+            name: a.name.clone(),
+            kind: "airless".into(),
+            around: a.tread_elements.unwrap_or(2 * a.spokes) as usize,
+            across: 1,
+            elements,
+            fit_max_error: None,
+            fit_rms_error: None,
+            max_surface_distance: f64::NAN,
+            mean_surface_distance: f64::NAN,
+            ancf_volume,
+            exact_volume,
+            volume_error: (ancf_volume - exact_volume) / exact_volume,
+            grooved_elements: 0,
+            mass,
+        });
+    }
+    Ok(reports)
+}
+
+fn airless_meshes(
+    loaded: &LoadedModel,
+    i: usize,
+    a: &AirlessTireInput,
+    tables: &Materials<'_>,
+    model: &mut StructuralModel,
+) -> Result<Vec<(String, PlateMesh)>, InputError> {
+    let at = |k: &str| root("airless_tire").index(i).key(k);
+    let err = |path: KeyPath, msg: String| loaded.error(&path, msg);
+    let formulation = formulation_of(&a.formulation).ok_or_else(|| {
+        err(
+            at("formulation"),
+            format!("unknown or unavailable formulation `{}`", a.formulation),
+        )
+    })?;
+    let material = *tables.isotropic.get(&a.material).ok_or_else(|| {
+        err(
+            at("material"),
+            format!("no isotropic material `{}`", a.material),
+        )
+    })?;
+    for (key, v) in [
+        ("outer_radius", a.outer_radius),
+        ("hub_radius", a.hub_radius),
+        ("width", a.width),
+        ("tread_thickness", a.tread_thickness),
+        ("hub_thickness", a.hub_thickness),
+        ("spoke_thickness", a.spoke_thickness),
+    ] {
+        if !(v > 0.0 && v.is_finite()) {
+            return Err(err(at(key), format!("must be positive, got {v}")));
+        }
+    }
+    if a.hub_radius + 0.5 * (a.hub_thickness + a.tread_thickness) >= a.outer_radius {
+        return Err(err(
+            at("hub_radius"),
+            "the hub ring must lie inside the tread ring with room for the spokes".into(),
+        ));
+    }
+    if !(3..=1000).contains(&a.spokes) {
+        return Err(err(
+            at("spokes"),
+            format!("must be 3 to 1000, got {}", a.spokes),
+        ));
+    }
+    let spokes = a.spokes as usize;
+    let mut counts = [0usize; 3];
+    for (slot, (key, v, default)) in [
+        ("tread_elements", a.tread_elements, 2 * a.spokes),
+        ("hub_elements", a.hub_elements, a.spokes),
+        ("spoke_elements", a.spoke_elements, 2),
+    ]
+    .into_iter()
+    .enumerate()
+    {
+        let v = v.unwrap_or(default);
+        if !(1..=10_000).contains(&v) || (slot < 2 && v % a.spokes != 0) {
+            return Err(err(
+                at(key),
+                format!(
+                    "{v}: must be positive{}",
+                    if slot < 2 {
+                        " and a multiple of `spokes`"
+                    } else {
+                        ""
+                    }
+                ),
+            ));
+        }
+        counts[slot] = v as usize;
+    }
+    let rotation = wheel_frame(Vector3::from(a.axis))
+        .ok_or_else(|| err(at("axis"), "must be a non-zero vector".into()))?;
+    let origin = Vector3::from(a.center);
+    let spec = |l: f64, w: f64, t: f64| PlateSpec {
+        formulation,
+        material: PlateMaterial::Isotropic(material),
+        length: l,
+        width: w,
+        thickness: t,
+        shear_correction: 1.0,
+        quadrature: PlateQuadrature::default(),
+        rule: None,
+    };
+    let er = |th: f64| Vector3::new(th.sin(), 0.0, th.cos());
+    let et = |th: f64| Vector3::new(th.cos(), 0.0, -th.sin());
+    let ey = Vector3::y();
+    let half = 0.5 * a.width;
+    let mut out = Vec::new();
+    let element_err = |what: &str, e: (usize, usize, icada_solver::elements::ElementError)| {
+        err(
+            root("airless_tire").index(i),
+            format!("{what} element [{}, {}]: {}", e.0, e.1, e.2),
+        )
+    };
+    for (label, radius, n, t) in [
+        ("tread", a.outer_radius, counts[0], a.tread_thickness),
+        ("hub", a.hub_radius, counts[1], a.hub_thickness),
+    ] {
+        let grid = PlateGrid {
+            n,
+            m: 1,
+            closed: (true, false),
+        };
+        let l = 2.0 * PI * radius / n as f64;
+        let mesh = add_plate_grid(
+            model,
+            &format!("{}/{label}", a.name),
+            &grid,
+            |ii, j| {
+                let th = 2.0 * PI * ii as f64 / n as f64;
+                let x = radius * er(th) + (-half + a.width * j as f64) * ey;
+                [
+                    origin + rotation * x,
+                    rotation * et(th),
+                    rotation * ey,
+                    rotation * er(th),
+                ]
+            },
+            |_, _| spec(l, a.width, t),
+        )
+        .map_err(|e| element_err(label, e))?;
+        out.push((format!("{}/{label}", a.name), mesh));
+    }
+    let ns = counts[2];
+    let span = a.outer_radius - a.hub_radius;
+    for k in 0..spokes {
+        let th = 2.0 * PI * k as f64 / spokes as f64;
+        let grid = PlateGrid {
+            n: ns,
+            m: 1,
+            closed: (false, false),
+        };
+        let name = format!("{}/spoke-{k}", a.name);
+        let mesh = add_plate_grid(
+            model,
+            &name,
+            &grid,
+            |ii, j| {
+                let rho = a.hub_radius + span * ii as f64 / ns as f64;
+                let x = rho * er(th) + (-half + a.width * j as f64) * ey;
+                [
+                    origin + rotation * x,
+                    rotation * er(th),
+                    rotation * ey,
+                    rotation * (-et(th)),
+                ]
+            },
+            |_, _| spec(span / ns as f64, a.width, a.spoke_thickness),
+        )
+        .map_err(|e| element_err(&name, e))?;
+        out.push((name, mesh));
+    }
+    Ok(out)
+}
+
+/// Builds the `[[pressure]]` entries on meshes found by `elements_of`.
+pub(crate) fn add_pressures(
+    loaded: &LoadedModel,
+    model: &mut StructuralModel,
+    elements_of: impl Fn(&str) -> Option<Vec<usize>>,
+    time_function: impl Fn(
+        &icada_formats::model_file::TimeFunctionInput,
+    ) -> Result<icada_solver::time_function::TimeFunction, String>,
+) -> Result<(), InputError> {
+    for (i, p) in loaded.model.pressures.iter().enumerate() {
+        let pin: &PressureInput = p;
+        let at = |k: &str| root("pressure").index(i).key(k);
+        let err = |path: KeyPath, msg: String| loaded.error(&path, msg);
+        let elements = elements_of(&pin.mesh).ok_or_else(|| {
+            err(
+                at("mesh"),
+                format!("no plate or tire mesh named `{}`", pin.mesh),
+            )
+        })?;
+        if !pin.pressure.is_finite() {
+            return Err(err(at("pressure"), "must be finite".into()));
+        }
+        let surface = match pin.surface.as_deref() {
+            None => PressureSurface::Mid,
+            Some(s) => PressureSurface::parse(s).ok_or_else(|| {
+                err(
+                    at("surface"),
+                    format!("`{s}`: use `inner`, `mid` or `outer`"),
+                )
+            })?,
+        };
+        let points = pin.points.unwrap_or(10);
+        if !(1..=20).contains(&points) {
+            return Err(err(at("points"), format!("must be 1 to 20, got {points}")));
+        }
+        let function = match &pin.time {
+            None => icada_solver::time_function::TimeFunction::Constant,
+            Some(t) => time_function(t).map_err(|e| err(at("time"), e))?,
+        };
+        model.pressures.push(PressureLoad {
+            name: format!("pressure on {}", pin.mesh),
+            elements,
+            pressure: pin.pressure,
+            surface,
+            points: points as usize,
+            function,
+        });
+    }
+    Ok(())
+}
