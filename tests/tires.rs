@@ -345,3 +345,80 @@ fn airless_tire_lists_its_discontinuities() {
         built.tires[0].volume_error
     );
 }
+
+/// A real URDF vehicle with flexible tires: the Jackal's four wheel links become reference
+/// nodes on the URDF's revolute joints, each carrying a 24 × 6 tire tied rigidly (eq. 7,
+/// eliminated). Mass = the URDF's inertial masses + the tires'.
+#[test]
+fn jackal_urdf_with_flexible_tires_builds() {
+    let loaded = read_model(&sample("jackal_flexible_tires.toml")).unwrap();
+    let built =
+        icada_preprocessor::multibody_build::build_system(&loaded, &Overrides::default()).unwrap();
+    let s = &built.structural;
+    assert_eq!(s.tires.len(), 4);
+    let tire_mass: f64 = s.tires.iter().map(|t| t.mass).sum();
+    let urdf_mass = 16.524 + 4.0 * 0.477; // jackal.urdf <mass> values
+    let total = s.model.mass() + built.system.bodies.iter().map(|b| b.mass).sum::<f64>();
+    assert!(
+        (total - urdf_mass - tire_mass).abs() < 1e-9,
+        "{total} vs {urdf_mass} + {tire_mass}"
+    );
+    assert_eq!(s.model.rigidity.len(), 4);
+    assert_eq!(built.system.joints.len(), 4);
+    assert_eq!(s.elimination.rank, 4 * 2 * 24 * 12);
+    assert!(s.elimination.max_cb < 1e-12);
+    // Each tire is centred on its wheel link about the joint axis (+Y).
+    let node = s
+        .model
+        .nodes
+        .iter()
+        .find(|n| n.name == "front_left_wheel_link")
+        .expect("the wheel link is a node");
+    let r = &s.model.reference[node.first_coordinate..node.first_coordinate + 3];
+    let expected = [0.131, 0.187795, 0.0345];
+    assert!(
+        r.iter().zip(expected).all(|(a, b)| (a - b).abs() < 1e-9),
+        "{r:?}"
+    );
+}
+
+/// A tire on a link the URDF does not have is refused at the `wheel` key's line.
+#[test]
+fn tire_on_a_missing_wheel_link_names_the_line() {
+    let text = std::fs::read_to_string(sample("jackal_flexible_tires.toml"))
+        .unwrap()
+        .replacen("front_left_wheel_link", "front_left_wheel", 1);
+    let loaded = parse_model(&sample("jackal_flexible_tires.toml"), text).unwrap();
+    let err = icada_preprocessor::multibody_build::build_system(&loaded, &Overrides::default())
+        .unwrap_err()
+        .to_string();
+    assert!(
+        err.contains("jackal_flexible_tires.toml:20") && err.contains("front_left_wheel"),
+        "{err}"
+    );
+}
+
+/// The rigid pendulum carried by an ANCF reference node on a revolute joint (axes from the
+/// node's gradients) follows the rigid-body pendulum.
+#[test]
+fn reference_node_pendulum_follows_the_rigid_body_pendulum() {
+    let run = |name: &str| {
+        let loaded = read_model(&sample(name)).unwrap();
+        let built =
+            icada_preprocessor::multibody_build::build_system(&loaded, &Overrides::default())
+                .unwrap();
+        let settings = built.dynamics.clone().unwrap();
+        let sol =
+            icada_solver::multibody::integrator::solve_system(&built.system, &settings).unwrap();
+        let last = sol.samples.last().unwrap();
+        (built, last.clone())
+    };
+    let (_, rigid) = run("rigid_pendulum.toml");
+    let (node_built, node) = run("rigid_pendulum_reference_node.toml");
+    drop(node_built);
+    let p = &node.probes[0];
+    let c = &rigid.bodies[0];
+    let d = ((p[0] - c[0]).powi(2) + (p[2] - c[2]).powi(2)).sqrt();
+    eprintln!("reference-node vs rigid pendulum at t = 2 s: {d:.3e} m");
+    assert!(d < 2e-6, "{d:.3e}");
+}

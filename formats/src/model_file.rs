@@ -76,6 +76,10 @@ pub struct ModelFile {
     pub reference_nodes: Vec<ReferenceNodeInput>,
     #[serde(default, rename = "connection")]
     pub connections: Vec<ConnectionInput>,
+    /// A URDF whose links and joints join this assembly (path relative to this file); links
+    /// named by a tire's `wheel` become ANCF reference nodes carrying the tire.
+    #[serde(default)]
+    pub urdf: Option<String>,
     /// Pneumatic tires meshed from a revolved profile (§2.1).
     #[serde(default, rename = "tire")]
     pub tires: Vec<TireInput>,
@@ -188,12 +192,17 @@ pub struct TireInput {
     /// Elements around × across (a Chrono file gives defaults).
     #[serde(default)]
     pub mesh: Option<[i64; 2]>,
-    /// Wheel centre (m).
+    /// A URDF wheel link (with `urdf`): the link becomes an ANCF reference node carrying
+    /// its inertia, the tire is centred on the link origin about its joint axis, and both
+    /// bead edges are tied rigidly to the node (eq. 7).
     #[serde(default)]
-    pub center: [f64; 3],
-    /// Spin axis; default +Y.
-    #[serde(default = "y_axis")]
-    pub axis: [f64; 3],
+    pub wheel: Option<String>,
+    /// Wheel centre (m); default the origin (or the wheel link's origin).
+    #[serde(default)]
+    pub center: Option<[f64; 3]>,
+    /// Spin axis; default +Y (or the wheel joint's axis).
+    #[serde(default)]
+    pub axis: Option<[f64; 3]>,
     #[serde(default)]
     pub shear_correction: Option<f64>,
     #[serde(default)]

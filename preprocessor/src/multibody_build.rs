@@ -9,7 +9,7 @@ use icada_formats::model_file::{JointEnd, LoadedModel};
 use icada_formats::{InputError, KeyPath};
 use icada_solver::dynamics::DynamicSettings;
 use icada_solver::multibody::forces::{ForceElement, ForceKind};
-use icada_solver::multibody::joints::{Endpoint, Joint, JointKind};
+use icada_solver::multibody::joints::{Endpoint, Joint, JointKind, NodeFrame};
 use icada_solver::multibody::rigid::RigidBody;
 use icada_solver::multibody::system::{BodyLoad, MultibodySystem, SystemPattern};
 use nalgebra::{DMatrix, Matrix3, Rotation3, SymmetricEigen, Unit, Vector3};
@@ -44,6 +44,14 @@ pub fn build_system(
     loaded: &LoadedModel,
     overrides: &Overrides,
 ) -> Result<BuiltSystem, InputError> {
+    if loaded.model.urdf.is_some() {
+        let (merged, _) = crate::urdf::merge_urdf(loaded.clone())?;
+        return build_merged(&merged, overrides);
+    }
+    build_merged(loaded, overrides)
+}
+
+fn build_merged(loaded: &LoadedModel, overrides: &Overrides) -> Result<BuiltSystem, InputError> {
     let m = &loaded.model;
     let err = |path: KeyPath, msg: String| loaded.error(&path, msg);
     let structural = build_structural(loaded, overrides)?;
@@ -106,6 +114,22 @@ pub fn build_system(
             angular_velocity: Vector3::from(b.angular_velocity),
         });
     }
+    let reference_firsts: Vec<usize> = system
+        .structural
+        .elements
+        .iter()
+        .filter(|r| r.element.kind() == icada_solver::elements::ElementKind::ReferenceNode)
+        .map(|r| r.coordinates[0])
+        .collect();
+    let is_reference = |first: usize| reference_firsts.contains(&first);
+    let reference_gradients = |f: usize| {
+        let r = &system.structural.reference;
+        Matrix3::from_columns(&[
+            Vector3::from_column_slice(&r[f + 3..f + 6]),
+            Vector3::from_column_slice(&r[f + 6..f + 9]),
+            Vector3::from_column_slice(&r[f + 9..f + 12]),
+        ])
+    };
     for (i, j) in m.joints.iter().enumerate() {
         let at = |k: &str| root("joint").index(i).key(k);
         let kind = match j.kind.as_str() {
@@ -193,13 +217,29 @@ pub fn build_system(
                         axes: at * frame,
                     }
                 }
-                End::Node(n, f) => Endpoint::Node {
-                    node: *n,
-                    first: *f,
-                },
+                End::Node(n, f) => {
+                    // A reference node carries a rigid frame: the joint point and axes as
+                    // combinations of its (orthonormal) reference gradients.
+                    let frame = is_reference(*f).then(|| {
+                        let g = reference_gradients(*f);
+                        let gt = g.transpose();
+                        let r0 =
+                            Vector3::from_column_slice(&system.structural.reference[*f..*f + 3]);
+                        NodeFrame {
+                            point: gt * (position - r0),
+                            axes: gt * frame,
+                        }
+                    });
+                    Endpoint::Node {
+                        node: *n,
+                        first: *f,
+                        frame,
+                    }
+                }
             }
         };
-        let has_node = matches!(pe, End::Node(..)) || matches!(ce, End::Node(..));
+        let plain_node = |e: &End| matches!(e, End::Node(_, f) if !is_reference(*f));
+        let has_node = plain_node(&pe) || plain_node(&ce);
         let (ie, je, node_gradients) = match kind {
             JointKind::NodeToBody { .. } => match (&pe, &ce) {
                 (End::Node(_, f), End::Body(b)) | (End::Body(b), End::Node(_, f)) => {
@@ -216,7 +256,7 @@ pub fn build_system(
             },
             JointKind::Spherical => (endpoint(&pe), endpoint(&ce), Matrix3::identity()),
             _ if has_node => {
-                return Err(err(at("kind"), format!("a {} joint needs body or ground ends; connect ANCF nodes with spherical or node-to-body", kind.name())))
+                return Err(err(at("kind"), format!("a {} joint needs body, ground or reference-node ends; connect mesh nodes with spherical or node-to-body", kind.name())))
             }
             _ => (endpoint(&pe), endpoint(&ce), Matrix3::identity()),
         };
@@ -305,6 +345,7 @@ pub fn build_system(
                         Endpoint::Node {
                             node: nodes[0],
                             first,
+                            frame: None,
                         },
                         p,
                     ))

@@ -314,6 +314,7 @@ pub fn build_structural(
         && m.bodies.is_empty()
         && m.tires.is_empty()
         && m.airless_tires.is_empty()
+        && m.reference_nodes.is_empty()
     {
         return Err(err(
             KeyPath::default(),

@@ -61,10 +61,11 @@ fn root(key: &str) -> KeyPath {
 
 /// `rel` relative to the model file's directory.
 pub fn relative_to(model_file: &Path, rel: &str) -> PathBuf {
-    model_file
+    let joined = model_file
         .parent()
         .unwrap_or_else(|| Path::new("."))
-        .join(rel)
+        .join(rel);
+    std::fs::canonicalize(&joined).unwrap_or(joined)
 }
 
 /// Wheel frame with the spin axis as its y column.
@@ -490,12 +491,12 @@ fn pneumatic_input(
             format!("needs 3 to 10000 around and 1 to 10000 across, got [{n}, {m}]"),
         ));
     }
-    let rotation = wheel_frame(Vector3::from(tin.axis))
+    let rotation = wheel_frame(Vector3::from(tin.axis.unwrap_or([0.0, 1.0, 0.0])))
         .ok_or_else(|| err(at("axis"), "must be a non-zero vector".into()))?;
     let mut tire = PneumaticTire {
         geometry: RevolvedProfile {
             profile,
-            origin: Vector3::from(tin.center),
+            origin: Vector3::from(tin.center.unwrap_or_default()),
             rotation,
         },
         around: n as usize,

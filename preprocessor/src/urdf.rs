@@ -393,3 +393,110 @@ pub fn read_urdf(path: &Path) -> Result<(LoadedModel, UrdfReport), InputError> {
     }
     Ok((model, report))
 }
+
+/// An assembly that names a `urdf`: the URDF's bodies and joints join the assembly's own
+/// content. Each link named by a tire's `wheel` becomes an ANCF reference node (eq. 8 mass
+/// from its inertial; its joints attach to the node's frame), the tire is centred on the
+/// link origin about its joint axis, and both bead edges are tied rigidly to the node
+/// (eq. 7), so those constraints are eliminated at preprocessing. Gravity is the URDF's
+/// unless the assembly gives one. Returns the assembly unchanged when it names no URDF.
+pub fn merge_urdf(loaded: LoadedModel) -> Result<(LoadedModel, Option<UrdfReport>), InputError> {
+    use icada_formats::model_file::{ConnectionInput, NodeRef, ReferenceNodeInput};
+    use icada_formats::KeyPath;
+    let Some(rel) = loaded.model.urdf.clone() else {
+        return Ok((loaded, None));
+    };
+    let path = crate::tire_input::relative_to(&loaded.path, &rel);
+    let (robot, report) = read_urdf(&path)?;
+    let mut model = loaded.model.clone();
+    let mut bodies = robot.model.bodies;
+    let mut joints = robot.model.joints;
+    for (i, tire) in loaded.model.tires.iter().enumerate() {
+        let Some(link) = &tire.wheel else { continue };
+        let at = KeyPath::default().key("tire").index(i).key("wheel");
+        let Some(bi) = bodies.iter().position(|b| &b.name == link) else {
+            let lumped = report
+                .bodies
+                .iter()
+                .find(|(_, members)| members.contains(link))
+                .map(|(b, _)| b.clone());
+            let msg = match lumped {
+                Some(b) => format!(
+                    "link `{link}` is fixed to `{b}` in {}; put the tire on `{b}`",
+                    path.display()
+                ),
+                None => format!("{} has no moving link `{link}`", path.display()),
+            };
+            return Err(loaded.error(&at, msg));
+        };
+        let body = bodies.remove(bi);
+        let Some(joint) = joints
+            .iter()
+            .find(|j| matches!(&j.child, JointEnd::Named(c) if c == link))
+        else {
+            return Err(loaded.error(
+                &at,
+                format!(
+                    "link `{link}` has no joint to a parent in {}",
+                    path.display()
+                ),
+            ));
+        };
+        let origin = joint.position.expect("URDF joints carry their origin");
+        let axis = joint.axis.unwrap_or([0.0, 1.0, 0.0]);
+        let r = match &body.orientation {
+            None => Matrix3::identity(),
+            Some(o) => *Rotation3::from_axis_angle(
+                &nalgebra::Unit::new_normalize(Vector3::from(o.axis)),
+                o.angle_deg.to_radians(),
+            )
+            .matrix(),
+        };
+        let c = r.transpose() * (Vector3::from(body.position) - Vector3::from(origin));
+        model.reference_nodes.push(ReferenceNodeInput {
+            name: link.clone(),
+            position: origin,
+            orientation: body.orientation,
+            mass: body.mass,
+            center_of_mass: [c[0], c[1], c[2]],
+            inertia: body.inertia,
+        });
+        for j in joints.iter_mut() {
+            for end in [&mut j.parent, &mut j.child] {
+                if matches!(end, JointEnd::Named(n) if n == link) {
+                    *end = JointEnd::Node {
+                        mesh: link.clone(),
+                        node: NodeRef::Index(0),
+                    };
+                }
+            }
+        }
+        let t = &mut model.tires[i];
+        t.center.get_or_insert(origin);
+        t.axis.get_or_insert(axis);
+        for (k, edge) in ["v0", "v1"].into_iter().enumerate() {
+            model.connections.push(ConnectionInput {
+                name: format!("{}-bead-{}", tire.name, k + 1),
+                kind: "rigid".into(),
+                reference: link.clone(),
+                mesh: Some(tire.name.clone()),
+                nodes: Some(NodeRef::Named(edge.into())),
+                child: None,
+                axis: None,
+            });
+        }
+    }
+    model.bodies.extend(bodies);
+    model.joints.extend(joints);
+    if model.gravity.is_none() {
+        model.gravity = robot.model.gravity;
+    }
+    Ok((
+        LoadedModel {
+            path: loaded.path,
+            text: loaded.text,
+            model,
+        },
+        Some(report),
+    ))
+}

@@ -37,8 +37,22 @@ pub enum Endpoint {
         point: Vector3<f64>,
         axes: Matrix3<f64>,
     },
-    /// An ANCF node with its first coordinate (r, r_x, r_y, r_z follow).
-    Node { node: usize, first: usize },
+    /// An ANCF node with its first coordinate (r, r_x, r_y, r_z follow). With a `frame`
+    /// (reference nodes, whose gradients stay orthonormal) the joint point is r + G ū and
+    /// axis k is G ā_k, G = [r_x r_y r_z]: linear in the node's coordinates.
+    Node {
+        node: usize,
+        first: usize,
+        frame: Option<NodeFrame>,
+    },
+}
+
+/// A joint frame carried by an ANCF reference node: point ū and axes ā (columns) as
+/// coefficients of the node's gradient vectors.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct NodeFrame {
+    pub point: Vector3<f64>,
+    pub axes: Matrix3<f64>,
 }
 
 /// Joint kinds.
@@ -156,7 +170,32 @@ pub(crate) fn endpoint_point(e: &Endpoint, q: &[f64], v: &[f64]) -> Kin {
             jac: vec![],
         },
         Endpoint::Body { first, point, .. } => body_vector(q, v, *first, point, true),
-        Endpoint::Node { first, .. } => node_vector(q, v, *first),
+        Endpoint::Node {
+            first, frame: None, ..
+        } => node_vector(q, v, *first),
+        Endpoint::Node {
+            first,
+            frame: Some(f),
+            ..
+        } => {
+            let mut k = node_vector(q, v, *first);
+            add_gradient_combination(&mut k, q, v, *first, &f.point);
+            k
+        }
+    }
+}
+
+/// Adds Σ_j c_j r_j (the node's gradients r_x, r_y, r_z) to `k`.
+fn add_gradient_combination(k: &mut Kin, q: &[f64], v: &[f64], first: usize, c: &Vector3<f64>) {
+    for j in 0..3 {
+        let at = first + 3 * (j + 1);
+        k.value += c[j] * Vector3::from_column_slice(&q[at..at + 3]);
+        k.rate += c[j] * Vector3::from_column_slice(&v[at..at + 3]);
+        if c[j] != 0.0 {
+            for comp in 0..3 {
+                k.jac.push((at + comp, Vector3::ith(comp, c[j])));
+            }
+        }
     }
 }
 
@@ -180,8 +219,22 @@ pub(crate) fn endpoint_axis(e: &Endpoint, q: &[f64], v: &[f64], k: usize) -> Kin
         Endpoint::Body { first, axes, .. } => {
             body_vector(q, v, *first, &axes.column(k).into(), false)
         }
-        Endpoint::Node { .. } => {
-            unreachable!("axes of ANCF nodes are rejected when the joint is built")
+        Endpoint::Node {
+            first,
+            frame: Some(f),
+            ..
+        } => {
+            let mut kin = Kin {
+                value: Vector3::zeros(),
+                rate: Vector3::zeros(),
+                accel: Vector3::zeros(),
+                jac: Vec::new(),
+            };
+            add_gradient_combination(&mut kin, q, v, *first, &f.axes.column(k).into());
+            kin
+        }
+        Endpoint::Node { frame: None, .. } => {
+            unreachable!("axes of plain ANCF nodes are rejected when the joint is built")
         }
     }
 }
