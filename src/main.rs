@@ -72,13 +72,20 @@ enum Command {
         #[arg(long)]
         json: bool,
     },
-    /// Export a package's (or an assembly's) reference mesh.
+    /// Export a package's (or an assembly's) reference mesh or tessellated surfaces.
     Export {
         /// Package or assembly file.
         model: PathBuf,
-        /// Mesh file to write (.vtu, VTK XML unstructured grid).
+        /// Mesh file to write: .vtu (the finite-element mesh with node and element ids and
+        /// discontinuity nodes) or .glb (the tessellated outer surfaces, grooves visible).
         #[arg(long)]
-        mesh: PathBuf,
+        mesh: Option<PathBuf>,
+        /// Tessellated outer surfaces of the plate and tire meshes: .glb or .vtu.
+        #[arg(long)]
+        surface: Option<PathBuf>,
+        /// Cells per element edge of the tessellation.
+        #[arg(long, default_value_t = 6)]
+        divisions: usize,
     },
     /// Natural modes about the reference configuration (structural models).
     Modes {
@@ -214,16 +221,44 @@ fn run(cli: Cli) -> anyhow::Result<()> {
                 print_inspection(&summary);
             }
         }
-        Command::Export { model, mesh } => {
-            let ext = mesh.extension().and_then(|e| e.to_str()).unwrap_or("");
+        Command::Export {
+            model,
+            mesh,
+            surface,
+            divisions,
+        } => {
             anyhow::ensure!(
-                ext == "vtu",
-                "{}: unsupported mesh format `.{ext}` (use .vtu)",
-                mesh.display()
+                mesh.is_some() || surface.is_some(),
+                "give --mesh OUT.vtu|OUT.glb and/or --surface OUT.glb|OUT.vtu"
             );
+            anyhow::ensure!((1..=64).contains(&divisions), "--divisions must be 1 to 64");
             let (pkg, _) = package_io::load_package(&model)?;
-            package_io::export_vtu(&pkg, &mesh)?;
-            eprintln!("wrote {}", mesh.display());
+            let ext = |p: &PathBuf| {
+                p.extension()
+                    .and_then(|e| e.to_str())
+                    .unwrap_or("")
+                    .to_string()
+            };
+            if let Some(mesh) = &mesh {
+                match ext(mesh).as_str() {
+                    "vtu" => package_io::export_vtu(&pkg, mesh)?,
+                    "glb" => package_io::export_surfaces(&pkg, mesh, divisions)?,
+                    other => anyhow::bail!(
+                        "{}: unsupported mesh format `.{other}` (use .vtu or .glb)",
+                        mesh.display()
+                    ),
+                }
+                eprintln!("wrote {}", mesh.display());
+            }
+            if let Some(surface) = &surface {
+                anyhow::ensure!(
+                    matches!(ext(surface).as_str(), "glb" | "vtu"),
+                    "{}: unsupported surface format (use .glb or .vtu)",
+                    surface.display()
+                );
+                package_io::export_surfaces(&pkg, surface, divisions)?;
+                eprintln!("wrote {}", surface.display());
+            }
         }
         Command::Modes { model, count, json } => {
             let built = package_io::load(&model, &Overrides::default())?;

@@ -357,3 +357,31 @@ pub fn export_vtu(pkg: &Package, out: &Path) -> anyhow::Result<()> {
     std::fs::write(out, text).map_err(|e| anyhow::anyhow!("{}: {e}", out.display()))?;
     Ok(())
 }
+
+/// `icada export --surface OUT.glb|OUT.vtu`: the outer surfaces of the plate and tire
+/// meshes tessellated from the ANCF reference geometry, tread grooves included.
+pub fn export_surfaces(pkg: &Package, out: &Path, divisions: usize) -> anyhow::Result<()> {
+    let s = &pkg.system.structural;
+    let grooves: Vec<_> = pkg
+        .tires
+        .iter()
+        .flat_map(|t| t.grooved_surfaces.iter().cloned())
+        .collect();
+    let meshes =
+        icada_preprocessor::tessellate::plate_surfaces(s, &s.reference, &grooves, divisions);
+    anyhow::ensure!(
+        !meshes.is_empty(),
+        "{}: the model has no plate or tire surfaces to export",
+        pkg.name
+    );
+    if out.extension().and_then(|e| e.to_str()) == Some("glb") {
+        let stats = icada_formats::mesh_export::write_glb(out, &meshes)?;
+        eprintln!(
+            "{} meshes, {} vertices, {} triangles, {} bytes",
+            stats.meshes, stats.vertices, stats.triangles, stats.bytes
+        );
+    } else {
+        icada_formats::mesh_export::write_surface_vtu(out, &meshes)?;
+    }
+    Ok(())
+}

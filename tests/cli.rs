@@ -920,3 +920,35 @@ fn urdf_vehicle_runs() {
     assert!(v["energy_error_max"].as_f64().unwrap() < 1e-9, "{v}");
     assert!(v["max_position_violation"].as_f64().unwrap() < 1e-9, "{v}");
 }
+
+/// `icada export --surface OUT.glb` writes a binary glTF of the tessellated tire (grooves
+/// included); `--mesh OUT.glb` is the same, unknown formats are refused.
+#[test]
+fn export_writes_gltf_surfaces() {
+    let dir = std::env::temp_dir().join(format!("icada-glb-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let out = dir.join("tire.glb");
+    let model = sample("tire_tread_grooves.toml");
+    let (code, _, err) = icada(&[
+        "export",
+        model.to_str().unwrap(),
+        "--surface",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let bytes = std::fs::read(&out).unwrap();
+    assert_eq!(&bytes[..4], b"glTF");
+    let json_len = u32::from_le_bytes(bytes[12..16].try_into().unwrap()) as usize;
+    let doc: serde_json::Value = serde_json::from_slice(&bytes[20..20 + json_len]).unwrap();
+    assert_eq!(doc["meshes"][0]["name"], "tire");
+    let bad = dir.join("tire.obj");
+    let (code, _, err) = icada(&[
+        "export",
+        model.to_str().unwrap(),
+        "--mesh",
+        bad.to_str().unwrap(),
+    ]);
+    assert_ne!(code, 0);
+    assert!(err.contains("unsupported mesh format"), "{err}");
+    std::fs::remove_dir_all(&dir).ok();
+}

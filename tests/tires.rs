@@ -422,3 +422,80 @@ fn reference_node_pendulum_follows_the_rigid_body_pendulum() {
     eprintln!("reference-node vs rigid pendulum at t = 2 s: {d:.3e} m");
     assert!(d < 2e-6, "{d:.3e}");
 }
+
+/// Trimmed tread grooves remove the mass of their volume: four grooves of the default shape
+/// (∫d dg = area fraction), 6 cm wide and 4 cm deep, on the Table 4 tire; removed mass vs
+/// ρ · 2π ρ_g · width (1 − κz) · depth · ∫d dg (Pappus at the groove's mid-depth z).
+#[test]
+fn tread_grooves_remove_their_volume() {
+    let with = read_model(&sample("tire_tread_grooves.toml")).unwrap();
+    let grooved = build_structural(&with, &Overrides::default()).unwrap();
+    let text = std::fs::read_to_string(sample("tire_tread_grooves.toml")).unwrap();
+    let plain_text: String = text
+        .split("[[tire.groove]]")
+        .enumerate()
+        .map(|(k, part)| {
+            if k == 0 {
+                part.to_string()
+            } else {
+                // Drop the groove table, keep what follows it.
+                part.splitn(2, "\n\n").nth(1).unwrap_or("").to_string()
+            }
+        })
+        .collect();
+    let plain = build_structural(
+        &parse_model(&sample("tire_tread_grooves.toml"), plain_text).unwrap(),
+        &Overrides::default(),
+    )
+    .unwrap();
+    assert_eq!(plain.tires[0].grooved_elements, 0);
+    assert!(grooved.tires[0].grooved_elements > 0);
+    let removed = plain.model.mass() - grooved.model.mass();
+    // ∫₀¹ d(g) dg of the default shape, by dense sampling of its mapping.
+    let shape = icada_preprocessor::tread::Shape {
+        curve: Curve::new(
+            "default",
+            2,
+            vec![0.0, 0.0, 0.0, 0.5, 1.0, 1.0, 1.0],
+            &[
+                vec![0.0, 0.0],
+                vec![0.1, 1.0],
+                vec![0.9, 1.0],
+                vec![1.0, 0.0],
+            ],
+            None,
+        )
+        .unwrap(),
+    };
+    let n = 4000;
+    let fill: f64 = (0..n)
+        .map(|k| shape.depth_at((k as f64 + 0.5) / n as f64))
+        .sum::<f64>()
+        / n as f64;
+    // Groove centres at arc lengths 0.62, 0.84, 1.06, 1.28 m of the half-ellipse profile:
+    // ρ of the outer surface there, less half the depth.
+    let profile =
+        match icada_preprocessor::nurbs::Geometry::read(&sample("geometry/table4_profile.json"))
+            .unwrap()
+        {
+            icada_preprocessor::nurbs::Geometry::Curve(c) => c,
+            _ => unreachable!(),
+        };
+    let length = profile.length();
+    let mut expected = 0.0;
+    for s in [0.62, 0.84, 1.06, 1.28] {
+        let u = profile.parameters_at_length_fractions(&[s / length])[0];
+        let [c, d, dd] = profile.derivatives(u);
+        let tau = d / d.norm();
+        let normal = nalgebra::Vector3::new(tau.y, -tau.x, 0.0);
+        let kappa = dd.dot(&normal) / d.norm_squared();
+        let z = 0.05 - 0.02;
+        let rho = c.x + normal.x * z;
+        // The groove's width is arc length on the mid-surface; at height z it is (1 − κz)×.
+        let width = 0.06 * (1.0 - kappa * z);
+        expected += 1500.0 * 2.0 * std::f64::consts::PI * rho * width * 0.04 * fill;
+    }
+    let rel = (removed - expected).abs() / expected;
+    eprintln!("grooves remove {removed:.4} kg; Pappus estimate {expected:.4} kg (rel {rel:.2e})");
+    assert!(rel < 0.02, "{rel:.3e}");
+}

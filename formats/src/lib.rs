@@ -2,6 +2,7 @@
 //! Plain data and I/O only; no physics.
 
 pub mod diagnostic;
+pub mod mesh_export;
 pub mod model_file;
 pub mod package;
 pub mod results;

@@ -9,6 +9,7 @@ pub mod nurbs;
 pub mod package;
 pub mod plate_mesh;
 pub mod structural;
+pub mod tessellate;
 pub mod tire_input;
 pub mod tire_mesh;
 pub mod tread;

@@ -53,6 +53,17 @@ pub struct TireReport {
     pub grooved_elements: usize,
     /// Total mass of the tire's elements (kg).
     pub mass: f64,
+    /// Thickness interval (η, ζ_lo, ζ_hi) sampled across each grooved element, for
+    /// tessellating the grooves.
+    pub grooved_surfaces: Vec<GroovedSurface>,
+}
+
+/// The material's thickness interval across a grooved element.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct GroovedSurface {
+    pub element: usize,
+    /// (η = y/w, ζ_lo, ζ_hi) with ζ = z/t, sorted by η.
+    pub samples: Vec<[f64; 3]>,
 }
 
 fn root(key: &str) -> KeyPath {
@@ -267,7 +278,7 @@ pub(crate) fn add_tires(
         let at = |k: &str| root("tire").index(i).key(k);
         let here = root("tire").index(i);
         let err = |path: KeyPath, msg: String| loaded.error(&path, msg);
-        let (tire, fit) = pneumatic_input(loaded, i, tin, tables, mesh_override)?;
+        let (tire, fit, profiles) = pneumatic_input(loaded, i, tin, tables, mesh_override)?;
         let start = model.elements.len();
         let mesh = add_pneumatic_tire(model, &tin.name, &tire)
             .map_err(|e| err(here.clone(), e.to_string()))?;
@@ -280,6 +291,17 @@ pub(crate) fn add_tires(
             .iter()
             .map(|r| r.element.mass())
             .sum();
+        let mut grooved_surfaces = Vec::new();
+        for row in &mesh.mesh.elements {
+            for (j, &e) in row.iter().enumerate() {
+                if let Some(Some(samples)) = profiles.get(j) {
+                    grooved_surfaces.push(GroovedSurface {
+                        element: e,
+                        samples: samples.clone(),
+                    });
+                }
+            }
+        }
         reports.push(TireReport {
             name: tin.name.clone(),
             kind: "pneumatic".into(),
@@ -295,6 +317,7 @@ pub(crate) fn add_tires(
             volume_error: geometry.volume_error(),
             grooved_elements: grooved,
             mass,
+            grooved_surfaces,
         });
         if !register(&tin.name, mesh.mesh) {
             return Err(err(
@@ -313,7 +336,7 @@ fn pneumatic_input(
     tin: &TireInput,
     tables: &Materials<'_>,
     mesh_override: Option<[usize; 2]>,
-) -> Result<(PneumaticTire, Option<FitReport>), InputError> {
+) -> Result<(PneumaticTire, Option<FitReport>, Vec<ColumnProfile>), InputError> {
     let at = |k: &str| root("tire").index(i).key(k);
     let err = |path: KeyPath, msg: String| loaded.error(&path, msg);
     let formulation = formulation_of(&tin.formulation).ok_or_else(|| {
@@ -504,19 +527,26 @@ fn pneumatic_input(
         sections,
         rules: Vec::new(),
     };
-    tire.rules = groove_rules(loaded, i, tin, &tire)?;
-    Ok((tire, fit))
+    let (rules, profiles) = groove_rules(loaded, i, tin, &tire)?;
+    tire.rules = rules;
+    Ok((tire, fit, profiles))
 }
 
-/// Per column across, the explicit quadrature rule of the grooves that cross it.
+/// Sampled thickness interval of a grooved column.
+type ColumnProfile = Option<Vec<[f64; 3]>>;
+/// Explicit quadrature rule of a grooved column.
+type ColumnRule = Option<Vec<RulePoint>>;
+
+/// Per column across, the explicit quadrature rule of the grooves that cross it and the
+/// sampled thickness interval (for tessellation).
 fn groove_rules(
     loaded: &LoadedModel,
     i: usize,
     tin: &TireInput,
     tire: &PneumaticTire,
-) -> Result<Vec<Option<Vec<RulePoint>>>, InputError> {
+) -> Result<(Vec<ColumnRule>, Vec<ColumnProfile>), InputError> {
     if tin.grooves.is_empty() {
-        return Ok(Vec::new());
+        return Ok((Vec::new(), Vec::new()));
     }
     let err = |path: KeyPath, msg: String| loaded.error(&path, msg);
     let length = tire.geometry.profile.length();
@@ -607,6 +637,7 @@ fn groove_rules(
         ));
     }
     let mut rules = vec![None; m];
+    let mut profiles = vec![None; m];
     for j in 0..m {
         let spec = &tire.sections[section_of[j]].spec;
         let mut features = Vec::new();
@@ -646,8 +677,22 @@ fn groove_rules(
             q.in_plane[0],
             q.thickness,
         ));
+        let mut etas: Vec<f64> = (0..=48).map(|k| k as f64 / 48.0).collect();
+        for f in &features {
+            etas.extend([f.eta.0, f.eta.1]);
+        }
+        etas.sort_by(f64::total_cmp);
+        etas.dedup_by(|a, b| (*a - *b).abs() < 1e-12);
+        profiles[j] = Some(
+            etas.iter()
+                .map(|&eta| {
+                    let (lo, hi) = crate::tread::thickness_interval(&features, eta);
+                    [eta, lo, hi]
+                })
+                .collect(),
+        );
     }
-    Ok(rules)
+    Ok((rules, profiles))
 }
 
 /// Builds the `[[airless_tire]]` entries; returns their meshes' names.
@@ -697,6 +742,7 @@ pub(crate) fn add_airless_tires(
             volume_error: (ancf_volume - exact_volume) / exact_volume,
             grooved_elements: 0,
             mass,
+            grooved_surfaces: Vec::new(),
         });
     }
     Ok(reports)

@@ -1,0 +1,343 @@
+//! Triangle-surface export: binary glTF 2.0 (`.glb`, gltf-json for the document, meshopt
+//! for vertex-cache and vertex-fetch order) and VTK XML unstructured grids (`.vtu`). No
+//! physics: the caller tessellates.
+
+use gltf_json as json;
+use json::validation::{Checked::Valid, USize64};
+use std::collections::BTreeMap;
+use std::io::Write;
+use std::path::{Path, PathBuf};
+
+/// One named triangle surface (single precision, as glTF stores it).
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct SurfaceMesh {
+    pub name: String,
+    pub positions: Vec<[f32; 3]>,
+    pub normals: Vec<[f32; 3]>,
+    pub indices: Vec<u32>,
+    /// Per triangle: the id of the element it belongs to (VTU cell data).
+    pub triangle_elements: Vec<u32>,
+}
+
+/// Mesh export failures.
+#[derive(Debug, thiserror::Error)]
+pub enum MeshExportError {
+    #[error("{path}: {detail}")]
+    Write { path: PathBuf, detail: String },
+    #[error("mesh `{name}`: {detail}")]
+    Mesh { name: String, detail: String },
+}
+
+#[derive(Debug, Clone, Copy, Default)]
+#[repr(C)]
+struct Vertex {
+    p: [f32; 3],
+    n: [f32; 3],
+}
+
+/// What a glb export wrote.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct GlbStats {
+    pub meshes: usize,
+    pub vertices: usize,
+    pub triangles: usize,
+    pub bytes: usize,
+}
+
+fn check(mesh: &SurfaceMesh) -> Result<(), MeshExportError> {
+    let bad = |detail: String| MeshExportError::Mesh {
+        name: mesh.name.clone(),
+        detail,
+    };
+    if mesh.normals.len() != mesh.positions.len() {
+        return Err(bad("normals and positions differ in count".into()));
+    }
+    if !mesh.indices.len().is_multiple_of(3) {
+        return Err(bad("index count is not a multiple of 3".into()));
+    }
+    if let Some(i) = mesh
+        .indices
+        .iter()
+        .find(|&&i| i as usize >= mesh.positions.len())
+    {
+        return Err(bad(format!("index {i} out of range")));
+    }
+    Ok(())
+}
+
+/// Writes the surfaces as one binary glTF file, each a mesh and a node of one scene,
+/// reordered by meshopt for the vertex cache and vertex fetch.
+pub fn write_glb(path: &Path, meshes: &[SurfaceMesh]) -> Result<GlbStats, MeshExportError> {
+    let mut root = json::Root {
+        asset: json::Asset {
+            copyright: None,
+            extensions: None,
+            extras: Default::default(),
+            generator: Some(format!("icada {}", env!("CARGO_PKG_VERSION"))),
+            min_version: None,
+            version: "2.0".into(),
+        },
+        ..Default::default()
+    };
+    let mut bin: Vec<u8> = Vec::new();
+    let mut nodes = Vec::new();
+    let (mut vertices, mut triangles) = (0, 0);
+    for mesh in meshes {
+        check(mesh)?;
+        let verts: Vec<Vertex> = mesh
+            .positions
+            .iter()
+            .zip(&mesh.normals)
+            .map(|(&p, &n)| Vertex { p, n })
+            .collect();
+        let mut indices = meshopt::optimize_vertex_cache(&mesh.indices, verts.len());
+        let verts = meshopt::optimize_vertex_fetch(&mut indices, &verts);
+        let used = indices.iter().map(|&i| i as usize + 1).max().unwrap_or(0);
+        let verts = &verts[..used];
+        vertices += verts.len();
+        triangles += indices.len() / 3;
+        let mut accessor = |bin: &mut Vec<u8>,
+                            data: Vec<u8>,
+                            count: usize,
+                            kind: json::accessor::Type,
+                            component: json::accessor::ComponentType,
+                            target: json::buffer::Target,
+                            bounds: Option<(Vec<f32>, Vec<f32>)>| {
+            while !bin.len().is_multiple_of(4) {
+                bin.push(0);
+            }
+            let offset = bin.len();
+            bin.extend_from_slice(&data);
+            let view = root.push(json::buffer::View {
+                buffer: json::Index::new(0),
+                byte_length: USize64(data.len() as u64),
+                byte_offset: Some(USize64(offset as u64)),
+                byte_stride: None,
+                extensions: None,
+                extras: Default::default(),
+                name: None,
+                target: Some(Valid(target)),
+            });
+            root.push(json::Accessor {
+                buffer_view: Some(view),
+                byte_offset: None,
+                count: USize64(count as u64),
+                component_type: Valid(json::accessor::GenericComponentType(component)),
+                extensions: None,
+                extras: Default::default(),
+                type_: Valid(kind),
+                min: bounds.as_ref().map(|b| json::Value::from(b.0.clone())),
+                max: bounds.map(|b| json::Value::from(b.1)),
+                name: None,
+                normalized: false,
+                sparse: None,
+            })
+        };
+        let floats = |f: &dyn Fn(&Vertex) -> [f32; 3]| -> Vec<u8> {
+            verts
+                .iter()
+                .flat_map(|v| f(v).into_iter().flat_map(f32::to_le_bytes))
+                .collect()
+        };
+        let mut lo = [f32::MAX; 3];
+        let mut hi = [f32::MIN; 3];
+        for v in verts {
+            for k in 0..3 {
+                lo[k] = lo[k].min(v.p[k]);
+                hi[k] = hi[k].max(v.p[k]);
+            }
+        }
+        use json::accessor::{ComponentType as C, Type as T};
+        use json::buffer::Target as G;
+        let pos = accessor(
+            &mut bin,
+            floats(&|v| v.p),
+            verts.len(),
+            T::Vec3,
+            C::F32,
+            G::ArrayBuffer,
+            Some((lo.to_vec(), hi.to_vec())),
+        );
+        let nor = accessor(
+            &mut bin,
+            floats(&|v| v.n),
+            verts.len(),
+            T::Vec3,
+            C::F32,
+            G::ArrayBuffer,
+            None,
+        );
+        let idx = accessor(
+            &mut bin,
+            indices.iter().flat_map(|i| i.to_le_bytes()).collect(),
+            indices.len(),
+            T::Scalar,
+            C::U32,
+            G::ElementArrayBuffer,
+            None,
+        );
+        let mut attributes = BTreeMap::new();
+        attributes.insert(Valid(json::mesh::Semantic::Positions), pos);
+        attributes.insert(Valid(json::mesh::Semantic::Normals), nor);
+        let m = root.push(json::Mesh {
+            extensions: None,
+            extras: Default::default(),
+            name: Some(mesh.name.clone()),
+            primitives: vec![json::mesh::Primitive {
+                attributes,
+                extensions: None,
+                extras: Default::default(),
+                indices: Some(idx),
+                material: None,
+                mode: Valid(json::mesh::Mode::Triangles),
+                targets: None,
+            }],
+            weights: None,
+        });
+        nodes.push(root.push(json::Node {
+            mesh: Some(m),
+            name: Some(mesh.name.clone()),
+            ..Default::default()
+        }));
+    }
+    while !bin.len().is_multiple_of(4) {
+        bin.push(0);
+    }
+    root.push(json::Buffer {
+        byte_length: USize64(bin.len() as u64),
+        extensions: None,
+        extras: Default::default(),
+        name: None,
+        uri: None,
+    });
+    let scene = root.push(json::Scene {
+        extensions: None,
+        extras: Default::default(),
+        name: None,
+        nodes,
+    });
+    root.scene = Some(scene);
+    let werr = |detail: String| MeshExportError::Write {
+        path: path.to_path_buf(),
+        detail,
+    };
+    let mut text = root.to_vec().map_err(|e| werr(e.to_string()))?;
+    while !text.len().is_multiple_of(4) {
+        text.push(b' ');
+    }
+    let total = 12 + 8 + text.len() + 8 + bin.len();
+    let mut out = Vec::with_capacity(total);
+    out.extend_from_slice(b"glTF");
+    out.extend_from_slice(&2u32.to_le_bytes());
+    out.extend_from_slice(&(total as u32).to_le_bytes());
+    out.extend_from_slice(&(text.len() as u32).to_le_bytes());
+    out.extend_from_slice(b"JSON");
+    out.extend_from_slice(&text);
+    out.extend_from_slice(&(bin.len() as u32).to_le_bytes());
+    out.extend_from_slice(b"BIN\0");
+    out.extend_from_slice(&bin);
+    std::fs::write(path, &out).map_err(|e| werr(e.to_string()))?;
+    Ok(GlbStats {
+        meshes: meshes.len(),
+        vertices,
+        triangles,
+        bytes: out.len(),
+    })
+}
+
+/// Writes the surfaces as one VTK XML unstructured grid of triangles with point normals and
+/// the element id and mesh index of every triangle.
+pub fn write_surface_vtu(path: &Path, meshes: &[SurfaceMesh]) -> Result<(), MeshExportError> {
+    let werr = |e: std::io::Error| MeshExportError::Write {
+        path: path.to_path_buf(),
+        detail: e.to_string(),
+    };
+    let mut points = String::new();
+    let mut normals = String::new();
+    let mut conn = String::new();
+    let mut offsets = String::new();
+    let mut element = String::new();
+    let mut mesh_id = String::new();
+    let (mut base, mut cells) = (0usize, 0usize);
+    for (k, m) in meshes.iter().enumerate() {
+        check(m)?;
+        for (p, n) in m.positions.iter().zip(&m.normals) {
+            points.push_str(&format!("{} {} {} ", p[0], p[1], p[2]));
+            normals.push_str(&format!("{} {} {} ", n[0], n[1], n[2]));
+        }
+        for (t, tri) in m.indices.chunks(3).enumerate() {
+            for &i in tri {
+                conn.push_str(&format!("{} ", base + i as usize));
+            }
+            cells += 1;
+            offsets.push_str(&format!("{} ", 3 * cells));
+            element.push_str(&format!(
+                "{} ",
+                m.triangle_elements.get(t).copied().unwrap_or(0)
+            ));
+            mesh_id.push_str(&format!("{k} "));
+        }
+        base += m.positions.len();
+    }
+    let types = "5 ".repeat(cells);
+    let mut f = std::fs::File::create(path).map_err(werr)?;
+    write!(
+        f,
+        r#"<?xml version="1.0"?>
+<VTKFile type="UnstructuredGrid" version="0.1" byte_order="LittleEndian">
+<UnstructuredGrid><Piece NumberOfPoints="{base}" NumberOfCells="{cells}">
+<PointData Normals="normal"><DataArray type="Float32" Name="normal" NumberOfComponents="3" format="ascii">{normals}</DataArray></PointData>
+<CellData><DataArray type="Int32" Name="element" format="ascii">{element}</DataArray><DataArray type="Int32" Name="mesh" format="ascii">{mesh_id}</DataArray></CellData>
+<Points><DataArray type="Float32" NumberOfComponents="3" format="ascii">{points}</DataArray></Points>
+<Cells><DataArray type="Int32" Name="connectivity" format="ascii">{conn}</DataArray><DataArray type="Int32" Name="offsets" format="ascii">{offsets}</DataArray><DataArray type="UInt8" Name="types" format="ascii">{types}</DataArray></Cells>
+</Piece></UnstructuredGrid></VTKFile>
+"#
+    )
+    .map_err(werr)?;
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn glb_has_a_valid_header_and_chunks() {
+        let quad = SurfaceMesh {
+            name: "quad".into(),
+            positions: vec![
+                [0.0, 0.0, 0.0],
+                [1.0, 0.0, 0.0],
+                [1.0, 1.0, 0.0],
+                [0.0, 1.0, 0.0],
+            ],
+            normals: vec![[0.0, 0.0, 1.0]; 4],
+            indices: vec![0, 1, 2, 0, 2, 3],
+            triangle_elements: vec![7, 7],
+        };
+        let path = std::env::temp_dir().join(format!("icada-{}.glb", std::process::id()));
+        let stats = write_glb(&path, std::slice::from_ref(&quad)).unwrap();
+        let bytes = std::fs::read(&path).unwrap();
+        assert_eq!(&bytes[..4], b"glTF");
+        assert_eq!(
+            u32::from_le_bytes(bytes[8..12].try_into().unwrap()) as usize,
+            bytes.len()
+        );
+        let json_len = u32::from_le_bytes(bytes[12..16].try_into().unwrap()) as usize;
+        assert_eq!(&bytes[16..20], b"JSON");
+        let doc: serde_json::Value = serde_json::from_slice(&bytes[20..20 + json_len]).unwrap();
+        assert_eq!(doc["meshes"][0]["name"], "quad");
+        assert_eq!(doc["accessors"][0]["count"], 4);
+        assert_eq!(&bytes[20 + json_len + 4..20 + json_len + 8], b"BIN\0");
+        assert_eq!((stats.vertices, stats.triangles), (4, 2));
+        let bad = SurfaceMesh {
+            indices: vec![0, 1, 9],
+            ..quad
+        };
+        assert!(write_glb(&path, &[bad])
+            .unwrap_err()
+            .to_string()
+            .contains("out of range"));
+        std::fs::remove_file(&path).ok();
+    }
+}
