@@ -439,7 +439,7 @@ fn tread_grooves_remove_their_volume() {
                 part.to_string()
             } else {
                 // Drop the groove table, keep what follows it.
-                part.splitn(2, "\n\n").nth(1).unwrap_or("").to_string()
+                part.split_once("\n\n").map_or("", |x| x.1).to_string()
             }
         })
         .collect();
