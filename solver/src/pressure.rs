@@ -17,7 +17,7 @@
 //! cavity is on the −z side. This module is the project's own; a unit test checks Q_p against
 //! the thesis' Nanson form and the stiffness against finite differences.
 
-use crate::elements::{Element, ElementKind};
+use crate::elements::{plate_3443, Element, ElementKind};
 use crate::quadrature::gauss_legendre;
 use crate::time_function::TimeFunction;
 use nalgebra::Vector3;
@@ -85,33 +85,38 @@ pub fn add_plate_pressure(
     let n = e.len();
     let xs = gauss_legendre(points, 0.0, l);
     let ys = gauss_legendre(points, 0.0, w);
+    let nodal: Vec<Vector3<f64>> = (0..16)
+        .map(|k| Vector3::new(e[3 * k], e[3 * k + 1], e[3 * k + 2]))
+        .collect();
     for &(x, wx) in &xs {
         for &(y, wy) in &ys {
-            let (s, g) = element.shape_at([x, y, z]);
+            let (s, g) = plate_3443::shape(l, w, x, y, z);
             let mut rx = Vector3::zeros();
             let mut ry = Vector3::zeros();
-            for (kk, gk) in g.iter().enumerate() {
-                let ek = Vector3::new(e[3 * kk], e[3 * kk + 1], e[3 * kk + 2]);
+            for (gk, ek) in g.iter().zip(&nodal) {
                 rx += gk[0] * ek;
                 ry += gk[1] * ek;
             }
             let pw = pressure * wx * wy;
-            let area = rx.cross(&ry);
+            let area = rx.cross(&ry) * pw;
             for (kk, sk) in s.iter().enumerate() {
                 for a in 0..3 {
-                    q[3 * kk + a] += pw * sk * area[a];
+                    q[3 * kk + a] += sk * area[a];
                 }
             }
             if let Some(k) = k.as_deref_mut() {
+                // ∂(r_x × r_y)/∂e_m = g_m,y [r_x]× − g_m,x [r_y]× (a 3 × 3 block per m).
+                let (cx, cy) = (rx.cross_matrix(), ry.cross_matrix());
                 for (m, gm) in g.iter().enumerate() {
-                    for d in 0..3 {
-                        let mut unit = Vector3::zeros();
-                        unit[d] = 1.0;
-                        let da = gm[0] * unit.cross(&ry) + gm[1] * rx.cross(&unit);
-                        let col = 3 * m + d;
-                        for (kk, sk) in s.iter().enumerate() {
-                            for a in 0..3 {
-                                k[(3 * kk + a) * n + col] += pw * sk * da[a];
+                    let block = (cx * gm[1] - cy * gm[0]) * pw;
+                    for (kk, sk) in s.iter().enumerate() {
+                        if *sk == 0.0 {
+                            continue;
+                        }
+                        for a in 0..3 {
+                            let row = (3 * kk + a) * n + 3 * m;
+                            for d in 0..3 {
+                                k[row + d] += sk * block[(a, d)];
                             }
                         }
                     }
