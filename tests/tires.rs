@@ -499,3 +499,53 @@ fn tread_grooves_remove_their_volume() {
     eprintln!("grooves remove {removed:.4} kg; Pappus estimate {expected:.4} kg (rel {rel:.2e})");
     assert!(rel < 0.02, "{rel:.3e}");
 }
+
+/// `[[plate]] nurbs = "…"`: a quarter-cylinder panel given as an exact rational NURBS
+/// surface meshes to the same mass accuracy as the analytic `cylinder` mesher (second order
+/// in the element angle, from the bilinear r_z of the 3443 element).
+#[test]
+fn nurbs_surface_plate_matches_the_analytic_cylinder() {
+    let dir = std::env::temp_dir().join(format!("icada-nurbs-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let w = std::f64::consts::FRAC_1_SQRT_2;
+    let json = format!(
+        r#"{{"type": "surface", "degree": [2, 1],
+            "knots": [[0, 0, 0, 1, 1, 1], [0, 0, 1, 1]],
+            "control_points": [[[1, 0, 0], [1, 0, 0.5]], [[1, 1, 0], [1, 1, 0.5]], [[0, 1, 0], [0, 1, 0.5]]],
+            "weights": [[1, 1], [{w}, {w}], [1, 1]]}}"#
+    );
+    std::fs::write(dir.join("panel.json"), json).unwrap();
+    let (t, rho) = (0.01, 1000.0);
+    let exact = rho * t * std::f64::consts::FRAC_PI_2 * 0.5;
+    let mass = |surface: &str, n: usize| {
+        let text = format!(
+            r#"
+name = "panel"
+[[material]]
+name = "m"
+youngs_modulus = 1.0e9
+poisson_ratio = 0.3
+density = {rho}
+[[plate]]
+name = "panel"
+formulation = "GCM"
+material = "m"
+thickness = {t}
+mesh = [{n}, 2]
+{surface}
+"#
+        );
+        let loaded = parse_model(&dir.join("panel.toml"), text).unwrap();
+        let built = build_structural(&loaded, &Overrides::default()).unwrap();
+        (built.model.mass() - exact) / exact
+    };
+    let analytic = "cylinder = { radius = 1.0, length = 0.5, sweep_deg = 90.0 }";
+    let nurbs = r#"nurbs = "panel.json""#;
+    let (a8, n8, n16) = (mass(analytic, 8), mass(nurbs, 8), mass(nurbs, 16));
+    eprintln!(
+        "quarter panel mass error: analytic 8 {a8:+.3e}, NURBS 8 {n8:+.3e}, NURBS 16 {n16:+.3e}"
+    );
+    assert!(n8.abs() < 2.0 * a8.abs(), "{n8:.3e} vs {a8:.3e}");
+    assert!((n8 / n16 - 4.0).abs() < 0.5, "order: {n8:.3e} / {n16:.3e}");
+    std::fs::remove_dir_all(&dir).ok();
+}

@@ -348,6 +348,10 @@ pub struct PlateInput {
     pub cylinder: Option<CylinderInput>,
     #[serde(default)]
     pub torus: Option<TorusInput>,
+    /// A NURBS surface JSON file (path relative to this file), meshed uniformly in its
+    /// parameters; u along the element x, v along y.
+    #[serde(default)]
+    pub nurbs: Option<String>,
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]

@@ -173,6 +173,72 @@ pub fn add_plate(
     )
 }
 
+/// Appends a plate meshed uniformly in the parameters of a NURBS surface (u along x, v
+/// along y). The element sizes are l = L_u/n and w = L_v/m with L_u, L_v the arc lengths
+/// of the mid-parameter isocurves, so r_x = X_u Δu/L_u and r_y = X_v Δv/L_v per unit of
+/// physical element length, r_z the unit normal. A direction whose first and last
+/// isocurves coincide (with matching tangents) closes and shares its seam nodes.
+pub fn add_nurbs_plate(
+    model: &mut StructuralModel,
+    name: &str,
+    surface: &crate::nurbs::Surface,
+    n: usize,
+    m: usize,
+    spec: &PlateSpec,
+) -> Result<PlateMesh, (usize, usize, ElementError)> {
+    let ((u0, u1), (v0, v1)) = surface.domain();
+    let at = |u: f64, v: f64| surface.derivatives(u, v);
+    let arc = |f: &dyn Fn(f64) -> Vector3<f64>| -> f64 {
+        let k = 512;
+        (0..k)
+            .map(|i| (f((i + 1) as f64 / k as f64) - f(i as f64 / k as f64)).norm())
+            .sum()
+    };
+    let vm = 0.5 * (v0 + v1);
+    let um = 0.5 * (u0 + u1);
+    let lu = arc(&|t| at(u0 + t * (u1 - u0), vm)[0]);
+    let lv = arc(&|t| at(um, v0 + t * (v1 - v0))[0]);
+    let seam = |a: [Vector3<f64>; 3], b: [Vector3<f64>; 3], k: usize| {
+        let size = lu.max(lv);
+        (a[0] - b[0]).norm() <= 1e-9 * size && a[k].normalize().dot(&b[k].normalize()) > 1.0 - 1e-12
+    };
+    let samples = [0.0, 0.37, 0.71, 1.0];
+    let closed_u = samples.iter().all(|&t| {
+        let v = v0 + t * (v1 - v0);
+        seam(at(u0, v), at(u1, v), 1)
+    });
+    let closed_v = samples.iter().all(|&t| {
+        let u = u0 + t * (u1 - u0);
+        seam(at(u, v0), at(u, v1), 2)
+    });
+    let mut spec = spec.clone();
+    spec.length = lu / n as f64;
+    spec.width = lv / m as f64;
+    let grid = PlateGrid {
+        n,
+        m,
+        closed: (closed_u, closed_v),
+    };
+    add_plate_grid(
+        model,
+        name,
+        &grid,
+        |i, j| {
+            let u = u0 + (u1 - u0) * i as f64 / n as f64;
+            let v = v0 + (v1 - v0) * j as f64 / m as f64;
+            let [x, xu, xv] = at(u, v);
+            let rx = xu * (u1 - u0) / lu;
+            let ry = xv * (v1 - v0) / lv;
+            let normal = rx
+                .cross(&ry)
+                .try_normalize(1e-300)
+                .unwrap_or_else(Vector3::z);
+            [x, rx, ry, normal]
+        },
+        |_, _| spec.clone(),
+    )
+}
+
 /// Grid of a structured plate mesh: n × m elements, seams shared where closed.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct PlateGrid {

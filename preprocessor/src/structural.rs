@@ -650,7 +650,36 @@ pub fn build_structural(
                 Err(err(at(key), format!("must be positive, got {v}")))
             }
         };
+        let nurbs = match &pl.nurbs {
+            None => None,
+            Some(_) if pl.rectangle.is_some() || pl.cylinder.is_some() || pl.torus.is_some() => {
+                return Err(err(
+                    root("plate").index(i),
+                    "give exactly one of `rectangle`, `cylinder`, `torus` or `nurbs`".to_string(),
+                ))
+            }
+            Some(file) => {
+                let path = crate::tire_input::relative_to(&loaded.path, file);
+                match crate::nurbs::Geometry::read(&path)
+                    .map_err(|e| err(at("nurbs"), e.to_string()))?
+                {
+                    crate::nurbs::Geometry::Surface(s) => Some(s),
+                    _ => {
+                        return Err(err(
+                            at("nurbs"),
+                            format!("{} holds a curve; a plate needs a surface", path.display()),
+                        ))
+                    }
+                }
+            }
+        };
         let surface = match (pl.rectangle, pl.cylinder, pl.torus) {
+            _ if nurbs.is_some() => Surface::Rectangle {
+                origin: [0.0; 3],
+                length: 1.0,
+                width: 1.0,
+                axes: [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0]],
+            },
             (Some(r), None, None) => {
                 positive("rectangle", r.length.min(r.width))?;
                 let (a, b) = (
@@ -730,14 +759,24 @@ pub fn build_structural(
             quadrature,
             rule: None,
         };
-        let mesh = add_plate(
-            &mut model,
-            &pl.name,
-            &surface,
-            n as usize,
-            mm as usize,
-            &spec,
-        )
+        let mesh = match &nurbs {
+            Some(surface) => crate::plate_mesh::add_nurbs_plate(
+                &mut model,
+                &pl.name,
+                surface,
+                n as usize,
+                mm as usize,
+                &spec,
+            ),
+            None => add_plate(
+                &mut model,
+                &pl.name,
+                &surface,
+                n as usize,
+                mm as usize,
+                &spec,
+            ),
+        }
         .map_err(|(ei, ej, e)| err(root("plate").index(i), format!("element [{ei}, {ej}]: {e}")))?;
         if beams
             .insert(pl.name.clone(), MeshInfo::Plate(mesh))
