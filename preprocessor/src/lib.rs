@@ -4,6 +4,7 @@
 pub mod beam_mesh;
 pub mod connectivity;
 pub mod elimination;
+pub mod ffr_frame;
 pub mod multibody_build;
 pub mod nurbs;
 pub mod package;

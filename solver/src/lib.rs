@@ -4,6 +4,7 @@
 pub mod assembly;
 pub mod dynamics;
 pub mod elements;
+pub mod ffr_beam;
 pub mod hyperelastic;
 pub mod material;
 pub mod model;

@@ -95,28 +95,12 @@ pub fn modes(model: &StructuralModel, count: usize) -> Result<Vec<Mode>, ModesEr
     let nb = basis.ncols();
     let mr = basis.transpose() * &m * &basis;
     let kr = basis.transpose() * &k * &basis;
-    let llt = mr
-        .llt(Side::Lower)
-        .map_err(|_| ModesError::SingularMass { model: name() })?;
-    let l = llt.L();
-    // L⁻¹ by forward substitution (the project's own few lines; L is dense lower triangular).
-    let mut linv = Mat::<f64>::zeros(nb, nb);
-    for col in 0..nb {
-        for i in col..nb {
-            let mut sum = if i == col { 1.0 } else { 0.0 };
-            for j in col..i {
-                sum -= l[(i, j)] * linv[(j, col)];
-            }
-            linv[(i, col)] = sum / l[(i, i)];
-        }
-    }
-    let a = &linv * &kr * linv.transpose();
-    let a = Mat::from_fn(nb, nb, |i, j| 0.5 * (a[(i, j)] + a[(j, i)]));
-    let eig = a
-        .self_adjoint_eigen(Side::Lower)
-        .map_err(|_| ModesError::Eigen { model: name() })?;
-    let (s, u) = (eig.S(), eig.U());
-    let shapes_q = &basis * linv.transpose() * u;
+    let (values, vectors) = symmetric_generalized(&kr, &mr).map_err(|e| match e {
+        GeneralizedError::SingularMass => ModesError::SingularMass { model: name() },
+        GeneralizedError::Eigen => ModesError::Eigen { model: name() },
+    })?;
+    let shapes_q = &basis * vectors;
+    let s = values;
     let mut out = Vec::new();
     for i in 0..count.min(nb) {
         let lambda = s[i];
@@ -132,4 +116,43 @@ pub fn modes(model: &StructuralModel, count: usize) -> Result<Vec<Mode>, ModesEr
         });
     }
     Ok(out)
+}
+
+/// Why a generalized eigenproblem failed.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum GeneralizedError {
+    SingularMass,
+    Eigen,
+}
+
+/// K φ = λ M φ for symmetric K and positive-definite M (dense): M = L Lᵀ,
+/// A = L⁻¹ K L⁻ᵀ (symmetrized), A y = λ y, φ = L⁻ᵀ y (M-orthonormal). Eigenvalues ascending.
+pub fn symmetric_generalized(
+    k: &Mat<f64>,
+    m: &Mat<f64>,
+) -> Result<(Vec<f64>, Mat<f64>), GeneralizedError> {
+    let nb = m.nrows();
+    let llt = m
+        .llt(Side::Lower)
+        .map_err(|_| GeneralizedError::SingularMass)?;
+    let l = llt.L();
+    // L⁻¹ by forward substitution (the project's own few lines; L is dense lower triangular).
+    let mut linv = Mat::<f64>::zeros(nb, nb);
+    for col in 0..nb {
+        for i in col..nb {
+            let mut sum = if i == col { 1.0 } else { 0.0 };
+            for j in col..i {
+                sum -= l[(i, j)] * linv[(j, col)];
+            }
+            linv[(i, col)] = sum / l[(i, i)];
+        }
+    }
+    let a = &linv * k * linv.transpose();
+    let a = Mat::from_fn(nb, nb, |i, j| 0.5 * (a[(i, j)] + a[(j, i)]));
+    let eig = a
+        .self_adjoint_eigen(Side::Lower)
+        .map_err(|_| GeneralizedError::Eigen)?;
+    let (s, u) = (eig.S(), eig.U());
+    let values = (0..nb).map(|i| s[i]).collect();
+    Ok((values, linv.transpose() * u))
 }

@@ -1,0 +1,186 @@
+//! FFR beam frames (thesis §5.1.1, App. C.1): modes of straight steel beams against
+//! Euler–Bernoulli, torsion and bar theory (`ffr-beam-modes`), and frame input errors.
+
+use icada_preprocessor::ffr_frame::{mesh_frame, FrameError, FrameMode, Member};
+use icada_solver::ffr_beam::{BeamMaterial, Section};
+use nalgebra::Vector3;
+use std::f64::consts::PI;
+
+const STEEL: BeamMaterial = BeamMaterial {
+    youngs_modulus: 2.1e11,
+    shear_modulus: 8.0e10,
+    density: 7850.0,
+};
+/// A slender steel tube, 4 m long, 40 × 4 mm: rotary inertia (in the C.1 mass, absent from
+/// Euler–Bernoulli theory) shifts the sixth free–free bending frequency by ≈ ½(βr)² = 0.2 %.
+const LENGTH: f64 = 4.0;
+
+fn beam(elements: usize) -> icada_preprocessor::ffr_frame::Frame {
+    let member = Member {
+        name: "tube".into(),
+        points: vec![Vector3::zeros(), Vector3::new(LENGTH, 0.0, 0.0)],
+        section: Section::tube(0.02, 0.016).unwrap(),
+        elements_per_segment: elements,
+        up: None,
+    };
+    mesh_frame(vec![member], STEEL, 1e-9).unwrap()
+}
+
+/// Which motion dominates a mode: 0 axial, 1 torsion, 2 bending (v or w).
+fn kind(mode: &FrameMode) -> usize {
+    let mut e = [0.0; 3];
+    for (d, v) in mode.shape.iter().enumerate() {
+        match d % 6 {
+            0 => e[0] += v * v,
+            3 => e[1] += v * v * 0.01,
+            1 | 2 => e[2] += v * v,
+            _ => {}
+        }
+    }
+    (0..3).max_by(|&a, &b| e[a].total_cmp(&e[b])).unwrap()
+}
+
+fn check(modes: &[FrameMode], skip: usize, bending: &[f64], torsion: &[f64], axial: &[f64]) {
+    let s = Section::tube(0.02, 0.016).unwrap();
+    let ei = STEEL.youngs_modulus * s.iy;
+    let rho_a = STEEL.density * s.area;
+    let bend = |beta_l: f64| beta_l * beta_l / (2.0 * PI * LENGTH * LENGTH) * (ei / rho_a).sqrt();
+    let shear_wave = (STEEL.shear_modulus / STEEL.density).sqrt();
+    let bar_wave = (STEEL.youngs_modulus / STEEL.density).sqrt();
+    let mut by_kind: [Vec<f64>; 3] = Default::default();
+    for m in &modes[skip..] {
+        by_kind[kind(m)].push(m.frequency);
+    }
+    let mut worst: f64 = 0.0;
+    // Bending modes come in equal pairs (v and w) for the tube.
+    for (n, &bl) in bending.iter().enumerate() {
+        let exact = bend(bl);
+        for f in &by_kind[2][2 * n..2 * n + 2] {
+            let rel = (f - exact) / exact;
+            eprintln!("bending {}: {f:.4} Hz vs {exact:.4} Hz ({rel:+.2e})", n + 1);
+            worst = worst.max(rel.abs());
+        }
+    }
+    for (n, &factor) in torsion.iter().enumerate() {
+        let exact = factor / LENGTH * shear_wave;
+        let f = by_kind[1][n];
+        let rel = (f - exact) / exact;
+        eprintln!("torsion {}: {f:.3} Hz vs {exact:.3} Hz ({rel:+.2e})", n + 1);
+        worst = worst.max(rel.abs());
+    }
+    for (n, &factor) in axial.iter().enumerate() {
+        let exact = factor / LENGTH * bar_wave;
+        let f = by_kind[0][n];
+        let rel = (f - exact) / exact;
+        eprintln!("axial {}: {f:.3} Hz vs {exact:.3} Hz ({rel:+.2e})", n + 1);
+        worst = worst.max(rel.abs());
+    }
+    assert!(worst <= 5e-3, "worst relative error {worst:.3e}");
+}
+
+/// Free–free: six rigid modes, then bending β_nL = 4.730041, 7.853205, 10.995608,
+/// 14.137165, 17.278760, 20.420352; torsion f = n/(2L)·√(G/ρ) (J = I_p for a tube); axial
+/// f = n/(2L)·√(E/ρ).
+#[test]
+fn ffr_beam_modes_free_free() {
+    let frame = beam(40);
+    let modes = frame.modes(&[], 40).unwrap();
+    let rigid_max = modes[..6].iter().map(|m| m.frequency).fold(0.0, f64::max);
+    // Rigid modes come out at round-off: λ ≈ 1e-13 of the largest eigenvalue.
+    assert!(
+        rigid_max < 1e-2 * modes[6].frequency,
+        "rigid modes {rigid_max}"
+    );
+    check(
+        &modes,
+        6,
+        &[
+            4.730041, 7.853205, 10.995608, 14.137165, 17.278760, 20.420352,
+        ],
+        &[0.5, 1.0],
+        &[0.5],
+    );
+}
+
+/// Cantilever (node 0 clamped): bending β_nL = 1.875104, 4.694091, 7.854757, 10.995541,
+/// 14.137168, 17.278760; torsion and axial f = (2n − 1)/(4L)·c.
+#[test]
+fn ffr_beam_modes_cantilever() {
+    let frame = beam(40);
+    let modes = frame.modes(&[0], 40).unwrap();
+    check(
+        &modes,
+        0,
+        &[
+            1.875104, 4.694091, 7.854757, 10.995541, 14.137168, 17.278760,
+        ],
+        &[0.25, 0.75],
+        &[0.25],
+    );
+}
+
+/// An L-shaped frame meshed with the ICS/ECS transformation has six rigid modes and the
+/// same mass as its members; bad input is one error naming the entity.
+#[test]
+fn frame_input_errors_name_the_entity() {
+    let tube = Section::tube(0.02, 0.016).unwrap();
+    let member = |name: &str, a: Vector3<f64>, b: Vector3<f64>| Member {
+        name: name.into(),
+        points: vec![a, b],
+        section: tube,
+        elements_per_segment: 4,
+        up: None,
+    };
+    let l = mesh_frame(
+        vec![
+            member("leg", Vector3::zeros(), Vector3::new(1.0, 0.0, 0.0)),
+            member(
+                "arm",
+                Vector3::new(1.0, 0.0, 0.0),
+                Vector3::new(1.0, 1.0, 0.0),
+            ),
+        ],
+        STEEL,
+        1e-9,
+    )
+    .unwrap();
+    assert_eq!(l.nodes.len(), 9);
+    let modes = l.modes(&[], 7).unwrap();
+    assert!(modes[5].frequency < 1e-2 * modes[6].frequency);
+    let err = mesh_frame(
+        vec![
+            member("leg", Vector3::zeros(), Vector3::new(1.0, 0.0, 0.0)),
+            member(
+                "loose",
+                Vector3::new(2.0, 0.0, 0.0),
+                Vector3::new(3.0, 0.0, 0.0),
+            ),
+        ],
+        STEEL,
+        1e-9,
+    )
+    .unwrap_err();
+    assert!(
+        matches!(err, FrameError::Disconnected { parts: 2, .. }),
+        "{err}"
+    );
+    assert!(err.to_string().contains("`leg`") && err.to_string().contains("`loose`"));
+    let err = l.modes(&[], 1000).unwrap_err();
+    assert_eq!(
+        err.to_string(),
+        "1000 modes asked but the frame has 54 free coordinates"
+    );
+    assert!(Section::rectangle(0.0, 0.1)
+        .unwrap_err()
+        .to_string()
+        .contains("width"));
+    let err = mesh_frame(
+        vec![member("dot", Vector3::zeros(), Vector3::zeros())],
+        STEEL,
+        1e-9,
+    )
+    .unwrap_err();
+    assert!(err
+        .to_string()
+        .starts_with("member `dot`: segment 0 has zero length"));
+}
