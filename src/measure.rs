@@ -342,6 +342,17 @@ pub fn measure(
                 element: first_kind(&built.system.structural),
             })
         }
+        Measure::FrameFrequency { index, per_member } => {
+            let frequencies = frame_frequencies(path, per_member)?;
+            let value = *frequencies.get(6 + index - 1).ok_or_else(|| {
+                anyhow::anyhow!("{}: only {} modes", path.display(), frequencies.len())
+            })?;
+            Ok(Measured {
+                value,
+                iterations: None,
+                element: "ffr-beam".into(),
+            })
+        }
         Measure::VolumeRatioDeviation => {
             let (built, solution) = solve_file(path, overrides)?;
             let m = &built.model;
@@ -416,4 +427,27 @@ fn first_kind(m: &icada_solver::model::StructuralModel) -> String {
         .first()
         .map(|r| r.element.kind().name().to_string())
         .unwrap_or_default()
+}
+
+/// Free–free frequencies (Hz, rigid modes first) of the frame tables in `dir`, computed once
+/// per directory and mesh.
+fn frame_frequencies(dir: &Path, per_member: usize) -> anyhow::Result<Vec<f64>> {
+    use std::collections::HashMap;
+    use std::sync::{Mutex, OnceLock};
+    type Frequencies = HashMap<(std::path::PathBuf, usize), Vec<f64>>;
+    static CACHE: OnceLock<Mutex<Frequencies>> = OnceLock::new();
+    let key = (dir.to_path_buf(), per_member);
+    let cache = CACHE.get_or_init(Default::default);
+    if let Some(f) = cache.lock().expect("cache lock").get(&key) {
+        return Ok(f.clone());
+    }
+    let frame = icada_preprocessor::ffr_frame::read_frame_tables(
+        &dir.join("nodes.csv"),
+        &dir.join("elements.csv"),
+        &dir.join("sections_tubos_atualizado.csv"),
+        per_member,
+    )?;
+    let f: Vec<f64> = frame.modes(&[], 21)?.iter().map(|m| m.frequency).collect();
+    cache.lock().expect("cache lock").insert(key, f.clone());
+    Ok(f)
 }

@@ -22,6 +22,9 @@ pub struct ResultReport {
     pub mesh: Option<String>,
     #[serde(skip_serializing_if = "Option::is_none")]
     pub quantity: Option<String>,
+    /// Mode number, for modal results.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub mode: Option<usize>,
     /// Time of the value (s), for histories.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub t: Option<f64>,
@@ -96,12 +99,17 @@ pub fn run_one(case: &Case, run: &Run) -> ResultReport {
         _ => None,
     };
     ResultReport {
-        formulation: (element != "rigid").then_some(label),
+        formulation: (element != "rigid" && element != "ffr-beam").then_some(label),
         element,
         plane: run.plane.map(str::to_string),
         elements: run.elements,
         mesh: run.mesh.map(|[a, b]| format!("{a}x{b}")),
         quantity: run.quantity.map(str::to_string),
+        mode: match run.measure {
+            icada_samples::Measure::ModeFrequency { index }
+            | icada_samples::Measure::FrameFrequency { index, .. } => Some(index),
+            _ => None,
+        },
         t: run.time,
         value,
         reference: run.reference,

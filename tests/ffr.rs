@@ -184,3 +184,80 @@ fn frame_input_errors_name_the_entity() {
         .to_string()
         .starts_with("member `dot`: segment 0 has zero length"));
 }
+
+/// `fsae-frame`: the 40-node, 89-tube FSAE space frame of `../shared/data/
+/// fe_chassis_frame_xangoer/` (Tubo A, round 25.4 × 2.0 mm, steel), free–free. Six rigid
+/// modes, then the 15 lowest elastic frequencies, converged in the member mesh: cubic beam
+/// frequencies converge at O(h⁴), so the error of the 4-per-tube values is about
+/// (f₂ − f₄)/15 (Richardson), held below 1e-3.
+#[test]
+fn fsae_frame_free_free_frequencies_converge() {
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../shared/data/fe_chassis_frame_xangoer");
+    let frame = |k: usize| {
+        icada_preprocessor::ffr_frame::read_frame_tables(
+            &dir.join("nodes.csv"),
+            &dir.join("elements.csv"),
+            &dir.join("sections_tubos_atualizado.csv"),
+            k,
+        )
+        .unwrap()
+    };
+    let coarse = frame(2);
+    let fine = frame(4);
+    assert_eq!(fine.members.len(), 89);
+    let total_length: f64 = fine.elements.iter().map(|e| e.length).sum();
+    assert!((total_length - 38.58).abs() < 0.01, "{total_length}");
+    let fa = coarse.modes(&[], 21).unwrap();
+    let fb = fine.modes(&[], 21).unwrap();
+    assert!(
+        fb[5].frequency < 1e-2 * fb[6].frequency,
+        "rigid {:?}",
+        &fb[..7]
+    );
+    let mut worst: f64 = 0.0;
+    for (n, (a, b)) in fa[6..].iter().zip(&fb[6..]).enumerate() {
+        let rel = (a.frequency - b.frequency) / b.frequency;
+        eprintln!(
+            "fsae-frame mode {:>2}: {:9.3} Hz (2 per tube {:9.3} Hz, {rel:+.1e})",
+            n + 1,
+            b.frequency,
+            a.frequency
+        );
+        worst = worst.max(rel.abs());
+    }
+    assert!(worst / 15.0 < 1e-3 && worst < 1e-2, "{worst:.2e}");
+    assert!(fb[6].frequency > 1.0);
+}
+
+/// Frame tables with a missing node or an unknown section are refused at their line.
+#[test]
+fn frame_table_errors_name_file_and_line() {
+    let dir = std::env::temp_dir().join(format!("icada-frame-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    std::fs::write(dir.join("nodes.csv"), "node_id,x,y,z\n0,0,0,0\n1,1,0,0\n").unwrap();
+    std::fs::write(
+        dir.join("sections.csv"),
+        "Tube,E,G,D,t,rho,nu,Shape,Side\nA,2e11,8e10,0.0254,0.002,7850,0.3,Circular,\n",
+    )
+    .unwrap();
+    let read = |elements: &str| {
+        std::fs::write(dir.join("elements.csv"), elements).unwrap();
+        icada_preprocessor::ffr_frame::read_frame_tables(
+            &dir.join("nodes.csv"),
+            &dir.join("elements.csv"),
+            &dir.join("sections.csv"),
+            2,
+        )
+    };
+    let ok = read("id,i,j,section\n0,0,1,A\n").unwrap();
+    assert_eq!(ok.elements.len(), 2);
+    let err = read("id,i,j,section\n0,0,7,A\n").unwrap_err().to_string();
+    assert!(
+        err.ends_with("elements.csv:2: node 7 does not exist (2 nodes)"),
+        "{err}"
+    );
+    let err = read("id,i,j,section\n0,0,1,B\n").unwrap_err().to_string();
+    assert!(err.ends_with("elements.csv:2: no section `B`"), "{err}");
+    std::fs::remove_dir_all(&dir).ok();
+}

@@ -98,6 +98,10 @@ pub enum Measure {
     },
     /// Modal analysis about the reference; frequency of mode `index` (1-based, Hz).
     ModeFrequency { index: usize },
+    /// FFR beam frame read from node/element/section tables in the sample directory,
+    /// `per_member` beam elements per tube, free–free; frequency of elastic mode `index`
+    /// (1-based, after the six rigid-body modes, Hz).
+    FrameFrequency { index: usize, per_member: usize },
     /// Dynamics; max over time and over the nodes whose name starts with `prefix` of
     /// |ρ(t) − ρ(0)| / ρ(0), ρ the distance of the node position from the Z axis.
     RadialDeviation { prefix: &'static str },
@@ -1167,6 +1171,27 @@ pub fn cases() -> Vec<Case> {
                         Some(beam_theory::cantilever_frequency(k, 2.0e11, 7800.0, 1.0, 0.01, 0.01)),
                         "Euler–Bernoulli cantilever: f = (β L)² / (2π L²) √(EI/(ρA))",
                         Some(["mode 1", "mode 2", "mode 3"][k - 1]),
+                    )
+                })
+                .collect(),
+        },
+        Case {
+            name: "fsae-frame",
+            sample: "../../../shared/data/fe_chassis_frame_xangoer",
+            quantity: "free-free elastic frequencies of the 40-node, 89-tube FSAE space frame (FFR beams, 4 per tube)",
+            unit: "Hz",
+            probe: "",
+            runs: (1..=15)
+                .map(|k| {
+                    rigid_run(
+                        "../../../shared/data/fe_chassis_frame_xangoer",
+                        Measure::FrameFrequency {
+                            index: k,
+                            per_member: 4,
+                        },
+                        None,
+                        "no published values; converged in the tube mesh (tests/ffr.rs)",
+                        None,
                     )
                 })
                 .collect(),
