@@ -261,3 +261,59 @@ fn frame_table_errors_name_file_and_line() {
     assert!(err.ends_with("elements.csv:2: no section `B`"), "{err}");
     std::fs::remove_dir_all(&dir).ok();
 }
+
+/// The FSAE frame reduced to 15 modes with nodal displacement reference conditions
+/// (§5.4.2.2): node 0 (1.92, 0, 0) fixed in x, y, z, node 1 (0.64 m along y from it) in x
+/// and z (rotations about z and x), node 2 (0.48 m along z) in x (rotation about y) — six
+/// conditions, rank 6. Conditions along the offsets (node 1 in y, node 2 in z) restrain
+/// nothing new and are refused, as are too few or repeated ones.
+#[test]
+fn fsae_frame_reduces_with_reference_conditions() {
+    use icada_preprocessor::ffr_frame::{ReferenceCondition as Rc, ReferenceError};
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../shared/data/fe_chassis_frame_xangoer");
+    let frame = icada_preprocessor::ffr_frame::read_frame_tables(
+        &dir.join("nodes.csv"),
+        &dir.join("elements.csv"),
+        &dir.join("sections_tubos_atualizado.csv"),
+        2,
+    )
+    .unwrap();
+    let rc = |node, component| Rc { node, component };
+    let ndrc = [rc(0, 0), rc(0, 1), rc(0, 2), rc(1, 0), rc(1, 2), rc(2, 0)];
+    let along_offsets = [rc(0, 0), rc(0, 1), rc(0, 2), rc(1, 1), rc(1, 2), rc(2, 2)];
+    let err = frame.reduce(&along_offsets, 15).unwrap_err();
+    assert!(
+        matches!(err, ReferenceError::RigidMotionLeft { free: 2, rank: 4 }),
+        "{err}"
+    );
+    assert_eq!(frame.reference_rank(&ndrc).unwrap(), 6);
+    let reduced = frame.reduce(&ndrc, 15).unwrap();
+    let free_free = frame.modes(&[], 21).unwrap();
+    for (i, m) in reduced.modes.iter().enumerate() {
+        eprintln!(
+            "fsae-frame reduced mode {:>2}: {:9.3} Hz (free-free {:9.3} Hz), damping {}",
+            i + 1,
+            m.frequency,
+            free_free[6 + i].frequency,
+            reduced.damping[i]
+        );
+    }
+    // The conditions support the frame statically determinately: its modes differ from the
+    // free–free ones (in the FFR body the reference motion restores them through M_rf), and
+    // by the interlacing theorem for six constraints, λ_k ≤ λᶜ_k ≤ λ_{k+6}.
+    for (k, m) in reduced.modes.iter().enumerate() {
+        assert!(m.frequency > 0.0);
+        assert!(m.frequency <= free_free[k + 6].frequency * (1.0 + 1e-9));
+        assert!(m.frequency >= free_free[k].frequency * (1.0 - 1e-9));
+    }
+    assert_eq!(reduced.damping[4], 0.01);
+    assert_eq!(reduced.damping[5], 0.05);
+    let err = frame.reduce(&ndrc[..5], 15).unwrap_err();
+    assert!(
+        matches!(err, ReferenceError::RigidMotionLeft { free: 1, rank: 5 }),
+        "{err}"
+    );
+    let err = frame.reduce(&[rc(0, 0), rc(0, 0)], 15).unwrap_err();
+    assert!(err.to_string().contains("given twice"), "{err}");
+}

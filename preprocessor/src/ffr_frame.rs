@@ -66,6 +66,8 @@ pub enum FrameError {
         first: String,
         second: String,
     },
+    #[error("node {node} is used by no element")]
+    UnusedNode { node: usize },
     #[error("{asked} modes asked but the frame has {dofs} free coordinates")]
     TooManyModes { asked: usize, dofs: usize },
     #[error("node {node} to clamp does not exist ({nodes} nodes)")]
@@ -97,7 +99,18 @@ pub fn mesh_frame(
     material: BeamMaterial,
     tolerance: f64,
 ) -> Result<Frame, FrameError> {
-    let mut nodes: Vec<Vector3<f64>> = Vec::new();
+    mesh_frame_with_nodes(Vec::new(), members, material, tolerance)
+}
+
+/// Meshes the members after the given nodes, which keep their indices (a node table's ids);
+/// member points that coincide with them join them.
+pub fn mesh_frame_with_nodes(
+    initial: Vec<Vector3<f64>>,
+    members: Vec<Member>,
+    material: BeamMaterial,
+    tolerance: f64,
+) -> Result<Frame, FrameError> {
+    let mut nodes: Vec<Vector3<f64>> = initial;
     let node_at = |p: Vector3<f64>, nodes: &mut Vec<Vector3<f64>>| -> usize {
         match nodes.iter().position(|q| (q - p).norm() <= tolerance) {
             Some(i) => i,
@@ -165,6 +178,14 @@ pub fn mesh_frame(
     for e in &elements {
         let (a, b) = (find(&mut parent, e.nodes[0]), find(&mut parent, e.nodes[1]));
         parent[a] = b;
+    }
+    let mut used = vec![false; nodes.len()];
+    for e in &elements {
+        used[e.nodes[0]] = true;
+        used[e.nodes[1]] = true;
+    }
+    if let Some(node) = used.iter().position(|u| !u) {
+        return Err(FrameError::UnusedNode { node });
     }
     let mut roots: Vec<(usize, usize)> = Vec::new();
     for e in &elements {
@@ -262,7 +283,7 @@ impl Frame {
 /// `../shared/data/fe_chassis_frame_xangoer/`): `nodes.csv` (node_id, x, y, z in m),
 /// `elements.csv` (element_id, node_i, node_j, section) and a section table (name, E, G,
 /// diameter, wall, density, Poisson, `Circular` or `Square`, side). Each element becomes
-/// a member meshed with `per_member` beam elements. Sections: a circular tube of outer
+/// a member meshed with `per_member` beam elements; frame node i is table node i. Sections: a circular tube of outer
 /// diameter D and wall t, or a square tube of side s and wall t (J by Bredt's thin-wall
 /// formula, 4A_m²t/p_m = t(s − t)³).
 pub fn read_frame_tables(
@@ -425,7 +446,7 @@ pub fn read_frame_tables(
         line: 1,
         detail: "no sections".into(),
     })?;
-    mesh_frame(members, material, 1e-9).map_err(FrameTableError::Frame)
+    mesh_frame_with_nodes(nodes, members, material, 1e-9).map_err(FrameTableError::Frame)
 }
 
 /// Frame-table reading errors, naming the file and line.
@@ -444,4 +465,137 @@ pub enum FrameTableError {
     },
     #[error(transparent)]
     Frame(FrameError),
+}
+
+/// A nodal displacement reference condition (NDRC, §5.4.2.2): translation `component`
+/// (0 = x, 1 = y, 2 = z, body frame) of `node` is zero in the body frame.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct ReferenceCondition {
+    pub node: usize,
+    pub component: usize,
+}
+
+/// A frame reduced to `modes.len()` deformation modes under reference conditions.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ReducedFrame {
+    /// Frequencies (Hz) and mass-normalized shapes on all 6n nodal coordinates.
+    pub modes: Vec<FrameMode>,
+    /// Modal damping ratio per mode (§5.4.2.2: 1 % for the first five, 5 % after).
+    pub damping: Vec<f64>,
+}
+
+/// Reference-condition errors.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum ReferenceError {
+    #[error("reference condition on node {node} component {component}: no such node or component")]
+    NoSuchCoordinate { node: usize, component: usize },
+    #[error("reference condition on node {node} component {component} is given twice")]
+    Duplicate { node: usize, component: usize },
+    #[error("the reference conditions leave {free} rigid-body motion(s) of the frame free (they restrain {rank} of 6)")]
+    RigidMotionLeft { free: usize, rank: usize },
+    #[error(transparent)]
+    Frame(#[from] FrameError),
+}
+
+impl Frame {
+    /// Rank of the reference conditions against the six rigid-body motions (translations and
+    /// infinitesimal rotations about the body origin): 6 when none is left free.
+    pub fn reference_rank(
+        &self,
+        conditions: &[ReferenceCondition],
+    ) -> Result<usize, ReferenceError> {
+        let mut seen = Vec::new();
+        for c in conditions {
+            if c.node >= self.nodes.len() || c.component > 2 {
+                return Err(ReferenceError::NoSuchCoordinate {
+                    node: c.node,
+                    component: c.component,
+                });
+            }
+            if seen.contains(&(c.node, c.component)) {
+                return Err(ReferenceError::Duplicate {
+                    node: c.node,
+                    component: c.component,
+                });
+            }
+            seen.push((c.node, c.component));
+        }
+        // Row of C R: the constrained translation under each rigid motion.
+        let rows = conditions.len();
+        let scale = self.nodes.iter().map(|p| p.norm()).fold(1e-3, f64::max);
+        let cr = faer::Mat::<f64>::from_fn(rows.max(1), 6, |i, j| {
+            let Some(c) = conditions.get(i) else {
+                return 0.0;
+            };
+            let p = self.nodes[c.node];
+            match j {
+                0..=2 => f64::from(j == c.component),
+                _ => {
+                    let mut axis = Vector3::zeros();
+                    axis[j - 3] = 1.0;
+                    axis.cross(&p)[c.component] / scale
+                }
+            }
+        });
+        let svd = cr.svd().map_err(|_| FrameError::Eigen)?;
+        let s = svd.S();
+        let smax = (0..s.dim()).map(|i| s[i]).fold(0.0, f64::max);
+        Ok((0..s.dim())
+            .filter(|&i| s[i] > 1e-9 * smax.max(1e-300))
+            .count())
+    }
+
+    /// Component-mode reduction under NDRC: K_ff φ = ω² M_ff φ on the coordinates the
+    /// conditions leave, keeping the `count` lowest modes.
+    pub fn reduce(
+        &self,
+        conditions: &[ReferenceCondition],
+        count: usize,
+    ) -> Result<ReducedFrame, ReferenceError> {
+        let rank = self.reference_rank(conditions)?;
+        if rank < 6 {
+            return Err(ReferenceError::RigidMotionLeft {
+                free: 6 - rank,
+                rank,
+            });
+        }
+        let (k, m) = self.matrices();
+        let fixed: Vec<usize> = conditions
+            .iter()
+            .map(|c| 6 * c.node + c.component)
+            .collect();
+        let free: Vec<usize> = (0..6 * self.nodes.len())
+            .filter(|d| !fixed.contains(d))
+            .collect();
+        if count > free.len() {
+            return Err(FrameError::TooManyModes {
+                asked: count,
+                dofs: free.len(),
+            }
+            .into());
+        }
+        let nf = free.len();
+        let kf = faer::Mat::from_fn(nf, nf, |i, j| k[(free[i], free[j])]);
+        let mf = faer::Mat::from_fn(nf, nf, |i, j| m[(free[i], free[j])]);
+        let (values, vectors) = symmetric_generalized(&kf, &mf).map_err(|e| match e {
+            GeneralizedError::SingularMass => FrameError::SingularMass,
+            GeneralizedError::Eigen => FrameError::Eigen,
+        })?;
+        let modes: Vec<FrameMode> = (0..count)
+            .map(|i| {
+                let mut shape = vec![0.0; 6 * self.nodes.len()];
+                for (r, &d) in free.iter().enumerate() {
+                    shape[d] = vectors[(r, i)];
+                }
+                FrameMode {
+                    frequency: values[i].max(0.0).sqrt() / (2.0 * std::f64::consts::PI),
+                    shape,
+                }
+            })
+            .collect();
+        let damping = (0..count)
+            .map(|i| if i < 5 { 0.01 } else { 0.05 })
+            .collect();
+        Ok(ReducedFrame { modes, damping })
+    }
 }
