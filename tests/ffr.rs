@@ -317,3 +317,62 @@ fn fsae_frame_reduces_with_reference_conditions() {
     let err = frame.reduce(&[rc(0, 0), rc(0, 0)], 15).unwrap_err();
     assert!(err.to_string().contains("given twice"), "{err}");
 }
+
+/// FFR inertia invariants of the reduced FSAE frame: the mass and centre of mass of the
+/// tubes, the inertia tensor against the thin-tube sum, and M_ff = S̄₁₁ + S̄₂₂ + S̄₃₃ equal
+/// to Φᵀ M Φ = 1 for the mass-normalized modes.
+#[test]
+fn fsae_frame_inertia_invariants() {
+    use icada_preprocessor::ffr_frame::ReferenceCondition as Rc;
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../shared/data/fe_chassis_frame_xangoer");
+    let frame = icada_preprocessor::ffr_frame::read_frame_tables(
+        &dir.join("nodes.csv"),
+        &dir.join("elements.csv"),
+        &dir.join("sections_tubos_atualizado.csv"),
+        2,
+    )
+    .unwrap();
+    let rc = |node, component| Rc { node, component };
+    let ndrc = [rc(0, 0), rc(0, 1), rc(0, 2), rc(1, 0), rc(1, 2), rc(2, 0)];
+    let reduced = frame.reduce(&ndrc, 15).unwrap();
+    let inv = frame.invariants(&reduced);
+    assert!((inv.mass - frame.mass()).abs() < 1e-9 * inv.mass);
+    // Centre of mass and inertia of the tubes as lines (+ the section terms): direct sums.
+    let (mut first, mut inertia) = (Vector3::zeros(), nalgebra::Matrix3::zeros());
+    for m in &frame.members {
+        let (a, b) = (m.points[0], m.points[1]);
+        let len = (b - a).norm();
+        let mass = STEEL_FSAE_DENSITY * m.section.area * len;
+        first += (a + b) * 0.5 * mass;
+        // ∫ (a + s(b − a))(…)ᵀ ds over [0, 1]: (a aᵀ + (a dᵀ + d aᵀ)/2 + d dᵀ/3), d = b − a.
+        let d = b - a;
+        let second = (a * a.transpose()
+            + (a * d.transpose() + d * a.transpose()) * 0.5
+            + d * d.transpose() / 3.0)
+            * mass;
+        inertia += nalgebra::Matrix3::identity() * second.trace() - second;
+    }
+    let centre = inv.first_moment / inv.mass;
+    assert!((centre - first / inv.mass).norm() < 1e-12, "{centre}");
+    // The section terms (ρ(I_y + I_z) per length about the tube axis) are tiny here.
+    let rel = (inv.inertia() - inertia).norm() / inertia.norm();
+    assert!(rel < 1e-3, "{rel:.2e}");
+    let mff = inv.modal_mass();
+    let err = (mff - nalgebra::DMatrix::<f64>::identity(15, 15))
+        .abs()
+        .max();
+    assert!(err < 1e-9, "M_ff vs identity: {err:.2e}");
+    eprintln!(
+        "fsae-frame invariants: m = {:.4} kg, centre {:.4?} m, inertia diag {:.4?} kg m²",
+        inv.mass,
+        centre.as_slice(),
+        [
+            inv.inertia()[(0, 0)],
+            inv.inertia()[(1, 1)],
+            inv.inertia()[(2, 2)]
+        ]
+    );
+}
+
+const STEEL_FSAE_DENSITY: f64 = 7870.0;

@@ -599,3 +599,100 @@ impl Frame {
         Ok(ReducedFrame { modes, damping })
     }
 }
+
+/// The inertia invariants of an FFR body with deformation modes Φ (thesis eq. 46, Shabana's
+/// Dynamics of Multibody Systems §5): with ū = ū₀ + N q_n the body-frame position of a point
+/// (N = C S C̄ B₁ per element, q_n = Φ p_f),
+/// m = ∫ρ dV, first moment ∫ρ ū₀ dV, second moment J₀ = ∫ρ ū₀ ū₀ᵀ dV (so the inertia tensor
+/// is tr(J₀) 1 − J₀), S̄ = ∫ρ N Φ dV (3 × N), S̄_kl = ∫ρ (NΦ)_kᵀ (NΦ)_l dV (N × N) and
+/// Ī_kl = ∫ρ ū₀_k (NΦ)_l dV (1 × N). They assemble M_rr, M_rf and M_ff and the quadratic
+/// velocity vector Q_v once, in the preprocessor. Section integrals are exact (A, I_y, I_z
+/// about principal centroidal axes); the length by 6-point Gauss.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Invariants {
+    pub mass: f64,
+    pub first_moment: Vector3<f64>,
+    pub second_moment: Matrix3<f64>,
+    /// 3 × N.
+    pub s_bar: nalgebra::DMatrix<f64>,
+    /// S̄_kl, k, l ∈ 0..3, each N × N.
+    pub s_kl: [[nalgebra::DMatrix<f64>; 3]; 3],
+    /// Ī_kl, each of length N.
+    pub i_kl: [[nalgebra::DVector<f64>; 3]; 3],
+}
+
+impl Invariants {
+    /// Inertia tensor about the body origin, tr(J₀) 1 − J₀ (kg m²).
+    pub fn inertia(&self) -> Matrix3<f64> {
+        Matrix3::identity() * self.second_moment.trace() - self.second_moment
+    }
+
+    /// M_ff = S̄₁₁ + S̄₂₂ + S̄₃₃.
+    pub fn modal_mass(&self) -> nalgebra::DMatrix<f64> {
+        &self.s_kl[0][0] + &self.s_kl[1][1] + &self.s_kl[2][2]
+    }
+}
+
+impl Frame {
+    /// The inertia invariants for the modes of `reduced`.
+    pub fn invariants(&self, reduced: &ReducedFrame) -> Invariants {
+        use nalgebra::{DMatrix, DVector, SMatrix};
+        let nm = reduced.modes.len();
+        let phi = DMatrix::from_fn(6 * self.nodes.len(), nm, |r, c| reduced.modes[c].shape[r]);
+        let zero_m = || DMatrix::<f64>::zeros(nm, nm);
+        let zero_v = || DVector::<f64>::zeros(nm);
+        let mut inv = Invariants {
+            mass: 0.0,
+            first_moment: Vector3::zeros(),
+            second_moment: Matrix3::zeros(),
+            s_bar: DMatrix::zeros(3, nm),
+            s_kl: std::array::from_fn(|_| std::array::from_fn(|_| zero_m())),
+            i_kl: std::array::from_fn(|_| std::array::from_fn(|_| zero_v())),
+        };
+        let rho = self.material.density;
+        for e in &self.elements {
+            let sec = &self.members[e.member].section;
+            let l = e.length;
+            let c = e.axes;
+            let cbar = transformation(&c);
+            // Φ rows of the element's 12 coordinates.
+            let dofs: Vec<usize> = (0..12).map(|a| 6 * e.nodes[a / 6] + a % 6).collect();
+            let phi_e = DMatrix::from_fn(12, nm, |r, k| phi[(dofs[r], k)]);
+            let (b, cz) = (c.column(1).into_owned(), c.column(2).into_owned());
+            let start = self.nodes[e.nodes[0]];
+            for (xi, w) in icada_solver::quadrature::gauss_legendre(6, 0.0, 1.0) {
+                let wl = rho * l * w;
+                let [s0, se, sz] = icada_solver::ffr_beam::shape_parts(xi, l);
+                let to_modes = |s: SMatrix<f64, 3, 12>| -> DMatrix<f64> {
+                    let n: SMatrix<f64, 3, 12> = c * s * cbar;
+                    DMatrix::from_fn(3, 12, |r, q| n[(r, q)]) * &phi_e
+                };
+                let (n0, ne, nz) = (to_modes(s0), to_modes(se), to_modes(sz));
+                let a = start + c.column(0) * (xi * l);
+                inv.mass += wl * sec.area;
+                inv.first_moment += a * (wl * sec.area);
+                inv.second_moment += (a * a.transpose() * sec.area
+                    + b * b.transpose() * sec.iz
+                    + cz * cz.transpose() * sec.iy)
+                    * wl;
+                inv.s_bar += &n0 * (wl * sec.area);
+                for k in 0..3 {
+                    for m in 0..3 {
+                        let (rk0, rm0) = (n0.row(k), n0.row(m));
+                        let (rke, rme) = (ne.row(k), ne.row(m));
+                        let (rkz, rmz) = (nz.row(k), nz.row(m));
+                        inv.s_kl[k][m] += (rk0.transpose() * rm0 * sec.area
+                            + rke.transpose() * rme * (sec.iz / (l * l))
+                            + rkz.transpose() * rmz * (sec.iy / (l * l)))
+                            * wl;
+                        inv.i_kl[k][m] += (rm0.transpose() * (a[k] * sec.area)
+                            + rme.transpose() * (b[k] * sec.iz / l)
+                            + rmz.transpose() * (cz[k] * sec.iy / l))
+                            * wl;
+                    }
+                }
+            }
+        }
+        inv
+    }
+}

@@ -106,8 +106,9 @@ pub struct BeamMaterial {
     pub density: f64,
 }
 
-/// The App. C.1 shape function matrix split as S = S₀ + η S_η + ζ S_ζ (3 × 12 each) at ξ.
-fn shape_parts(xi: f64, l: f64) -> [SMatrix<f64, 3, 12>; 3] {
+/// The App. C.1 shape function matrix split as S = S₀ + η S_η + ζ S_ζ (3 × 12 each) at ξ
+/// (η = y/l, ζ = z/l).
+pub fn shape_parts(xi: f64, l: f64) -> [SMatrix<f64, 3, 12>; 3] {
     let (x, x2, x3) = (xi, xi * xi, xi * xi * xi);
     let mut s0 = SMatrix::<f64, 3, 12>::zeros();
     let mut se = SMatrix::<f64, 3, 12>::zeros();
