@@ -87,16 +87,24 @@ enum Command {
         #[arg(long, default_value_t = 6)]
         divisions: usize,
     },
-    /// Natural modes about the reference configuration (structural models).
+    /// Natural modes about the reference configuration (structural models), or the
+    /// free–free modes of an FFR beam frame given as a directory of node/element/section
+    /// tables (nodes.csv, elements.csv, sections*.csv).
     Modes {
-        /// Package or assembly file.
+        /// Package, assembly file, or frame-table directory.
         model: PathBuf,
-        /// Number of modes.
+        /// Number of modes (elastic modes for frames).
         #[arg(long, default_value_t = 10)]
         count: usize,
         /// Print one JSON document on stdout.
         #[arg(long)]
         json: bool,
+        /// Frames: beam elements per tube.
+        #[arg(long, default_value_t = 4)]
+        per_member: usize,
+        /// Frames: write the mode shapes to this VTK file (.vtu).
+        #[arg(long)]
+        vtk: Option<PathBuf>,
     },
     /// Run validation cases against the thesis and analytic solutions.
     Validate {
@@ -260,7 +268,54 @@ fn run(cli: Cli) -> anyhow::Result<()> {
                 eprintln!("wrote {}", surface.display());
             }
         }
-        Command::Modes { model, count, json } => {
+        Command::Modes {
+            model,
+            count,
+            json,
+            per_member,
+            vtk,
+        } if model.is_dir() => {
+            anyhow::ensure!(count > 0, "--count must be at least 1");
+            let frame = package_io::read_frame_dir(&model, per_member)?;
+            let modes = frame
+                .modes(&[], count + 6)
+                .map_err(|e| anyhow::anyhow!("{}: {e}", model.display()))?;
+            // Free–free: the six lowest are the rigid-body modes.
+            let elastic = &modes[6..];
+            if let Some(out) = &vtk {
+                package_io::write_frame_modes_vtu(&frame, elastic, out)?;
+                eprintln!("wrote {}", out.display());
+            }
+            let list: Vec<serde_json::Value> = elastic
+                .iter()
+                .enumerate()
+                .map(|(i, m)| serde_json::json!({"mode": i + 1, "frequency_hz": m.frequency}))
+                .collect();
+            if json {
+                print_json(&serde_json::json!({
+                    "model": model.display().to_string(),
+                    "kind": "ffr-frame",
+                    "nodes": frame.nodes.len(),
+                    "beam_elements": frame.elements.len(),
+                    "rigid_body_modes": 6,
+                    "modes": list,
+                }))?;
+            } else {
+                println!(
+                    "{}: FFR frame, {} nodes, {} beam elements; {} elastic modes (free-free, after 6 rigid-body modes)",
+                    model.display(),
+                    frame.nodes.len(),
+                    frame.elements.len(),
+                    elastic.len()
+                );
+                for (i, m) in elastic.iter().enumerate() {
+                    println!("  mode {:>3}  {:>14.6} Hz", i + 1, m.frequency);
+                }
+            }
+        }
+        Command::Modes {
+            model, count, json, ..
+        } => {
             let built = package_io::load(&model, &Overrides::default())?;
             anyhow::ensure!(
                 built.system.bodies.is_empty() && built.system.joints.is_empty(),

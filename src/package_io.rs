@@ -385,3 +385,84 @@ pub fn export_surfaces(pkg: &Package, out: &Path, divisions: usize) -> anyhow::R
     }
     Ok(())
 }
+
+/// Reads an FFR frame from a directory holding `nodes.csv`, `elements.csv` and one
+/// `sections*.csv`.
+pub fn read_frame_dir(
+    dir: &Path,
+    per_member: usize,
+) -> anyhow::Result<icada_preprocessor::ffr_frame::Frame> {
+    anyhow::ensure!(
+        (1..=64).contains(&per_member),
+        "--per-member must be 1 to 64"
+    );
+    let sections = std::fs::read_dir(dir)
+        .map_err(|e| anyhow::anyhow!("{}: {e}", dir.display()))?
+        .filter_map(|e| e.ok().map(|e| e.path()))
+        .find(|p| {
+            p.file_name()
+                .and_then(|n| n.to_str())
+                .is_some_and(|n| n.starts_with("sections") && n.ends_with(".csv"))
+        })
+        .ok_or_else(|| anyhow::anyhow!("{}: no sections*.csv table", dir.display()))?;
+    Ok(icada_preprocessor::ffr_frame::read_frame_tables(
+        &dir.join("nodes.csv"),
+        &dir.join("elements.csv"),
+        &sections,
+        per_member,
+    )?)
+}
+
+/// Frame mode shapes as a VTK XML unstructured grid of lines: one displacement vector per
+/// mode (the translations of each node), named `mode N (F Hz)`.
+pub fn write_frame_modes_vtu(
+    frame: &icada_preprocessor::ffr_frame::Frame,
+    modes: &[icada_preprocessor::ffr_frame::FrameMode],
+    out: &Path,
+) -> anyhow::Result<()> {
+    use std::fmt::Write as _;
+    let mut points = String::new();
+    for p in &frame.nodes {
+        let _ = write!(points, "{} {} {} ", p.x, p.y, p.z);
+    }
+    let mut conn = String::new();
+    let mut offsets = String::new();
+    for (k, e) in frame.elements.iter().enumerate() {
+        let _ = write!(conn, "{} {} ", e.nodes[0], e.nodes[1]);
+        let _ = write!(offsets, "{} ", 2 * (k + 1));
+    }
+    let mut data = String::new();
+    for (i, m) in modes.iter().enumerate() {
+        let _ = write!(
+            data,
+            r#"<DataArray type="Float64" Name="mode {} ({:.3} Hz)" NumberOfComponents="3" format="ascii">"#,
+            i + 1,
+            m.frequency
+        );
+        for n in 0..frame.nodes.len() {
+            let _ = write!(
+                data,
+                "{} {} {} ",
+                m.shape[6 * n],
+                m.shape[6 * n + 1],
+                m.shape[6 * n + 2]
+            );
+        }
+        data.push_str("</DataArray>");
+    }
+    let types = "3 ".repeat(frame.elements.len());
+    let text = format!(
+        r#"<?xml version="1.0"?>
+<VTKFile type="UnstructuredGrid" version="0.1" byte_order="LittleEndian">
+<UnstructuredGrid><Piece NumberOfPoints="{}" NumberOfCells="{}">
+<PointData>{data}</PointData>
+<Points><DataArray type="Float64" NumberOfComponents="3" format="ascii">{points}</DataArray></Points>
+<Cells><DataArray type="Int32" Name="connectivity" format="ascii">{conn}</DataArray><DataArray type="Int32" Name="offsets" format="ascii">{offsets}</DataArray><DataArray type="UInt8" Name="types" format="ascii">{types}</DataArray></Cells>
+</Piece></UnstructuredGrid></VTKFile>
+"#,
+        frame.nodes.len(),
+        frame.elements.len()
+    );
+    std::fs::write(out, text).map_err(|e| anyhow::anyhow!("{}: {e}", out.display()))?;
+    Ok(())
+}

@@ -952,3 +952,30 @@ fn export_writes_gltf_surfaces() {
     assert!(err.contains("unsupported mesh format"), "{err}");
     std::fs::remove_dir_all(&dir).ok();
 }
+
+/// `icada modes DIR` on the FSAE frame tables: 15 elastic free–free modes in JSON (the
+/// same values as `icada validate fsae-frame`) and the mode shapes as VTK.
+#[test]
+fn modes_of_a_frame_table_directory() {
+    let dir = shared_data("fe_chassis_frame_xangoer");
+    let vtk = std::env::temp_dir().join(format!("icada-fsae-{}.vtu", std::process::id()));
+    let (code, out, err) = icada(&[
+        "modes",
+        dir.to_str().unwrap(),
+        "--count",
+        "15",
+        "--json",
+        "--vtk",
+        vtk.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    let modes = v["modes"].as_array().unwrap();
+    assert_eq!(modes.len(), 15);
+    assert_eq!(modes[0]["mode"], 1);
+    let f1 = modes[0]["frequency_hz"].as_f64().unwrap();
+    assert!((f1 - 35.409).abs() < 1e-3, "{f1}");
+    let text = std::fs::read_to_string(&vtk).unwrap();
+    assert!(text.contains("Name=\"mode 15 ("));
+    std::fs::remove_file(&vtk).ok();
+}
