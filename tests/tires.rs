@@ -452,21 +452,7 @@ fn tread_grooves_remove_their_volume() {
     assert!(grooved.tires[0].grooved_elements > 0);
     let removed = plain.model.mass() - grooved.model.mass();
     // ∫₀¹ d(g) dg of the default shape, by dense sampling of its mapping.
-    let shape = icada_preprocessor::tread::Shape {
-        curve: Curve::new(
-            "default",
-            2,
-            vec![0.0, 0.0, 0.0, 0.5, 1.0, 1.0, 1.0],
-            &[
-                vec![0.0, 0.0],
-                vec![0.1, 1.0],
-                vec![0.9, 1.0],
-                vec![1.0, 0.0],
-            ],
-            None,
-        )
-        .unwrap(),
-    };
+    let shape = icada_preprocessor::tire_input::default_groove_shape();
     let n = 4000;
     let fill: f64 = (0..n)
         .map(|k| shape.depth_at((k as f64 + 0.5) / n as f64))

@@ -247,9 +247,22 @@ impl Frame {
                 nodes: self.nodes.len(),
             });
         }
+        let fixed: Vec<usize> = (0..6 * self.nodes.len())
+            .filter(|d| clamped.contains(&(d / 6)))
+            .collect();
+        self.modes_with_fixed(&fixed, count)
+    }
+
+    /// The `count` lowest modes of K φ = ω² M φ with the coordinates `fixed` removed
+    /// (mass-normalized shapes on all 6n coordinates, zeros at the fixed ones).
+    fn modes_with_fixed(
+        &self,
+        fixed: &[usize],
+        count: usize,
+    ) -> Result<Vec<FrameMode>, FrameError> {
         let (k, m) = self.matrices();
         let free: Vec<usize> = (0..6 * self.nodes.len())
-            .filter(|d| !clamped.contains(&(d / 6)))
+            .filter(|d| !fixed.contains(d))
             .collect();
         if count > free.len() {
             return Err(FrameError::TooManyModes {
@@ -559,40 +572,11 @@ impl Frame {
                 rank,
             });
         }
-        let (k, m) = self.matrices();
         let fixed: Vec<usize> = conditions
             .iter()
             .map(|c| 6 * c.node + c.component)
             .collect();
-        let free: Vec<usize> = (0..6 * self.nodes.len())
-            .filter(|d| !fixed.contains(d))
-            .collect();
-        if count > free.len() {
-            return Err(FrameError::TooManyModes {
-                asked: count,
-                dofs: free.len(),
-            }
-            .into());
-        }
-        let nf = free.len();
-        let kf = faer::Mat::from_fn(nf, nf, |i, j| k[(free[i], free[j])]);
-        let mf = faer::Mat::from_fn(nf, nf, |i, j| m[(free[i], free[j])]);
-        let (values, vectors) = symmetric_generalized(&kf, &mf).map_err(|e| match e {
-            GeneralizedError::SingularMass => FrameError::SingularMass,
-            GeneralizedError::Eigen => FrameError::Eigen,
-        })?;
-        let modes: Vec<FrameMode> = (0..count)
-            .map(|i| {
-                let mut shape = vec![0.0; 6 * self.nodes.len()];
-                for (r, &d) in free.iter().enumerate() {
-                    shape[d] = vectors[(r, i)];
-                }
-                FrameMode {
-                    frequency: values[i].max(0.0).sqrt() / (2.0 * std::f64::consts::PI),
-                    shape,
-                }
-            })
-            .collect();
+        let modes = self.modes_with_fixed(&fixed, count)?;
         let damping = (0..count)
             .map(|i| if i < 5 { 0.01 } else { 0.05 })
             .collect();

@@ -12,8 +12,8 @@ use icada_formats::model_file::{LoadedModel, NodeRef};
 use icada_formats::{InputError, KeyPath};
 use icada_solver::dynamics::DynamicSettings;
 use icada_solver::elements::{
-    BeamSpec, ElementKind, Formulation, Layer, Orthotropic, PlateMaterial, PlateQuadrature,
-    PlateSpec, QuadratureOrder,
+    BeamSpec, ElementKind, Formulation, Layer, Orthotropic, PlateMaterial, PlateSpec,
+    QuadratureOrder,
 };
 use icada_solver::material::{LinearElastic, Plane};
 use icada_solver::model::{LoadSet, Probe, StructuralModel};
@@ -561,53 +561,29 @@ pub fn build_structural(
                 ),
             ));
         }
-        let material = match (&pl.material, &pl.laminate, &pl.mooney_rivlin) {
-            (Some(name), None, None) => {
-                PlateMaterial::Isotropic(*materials.get(name).ok_or_else(|| {
-                    err(
-                        at("material"),
-                        format!("no isotropic material named `{name}`"),
-                    )
-                })?)
-            }
-            (None, Some(name), None) => PlateMaterial::Layered(
-                laminates
-                    .get(name)
-                    .cloned()
-                    .ok_or_else(|| err(at("laminate"), format!("no laminate named `{name}`")))?,
-            ),
-            (None, None, Some(name)) => rubbers.get(name).cloned().ok_or_else(|| {
-                err(
-                    at("mooney_rivlin"),
-                    format!("no Mooney–Rivlin material named `{name}`"),
-                )
-            })?,
-            _ => {
-                return Err(err(
-                    root("plate").index(i),
-                    "give exactly one of `material`, `laminate` or `mooney_rivlin`".to_string(),
-                ))
-            }
-        };
         if !(pl.thickness > 0.0 && pl.thickness.is_finite()) {
             return Err(err(
                 at("thickness"),
                 format!("must be positive, got {}", pl.thickness),
             ));
         }
-        if let PlateMaterial::Layered(layers) = &material {
-            let total: f64 = layers.iter().map(|l| l.thickness).sum();
-            if (total - pl.thickness).abs() > 1e-9 * pl.thickness {
-                let name = pl.laminate.as_deref().unwrap_or("");
-                return Err(err(
-                    at("thickness"),
-                    format!(
-                        "is {} m but the layers of laminate `{name}` add up to {total} m",
-                        pl.thickness
-                    ),
-                ));
-            }
-        }
+        let tables = crate::tire_input::Materials {
+            isotropic: &materials,
+            laminates: &laminates,
+            rubbers: &rubbers,
+        };
+        let material = tables
+            .plate_material(&pl.material, &pl.laminate, &pl.mooney_rivlin, pl.thickness)
+            .map_err(|(key, msg)| {
+                err(
+                    if key.is_empty() {
+                        root("plate").index(i)
+                    } else {
+                        at(key)
+                    },
+                    msg,
+                )
+            })?;
         let [n, mm] = match overrides.mesh {
             Some([a, b]) => [a as i64, b as i64],
             None => pl.mesh,
@@ -625,24 +601,8 @@ pub fn build_structural(
                 format!("must be positive, got {shear_correction}"),
             ));
         }
-        let quadrature = match pl.quadrature {
-            None => PlateQuadrature::default(),
-            Some(q) => {
-                for (key, v) in [
-                    ("in_plane", q.in_plane[0]),
-                    ("in_plane", q.in_plane[1]),
-                    ("thickness", q.thickness),
-                    ("reduced_thickness", q.reduced_thickness),
-                ] {
-                    check_points(&err, at("quadrature").key(key), v)?;
-                }
-                PlateQuadrature {
-                    in_plane: [q.in_plane[0] as usize, q.in_plane[1] as usize],
-                    thickness: q.thickness as usize,
-                    reduced_thickness: q.reduced_thickness as usize,
-                }
-            }
-        };
+        let quadrature = crate::tire_input::plate_quadrature(&pl.quadrature)
+            .map_err(|(key, msg)| err(at("quadrature").key(key), msg))?;
         let positive = |key: &str, v: f64| {
             if v > 0.0 && v.is_finite() {
                 Ok(())

@@ -32,6 +32,76 @@ pub(crate) struct Materials<'a> {
     pub rubbers: &'a HashMap<String, PlateMaterial>,
 }
 
+impl Materials<'_> {
+    /// A plate's `material` / `laminate` / `mooney_rivlin` choice (exactly one), laminates
+    /// checked to add up to `thickness`. Errors carry the key they concern ("" for the entry).
+    pub(crate) fn plate_material(
+        &self,
+        material: &Option<String>,
+        laminate: &Option<String>,
+        mooney_rivlin: &Option<String>,
+        thickness: f64,
+    ) -> Result<PlateMaterial, (&'static str, String)> {
+        match (material, laminate, mooney_rivlin) {
+            (Some(n), None, None) => self
+                .isotropic
+                .get(n)
+                .map(|m| PlateMaterial::Isotropic(*m))
+                .ok_or_else(|| ("material", format!("no isotropic material named `{n}`"))),
+            (None, Some(n), None) => {
+                let layers = self
+                    .laminates
+                    .get(n)
+                    .ok_or_else(|| ("laminate", format!("no laminate named `{n}`")))?;
+                let total: f64 = layers.iter().map(|l| l.thickness).sum();
+                if (total - thickness).abs() > 1e-9 * thickness {
+                    return Err((
+                        "thickness",
+                        format!(
+                            "is {thickness} m but the layers of laminate `{n}` add up to {total} m"
+                        ),
+                    ));
+                }
+                Ok(PlateMaterial::Layered(layers.clone()))
+            }
+            (None, None, Some(n)) => self.rubbers.get(n).cloned().ok_or_else(|| {
+                (
+                    "mooney_rivlin",
+                    format!("no Mooney–Rivlin material named `{n}`"),
+                )
+            }),
+            _ => Err((
+                "",
+                "give exactly one of `material`, `laminate` or `mooney_rivlin`".to_string(),
+            )),
+        }
+    }
+}
+
+/// A plate quadrature input checked (1 to 20 points each); errors carry the key.
+pub(crate) fn plate_quadrature(
+    q: &Option<icada_formats::model_file::PlateQuadratureInput>,
+) -> Result<PlateQuadrature, (&'static str, String)> {
+    let Some(q) = q else {
+        return Ok(PlateQuadrature::default());
+    };
+    for (key, v) in [
+        ("in_plane", q.in_plane[0]),
+        ("in_plane", q.in_plane[1]),
+        ("thickness", q.thickness),
+        ("reduced_thickness", q.reduced_thickness),
+    ] {
+        if !(1..=20).contains(&v) {
+            return Err((key, format!("must be between 1 and 20 points, got {v}")));
+        }
+    }
+    Ok(PlateQuadrature {
+        in_plane: [q.in_plane[0] as usize, q.in_plane[1] as usize],
+        thickness: q.thickness as usize,
+        reduced_thickness: q.reduced_thickness as usize,
+    })
+}
+
 /// What the preprocessor reports about a meshed tire.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct TireReport {
@@ -211,7 +281,9 @@ fn read_chrono(path: &Path) -> Result<ChronoTire, String> {
     })
 }
 
-fn default_groove_shape() -> Shape {
+/// The default groove cross-section: a flat bottom with rounded walls, d(g) from a quadratic
+/// B-spline through (0, 0), (0.1, 1), (0.9, 1), (1, 0).
+pub fn default_groove_shape() -> Shape {
     Shape {
         curve: Curve::new(
             "default groove",
@@ -234,34 +306,6 @@ fn formulation_of(s: &str) -> Option<Formulation> {
         icada_solver::elements::ElementKind::Plate3443
             .formulations()
             .contains(f)
-    })
-}
-
-fn quadrature_of(
-    loaded: &LoadedModel,
-    at: &KeyPath,
-    q: &Option<icada_formats::model_file::PlateQuadratureInput>,
-) -> Result<PlateQuadrature, InputError> {
-    let Some(q) = q else {
-        return Ok(PlateQuadrature::default());
-    };
-    for v in [
-        q.in_plane[0],
-        q.in_plane[1],
-        q.thickness,
-        q.reduced_thickness,
-    ] {
-        if !(1..=20).contains(&v) {
-            return Err(loaded.error(
-                &at.clone().key("quadrature"),
-                format!("points must be 1 to 20, got {v}"),
-            ));
-        }
-    }
-    Ok(PlateQuadrature {
-        in_plane: [q.in_plane[0] as usize, q.in_plane[1] as usize],
-        thickness: q.thickness as usize,
-        reduced_thickness: q.reduced_thickness as usize,
     })
 }
 
@@ -352,7 +396,8 @@ fn pneumatic_input(
     if !(shear_correction > 0.0 && shear_correction.is_finite()) {
         return Err(err(at("shear_correction"), "must be positive".into()));
     }
-    let quadrature = quadrature_of(loaded, &root("tire").index(i), &tin.quadrature)?;
+    let quadrature = plate_quadrature(&tin.quadrature)
+        .map_err(|(key, msg)| err(at("quadrature").key(key), msg))?;
     let spec = |thickness: f64, material: PlateMaterial| PlateSpec {
         formulation,
         material,
@@ -452,43 +497,12 @@ fn pneumatic_input(
             if !(s.share > 0.0 && s.share.is_finite()) {
                 return Err(err(sat("share"), "must be positive".into()));
             }
-            let material = match (&s.material, &s.laminate, &s.mooney_rivlin) {
-                (Some(n), None, None) => PlateMaterial::Isotropic(
-                    *tables
-                        .isotropic
-                        .get(n)
-                        .ok_or_else(|| err(sat("material"), format!("no material `{n}`")))?,
-                ),
-                (None, Some(n), None) => {
-                    let layers = tables
-                        .laminates
-                        .get(n)
-                        .ok_or_else(|| err(sat("laminate"), format!("no laminate `{n}`")))?;
-                    let total: f64 = layers.iter().map(|l| l.thickness).sum();
-                    if (total - s.thickness).abs() > 1e-9 * s.thickness {
-                        return Err(err(
-                            sat("thickness"),
-                            format!(
-                                "is {} m but laminate `{n}` adds up to {total} m",
-                                s.thickness
-                            ),
-                        ));
-                    }
-                    PlateMaterial::Layered(layers.clone())
-                }
-                (None, None, Some(n)) => tables.rubbers.get(n).cloned().ok_or_else(|| {
-                    err(
-                        sat("mooney_rivlin"),
-                        format!("no Mooney–Rivlin material `{n}`"),
-                    )
-                })?,
-                _ => {
-                    return Err(err(
-                        root("tire").index(i).key("section").index(k),
-                        "give exactly one of `material`, `laminate` or `mooney_rivlin`".into(),
-                    ))
-                }
-            };
+            let material = tables
+                .plate_material(&s.material, &s.laminate, &s.mooney_rivlin, s.thickness)
+                .map_err(|(key, msg)| {
+                    let path = root("tire").index(i).key("section").index(k);
+                    err(if key.is_empty() { path } else { path.key(key) }, msg)
+                })?;
             sections.push(TireSection {
                 name: s.name.clone(),
                 share: s.share,
