@@ -192,19 +192,8 @@ fn frame_input_errors_name_the_entity() {
 /// (f₂ − f₄)/15 (Richardson), held below 1e-3.
 #[test]
 fn fsae_frame_free_free_frequencies_converge() {
-    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../shared/data/fe_chassis_frame_xangoer");
-    let frame = |k: usize| {
-        icada_preprocessor::ffr_frame::read_frame_tables(
-            &dir.join("nodes.csv"),
-            &dir.join("elements.csv"),
-            &dir.join("sections_tubos_atualizado.csv"),
-            k,
-        )
-        .unwrap()
-    };
-    let coarse = frame(2);
-    let fine = frame(4);
+    let coarse = fsae_frame(2);
+    let fine = fsae_frame(4);
     assert_eq!(fine.members.len(), 89);
     let total_length: f64 = fine.elements.iter().map(|e| e.length).sum();
     assert!((total_length - 38.58).abs() < 0.01, "{total_length}");
@@ -270,15 +259,7 @@ fn frame_table_errors_name_file_and_line() {
 #[test]
 fn fsae_frame_reduces_with_reference_conditions() {
     use icada_preprocessor::ffr_frame::{ReferenceCondition as Rc, ReferenceError};
-    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../shared/data/fe_chassis_frame_xangoer");
-    let frame = icada_preprocessor::ffr_frame::read_frame_tables(
-        &dir.join("nodes.csv"),
-        &dir.join("elements.csv"),
-        &dir.join("sections_tubos_atualizado.csv"),
-        2,
-    )
-    .unwrap();
+    let frame = fsae_frame(2);
     let rc = |node, component| Rc { node, component };
     let ndrc = [rc(0, 0), rc(0, 1), rc(0, 2), rc(1, 0), rc(1, 2), rc(2, 0)];
     let along_offsets = [rc(0, 0), rc(0, 1), rc(0, 2), rc(1, 1), rc(1, 2), rc(2, 2)];
@@ -324,15 +305,7 @@ fn fsae_frame_reduces_with_reference_conditions() {
 #[test]
 fn fsae_frame_inertia_invariants() {
     use icada_preprocessor::ffr_frame::ReferenceCondition as Rc;
-    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../shared/data/fe_chassis_frame_xangoer");
-    let frame = icada_preprocessor::ffr_frame::read_frame_tables(
-        &dir.join("nodes.csv"),
-        &dir.join("elements.csv"),
-        &dir.join("sections_tubos_atualizado.csv"),
-        2,
-    )
-    .unwrap();
+    let frame = fsae_frame(2);
     let rc = |node, component| Rc { node, component };
     let ndrc = [rc(0, 0), rc(0, 1), rc(0, 2), rc(1, 0), rc(1, 2), rc(2, 0)];
     let reduced = frame.reduce(&ndrc, 15).unwrap();
@@ -376,3 +349,16 @@ fn fsae_frame_inertia_invariants() {
 }
 
 const STEEL_FSAE_DENSITY: f64 = 7870.0;
+
+/// The FSAE frame tables (`../shared/data/fe_chassis_frame_xangoer/`), `k` beams per tube.
+fn fsae_frame(k: usize) -> icada_preprocessor::ffr_frame::Frame {
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../shared/data/fe_chassis_frame_xangoer");
+    icada_preprocessor::ffr_frame::read_frame_tables(
+        &dir.join("nodes.csv"),
+        &dir.join("elements.csv"),
+        &dir.join("sections_tubos_atualizado.csv"),
+        k,
+    )
+    .unwrap()
+}
