@@ -205,8 +205,8 @@ pub fn inspect(pkg: &Package, hash: &str) -> Inspection {
         elements,
         reference_nodes,
         coordinates: Coordinates {
-            full: s.coordinate_count() + 7 * sys.bodies.len(),
-            independent: asm.free_count() + 7 * sys.bodies.len(),
+            full: s.coordinate_count() + sys.body_coordinate_count(),
+            independent: asm.free_count() + sys.body_coordinate_count(),
             fixed,
         },
         linear_constraints: LinearConstraints {

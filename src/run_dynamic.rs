@@ -281,7 +281,7 @@ pub fn write_mcap(
     meta.insert("name".to_string(), model.name.clone());
     meta.insert(
         "coordinates".to_string(),
-        (model.coordinate_count() + 7 * built.system.bodies.len()).to_string(),
+        (model.coordinate_count() + built.system.body_coordinate_count()).to_string(),
     );
     meta.insert("elements".to_string(), model.elements.len().to_string());
     meta.insert(

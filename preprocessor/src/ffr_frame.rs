@@ -481,7 +481,9 @@ pub enum FrameTableError {
 }
 
 /// A nodal displacement reference condition (NDRC, §5.4.2.2): translation `component`
-/// (0 = x, 1 = y, 2 = z, body frame) of `node` is zero in the body frame.
+/// (0 = x, 1 = y, 2 = z, body frame) of `node` is zero in the body frame; components 3–5 fix
+/// the node's small rotation about x, y, z (a clamped node fixes all six, giving the body
+/// frame of a cantilever).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct ReferenceCondition {
     pub node: usize,
@@ -519,7 +521,7 @@ impl Frame {
     ) -> Result<usize, ReferenceError> {
         let mut seen = Vec::new();
         for c in conditions {
-            if c.node >= self.nodes.len() || c.component > 2 {
+            if c.node >= self.nodes.len() || c.component > 5 {
                 return Err(ReferenceError::NoSuchCoordinate {
                     node: c.node,
                     component: c.component,
@@ -542,6 +544,7 @@ impl Frame {
             };
             let p = self.nodes[c.node];
             match j {
+                _ if c.component > 2 => f64::from(j == c.component),
                 0..=2 => f64::from(j == c.component),
                 _ => {
                     let mut axis = Vector3::zeros();
@@ -678,5 +681,72 @@ impl Frame {
             }
         }
         inv
+    }
+}
+
+impl Frame {
+    /// The solver's FFR body for the modes of `reduced`: the invariants, K_ff = diag(ω²)
+    /// and D_ff = diag(2ζω) of the mass-normalized modes, every mesh node's modal
+    /// translation Φ_t and rotation Φ_r, and each element's axial stress
+    /// σ = E e_xᵀ(u_b − u_a)/L per modal coordinate.
+    pub fn modal_body(&self, reduced: &ReducedFrame) -> icada_solver::multibody::ffr::ModalBody {
+        use icada_solver::multibody::ffr::{ElementStress, ModalBody, ModalNode};
+        use nalgebra::{DMatrix, DVector};
+        let inv = self.invariants(reduced);
+        let nm = reduced.modes.len();
+        let omega: Vec<f64> = reduced
+            .modes
+            .iter()
+            .map(|m| 2.0 * std::f64::consts::PI * m.frequency)
+            .collect();
+        let shape = |row: usize, k: usize| reduced.modes[k].shape[row];
+        let nodes = self
+            .nodes
+            .iter()
+            .enumerate()
+            .map(|(i, p)| ModalNode {
+                name: i.to_string(),
+                position: *p,
+                translation: DMatrix::from_fn(3, nm, |r, k| shape(6 * i + r, k)),
+                rotation: DMatrix::from_fn(3, nm, |r, k| shape(6 * i + 3 + r, k)),
+            })
+            .collect();
+        let mut per_member = vec![0usize; self.members.len()];
+        let stresses = self
+            .elements
+            .iter()
+            .map(|e| {
+                let k = per_member[e.member];
+                per_member[e.member] += 1;
+                let x = e.axes.column(0);
+                let [a, b] = e.nodes;
+                ElementStress {
+                    name: format!("{}.{k}", self.members[e.member].name),
+                    nodes: e.nodes,
+                    axial: DVector::from_fn(nm, |m, _| {
+                        (0..3)
+                            .map(|c| x[c] * (shape(6 * b + c, m) - shape(6 * a + c, m)))
+                            .sum::<f64>()
+                            * self.material.youngs_modulus
+                            / e.length
+                    }),
+                }
+            })
+            .collect();
+        ModalBody {
+            mass: inv.mass,
+            first_moment: inv.first_moment,
+            second_moment: inv.second_moment,
+            s_bar: inv.s_bar.clone(),
+            s_kl: inv.s_kl.iter().flatten().cloned().collect(),
+            i_kl: inv.i_kl.iter().flatten().cloned().collect(),
+            stiffness: DMatrix::from_diagonal(&DVector::from_fn(nm, |k, _| omega[k] * omega[k])),
+            damping: DMatrix::from_diagonal(&DVector::from_fn(nm, |k, _| {
+                2.0 * reduced.damping[k] * omega[k]
+            })),
+            frequencies: reduced.modes.iter().map(|m| m.frequency).collect(),
+            nodes,
+            stresses,
+        }
     }
 }

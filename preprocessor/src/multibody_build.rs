@@ -112,6 +112,7 @@ fn build_merged(loaded: &LoadedModel, overrides: &Overrides) -> Result<BuiltSyst
             orientation,
             velocity: Vector3::from(b.velocity),
             angular_velocity: Vector3::from(b.angular_velocity),
+            flexible: None,
         });
     }
     let reference_firsts: Vec<usize> = system

@@ -82,8 +82,8 @@ fn applied_minus_internal(
     for j in 0..nf {
         out[j] = fext[j] - qint[j];
     }
-    for (b, f) in system.body_forces(q, v, t).iter().enumerate() {
-        out[nf + 7 * b..nf + 7 * b + 7].copy_from_slice(f);
+    for (f, &(first, n)) in system.body_forces(q, v, t).iter().zip(&pat.blocks) {
+        out[first..first + n].copy_from_slice(f);
     }
     if !system.force_elements.is_empty() {
         for (c, f) in system.element_forces(q, v).iter().enumerate() {
@@ -99,8 +99,8 @@ fn applied_minus_internal(
     out
 }
 
-/// Rigid-body tangent blocks of the step residual with respect to the accelerations q̈₁, by
-/// central differences over each body's 7 coordinates (∂q₁/∂q̈₁ = c_q, ∂v₁/∂q̈₁ = c_v):
+/// Body tangent blocks of the step residual with respect to the accelerations q̈₁, by
+/// central differences over each body's coordinates (7, plus the modal ones of FFR bodies) (∂q₁/∂q̈₁ = c_q, ∂v₁/∂q̈₁ = c_v):
 /// ∂(M q̈)/∂q·c_q − ∂F/∂q·c_q − ∂F/∂v·c_v on each body, and the multiplier term
 /// ∂(Φ_qᵀλ)/∂q·c_q on each body and each jointed body pair. These make Newton converge
 /// quadratically despite the configuration-dependent Euler-parameter mass.
@@ -117,9 +117,14 @@ fn rigid_tangent(
 ) -> RigidTangent {
     let nb = system.bodies.len();
     let nf = pat.asm.free_count();
+    let blocks = &pat.blocks;
     let mut out = RigidTangent {
-        diagonal: vec![[0.0; 49]; nb],
-        coupling: vec![[0.0; 49]; pat.couplings.len()],
+        diagonal: blocks.iter().map(|&(_, n)| vec![0.0; n * n]).collect(),
+        coupling: pat
+            .couplings
+            .iter()
+            .map(|&(a, b)| vec![0.0; blocks[a].1 * blocks[b].1])
+            .collect(),
     };
     if nb == 0 {
         return out;
@@ -138,8 +143,8 @@ fn rigid_tangent(
             }
         }
         (0..nb)
-            .flat_map(|b| (0..7).map(move |i| (b, i)))
-            .map(|(b, i)| ma[nf + 7 * b + i] - f[b][i])
+            .flat_map(|b| (0..blocks[b].1).map(move |i| (b, i)))
+            .map(|(b, i)| ma[blocks[b].0 + i] - f[b][i])
             .collect()
     };
     // Multiplier force on the rigid coordinates, (Φ_qᵀλ) restricted to bodies.
@@ -148,9 +153,12 @@ fn rigid_tangent(
         let cf = pat.constraint_force(&rows, lambda);
         cf[nf..].to_vec()
     };
+    // Offset of each body in the stacked body residual.
+    let offset = |b: usize| blocks[b].0 - nf;
     for b in 0..nb {
         let first = system.body_first(b);
-        for k in 0..7 {
+        let size = blocks[b].1;
+        for k in 0..size {
             let h = 1e-7 * (1.0 + q[first + k].abs());
             let (mut qp, mut qm) = (q.to_vec(), q.to_vec());
             qp[first + k] += h;
@@ -174,15 +182,15 @@ fn rigid_tangent(
                 .zip(multiplier_force(&qm))
                 .map(|(x, y)| (x - y) / (2.0 * h))
                 .collect();
-            for i in 0..7 {
-                let row = 7 * b + i;
+            for i in 0..size {
+                let row = offset(b) + i;
                 // The mass term M(q)a and forces: only the own body depends on its coordinates.
-                out.diagonal[b][7 * i + k] += c_q * (dq[row] + dl[row]) + c_v * dv[row];
+                out.diagonal[b][size * i + k] += c_q * (dq[row] + dl[row]) + c_v * dv[row];
             }
             for (c, &(bi, bj)) in pat.couplings.iter().enumerate() {
                 if bj == b {
-                    for i in 0..7 {
-                        out.coupling[c][7 * i + k] += c_q * dl[7 * bi + i];
+                    for i in 0..blocks[bi].1 {
+                        out.coupling[c][size * i + k] += c_q * dl[offset(bi) + i];
                     }
                 }
             }
@@ -343,7 +351,10 @@ pub fn solve_system_with_progress(
             iterations: counts.0,
             jacobians: counts.1,
             bodies: (0..system.bodies.len())
-                .map(|b| q[system.body_first(b)..system.body_first(b) + 7].to_vec())
+                .map(|b| {
+                    let f = system.body_first(b);
+                    q[f..f + system.bodies[b].coordinate_count()].to_vec()
+                })
                 .collect(),
             angular_velocities: (0..system.bodies.len())
                 .map(|b| {
@@ -358,12 +369,15 @@ pub fn solve_system_with_progress(
             angular_momenta: (0..system.bodies.len())
                 .map(|b| {
                     let f = system.body_first(b);
-                    let h = system.bodies[b].angular_momentum(&q[f..f + 7], &v_full[f..f + 7]);
+                    let n = system.bodies[b].coordinate_count();
+                    let h = system.bodies[b].angular_momentum(&q[f..f + n], &v_full[f..f + n]);
                     [h[0], h[1], h[2]]
                 })
                 .collect(),
             kinetic_energy: ke_s + system.body_kinetic_energy(q, v_full),
-            strain_energy: s.strain_energy(&q[..ns]),
+            strain_energy: s
+                .strain_energy(&q[..ns])
+                .map(|e| e + system.body_strain_energy(q)),
             potential_energy: system.body_potential_energy(q),
             external_work: work,
             position_violation: phi,
@@ -397,7 +411,7 @@ pub fn solve_system_with_progress(
     let mut fe0 = free_external(system, &pat, 0.0, &q);
     let fixed_tol = settings.tolerance;
     // Residuals below 1e-6 N per kg of the system count as zero (a model at rest, unloaded).
-    let total_mass = system.structural.mass() + system.bodies.iter().map(|b| b.mass).sum::<f64>();
+    let total_mass = system.total_mass();
     let force_floor = (1e-6 * total_mass).max(f64::MIN_POSITIVE);
     while t < settings.t_end - 1e-12 * settings.t_end {
         let ht = h.min(settings.t_end - t);

@@ -14,6 +14,10 @@
 //! On bodies A ū is a homogeneous quadratic B(θ, θ)ū, so its rate is 2B(θ, θ̇)ū and its
 //! velocity-only acceleration (Φ_q q̇)_q q̇ is 2B(θ̇, θ̇)ū (= A(ω'×(ω'×ū)) for unit θ,
 //! θ̇ ⊥ θ), from which γ of each row follows; ANCF node coordinates enter linearly (γ = 0).
+//! At a mesh node of an FFR body the body-frame vector is affine in the modal coordinates,
+//! w = w₀ + W q_f (point: ū₀ + Φ_t q_f; axis: ā + (Φ_r q_f) × ā = ā − [ā]×Φ_r q_f), so
+//! A w has rate 2B(θ, θ̇)w + AWq̇_f and velocity-only acceleration
+//! 2B(θ̇, θ̇)w + 4B(θ, θ̇)Wq̇_f, and ∂(Aw)/∂q_f = AW.
 
 #[cfg(test)]
 use super::rigid::g_bar;
@@ -45,6 +49,24 @@ pub enum Endpoint {
         first: usize,
         frame: Option<NodeFrame>,
     },
+    /// A mesh node of an FFR body (`first`: the body's first coordinate, modal
+    /// coordinates from first + 7): its deformed position and small-rotation frame.
+    FlexibleNode {
+        body: usize,
+        node: usize,
+        first: usize,
+        attachment: Box<ModalAttachment>,
+    },
+}
+
+/// A joint frame at an FFR mesh node: ū₀ and the node's modal translation Φ_t and rotation
+/// Φ_r (3 × N, body frame), and the joint axes ā (columns, body frame) at q_f = 0.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ModalAttachment {
+    pub point: Vector3<f64>,
+    pub translation: nalgebra::DMatrix<f64>,
+    pub rotation: nalgebra::DMatrix<f64>,
+    pub axes: Matrix3<f64>,
 }
 
 /// A joint frame carried by an ANCF reference node: point ū and axes ā (columns) as
@@ -136,12 +158,43 @@ fn theta(q: &[f64], first: usize) -> (Vector4<f64>, Vector3<f64>) {
 
 /// A body-fixed vector ā (`point` adds the body position).
 fn body_vector(q: &[f64], v: &[f64], first: usize, bar: &Vector3<f64>, point: bool) -> Kin {
+    modal_vector(q, v, first, bar, None, point)
+}
+
+/// A body-frame vector w = w₀ + W q_f (W 3 × N, modal coordinates from first + 7) mapped by A
+/// (`point` adds the body position).
+fn modal_vector(
+    q: &[f64],
+    v: &[f64],
+    first: usize,
+    w0: &Vector3<f64>,
+    modal: Option<&nalgebra::DMatrix<f64>>,
+    point: bool,
+) -> Kin {
     let (t, r) = theta(q, first);
     let td = Vector4::from_column_slice(&v[first + 3..first + 7]);
+    let (mut bar, mut wd) = (*w0, Vector3::zeros());
+    if let Some(w) = modal {
+        for j in 0..w.ncols() {
+            let col = Vector3::new(w[(0, j)], w[(1, j)], w[(2, j)]);
+            bar += col * q[first + 7 + j];
+            wd += col * v[first + 7 + j];
+        }
+    }
+    let bar = &bar;
     let jt = point_jacobian(&t, bar);
     let mut jac = Vec::with_capacity(7);
-    let mut value = rotation(&t) * bar;
-    let mut rate = 2.0 * bilinear(&t, &td) * bar;
+    let a = rotation(&t);
+    let b_td = bilinear(&t, &td);
+    let mut value = a * bar;
+    let mut rate = 2.0 * b_td * bar + a * wd;
+    let accel = 2.0 * bilinear(&td, &td) * bar + 4.0 * b_td * wd;
+    if let Some(w) = modal {
+        for j in 0..w.ncols() {
+            let col = a * Vector3::new(w[(0, j)], w[(1, j)], w[(2, j)]);
+            jac.push((first + 7 + j, col));
+        }
+    }
     if point {
         value += r;
         rate += Vector3::from_column_slice(&v[first..first + 3]);
@@ -155,9 +208,19 @@ fn body_vector(q: &[f64], v: &[f64], first: usize, bar: &Vector3<f64>, point: bo
     Kin {
         value,
         rate,
-        accel: 2.0 * bilinear(&td, &td) * bar,
+        accel,
         jac,
     }
+}
+
+/// −[ā]× Φ_r: the body-frame change of axis ā per modal coordinate.
+fn axis_modes(
+    axis: &Vector3<f64>,
+    rotation_modes: &nalgebra::DMatrix<f64>,
+) -> nalgebra::DMatrix<f64> {
+    let s = super::rigid::skew(axis);
+    let sk = nalgebra::DMatrix::from_fn(3, 3, |i, j| -s[(i, j)]);
+    sk * rotation_modes
 }
 
 /// Position (`vector` = 0) or gradient `vector` of an endpoint; axes use `axis`.
@@ -182,6 +245,16 @@ pub(crate) fn endpoint_point(e: &Endpoint, q: &[f64], v: &[f64]) -> Kin {
             add_gradient_combination(&mut k, q, v, *first, &f.point);
             k
         }
+        Endpoint::FlexibleNode {
+            first, attachment, ..
+        } => modal_vector(
+            q,
+            v,
+            *first,
+            &attachment.point,
+            Some(&attachment.translation),
+            true,
+        ),
     }
 }
 
@@ -232,6 +305,13 @@ pub(crate) fn endpoint_axis(e: &Endpoint, q: &[f64], v: &[f64], k: usize) -> Kin
             };
             add_gradient_combination(&mut kin, q, v, *first, &f.axes.column(k).into());
             kin
+        }
+        Endpoint::FlexibleNode {
+            first, attachment, ..
+        } => {
+            let axis: Vector3<f64> = attachment.axes.column(k).into();
+            let w = axis_modes(&axis, &attachment.rotation);
+            modal_vector(q, v, *first, &axis, Some(&w), false)
         }
         Endpoint::Node { frame: None, .. } => {
             unreachable!("axes of plain ANCF nodes are rejected when the joint is built")

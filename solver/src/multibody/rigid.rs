@@ -67,7 +67,9 @@ pub fn from_rotation(r: &Matrix3<f64>) -> Vector4<f64> {
     }
 }
 
-/// A rigid body: inertia about its centre of mass, initial pose and twist.
+/// A body: rigid (inertia about its centre of mass, initial pose and twist), or with
+/// `flexible` an FFR body ([`super::ffr`]) whose `position` is its frame origin and whose
+/// coordinates go on with its N modal coordinates.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct RigidBody {
     pub name: String,
@@ -83,19 +85,27 @@ pub struct RigidBody {
     pub velocity: Vector3<f64>,
     /// Initial angular velocity in the body frame ω' (rad/s).
     pub angular_velocity: Vector3<f64>,
+    /// FFR modal description (None: rigid).
+    #[serde(default)]
+    pub flexible: Option<super::ffr::ModalBody>,
 }
 
 impl RigidBody {
-    /// Initial coordinates [r, θ] and velocities [ṙ, θ̇] (θ̇ = ½Ḡᵀω').
-    pub fn initial_state(&self) -> ([f64; 7], [f64; 7]) {
+    /// Number of coordinates: 7, plus the modal coordinates of an FFR body.
+    pub fn coordinate_count(&self) -> usize {
+        7 + self.flexible.as_ref().map_or(0, |f| f.modes())
+    }
+
+    /// Initial coordinates [r, θ, (q_f = 0)] and velocities [ṙ, θ̇, (0)] (θ̇ = ½Ḡᵀω').
+    pub fn initial_state(&self) -> (Vec<f64>, Vec<f64>) {
         let t = from_rotation(&self.orientation);
         let td = 0.5 * g_bar(&t).transpose() * self.angular_velocity;
-        let mut q = [0.0; 7];
-        let mut v = [0.0; 7];
+        let mut q = vec![0.0; self.coordinate_count()];
+        let mut v = vec![0.0; self.coordinate_count()];
         q[..3].copy_from_slice(self.position.as_slice());
-        q[3..].copy_from_slice(t.as_slice());
+        q[3..7].copy_from_slice(t.as_slice());
         v[..3].copy_from_slice(self.velocity.as_slice());
-        v[3..].copy_from_slice(td.as_slice());
+        v[3..7].copy_from_slice(td.as_slice());
         (q, v)
     }
 
@@ -116,8 +126,12 @@ impl RigidBody {
         2.0 * g_bar(t) * td
     }
 
-    /// Kinetic energy ½m|ṙ|² + ½ω'ᵀJ'ω' at body coordinates q and velocities v (7 each).
+    /// Kinetic energy ½m|ṙ|² + ½ω'ᵀJ'ω' at body coordinates q and velocities v (½vᵀMv for
+    /// an FFR body).
     pub fn kinetic_energy(&self, q: &[f64], v: &[f64]) -> f64 {
+        if let Some(f) = &self.flexible {
+            return f.kinetic_energy(q, v);
+        }
         let rd = Vector3::new(v[0], v[1], v[2]);
         let w = Self::angular_velocity_of(
             &Vector4::from_column_slice(&q[3..7]),
@@ -126,8 +140,39 @@ impl RigidBody {
         0.5 * self.mass * rd.norm_squared() + 0.5 * w.dot(&(self.inertia * w))
     }
 
+    /// The body's mass matrix (row-major, size²) at its coordinates q.
+    pub fn mass_block(&self, q: &[f64]) -> Vec<f64> {
+        if let Some(f) = &self.flexible {
+            let m = f.mass_matrix(q);
+            let n = m.nrows();
+            return (0..n * n).map(|k| m[(k / n, k % n)]).collect();
+        }
+        let mr = self.rotational_mass(&Vector4::from_column_slice(&q[3..7]));
+        (0..49)
+            .map(|k| {
+                let (i, j) = (k / 7, k % 7);
+                match (i < 3, j < 3) {
+                    (true, true) if i == j => self.mass,
+                    (false, false) => mr[(i - 3, j - 3)],
+                    _ => 0.0,
+                }
+            })
+            .collect()
+    }
+
+    /// World centre of mass at body coordinates q.
+    pub fn centre_of_mass(&self, q: &[f64]) -> Vector3<f64> {
+        match &self.flexible {
+            Some(f) => f.centre_of_mass(q),
+            None => Vector3::from_column_slice(&q[..3]),
+        }
+    }
+
     /// Angular momentum about the centre of mass in the world frame, A J' ω'.
     pub fn angular_momentum(&self, q: &[f64], v: &[f64]) -> Vector3<f64> {
+        if let Some(f) = &self.flexible {
+            return f.angular_momentum(q, v);
+        }
         let t = Vector4::from_column_slice(&q[3..7]);
         let w = Self::angular_velocity_of(&t, &Vector4::from_column_slice(&v[3..7]));
         rotation(&t) * (self.inertia * w)

@@ -1,5 +1,6 @@
-//! A multibody system: an ANCF structural model, rigid bodies and joints, with one
-//! coordinate vector q = [p (ANCF, all coordinates), then 7 per body: r, θ].
+//! A multibody system: an ANCF structural model, rigid and FFR bodies and joints, with one
+//! coordinate vector q = [p (ANCF, all coordinates), then per body r, θ (7) and for FFR
+//! bodies the modal coordinates q_f].
 //!
 //! The unknowns of the implicit solve are the free ANCF coordinates, every rigid-body
 //! coordinate and the multipliers of the joints and Euler-parameter normalizations. Their
@@ -56,7 +57,21 @@ impl MultibodySystem {
     }
 
     pub fn body_first(&self, b: usize) -> usize {
-        self.structural_count() + 7 * b
+        self.structural_count()
+            + self.bodies[..b]
+                .iter()
+                .map(|x| x.coordinate_count())
+                .sum::<usize>()
+    }
+
+    /// Coordinates of all bodies together.
+    pub fn body_coordinate_count(&self) -> usize {
+        self.bodies.iter().map(|b| b.coordinate_count()).sum()
+    }
+
+    /// Total mass of the structure and the bodies (kg).
+    pub fn total_mass(&self) -> f64 {
+        self.structural.mass() + self.bodies.iter().map(|b| b.mass).sum::<f64>()
     }
 
     /// Initial q and q̇.
@@ -173,11 +188,23 @@ impl MultibodySystem {
         out
     }
 
-    /// Rigid-body applied forces on [r, θ] (gravity, loads, quadratic velocity) at time t.
-    pub fn body_forces(&self, q: &[f64], v: &[f64], t: f64) -> Vec<[f64; 7]> {
-        let mut out: Vec<[f64; 7]> = Vec::with_capacity(self.bodies.len());
+    /// Body applied forces on [r, θ(, q_f)] (gravity, loads, quadratic velocity, and the
+    /// elastic and damping forces of FFR bodies) at time t.
+    pub fn body_forces(&self, q: &[f64], v: &[f64], t: f64) -> Vec<Vec<f64>> {
+        let mut out: Vec<Vec<f64>> = Vec::with_capacity(self.bodies.len());
         for (b, body) in self.bodies.iter().enumerate() {
             let f = self.body_first(b);
+            if let Some(flex) = &body.flexible {
+                let (mut force, mut torque) = (Vector3::zeros(), Vector3::zeros());
+                for l in self.body_loads.iter().filter(|l| l.body == b) {
+                    let s = l.function.value(t);
+                    force += s * l.force;
+                    torque += s * l.torque;
+                }
+                let n = body.coordinate_count();
+                out.push(flex.forces(&q[f..f + n], &v[f..f + n], &self.gravity, &force, &torque));
+                continue;
+            }
             let th = Vector4::from_column_slice(&q[f + 3..f + 7]);
             let td = Vector4::from_column_slice(&v[f + 3..f + 7]);
             let qv = body.quadratic_velocity(&th, &td);
@@ -189,7 +216,9 @@ impl MultibodySystem {
                 torque_body += s * (super::rigid::rotation(&th).transpose() * l.torque);
             }
             let qt = 2.0 * g_bar(&th).transpose() * torque_body + qv;
-            out.push([force[0], force[1], force[2], qt[0], qt[1], qt[2], qt[3]]);
+            out.push(vec![
+                force[0], force[1], force[2], qt[0], qt[1], qt[2], qt[3],
+            ]);
         }
         out
     }
@@ -208,7 +237,8 @@ impl MultibodySystem {
         (0..self.bodies.len())
             .map(|b| {
                 let f = self.body_first(b);
-                self.bodies[b].kinetic_energy(&q[f..f + 7], &v[f..f + 7])
+                let n = self.bodies[b].coordinate_count();
+                self.bodies[b].kinetic_energy(&q[f..f + n], &v[f..f + n])
             })
             .sum()
     }
@@ -223,10 +253,40 @@ impl MultibodySystem {
             + (0..self.bodies.len())
                 .map(|b| {
                     let f = self.body_first(b);
+                    let n = self.bodies[b].coordinate_count();
                     -self.bodies[b].mass
-                        * self.gravity.dot(&Vector3::from_column_slice(&q[f..f + 3]))
+                        * self
+                            .gravity
+                            .dot(&self.bodies[b].centre_of_mass(&q[f..f + n]))
                 })
                 .sum::<f64>()
+    }
+
+    /// Strain energy of the FFR bodies, ½ q_fᵀ K_ff q_f (J).
+    pub fn body_strain_energy(&self, q: &[f64]) -> f64 {
+        (0..self.bodies.len())
+            .filter_map(|b| {
+                let f = self.body_first(b);
+                self.bodies[b]
+                    .flexible
+                    .as_ref()
+                    .map(|x| x.strain_energy(&q[f..]))
+            })
+            .sum()
+    }
+
+    /// First unknown-coordinate index and size of each body block, with `nf` free ANCF
+    /// coordinates before them.
+    pub fn body_blocks(&self, nf: usize) -> Vec<(usize, usize)> {
+        let mut at = nf;
+        self.bodies
+            .iter()
+            .map(|b| {
+                let n = b.coordinate_count();
+                at += n;
+                (at - n, n)
+            })
+            .collect()
     }
 
     /// Endpoint names for reports.
@@ -235,6 +295,14 @@ impl MultibodySystem {
             Endpoint::Ground { .. } => "ground".to_string(),
             Endpoint::Body { body, .. } => self.bodies[*body].name.clone(),
             Endpoint::Node { node, .. } => self.structural.nodes[*node].name.clone(),
+            Endpoint::FlexibleNode { body, node, .. } => format!(
+                "{}.{}",
+                self.bodies[*body].name,
+                self.bodies[*body]
+                    .flexible
+                    .as_ref()
+                    .map_or_else(|| node.to_string(), |f| f.nodes[*node].name.clone())
+            ),
         }
     }
 }
@@ -253,38 +321,40 @@ pub struct SystemPattern {
     pub n_c: usize,
     symbolic: SymbolicSparseColMat<usize>,
     argsort: Argsort<usize>,
-    /// Slot ranges: structural values first, then body blocks, then constraint entries.
-    structural_slots: usize,
     /// Per constraint row: the distinct unknown columns of its Jacobian.
     row_columns: Vec<Vec<usize>>,
     /// Per constraint row: (Jacobian entry, position in `row_columns`, coefficient of B).
     row_terms: Vec<Vec<(usize, usize, f64)>>,
-    /// Ordered body pairs (i ≠ j) that share a joint: their 7 × 7 coupling blocks.
+    /// Ordered body pairs (i ≠ j) that share a joint: their coupling blocks.
     pub couplings: Vec<(usize, usize)>,
+    /// Per body: first unknown and size of its dense block.
+    pub blocks: Vec<(usize, usize)>,
     /// (row, column) of every value slot, in value order.
     pub pairs: Vec<(usize, usize)>,
 }
 
-/// Extra rigid-body tangent blocks (row-major 7 × 7): per body, then per coupling.
+/// Extra body tangent blocks (row-major): per body (size²), then per coupling (rows of the
+/// first body × columns of the second).
 #[derive(Debug, Clone, Default)]
 pub struct RigidTangent {
-    pub diagonal: Vec<[f64; 49]>,
-    pub coupling: Vec<[f64; 49]>,
+    pub diagonal: Vec<Vec<f64>>,
+    pub coupling: Vec<Vec<f64>>,
 }
 
 impl SystemPattern {
     pub fn new(system: &MultibodySystem) -> Self {
         let asm = Assembler::new(&system.structural);
         let ns = system.structural_count();
-        let nb = system.bodies.len();
+        let nbc = system.body_coordinate_count();
         let nf = asm.free_count();
+        let blocks = system.body_blocks(nf);
         let mut unknown_of: Vec<Option<usize>> = asm.free_index.clone();
         let mut coordinate_of: Vec<usize> = asm.free.clone();
-        for k in 0..7 * nb {
+        for k in 0..nbc {
             unknown_of.push(Some(nf + k));
             coordinate_of.push(ns + k);
         }
-        let n_q = nf + 7 * nb;
+        let n_q = nf + nbc;
         let (q, v) = system.initial_state();
         let rows = system.constraint_rows(&q, &v);
         let n_c = rows.len();
@@ -316,11 +386,11 @@ impl SystemPattern {
             .iter()
             .map(|&(r, c)| Pair { row: r, col: c })
             .collect();
-        let structural_slots = pairs.len();
         let mut couplings = Vec::new();
         for joint in &system.joints {
             let body_of = |e: &super::joints::Endpoint| match e {
-                super::joints::Endpoint::Body { body, .. } => Some(*body),
+                super::joints::Endpoint::Body { body, .. }
+                | super::joints::Endpoint::FlexibleNode { body, .. } => Some(*body),
                 _ => None,
             };
             if let (Some(a), Some(b)) = (body_of(&joint.i), body_of(&joint.j)) {
@@ -331,22 +401,23 @@ impl SystemPattern {
                 }
             }
         }
-        for b in 0..nb {
-            for i in 0..7 {
-                for j in 0..7 {
+        for &(first, n) in &blocks {
+            for i in 0..n {
+                for j in 0..n {
                     pairs.push(Pair {
-                        row: nf + 7 * b + i,
-                        col: nf + 7 * b + j,
+                        row: first + i,
+                        col: first + j,
                     });
                 }
             }
         }
         for &(a, b) in &couplings {
-            for i in 0..7 {
-                for j in 0..7 {
+            let ((fa, na), (fb, nb)) = (blocks[a], blocks[b]);
+            for i in 0..na {
+                for j in 0..nb {
                     pairs.push(Pair {
-                        row: nf + 7 * a + i,
-                        col: nf + 7 * b + j,
+                        row: fa + i,
+                        col: fb + j,
                     });
                 }
             }
@@ -382,10 +453,10 @@ impl SystemPattern {
             n_c,
             symbolic,
             argsort,
-            structural_slots,
             row_columns,
             row_terms,
             couplings,
+            blocks,
             pairs,
         }
     }
@@ -411,28 +482,19 @@ impl SystemPattern {
         c_k: f64,
         c_l: f64,
     ) -> Vec<f64> {
-        let mut values = Vec::with_capacity(
-            self.structural_slots + 49 * system.bodies.len() + 4 * rows.len() * 4,
-        );
+        let mut values = Vec::with_capacity(self.pairs.len());
         for (i, m) in structural_mass.iter().enumerate() {
             values.push(c_m * m + structural_k.map_or(0.0, |k| c_k * k[i]));
         }
         for (b, body) in system.bodies.iter().enumerate() {
             let f = system.body_first(b);
-            let mr = body.rotational_mass(&Vector4::from_column_slice(&q[f + 3..f + 7]));
-            for i in 0..7 {
-                for j in 0..7 {
-                    let m = match (i < 3, j < 3) {
-                        (true, true) if i == j => body.mass,
-                        (false, false) => mr[(i - 3, j - 3)],
-                        _ => 0.0,
-                    };
-                    values.push(c_m * m + rigid.map_or(0.0, |r| r.diagonal[b][7 * i + j]));
-                }
+            let mass = body.mass_block(&q[f..f + self.blocks[b].1]);
+            for (k, m) in mass.iter().enumerate() {
+                values.push(c_m * m + rigid.map_or(0.0, |r| r.diagonal[b][k]));
             }
         }
-        for c in 0..self.couplings.len() {
-            for k in 0..49 {
+        for (c, &(a, b)) in self.couplings.iter().enumerate() {
+            for k in 0..self.blocks[a].1 * self.blocks[b].1 {
                 values.push(rigid.map_or(0.0, |r| r.coupling[c][k]));
             }
         }
@@ -489,13 +551,10 @@ impl SystemPattern {
         out[..nf].copy_from_slice(&self.asm.multiply(structural_mass, &a[..nf]));
         for (b, body) in system.bodies.iter().enumerate() {
             let f = system.body_first(b);
-            let mr = body.rotational_mass(&Vector4::from_column_slice(&q[f + 3..f + 7]));
-            let o = nf + 7 * b;
-            for i in 0..3 {
-                out[o + i] = body.mass * a[o + i];
-            }
-            for i in 0..4 {
-                out[o + 3 + i] = (0..4).map(|j| mr[(i, j)] * a[o + 3 + j]).sum();
+            let (o, n) = self.blocks[b];
+            let mass = body.mass_block(&q[f..f + n]);
+            for i in 0..n {
+                out[o + i] = (0..n).map(|j| mass[n * i + j] * a[o + j]).sum();
             }
         }
         out
