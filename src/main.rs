@@ -44,9 +44,13 @@ enum Command {
         /// Write the sampled history (t, kinetic energy, probe positions) as CSV.
         #[arg(long)]
         csv: Option<PathBuf>,
-        /// Write results as MCAP (probes, energies, constraint residuals, solver statistics, body poses).
+        /// Write results as MCAP (probes, energies, constraint residuals, solver statistics, body poses, FFR probes).
         #[arg(short = 'o', long = "output")]
         output: Option<PathBuf>,
+        /// Low-pass the FFR probe series (deformation, axial stress) at this cut-off (Hz):
+        /// zero-phase Butterworth, written beside the raw series in the CSV and MCAP.
+        #[arg(long)]
+        lowpass: Option<f64>,
     },
     /// Preprocess an assembly into a package: meshes, connections, discontinuities and
     /// the elimination of the constant linear constraints.
@@ -156,6 +160,7 @@ fn run(cli: Cli) -> anyhow::Result<()> {
             json,
             csv,
             output,
+            lowpass,
         } => {
             let (built, settings, solution, wall) = run_dynamic::run_file(
                 &model,
@@ -166,12 +171,13 @@ fn run(cli: Cli) -> anyhow::Result<()> {
                     ..Default::default()
                 },
             )?;
+            let ffr = run_dynamic::ffr_probe_series(&built, &solution, lowpass)?;
             if let Some(path) = csv {
-                std::fs::write(&path, run_dynamic::csv(&built, &solution))
+                std::fs::write(&path, run_dynamic::csv(&built, &solution, &ffr))
                     .with_context(|| format!("writing {}", path.display()))?;
             }
             if let Some(path) = &output {
-                run_dynamic::write_mcap(path, &built, &settings, &solution)?;
+                run_dynamic::write_mcap(path, &built, &settings, &solution, &ffr)?;
             }
             let report = run_dynamic::report(&built, &settings, &solution, wall);
             if json {
@@ -447,6 +453,31 @@ fn print_inspection(s: &package_io::Inspection) {
             d.angle,
             d.elements.join(", ")
         );
+    }
+    for f in &s.ffr_bodies {
+        let axes = ["x", "y", "z", "rx", "ry", "rz"];
+        let conditions: Vec<String> = f
+            .conditions
+            .iter()
+            .map(|&(n, c)| format!("{n}.{}", axes[c]))
+            .collect();
+        println!(
+            "  ffr body {}: {} frame nodes, {} beam elements, {} nodal coordinates -> {} modes, {:.6} kg",
+            f.name,
+            f.frame_nodes,
+            f.beam_elements,
+            f.coordinates,
+            f.frequencies.len(),
+            f.mass
+        );
+        println!("    reference conditions: {}", conditions.join(" "));
+        let freqs: Vec<String> = f
+            .frequencies
+            .iter()
+            .zip(&f.damping)
+            .map(|(h, z)| format!("{h:.3} Hz ({:.0} %)", 100.0 * z))
+            .collect();
+        println!("    modes: {}", freqs.join(", "));
     }
     for t in &s.tires {
         println!(

@@ -135,6 +135,8 @@ pub struct Inspection {
     pub tires: Vec<icada_preprocessor::tire_input::TireReport>,
     /// Follower pressures: mesh, Pa, elements.
     pub pressures: Vec<PressureEntry>,
+    /// FFR bodies: frame, reference conditions, kept modes.
+    pub ffr_bodies: Vec<icada_preprocessor::ffr_input::FfrBodyReport>,
     pub total_mass: f64,
 }
 
@@ -160,7 +162,10 @@ pub fn inspect(pkg: &Package, hash: &str) -> Inspection {
         .collect();
     bodies.extend(sys.bodies.iter().map(|b| BodyEntry {
         name: b.name.clone(),
-        kind: "rigid".into(),
+        kind: match &b.flexible {
+            None => "rigid".into(),
+            Some(f) => format!("ffr ({} modes)", f.modes()),
+        },
         mass: b.mass,
     }));
     let joints = sys
@@ -234,6 +239,7 @@ pub fn inspect(pkg: &Package, hash: &str) -> Inspection {
             })
             .collect(),
         tires: pkg.tires.clone(),
+        ffr_bodies: pkg.ffr.clone(),
         pressures: s
             .pressures
             .iter()
@@ -396,20 +402,8 @@ pub fn read_frame_dir(
         (1..=64).contains(&per_member),
         "--per-member must be 1 to 64"
     );
-    let sections = std::fs::read_dir(dir)
-        .map_err(|e| anyhow::anyhow!("{}: {e}", dir.display()))?
-        .filter_map(|e| e.ok().map(|e| e.path()))
-        .find(|p| {
-            p.file_name()
-                .and_then(|n| n.to_str())
-                .is_some_and(|n| n.starts_with("sections") && n.ends_with(".csv"))
-        })
-        .ok_or_else(|| anyhow::anyhow!("{}: no sections*.csv table", dir.display()))?;
-    Ok(icada_preprocessor::ffr_frame::read_frame_tables(
-        &dir.join("nodes.csv"),
-        &dir.join("elements.csv"),
-        &sections,
-        per_member,
+    Ok(icada_preprocessor::ffr_frame::read_frame_dir(
+        dir, per_member,
     )?)
 }
 

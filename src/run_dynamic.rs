@@ -42,6 +42,135 @@ pub struct FinalBody {
     pub name: String,
     pub position: Vec<f64>,
     pub euler_parameters: Vec<f64>,
+    /// FFR bodies: the modal coordinates q_f.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub modal_coordinates: Vec<f64>,
+}
+
+/// The history of one FFR probe: deformation (body frame) and the axial stress of each
+/// element meeting its node, raw and (with a cut-off) low-passed.
+#[derive(Debug, Clone, Serialize)]
+pub struct FfrProbeSeries {
+    pub body: String,
+    pub probe: String,
+    pub elements: Vec<String>,
+    pub t: Vec<f64>,
+    pub position: Vec<[f64; 3]>,
+    pub deformation: Vec<[f64; 3]>,
+    /// Per element, its axial stress over time (Pa).
+    pub axial_stress: Vec<Vec<f64>>,
+    /// The same, low-passed (empty without a cut-off).
+    pub axial_stress_filtered: Vec<Vec<f64>>,
+    pub deformation_filtered: Vec<[f64; 3]>,
+}
+
+/// Zero-phase low-pass of a uniformly sampled series: a second-order Butterworth section
+/// (the `biquad` crate) run forward, then backward (fourth-order magnitude, no phase lag),
+/// each pass started from rest at the end value so the ends show no start-up transient.
+pub fn low_pass(series: &[f64], sample_rate: f64, cutoff: f64) -> anyhow::Result<Vec<f64>> {
+    use biquad::{Biquad, Coefficients, DirectForm2Transposed, ToHertz, Type, Q_BUTTERWORTH_F64};
+    anyhow::ensure!(
+        cutoff > 0.0 && cutoff < 0.5 * sample_rate,
+        "low-pass cut-off {cutoff} Hz must be positive and below half the output rate ({:.6} Hz)",
+        0.5 * sample_rate
+    );
+    let coefficients = Coefficients::<f64>::from_params(
+        Type::LowPass,
+        sample_rate.hz(),
+        cutoff.hz(),
+        Q_BUTTERWORTH_F64,
+    )
+    .map_err(|e| anyhow::anyhow!("low-pass coefficients: {e:?}"))?;
+    let settle = (4.0 * sample_rate / cutoff).ceil() as usize;
+    let pass = |x: &[f64]| -> Vec<f64> {
+        let mut f = DirectForm2Transposed::<f64>::new(coefficients);
+        let Some(&first) = x.first() else {
+            return Vec::new();
+        };
+        for _ in 0..settle {
+            f.run(first);
+        }
+        x.iter().map(|&v| f.run(v)).collect()
+    };
+    let mut forward = pass(series);
+    forward.reverse();
+    let mut both = pass(&forward);
+    both.reverse();
+    Ok(both)
+}
+
+/// The FFR probes' histories over the samples, low-passed at `cutoff` (Hz) when given
+/// (the samples must be uniform in time: set an output interval).
+pub fn ffr_probe_series(
+    built: &BuiltSystem,
+    sol: &DynamicSolution,
+    cutoff: Option<f64>,
+) -> anyhow::Result<Vec<FfrProbeSeries>> {
+    let mut out = Vec::new();
+    let t: Vec<f64> = sol.samples.iter().map(|s| s.t).collect();
+    let rate = match (cutoff, t.len()) {
+        (Some(_), n) if n >= 3 => {
+            let dt = (t[n - 1] - t[0]) / (n - 1) as f64;
+            let uneven = t.windows(2).any(|w| ((w[1] - w[0]) - dt).abs() > 1e-6 * dt);
+            anyhow::ensure!(
+                !uneven,
+                "--lowpass needs uniformly spaced samples; set [dynamics] output_interval"
+            );
+            1.0 / dt
+        }
+        (Some(_), _) => anyhow::bail!("--lowpass needs at least three samples"),
+        (None, _) => 0.0,
+    };
+    for (b, body) in built.system.bodies.iter().enumerate() {
+        let Some(flex) = &body.flexible else {
+            continue;
+        };
+        for (k, p) in flex.probes.iter().enumerate() {
+            let readings: Vec<_> = sol
+                .samples
+                .iter()
+                .map(|s| flex.read_probe(k, &s.bodies[b]))
+                .collect();
+            let elements: Vec<String> = readings
+                .first()
+                .map(|r| r.axial_stress.iter().map(|(n, _)| n.clone()).collect())
+                .unwrap_or_default();
+            let axial_stress: Vec<Vec<f64>> = (0..elements.len())
+                .map(|e| readings.iter().map(|r| r.axial_stress[e].1).collect())
+                .collect();
+            let deformation: Vec<[f64; 3]> = readings.iter().map(|r| r.deformation).collect();
+            let (mut axial_stress_filtered, mut deformation_filtered) = (Vec::new(), Vec::new());
+            if let Some(fc) = cutoff {
+                for series in &axial_stress {
+                    axial_stress_filtered.push(low_pass(series, rate, fc)?);
+                }
+                let comps: Vec<Vec<f64>> = (0..3)
+                    .map(|c| {
+                        low_pass(
+                            &deformation.iter().map(|d| d[c]).collect::<Vec<_>>(),
+                            rate,
+                            fc,
+                        )
+                    })
+                    .collect::<anyhow::Result<_>>()?;
+                deformation_filtered = (0..t.len())
+                    .map(|i| [comps[0][i], comps[1][i], comps[2][i]])
+                    .collect();
+            }
+            out.push(FfrProbeSeries {
+                body: body.name.clone(),
+                probe: p.name.clone(),
+                elements,
+                t: t.clone(),
+                position: readings.iter().map(|r| r.position).collect(),
+                deformation,
+                axial_stress,
+                axial_stress_filtered,
+                deformation_filtered,
+            });
+        }
+    }
+    Ok(out)
 }
 
 /// Conservation of the mechanical energy E = T + U + V − W over a run's samples.
@@ -216,7 +345,8 @@ pub fn report(
             .map(|(b, q)| FinalBody {
                 name: b.name.clone(),
                 position: q[..3].to_vec(),
-                euler_parameters: q[3..].to_vec(),
+                euler_parameters: q[3..7].to_vec(),
+                modal_coordinates: q[7..].to_vec(),
             })
             .collect(),
         max_kinetic_energy: sol
@@ -231,8 +361,10 @@ pub fn report(
     }
 }
 
-/// CSV history: t, kinetic and strain energy, external work, then x/y/z of every probe.
-pub fn csv(built: &BuiltSystem, sol: &DynamicSolution) -> String {
+/// CSV history: t, kinetic and strain energy, external work, then x/y/z of every probe, the
+/// coordinates of every body (FFR bodies with their modal coordinates), and each FFR probe's
+/// deformation and element axial stresses (raw, then low-passed when filtered).
+pub fn csv(built: &BuiltSystem, sol: &DynamicSolution, ffr: &[FfrProbeSeries]) -> String {
     let model = &built.system.structural;
     let d = model.dimension;
     let mut out = String::from("t,kinetic_energy,strain_energy,potential_energy,external_work,position_violation,velocity_violation");
@@ -245,9 +377,29 @@ pub fn csv(built: &BuiltSystem, sol: &DynamicSolution) -> String {
         for c in ["x", "y", "z", "e0", "e1", "e2", "e3"] {
             out.push_str(&format!(",{}_{c}", b.name));
         }
+        for k in 0..b.coordinate_count() - 7 {
+            out.push_str(&format!(",{}_q{}", b.name, k + 1));
+        }
+    }
+    for p in ffr {
+        let tag = format!("{}.{}", p.body, p.probe);
+        for c in ["ux", "uy", "uz"] {
+            out.push_str(&format!(",{tag}_{c}"));
+        }
+        for e in &p.elements {
+            out.push_str(&format!(",{tag}_sigma[{e}]"));
+        }
+        if !p.axial_stress_filtered.is_empty() {
+            for c in ["ux", "uy", "uz"] {
+                out.push_str(&format!(",{tag}_{c}_filtered"));
+            }
+            for e in &p.elements {
+                out.push_str(&format!(",{tag}_sigma[{e}]_filtered"));
+            }
+        }
     }
     out.push('\n');
-    for s in &sol.samples {
+    for (i, s) in sol.samples.iter().enumerate() {
         let u = s
             .strain_energy
             .map_or(String::new(), |u| format!("{u:.9e}"));
@@ -263,6 +415,17 @@ pub fn csv(built: &BuiltSystem, sol: &DynamicSolution) -> String {
         for x in s.probes.iter().chain(&s.bodies).flatten() {
             out.push_str(&format!(",{x:.12e}"));
         }
+        for p in ffr {
+            let mut values: Vec<f64> = p.deformation[i].to_vec();
+            values.extend(p.axial_stress.iter().map(|e| e[i]));
+            if !p.axial_stress_filtered.is_empty() {
+                values.extend(p.deformation_filtered[i]);
+                values.extend(p.axial_stress_filtered.iter().map(|e| e[i]));
+            }
+            for x in values {
+                out.push_str(&format!(",{x:.12e}"));
+            }
+        }
         out.push('\n');
     }
     out
@@ -275,6 +438,7 @@ pub fn write_mcap(
     built: &BuiltSystem,
     settings: &DynamicSettings,
     sol: &DynamicSolution,
+    ffr: &[FfrProbeSeries],
 ) -> anyhow::Result<()> {
     let model = &built.system.structural;
     let mut meta = BTreeMap::new();
@@ -312,7 +476,7 @@ pub fn write_mcap(
         format!("icada {}", env!("CARGO_PKG_VERSION")),
     );
     let mut w = ResultsWriter::create(path, meta)?;
-    for s in &sol.samples {
+    for (i, s) in sol.samples.iter().enumerate() {
         let mut probes = serde_json::Map::new();
         for ((p, x), v) in model.probes.iter().zip(&s.probes).zip(&s.probe_velocities) {
             probes.insert(
@@ -332,6 +496,36 @@ pub fn write_mcap(
         )?;
         w.json("/constraints", s.t, &serde_json::json!({ "t": s.t, "position": s.position_violation, "velocity": s.velocity_violation }))?;
         w.json("/solver", s.t, &serde_json::json!({ "t": s.t, "newton_iterations": s.iterations, "jacobian_evaluations": s.jacobians }))?;
+        for p in ffr {
+            let stress: serde_json::Map<String, serde_json::Value> = p
+                .elements
+                .iter()
+                .enumerate()
+                .map(|(e, name)| (name.clone(), serde_json::json!(p.axial_stress[e][i])))
+                .collect();
+            let mut record = serde_json::json!({
+                "t": s.t,
+                "position": p.position[i],
+                "deformation": p.deformation[i],
+                "axial_stress": stress,
+            });
+            if !p.axial_stress_filtered.is_empty() {
+                let filtered: serde_json::Map<String, serde_json::Value> = p
+                    .elements
+                    .iter()
+                    .enumerate()
+                    .map(|(e, name)| {
+                        (
+                            name.clone(),
+                            serde_json::json!(p.axial_stress_filtered[e][i]),
+                        )
+                    })
+                    .collect();
+                record["axial_stress_filtered"] = serde_json::Value::Object(filtered);
+                record["deformation_filtered"] = serde_json::json!(p.deformation_filtered[i]);
+            }
+            w.json(&format!("/ffr/{}/{}", p.body, p.probe), s.t, &record)?;
+        }
         for (b, q) in built.system.bodies.iter().zip(&s.bodies) {
             w.frame_transform(
                 s.t,

@@ -80,6 +80,7 @@ fn ground_revolute(name: &str, j: Endpoint) -> Joint {
         },
         j,
         node_gradients: Matrix3::identity(),
+        motor: None,
     }
 }
 
@@ -221,4 +222,90 @@ fn ffr_pendulum_conserves_energy() {
     );
     assert!(strain > 1e-9 * scale, "the beam deforms");
     assert!(drift < 1e-6, "{drift}");
+}
+
+fn built(sample: &str) -> icada_preprocessor::multibody_build::BuiltSystem {
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("samples/cases")
+        .join(sample);
+    let text = std::fs::read_to_string(&path).unwrap();
+    let loaded = icada_formats::model_file::parse_model(&path, text).unwrap();
+    icada_preprocessor::multibody_build::build_system(
+        &loaded,
+        &icada_preprocessor::structural::Overrides::default(),
+    )
+    .unwrap()
+}
+
+/// Tip deflection across the beam in the hub frame, v(t) = (r_tip − r_axis)·y_hub, from the
+/// FFR model (its body frame is the hub frame) and the ANCF model (tip probe, y_hub from the
+/// prescribed angle), for a spin-up to `rate`.
+fn spinning_beam_histories(rate: f64) -> (Vec<f64>, Vec<f64>, Vec<f64>) {
+    let set_rate = |b: &mut icada_preprocessor::multibody_build::BuiltSystem| {
+        for j in &mut b.system.joints {
+            if let Some(m) = &mut j.motor {
+                m.rate = rate;
+            }
+        }
+    };
+    let mut ffr = built("ffr_spinning_beam.toml");
+    let mut ancf = built("ffr_spinning_beam_ancf.toml");
+    set_rate(&mut ffr);
+    set_rate(&mut ancf);
+    let profile = ancf.system.joints[0].motor.unwrap();
+    let fa = solve_system(&ffr.system, ffr.dynamics.as_ref().unwrap()).unwrap();
+    let fb = solve_system(&ancf.system, ancf.dynamics.as_ref().unwrap()).unwrap();
+    let modal = ffr.system.bodies[0].flexible.as_ref().unwrap();
+    let tip = modal
+        .nodes
+        .iter()
+        .position(|n| (n.position - Vector3::new(2.0, 0.0, 0.0)).norm() < 1e-9)
+        .unwrap();
+    let v_ffr = fa
+        .samples
+        .iter()
+        .map(|s| modal.node_deformation(tip, &s.bodies[0])[1])
+        .collect();
+    let t = fb.samples.iter().map(|s| s.t).collect();
+    let v_ancf = fb
+        .samples
+        .iter()
+        .map(|s| {
+            let (phi, _, _) = profile.angle(s.t);
+            let p = &s.probes[0];
+            -phi.sin() * p[0] + phi.cos() * p[1]
+        })
+        .collect();
+    (t, v_ffr, v_ancf)
+}
+
+/// ffr-spinning-beam: spin-up over 2 s to Ω, FFR (4 cantilever modes) against the fine ANCF
+/// beam (16 SSM elements). At 2 rad/s (first bending 26.2 rad/s) the tip deflection
+/// histories agree; the linear FFR model lacks the geometric (centrifugal) stiffening the
+/// ANCF beam keeps, so the two separate as Ω grows. Measured: 4.4e-3 of the peak at
+/// 2 rad/s, 3.3e-2 at 6, 0.14 at 12, 0.55 at 20.
+#[test]
+fn ffr_spinning_beam_against_ancf() {
+    let mut last = 0.0;
+    for rate in [2.0, 6.0, 12.0, 20.0] {
+        let (_, a, b) = spinning_beam_histories(rate);
+        let peak = b.iter().fold(0.0_f64, |m, x| m.max(x.abs()));
+        let diff = a
+            .iter()
+            .zip(&b)
+            .fold(0.0_f64, |m, (x, y)| m.max((x - y).abs()));
+        let end = (a.last().unwrap(), b.last().unwrap());
+        eprintln!(
+            "ffr-spinning-beam Ω = {rate:>4} rad/s: ANCF peak {peak:.4e} m, max |FFR − ANCF| {diff:.3e} m ({:.3e} of the peak); final v FFR {:.4e}, ANCF {:.4e}",
+            diff / peak,
+            end.0,
+            end.1
+        );
+        if rate == 2.0 {
+            assert!(peak > 1e-3, "the spin-up bends the beam: {peak}");
+            assert!(diff < 1e-2 * peak, "low rate: {diff} vs {peak}");
+        }
+        assert!(diff / peak > last, "the separation grows with the rate");
+        last = diff / peak;
+    }
 }

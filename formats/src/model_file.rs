@@ -66,6 +66,10 @@ pub struct ModelFile {
     pub probes: Vec<ProbeInput>,
     #[serde(default, rename = "body")]
     pub bodies: Vec<BodyInput>,
+    /// Flexible bodies in the floating frame of reference (§5.1.1): beam frames reduced to
+    /// their modes under reference conditions.
+    #[serde(default, rename = "ffr_body")]
+    pub ffr_bodies: Vec<FfrBodyInput>,
     #[serde(default, rename = "joint")]
     pub joints: Vec<JointInput>,
     #[serde(default, rename = "spring")]
@@ -671,12 +675,114 @@ pub struct AxisAngleInput {
     pub angle_deg: f64,
 }
 
-/// What a joint attaches to: `"ground"`, a body name, or an ANCF node `{ mesh, node }`.
+/// What a joint attaches to: `"ground"`, a body name, an ANCF node `{ mesh, node }`, or a
+/// mesh node of an FFR body `{ body, node }` (its frame-node index).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(untagged)]
 pub enum JointEnd {
     Named(String),
     Node { mesh: String, node: NodeRef },
+    FlexibleNode { body: String, node: usize },
+}
+
+/// A beam section of an FFR frame member.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "kind", rename_all = "kebab-case", deny_unknown_fields)]
+pub enum SectionInput {
+    /// Solid rectangle: `width` along the member's local y, `height` along local z (m).
+    Rectangle { width: f64, height: f64 },
+    /// Circular tube (m).
+    Tube { outer_diameter: f64, wall: f64 },
+}
+
+/// One member of an FFR frame: a polyline and its section.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct FfrMemberInput {
+    pub name: String,
+    /// Polyline points in the body frame (m).
+    pub points: Vec<[f64; 3]>,
+    pub section: SectionInput,
+    /// Beam elements per polyline segment.
+    #[serde(default = "default_ffr_elements")]
+    pub elements: usize,
+    /// A vector in the plane of the section's local y axis.
+    #[serde(default)]
+    pub up: Option<[f64; 3]>,
+}
+
+fn default_ffr_elements() -> usize {
+    4
+}
+
+/// A nodal reference condition: `components` of frame node `node` fixed in the body frame,
+/// from "x", "y", "z" (translations) and "rx", "ry", "rz" (rotations), or "all".
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ReferenceConditionInput {
+    pub node: usize,
+    pub components: Vec<String>,
+}
+
+/// A flexible body: a beam frame (members, or node/element/section tables in a directory)
+/// reduced to `modes` modes under nodal reference conditions; the body frame is the frame's
+/// coordinate system, placed at `position` with `orientation`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct FfrBodyInput {
+    pub name: String,
+    /// Directory with `nodes.csv`, `elements.csv` and `sections*.csv` (relative to this file).
+    #[serde(default)]
+    pub tables: Option<String>,
+    /// Beam elements per table element.
+    #[serde(default = "default_per_table_element")]
+    pub elements_per_member: usize,
+    #[serde(default, rename = "member")]
+    pub members: Vec<FfrMemberInput>,
+    /// The members' material (a `[[material]]` name).
+    #[serde(default)]
+    pub material: Option<String>,
+    /// Number of deformation modes kept.
+    pub modes: usize,
+    #[serde(default, rename = "reference")]
+    pub references: Vec<ReferenceConditionInput>,
+    /// Modal damping ratio per mode; default 1 % for the first five, 5 % after (§5.4.2.2).
+    #[serde(default)]
+    pub damping: Option<Vec<f64>>,
+    /// Frame origin in the world (m).
+    #[serde(default)]
+    pub position: [f64; 3],
+    #[serde(default)]
+    pub orientation: Option<AxisAngleInput>,
+    #[serde(default)]
+    pub velocity: [f64; 3],
+    /// Angular velocity in the body frame (rad/s).
+    #[serde(default)]
+    pub angular_velocity: [f64; 3],
+    /// Probes at frame nodes: deformation and the axial stress of the elements there.
+    #[serde(default, rename = "probe")]
+    pub probes: Vec<FfrProbeInput>,
+}
+
+/// An FFR probe at frame node `node`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct FfrProbeInput {
+    pub name: String,
+    pub node: usize,
+}
+
+fn default_per_table_element() -> usize {
+    2
+}
+
+/// A motor's prescribed angle: a smooth spin-up to `rate` (rad/s) over `duration` (s).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct MotorInput {
+    pub rate: f64,
+    #[serde(default)]
+    pub duration: f64,
 }
 
 /// A joint; its frame is given in the world at the initial configuration.
@@ -684,7 +790,7 @@ pub enum JointEnd {
 #[serde(deny_unknown_fields)]
 pub struct JointInput {
     pub name: String,
-    /// fixed | spherical | revolute | cylindrical | prismatic | node-to-body
+    /// fixed | spherical | revolute | cylindrical | prismatic | node-to-body | motor
     pub kind: String,
     pub parent: JointEnd,
     pub child: JointEnd,
@@ -697,6 +803,9 @@ pub struct JointInput {
     /// Node-to-body: also fix the node's gradients in the body frame.
     #[serde(default)]
     pub gradients: bool,
+    /// Motor: the prescribed rotation about `axis`.
+    #[serde(default)]
+    pub motor: Option<MotorInput>,
 }
 
 /// A spring–damper: `linear` between two points, or `torsional` about a joint axis.

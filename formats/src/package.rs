@@ -12,8 +12,9 @@ use serde::Serialize;
 use sha2::{Digest, Sha256};
 use std::path::{Path, PathBuf};
 
-/// Version written by this build; readers accept this and older ones.
-pub const FORMAT_VERSION: u32 = 2;
+/// Version written by this build; readers accept exactly this one and refuse older and
+/// newer packages (rebuild from the assembly).
+pub const FORMAT_VERSION: u32 = 3;
 const MAGIC: &[u8; 8] = b"ICADAPKG";
 const HEADER: usize = 8 + 4 + 32 + 8;
 

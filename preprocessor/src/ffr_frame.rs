@@ -462,6 +462,32 @@ pub fn read_frame_tables(
     mesh_frame_with_nodes(nodes, members, material, 1e-9).map_err(FrameTableError::Frame)
 }
 
+/// [`read_frame_tables`] on a directory holding `nodes.csv`, `elements.csv` and one
+/// `sections*.csv`.
+pub fn read_frame_dir(dir: &std::path::Path, per_member: usize) -> Result<Frame, FrameTableError> {
+    let listing = std::fs::read_dir(dir).map_err(|e| FrameTableError::Read {
+        path: dir.to_path_buf(),
+        detail: e.to_string(),
+    })?;
+    let sections = listing
+        .filter_map(|e| e.ok().map(|e| e.path()))
+        .find(|p| {
+            p.file_name()
+                .and_then(|n| n.to_str())
+                .is_some_and(|n| n.starts_with("sections") && n.ends_with(".csv"))
+        })
+        .ok_or_else(|| FrameTableError::Read {
+            path: dir.to_path_buf(),
+            detail: "no sections*.csv table".into(),
+        })?;
+    read_frame_tables(
+        &dir.join("nodes.csv"),
+        &dir.join("elements.csv"),
+        &sections,
+        per_member,
+    )
+}
+
 /// Frame-table reading errors, naming the file and line.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum FrameTableError {
@@ -747,6 +773,7 @@ impl Frame {
             frequencies: reduced.modes.iter().map(|m| m.frequency).collect(),
             nodes,
             stresses,
+            probes: Vec::new(),
         }
     }
 }

@@ -5,6 +5,7 @@ pub mod beam_mesh;
 pub mod connectivity;
 pub mod elimination;
 pub mod ffr_frame;
+pub mod ffr_input;
 pub mod multibody_build;
 pub mod nurbs;
 pub mod package;

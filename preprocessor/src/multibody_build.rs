@@ -9,7 +9,9 @@ use icada_formats::model_file::{JointEnd, LoadedModel};
 use icada_formats::{InputError, KeyPath};
 use icada_solver::dynamics::DynamicSettings;
 use icada_solver::multibody::forces::{ForceElement, ForceKind};
-use icada_solver::multibody::joints::{Endpoint, Joint, JointKind, NodeFrame};
+use icada_solver::multibody::joints::{
+    Endpoint, Joint, JointKind, ModalAttachment, NodeFrame, SpinProfile,
+};
 use icada_solver::multibody::rigid::RigidBody;
 use icada_solver::multibody::system::{BodyLoad, MultibodySystem, SystemPattern};
 use nalgebra::{DMatrix, Matrix3, Rotation3, SymmetricEigen, Unit, Vector3};
@@ -20,6 +22,8 @@ pub struct BuiltSystem {
     pub system: MultibodySystem,
     pub structural: BuiltModel,
     pub dynamics: Option<DynamicSettings>,
+    /// The FFR bodies' frames and kept modes, in `[[ffr_body]]` order.
+    pub ffr: Vec<crate::ffr_input::FfrBodyReport>,
 }
 
 fn root(key: &str) -> KeyPath {
@@ -56,7 +60,7 @@ fn build_merged(loaded: &LoadedModel, overrides: &Overrides) -> Result<BuiltSyst
     let err = |path: KeyPath, msg: String| loaded.error(&path, msg);
     let structural = build_structural(loaded, overrides)?;
     let mut system = MultibodySystem::structural_only(structural.model.clone());
-    if !m.bodies.is_empty() && system.structural.dimension != 3 {
+    if !(m.bodies.is_empty() && m.ffr_bodies.is_empty()) && system.structural.dimension != 3 {
         return Err(err(
             root("body"),
             "rigid bodies need a spatial (3-D) model; the meshes are planar".to_string(),
@@ -115,6 +119,19 @@ fn build_merged(loaded: &LoadedModel, overrides: &Overrides) -> Result<BuiltSyst
             flexible: None,
         });
     }
+    let mut ffr = Vec::new();
+    for i in 0..m.ffr_bodies.len() {
+        let (body, report) = crate::ffr_input::build_ffr_body(loaded, i)?;
+        if names.contains_key(&body.name) || body.name == "ground" {
+            return Err(err(
+                root("ffr_body").index(i).key("name"),
+                format!("duplicate or reserved body name `{}`", body.name),
+            ));
+        }
+        names.insert(body.name.clone(), system.bodies.len());
+        system.bodies.push(body);
+        ffr.push(report);
+    }
     let reference_firsts: Vec<usize> = system
         .structural
         .elements
@@ -140,15 +157,44 @@ fn build_merged(loaded: &LoadedModel, overrides: &Overrides) -> Result<BuiltSyst
             "cylindrical" => JointKind::Cylindrical,
             "prismatic" => JointKind::Prismatic,
             "node-to-body" => JointKind::NodeToBody { gradients: j.gradients },
+            "motor" => JointKind::Motor,
             other => {
-                return Err(err(at("kind"), format!("unknown joint kind `{other}` (fixed, spherical, revolute, cylindrical, prismatic, node-to-body)")))
+                return Err(err(at("kind"), format!("unknown joint kind `{other}` (fixed, spherical, revolute, cylindrical, prismatic, node-to-body, motor)")))
             }
+        };
+        let motor = match (kind, j.motor) {
+            (JointKind::Motor, Some(mi)) => {
+                if !(mi.rate.is_finite() && mi.duration >= 0.0 && mi.duration.is_finite()) {
+                    return Err(err(
+                        at("motor"),
+                        "needs a finite rate and a non-negative duration".to_string(),
+                    ));
+                }
+                Some(SpinProfile {
+                    rate: mi.rate,
+                    duration: mi.duration,
+                })
+            }
+            (JointKind::Motor, None) => {
+                return Err(err(
+                    at("motor"),
+                    "a motor joint needs `motor = { rate, duration }`".to_string(),
+                ))
+            }
+            (_, Some(_)) => {
+                return Err(err(
+                    at("motor"),
+                    "only motor joints take `motor`".to_string(),
+                ))
+            }
+            (_, None) => None,
         };
         // Resolve ends to (endpoint kind, reference position of a node).
         enum End {
             Ground,
             Body(usize),
             Node(usize, usize),
+            Flexible(usize, usize),
         }
         let resolve = |key: &str, e: &JointEnd| -> Result<End, InputError> {
             match e {
@@ -165,6 +211,27 @@ fn build_merged(loaded: &LoadedModel, overrides: &Overrides) -> Result<BuiltSyst
                     let first = system.structural.nodes[nodes[0]].first_coordinate;
                     Ok(End::Node(nodes[0], first))
                 }
+                JointEnd::FlexibleNode { body, node } => {
+                    let &b = names
+                        .get(body)
+                        .ok_or_else(|| err(at(key), format!("no body named `{body}`")))?;
+                    let Some(flex) = &system.bodies[b].flexible else {
+                        return Err(err(
+                            at(key),
+                            format!("body `{body}` is rigid; mesh nodes belong to FFR bodies"),
+                        ));
+                    };
+                    if *node >= flex.nodes.len() {
+                        return Err(err(
+                            at(key),
+                            format!(
+                                "FFR body `{body}` has nodes 0..={}, not {node}",
+                                flex.nodes.len() - 1
+                            ),
+                        ));
+                    }
+                    Ok(End::Flexible(b, *node))
+                }
             }
         };
         let (pe, ce) = (resolve("parent", &j.parent)?, resolve("child", &j.child)?);
@@ -172,6 +239,11 @@ fn build_merged(loaded: &LoadedModel, overrides: &Overrides) -> Result<BuiltSyst
             End::Node(_, f) => Some(Vector3::from_column_slice(
                 &system.structural.reference[*f..*f + 3],
             )),
+            End::Flexible(b, n) => {
+                let body = &system.bodies[*b];
+                let flex = body.flexible.as_ref().expect("resolved as flexible");
+                Some(body.position + body.orientation * flex.nodes[*n].position)
+            }
             _ => None,
         };
         let position = match (j.position, node_position(&pe).or(node_position(&ce))) {
@@ -183,7 +255,7 @@ fn build_merged(loaded: &LoadedModel, overrides: &Overrides) -> Result<BuiltSyst
         };
         let needs_axis = matches!(
             kind,
-            JointKind::Revolute | JointKind::Cylindrical | JointKind::Prismatic
+            JointKind::Revolute | JointKind::Cylindrical | JointKind::Prismatic | JointKind::Motor
         );
         let axis = match j.axis {
             Some(a) => {
@@ -237,6 +309,21 @@ fn build_merged(loaded: &LoadedModel, overrides: &Overrides) -> Result<BuiltSyst
                         frame,
                     }
                 }
+                End::Flexible(b, n) => {
+                    let body = &system.bodies[*b];
+                    let nd = &body.flexible.as_ref().expect("resolved as flexible").nodes[*n];
+                    Endpoint::FlexibleNode {
+                        body: *b,
+                        node: *n,
+                        first: system.body_first(*b),
+                        attachment: Box::new(ModalAttachment {
+                            point: nd.position,
+                            translation: nd.translation.clone(),
+                            rotation: nd.rotation.clone(),
+                            axes: body.orientation.transpose() * frame,
+                        }),
+                    }
+                }
             }
         };
         let plain_node = |e: &End| matches!(e, End::Node(_, f) if !is_reference(*f));
@@ -267,7 +354,11 @@ fn build_merged(loaded: &LoadedModel, overrides: &Overrides) -> Result<BuiltSyst
                 "both ends are the ground".to_string(),
             ));
         }
-        if let (End::Body(a), End::Body(b)) = (&pe, &ce) {
+        let body_of = |e: &End| match e {
+            End::Body(b) | End::Flexible(b, _) => Some(*b),
+            _ => None,
+        };
+        if let (Some(a), Some(b)) = (body_of(&pe), body_of(&ce)) {
             if a == b {
                 return Err(err(
                     root("joint").index(i),
@@ -281,6 +372,7 @@ fn build_merged(loaded: &LoadedModel, overrides: &Overrides) -> Result<BuiltSyst
             i: ie,
             j: je,
             node_gradients,
+            motor,
         });
     }
     for (i, sp) in m.springs.iter().enumerate() {
@@ -330,6 +422,11 @@ fn build_merged(loaded: &LoadedModel, overrides: &Overrides) -> Result<BuiltSyst
                         p,
                     ))
                 }
+                JointEnd::FlexibleNode { .. } => Err(err(
+                    at(key),
+                    "springs attach to bodies, the ground or ANCF nodes, not FFR mesh nodes"
+                        .to_string(),
+                )),
                 JointEnd::Node { mesh, node } => {
                     let nodes =
                         mesh_nodes(&structural, mesh, node).map_err(|msg| err(at(key), msg))?;
@@ -444,6 +541,7 @@ fn build_merged(loaded: &LoadedModel, overrides: &Overrides) -> Result<BuiltSyst
         system,
         structural,
         dynamics,
+        ffr,
     })
 }
 
@@ -454,7 +552,7 @@ fn check_joint_set(system: &MultibodySystem) -> Result<(), String> {
         return Ok(());
     }
     let (q, v) = system.initial_state();
-    let rows = system.constraint_rows(&q, &v);
+    let rows = system.constraint_rows(&q, &v, 0.0);
     let owners = system.constraint_owners();
     let owner_of = |r: usize| {
         owners

@@ -32,6 +32,9 @@ pub struct Package {
     pub meshes: Vec<MeshSummary>,
     /// Meshed tires with their geometric error reports.
     pub tires: Vec<crate::tire_input::TireReport>,
+    /// FFR bodies: frame size, reference conditions and kept modes (the reduced bodies
+    /// themselves are in `system`).
+    pub ffr: Vec<crate::ffr_input::FfrBodyReport>,
 }
 
 impl Package {
@@ -60,6 +63,7 @@ impl Package {
             elimination: s.elimination.clone(),
             meshes: s.mesh_summaries(),
             tires: s.tires.clone(),
+            ffr: built.ffr.clone(),
         }
     }
 
@@ -78,6 +82,7 @@ impl Package {
             system: self.system,
             structural,
             dynamics: self.dynamics,
+            ffr: self.ffr,
         }
     }
 }

@@ -312,13 +312,14 @@ pub fn build_structural(
     if m.beams.is_empty()
         && m.plates.is_empty()
         && m.bodies.is_empty()
+        && m.ffr_bodies.is_empty()
         && m.tires.is_empty()
         && m.airless_tires.is_empty()
         && m.reference_nodes.is_empty()
     {
         return Err(err(
             KeyPath::default(),
-            "the model has no [[beam]], [[plate]], [[tire]], [[airless_tire]] or [[body]]"
+            "the model has no [[beam]], [[plate]], [[tire]], [[airless_tire]], [[body]] or [[ffr_body]]"
                 .to_string(),
         ));
     }

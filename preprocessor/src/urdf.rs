@@ -389,6 +389,7 @@ pub fn read_urdf(path: &Path) -> Result<(LoadedModel, UrdfReport), InputError> {
             position: Some([x[0], x[1], x[2]]),
             axis: Some([axis[0], axis[1], axis[2]]),
             gradients: false,
+            motor: None,
         });
     }
     Ok((model, report))

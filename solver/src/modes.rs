@@ -73,7 +73,7 @@ pub fn modes(model: &StructuralModel, count: usize) -> Result<Vec<Mode>, ModesEr
     let (m, k) = (dense(&m_values), dense(&k_values));
     // Null space of the kept constraint rows at the reference.
     let system = MultibodySystem::structural_only(model.clone());
-    let rows = system.constraint_rows(&p, &vec![0.0; p.len()]);
+    let rows = system.constraint_rows(&p, &vec![0.0; p.len()], 0.0);
     let basis: Mat<f64> = if rows.is_empty() {
         Mat::identity(n, n)
     } else {

@@ -48,6 +48,26 @@ pub struct ElementStress {
     pub axial: DVector<f64>,
 }
 
+/// A probe at a mesh node: its deformation and the axial stress of the elements meeting it.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ModalProbe {
+    pub name: String,
+    pub node: usize,
+    /// Elements (indices into [`ModalBody::stresses`]) that meet at the node.
+    pub elements: Vec<usize>,
+}
+
+/// What a probe reads at one instant.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ProbeReading {
+    /// World position (m).
+    pub position: [f64; 3],
+    /// Deformation Φ_t q_f in the body frame (m).
+    pub deformation: [f64; 3],
+    /// (element, axial stress (Pa)) of each element meeting the node.
+    pub axial_stress: Vec<(String, f64)>,
+}
+
 /// The reduced (modal) description of a flexible body: the inertia invariants, modal
 /// stiffness and damping, and the nodes joints and probes attach to.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -71,6 +91,8 @@ pub struct ModalBody {
     pub frequencies: Vec<f64>,
     pub nodes: Vec<ModalNode>,
     pub stresses: Vec<ElementStress>,
+    #[serde(default)]
+    pub probes: Vec<ModalProbe>,
 }
 
 /// The FFR body's state pieces.
@@ -271,6 +293,33 @@ impl ModalBody {
         Vector3::new(u[0], u[1], u[2])
     }
 
+    /// A probe at body node `node`, reading the elements that meet there.
+    pub fn probe_at(&self, name: &str, node: usize) -> ModalProbe {
+        ModalProbe {
+            name: name.to_string(),
+            node,
+            elements: (0..self.stresses.len())
+                .filter(|&e| self.stresses[e].nodes.contains(&node))
+                .collect(),
+        }
+    }
+
+    /// Probe `k`'s reading at body coordinates q.
+    pub fn read_probe(&self, k: usize, q: &[f64]) -> ProbeReading {
+        let p = &self.probes[k];
+        let x = self.node_position(p.node, q);
+        let d = self.node_deformation(p.node, q);
+        ProbeReading {
+            position: [x[0], x[1], x[2]],
+            deformation: [d[0], d[1], d[2]],
+            axial_stress: p
+                .elements
+                .iter()
+                .map(|&e| (self.stresses[e].name.clone(), self.axial_stress(e, q)))
+                .collect(),
+        }
+    }
+
     /// Axial stress of element `e` (Pa).
     pub fn axial_stress(&self, e: usize, q: &[f64]) -> f64 {
         let qf = DVector::from_column_slice(&q[7..7 + self.modes()]);
@@ -309,6 +358,7 @@ pub(crate) mod tests {
             frequencies: vec![0.0; n],
             nodes: vec![],
             stresses: vec![],
+            probes: vec![],
         };
         for (m, u, s) in &pts {
             b.mass += m;

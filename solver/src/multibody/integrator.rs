@@ -149,7 +149,7 @@ fn rigid_tangent(
     };
     // Multiplier force on the rigid coordinates, (Φ_qᵀλ) restricted to bodies.
     let multiplier_force = |qq: &[f64]| -> Vec<f64> {
-        let rows = system.constraint_rows(qq, v);
+        let rows = system.constraint_rows(qq, v, t);
         let cf = pat.constraint_force(&rows, lambda);
         cf[nf..].to_vec()
     };
@@ -302,7 +302,7 @@ pub fn solve_system_with_progress(
     let mut v = pat.gather(&v_full);
 
     // Consistent initial accelerations and multipliers.
-    let rows0 = system.constraint_rows(&q, &v_full);
+    let rows0 = system.constraint_rows(&q, &v_full, 0.0);
     let mut f0 = applied_minus_internal(system, &pat, &q, &v_full, 0.0, None);
     let mut kkt = pat.values(system, &q, &smass, None, &rows0, None, 1.0, 0.0, 1.0);
     let fct = factor_of(&mut kkt, 0.0).ok_or(DynamicError::SingularMass {
@@ -389,16 +389,16 @@ pub fn solve_system_with_progress(
             },
         }
     };
-    let violations = |q: &[f64], v_full: &[f64]| {
-        let rows = system.constraint_rows(q, v_full);
+    let violations = |q: &[f64], v_full: &[f64], t: f64| {
+        let rows = system.constraint_rows(q, v_full, t);
         let phi = max_abs(rows.iter().map(|r| r.value));
-        let phid = max_abs(
-            rows.iter()
-                .map(|r| r.jacobian.iter().map(|&(c, x)| x * v_full[c]).sum::<f64>()),
-        );
+        let phid =
+            max_abs(rows.iter().map(|r| {
+                r.jacobian.iter().map(|&(c, x)| x * v_full[c]).sum::<f64>() + r.time_rate
+            }));
         (phi, phid)
     };
-    let (phi0, phid0) = violations(&q, &v_full);
+    let (phi0, phid0) = violations(&q, &v_full, 0.0);
     let mut samples = vec![sample(0.0, &q, &v_full, &v, 0.0, phi0, phid0, (0, 0))];
     let (mut max_phi, mut max_phid) = (phi0, phid0);
     let mut next_output = settings.output_interval.unwrap_or(0.0);
@@ -455,7 +455,7 @@ pub fn solve_system_with_progress(
                 t1,
                 need_k.then_some(&mut k_values),
             );
-            rows1 = system.constraint_rows(&q1, &v1_full);
+            rows1 = system.constraint_rows(&q1, &v1_full, t1);
             iterations += 1;
             let ma = pat.mass_times(system, &q1, &smass, &qdd1);
             let cf = pat.constraint_force(&rows1, &l1);
@@ -574,7 +574,8 @@ pub fn solve_system_with_progress(
         let a1: Vec<f64> = (0..n_q).map(|j| c_acc * qdd1[j] + a_off[j]).collect();
         let mut v1: Vec<f64> = (0..n_q).map(|j| v_pred[j] + gamma * ht * a1[j]).collect();
         if settings.project_velocities && n_c > 0 {
-            // Mass-orthogonal projection onto Φ_q q̇ = 0: [[M, Φ_qᵀ], [Φ_q, 0]][Δv; μ] = [0; −Φ_q v].
+            // Mass-orthogonal projection onto Φ_q q̇ + Φ_t = 0:
+            // [[M, Φ_qᵀ], [Φ_q, 0]][Δv; μ] = [0; −Φ_q v − Φ_t].
             let mut kkt = pat.values(system, &q1, &smass, None, &rows1, None, 1.0, 0.0, 1.0);
             if let Some(f) = factor_of(&mut kkt, 0.0) {
                 let mut rhs = vec![0.0; n_q];
@@ -583,7 +584,8 @@ pub fn solve_system_with_progress(
                         -row.jacobian
                             .iter()
                             .map(|&(c, x)| x * v1_full[c])
-                            .sum::<f64>(),
+                            .sum::<f64>()
+                            - row.time_rate,
                     );
                 }
                 let dv = solve(&f, rhs);
@@ -615,7 +617,7 @@ pub fn solve_system_with_progress(
         if h < h0 && history.len() <= 4 {
             h = (2.0 * h).min(h0);
         }
-        let (phi, phid) = violations(&q, &v_full);
+        let (phi, phid) = violations(&q, &v_full, t);
         max_phi = max_phi.max(phi);
         max_phid = max_phid.max(phid);
         let record = match settings.output_interval {

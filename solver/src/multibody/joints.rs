@@ -9,7 +9,12 @@
 //! - cylindrical along z: z_i·x_j = z_i·y_j = 0, d·x_i = d·y_i = 0, d = p_j − p_i (4);
 //! - prismatic along z: cylindrical + x_i·y_j = 0 (5);
 //! - fixed: spherical + z_i·x_j = z_i·y_j = x_i·y_j = 0 (6);
-//! - node-to-body: r_node − p_body = 0, and with gradients r_α − A ā_α = 0 (3 or 12).
+//! - node-to-body: r_node − p_body = 0, and with gradients r_α − A ā_α = 0 (3 or 12);
+//! - motor: revolute + the prescribed angle φ(t) of x_j about z_i,
+//!   cos φ (x_j·y_i) − sin φ (x_j·x_i) = 0 (6), a rheonomic row with
+//!   Φ_t = −φ̇ (sin φ D₁ + cos φ D₂) (D₁ = x_j·y_i, D₂ = x_j·x_i) and
+//!   γ = cos φ γ₁ − sin φ γ₂ + 2φ̇ (sin φ Ḋ₁ + cos φ Ḋ₂) + φ̈ (sin φ D₁ + cos φ D₂)
+//!   + φ̇² (cos φ D₁ − sin φ D₂).
 //!
 //! On bodies A ū is a homogeneous quadratic B(θ, θ)ū, so its rate is 2B(θ, θ̇)ū and its
 //! velocity-only acceleration (Φ_q q̇)_q q̇ is 2B(θ̇, θ̇)ū (= A(ω'×(ω'×ū)) for unit θ,
@@ -89,6 +94,35 @@ pub enum JointKind {
     NodeToBody {
         gradients: bool,
     },
+    /// Revolute about z_i driven to the angle of [`Joint::motor`].
+    Motor,
+}
+
+/// The prescribed angle of a motor: a smooth spin-up to `rate` over `duration` (Kane, Ryan
+/// & Banerjee 1987): φ̇ = Ω (t/T − sin(2πt/T)/(2π)) for t < T, then Ω; `duration` = 0
+/// spins at Ω from the start.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct SpinProfile {
+    /// Ω (rad/s).
+    pub rate: f64,
+    /// T (s).
+    pub duration: f64,
+}
+
+impl SpinProfile {
+    /// (φ, φ̇, φ̈) at t.
+    pub fn angle(&self, t: f64) -> (f64, f64, f64) {
+        let (w, tt) = (self.rate, self.duration);
+        if t >= tt {
+            return (w * (t - 0.5 * tt), w, 0.0);
+        }
+        let a = 2.0 * std::f64::consts::PI / tt;
+        (
+            w * (t * t / (2.0 * tt) + ((a * t).cos() - 1.0) / (a * a * tt)),
+            w * (t / tt - (a * t).sin() / (a * tt)),
+            w / tt * (1.0 - (a * t).cos()),
+        )
+    }
 }
 
 impl JointKind {
@@ -100,6 +134,7 @@ impl JointKind {
             JointKind::Cylindrical => "cylindrical",
             JointKind::Prismatic => "prismatic",
             JointKind::NodeToBody { .. } => "node-to-body",
+            JointKind::Motor => "motor",
         }
     }
 
@@ -109,7 +144,7 @@ impl JointKind {
             JointKind::Spherical => 3,
             JointKind::Revolute | JointKind::Prismatic => 5,
             JointKind::Cylindrical => 4,
-            JointKind::Fixed => 6,
+            JointKind::Fixed | JointKind::Motor => 6,
             JointKind::NodeToBody { gradients } => {
                 if gradients {
                     12
@@ -130,6 +165,9 @@ pub struct Joint {
     pub j: Endpoint,
     /// Node-to-body: the node's reference gradients in the body frame (columns r_x, r_y, r_z).
     pub node_gradients: Matrix3<f64>,
+    /// Motor: the prescribed angle.
+    #[serde(default)]
+    pub motor: Option<SpinProfile>,
 }
 
 /// One constraint row: value, sparse Jacobian (coordinate, value) and γ.
@@ -138,6 +176,8 @@ pub struct Row {
     pub value: f64,
     pub jacobian: Vec<(usize, f64)>,
     pub gamma: f64,
+    /// ∂Φ/∂t of rheonomic rows (motors), so Φ_q q̇ + Φ_t = 0.
+    pub time_rate: f64,
 }
 
 /// A vector quantity of an endpoint with its derivatives: value, time derivative,
@@ -341,6 +381,7 @@ fn difference_rows(a: &Kin, b: &Kin) -> Vec<Row> {
                 value: a.value[c] - b.value[c],
                 jacobian,
                 gamma: -(a.accel[c] - b.accel[c]),
+                time_rate: 0.0,
             }
         })
         .collect()
@@ -355,6 +396,30 @@ fn dot_row(a: &Kin, b: &Kin) -> Row {
         value: a.value.dot(&b.value),
         jacobian,
         gamma: -(a.accel.dot(&b.value) + a.value.dot(&b.accel) + 2.0 * a.rate.dot(&b.rate)),
+        time_rate: 0.0,
+    }
+}
+
+/// The motor's angle row from D₁ = x_j·y_i and D₂ = x_j·x_i (module doc).
+fn motor_row(d1: (Row, f64), d2: (Row, f64), (phi, rate, accel): (f64, f64, f64)) -> Row {
+    let (c, s) = (phi.cos(), phi.sin());
+    let ((r1, dot1), (r2, dot2)) = (d1, d2);
+    let mut jacobian: Vec<(usize, f64)> = r1.jacobian.iter().map(|&(k, x)| (k, c * x)).collect();
+    for &(k, x) in &r2.jacobian {
+        match jacobian.iter_mut().find(|(j, _)| *j == k) {
+            Some((_, y)) => *y -= s * x,
+            None => jacobian.push((k, -s * x)),
+        }
+    }
+    let (v1, v2) = (r1.value, r2.value);
+    Row {
+        value: c * v1 - s * v2,
+        jacobian,
+        gamma: c * r1.gamma - s * r2.gamma
+            + 2.0 * rate * (s * dot1 + c * dot2)
+            + accel * (s * v1 + c * v2)
+            + rate * rate * (c * v1 - s * v2),
+        time_rate: -rate * (s * v1 + c * v2),
     }
 }
 
@@ -373,17 +438,33 @@ fn relative(pi: &Kin, pj: &Kin) -> Kin {
 }
 
 impl Joint {
-    /// Constraint rows at coordinates q and velocities v (system vectors).
-    pub fn rows(&self, q: &[f64], v: &[f64]) -> Vec<Row> {
+    /// Constraint rows at coordinates q, velocities v (system vectors) and time t.
+    pub fn rows(&self, q: &[f64], v: &[f64], t: f64) -> Vec<Row> {
         let axis = |e: &Endpoint, k: usize| endpoint_axis(e, q, v, k);
         let (pi, pj) = (endpoint_point(&self.i, q, v), endpoint_point(&self.j, q, v));
         let mut rows = Vec::new();
         match self.kind {
             JointKind::Spherical => rows.extend(difference_rows(&pi, &pj)),
-            JointKind::Revolute => {
+            JointKind::Revolute | JointKind::Motor => {
                 rows.extend(difference_rows(&pi, &pj));
                 rows.push(dot_row(&axis(&self.i, 2), &axis(&self.j, 0)));
                 rows.push(dot_row(&axis(&self.i, 2), &axis(&self.j, 1)));
+                if self.kind == JointKind::Motor {
+                    let m = self.motor.unwrap_or(SpinProfile {
+                        rate: 0.0,
+                        duration: 0.0,
+                    });
+                    let xj = axis(&self.j, 0);
+                    let pair = |b: &Kin| {
+                        let rate = xj.rate.dot(&b.value) + xj.value.dot(&b.rate);
+                        (dot_row(&xj, b), rate)
+                    };
+                    rows.push(motor_row(
+                        pair(&axis(&self.i, 1)),
+                        pair(&axis(&self.i, 0)),
+                        m.angle(t),
+                    ));
+                }
             }
             JointKind::Fixed => {
                 rows.extend(difference_rows(&pi, &pj));
@@ -459,6 +540,7 @@ mod tests {
             axes: axes.transpose(),
         };
         for kind in [
+            JointKind::Motor,
             JointKind::Spherical,
             JointKind::Revolute,
             JointKind::Cylindrical,
@@ -471,8 +553,12 @@ mod tests {
                 i: b1.clone(),
                 j: b2.clone(),
                 node_gradients: Matrix3::identity(),
+                motor: Some(SpinProfile {
+                    rate: 1.7,
+                    duration: 0.8,
+                }),
             };
-            let rows = joint.rows(&q, &v);
+            let rows = joint.rows(&q, &v, 0.3);
             assert_eq!(rows.len(), kind.equations());
             for (r, row) in rows.iter().enumerate() {
                 let mut dense = [0.0; 14];
@@ -484,8 +570,9 @@ mod tests {
                     let (mut qa, mut qb) = (q.clone(), q.clone());
                     qa[c] += h;
                     qb[c] -= h;
-                    let fd =
-                        (joint.rows(&qa, &v)[r].value - joint.rows(&qb, &v)[r].value) / (2.0 * h);
+                    let fd = (joint.rows(&qa, &v, 0.3)[r].value
+                        - joint.rows(&qb, &v, 0.3)[r].value)
+                        / (2.0 * h);
                     assert!(
                         (fd - dense[c]).abs() < 1e-7,
                         "{} row {r} col {c}: {} vs {fd}",
@@ -493,15 +580,21 @@ mod tests {
                         dense[c]
                     );
                 }
-                // γ = −d/dt(Φ_q q̇) at fixed q̇: derivative along the flow q + s q̇.
+                // Φ_t by differences in time.
                 let h = 1e-6;
+                let ft = (joint.rows(&q, &v, 0.3 + h)[r].value
+                    - joint.rows(&q, &v, 0.3 - h)[r].value)
+                    / (2.0 * h);
+                assert!(
+                    (ft - row.time_rate).abs() < 1e-7,
+                    "{} row {r}: Φ_t",
+                    kind.name()
+                );
+                // γ = −d/dt(Φ_q q̇ + Φ_t) at fixed q̇: along the flow (q + s q̇, t + s).
                 let rate = |s: f64| {
                     let qs: Vec<f64> = q.iter().zip(&v).map(|(a, b)| a + s * b).collect();
-                    joint.rows(&qs, &v)[r]
-                        .jacobian
-                        .iter()
-                        .map(|&(c, x)| x * v[c])
-                        .sum::<f64>()
+                    let row = &joint.rows(&qs, &v, 0.3 + s)[r];
+                    row.jacobian.iter().map(|&(c, x)| x * v[c]).sum::<f64>() + row.time_rate
                 };
                 let fd = -(rate(h) - rate(-h)) / (2.0 * h);
                 assert!(

@@ -104,10 +104,10 @@ impl MultibodySystem {
     /// All constraint rows: joints, the normalization θᵀθ − 1 of each body, the
     /// reference-node rigidity conditions r_a·r_b − δ_ab, and the constant linear rows
     /// when they are not eliminated.
-    pub fn constraint_rows(&self, q: &[f64], v: &[f64]) -> Vec<Row> {
+    pub fn constraint_rows(&self, q: &[f64], v: &[f64], t: f64) -> Vec<Row> {
         let mut rows = Vec::new();
         for j in &self.joints {
-            rows.extend(j.rows(q, v));
+            rows.extend(j.rows(q, v, t));
         }
         for b in 0..self.bodies.len() {
             let f = self.body_first(b) + 3;
@@ -117,6 +117,7 @@ impl MultibodySystem {
                 value: t.norm_squared() - 1.0,
                 jacobian: (0..4).map(|k| (f + k, 2.0 * t[k])).collect(),
                 gamma: -2.0 * td.norm_squared(),
+                time_rate: 0.0,
             });
         }
         let s = &self.structural;
@@ -140,6 +141,7 @@ impl MultibodySystem {
                     value: dot(q, ia, ib) - target,
                     jacobian,
                     gamma: -2.0 * dot(v, ia, ib),
+                    time_rate: 0.0,
                 });
             }
         }
@@ -152,6 +154,7 @@ impl MultibodySystem {
                     value: r.entries.iter().map(|&(i, c)| c * q[i]).sum(),
                     jacobian: r.entries.clone(),
                     gamma: 0.0,
+                    time_rate: 0.0,
                 });
             }
         }
@@ -356,7 +359,7 @@ impl SystemPattern {
         }
         let n_q = nf + nbc;
         let (q, v) = system.initial_state();
-        let rows = system.constraint_rows(&q, &v);
+        let rows = system.constraint_rows(&q, &v, 0.0);
         let n_c = rows.len();
         // A Jacobian entry on a structural coordinate spreads over its row of B.
         let mut row_columns: Vec<Vec<usize>> = Vec::with_capacity(n_c);

@@ -1,0 +1,236 @@
+//! `[[ffr_body]]` → FFR bodies (§5.1.1, §5.4.2.2): the beam frame from its members or its
+//! node/element/section tables, the nodal reference conditions, the mode reduction and the
+//! modal body the solver integrates. Every error names the file, line and entity.
+
+use crate::ffr_frame::{mesh_frame, read_frame_dir, Frame, Member, ReferenceCondition};
+use crate::tire_input::relative_to;
+use icada_formats::model_file::{FfrBodyInput, LoadedModel, SectionInput};
+use icada_formats::{InputError, KeyPath};
+use icada_solver::ffr_beam::{BeamMaterial, Section};
+use icada_solver::multibody::rigid::RigidBody;
+use nalgebra::{Matrix3, Rotation3, Unit, Vector3};
+
+/// What was built for one FFR body, for reports (kept in the package).
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct FfrBodyReport {
+    pub name: String,
+    pub frame_nodes: usize,
+    pub beam_elements: usize,
+    /// Nodal coordinates of the frame (6 per node) before reduction.
+    pub coordinates: usize,
+    /// Kept mode frequencies (Hz) under the reference conditions.
+    pub frequencies: Vec<f64>,
+    pub damping: Vec<f64>,
+    /// (node, component) pairs fixed in the body frame; components 0–2 translations, 3–5
+    /// rotations.
+    pub conditions: Vec<(usize, usize)>,
+    pub mass: f64,
+}
+
+fn component(name: &str) -> Option<Vec<usize>> {
+    Some(match name {
+        "x" => vec![0],
+        "y" => vec![1],
+        "z" => vec![2],
+        "rx" => vec![3],
+        "ry" => vec![4],
+        "rz" => vec![5],
+        "all" => (0..6).collect(),
+        _ => return None,
+    })
+}
+
+fn frame_of(loaded: &LoadedModel, i: usize, b: &FfrBodyInput) -> Result<Frame, InputError> {
+    let at = |k: &str| KeyPath::default().key("ffr_body").index(i).key(k);
+    let err = |p: KeyPath, m: String| loaded.error(&p, m);
+    match (&b.tables, b.members.is_empty()) {
+        (Some(_), false) | (None, true) => Err(err(
+            KeyPath::default().key("ffr_body").index(i),
+            "give either `tables` (a node/element/section directory) or `[[ffr_body.member]]`"
+                .into(),
+        )),
+        (Some(t), true) => {
+            if !(1..=64).contains(&b.elements_per_member) {
+                return Err(err(
+                    at("elements_per_member"),
+                    format!("must be 1 to 64, got {}", b.elements_per_member),
+                ));
+            }
+            read_frame_dir(&relative_to(&loaded.path, t), b.elements_per_member)
+                .map_err(|e| err(at("tables"), e.to_string()))
+        }
+        (None, false) => {
+            let name = b
+                .material
+                .as_ref()
+                .ok_or_else(|| err(at("material"), "members need a `material`".into()))?;
+            let mat = loaded
+                .model
+                .materials
+                .iter()
+                .find(|m| &m.name == name)
+                .ok_or_else(|| err(at("material"), format!("no material named `{name}`")))?;
+            let g = match (mat.shear_modulus, mat.poisson_ratio) {
+                (Some(g), _) => g,
+                (None, Some(nu)) => mat.youngs_modulus / (2.0 * (1.0 + nu)),
+                (None, None) => {
+                    return Err(err(
+                        at("material"),
+                        format!("material `{name}` needs poisson_ratio or shear_modulus"),
+                    ))
+                }
+            };
+            if !(mat.youngs_modulus > 0.0 && g > 0.0 && mat.density > 0.0) {
+                return Err(err(
+                    at("material"),
+                    format!("material `{name}` needs positive E, G and density for an FFR frame"),
+                ));
+            }
+            let material = BeamMaterial {
+                youngs_modulus: mat.youngs_modulus,
+                shear_modulus: g,
+                density: mat.density,
+            };
+            let mut members = Vec::with_capacity(b.members.len());
+            for (k, m) in b.members.iter().enumerate() {
+                let mat_at = |key: &str| at("member").index(k).key(key);
+                let section = match m.section {
+                    SectionInput::Rectangle { width, height } => Section::rectangle(width, height),
+                    SectionInput::Tube {
+                        outer_diameter,
+                        wall,
+                    } => Section::tube(0.5 * outer_diameter, 0.5 * outer_diameter - wall),
+                }
+                .map_err(|e| err(mat_at("section"), format!("member `{}`: {e}", m.name)))?;
+                if m.elements == 0 {
+                    return Err(err(mat_at("elements"), "must be at least 1".into()));
+                }
+                members.push(Member {
+                    name: m.name.clone(),
+                    points: m.points.iter().map(|p| Vector3::from(*p)).collect(),
+                    section,
+                    elements_per_segment: m.elements,
+                    up: m.up.map(Vector3::from),
+                });
+            }
+            mesh_frame(members, material, 1e-9).map_err(|e| err(at("member"), e.to_string()))
+        }
+    }
+}
+
+/// Builds `[[ffr_body]]` number `i`: the body (with its modal description) and its report.
+pub fn build_ffr_body(
+    loaded: &LoadedModel,
+    i: usize,
+) -> Result<(RigidBody, FfrBodyReport), InputError> {
+    let b = &loaded.model.ffr_bodies[i];
+    let at = |k: &str| KeyPath::default().key("ffr_body").index(i).key(k);
+    let err = |p: KeyPath, m: String| loaded.error(&p, m);
+    let frame = frame_of(loaded, i, b)?;
+    if b.references.is_empty() {
+        return Err(err(
+            at("reference"),
+            format!("FFR body `{}` needs reference conditions ([[ffr_body.reference]] node, components), e.g. a clamped node or six nodal translations", b.name),
+        ));
+    }
+    let mut conditions = Vec::new();
+    for (k, r) in b.references.iter().enumerate() {
+        for c in &r.components {
+            let comps = component(c).ok_or_else(|| {
+                err(
+                    at("reference").index(k).key("components"),
+                    format!("unknown component `{c}` (x, y, z, rx, ry, rz, all)"),
+                )
+            })?;
+            conditions.extend(comps.into_iter().map(|component| ReferenceCondition {
+                node: r.node,
+                component,
+            }));
+        }
+    }
+    if b.modes == 0 {
+        return Err(err(at("modes"), "must be at least 1".into()));
+    }
+    let mut reduced = frame.reduce(&conditions, b.modes).map_err(|e| {
+        let key = if matches!(
+            e,
+            crate::ffr_frame::ReferenceError::Frame(
+                crate::ffr_frame::FrameError::TooManyModes { .. }
+            )
+        ) {
+            at("modes")
+        } else {
+            at("reference")
+        };
+        err(key, format!("FFR body `{}`: {e}", b.name))
+    })?;
+    if let Some(d) = &b.damping {
+        if d.len() != b.modes || d.iter().any(|z| !(0.0..1.0).contains(z)) {
+            return Err(err(
+                at("damping"),
+                format!(
+                    "needs {} ratios in [0, 1), one per mode (got {})",
+                    b.modes,
+                    d.len()
+                ),
+            ));
+        }
+        reduced.damping = d.clone();
+    }
+    let mut modal = frame.modal_body(&reduced);
+    for (k, p) in b.probes.iter().enumerate() {
+        if p.node >= modal.nodes.len() {
+            return Err(err(
+                at("probe").index(k).key("node"),
+                format!(
+                    "probe `{}`: FFR body `{}` has nodes 0..={}",
+                    p.name,
+                    b.name,
+                    modal.nodes.len() - 1
+                ),
+            ));
+        }
+        let probe = modal.probe_at(&p.name, p.node);
+        modal.probes.push(probe);
+    }
+    let orientation = match b.orientation {
+        None => Matrix3::identity(),
+        Some(o) => {
+            let axis = Vector3::from(o.axis);
+            if axis.norm() == 0.0 || axis.norm().is_nan() {
+                return Err(err(
+                    at("orientation").key("axis"),
+                    "must be a non-zero vector".into(),
+                ));
+            }
+            Rotation3::from_axis_angle(&Unit::new_normalize(axis), o.angle_deg.to_radians())
+                .into_inner()
+        }
+    };
+    // Inertia about the centre of mass (reports only; the solver uses the invariants).
+    let c = modal.first_moment / modal.mass;
+    let about_origin = Matrix3::identity() * modal.second_moment.trace() - modal.second_moment;
+    let inertia =
+        about_origin - modal.mass * (Matrix3::identity() * c.norm_squared() - c * c.transpose());
+    let report = FfrBodyReport {
+        name: b.name.clone(),
+        frame_nodes: frame.nodes.len(),
+        beam_elements: frame.elements.len(),
+        coordinates: 6 * frame.nodes.len(),
+        frequencies: modal.frequencies.clone(),
+        damping: reduced.damping.clone(),
+        conditions: conditions.iter().map(|c| (c.node, c.component)).collect(),
+        mass: modal.mass,
+    };
+    let body = RigidBody {
+        name: b.name.clone(),
+        mass: modal.mass,
+        inertia,
+        position: Vector3::from(b.position),
+        orientation,
+        velocity: Vector3::from(b.velocity),
+        angular_velocity: Vector3::from(b.angular_velocity),
+        flexible: Some(modal),
+    };
+    Ok((body, report))
+}
