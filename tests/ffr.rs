@@ -362,3 +362,92 @@ fn fsae_frame(k: usize) -> icada_preprocessor::ffr_frame::Frame {
     )
     .unwrap()
 }
+
+/// ffr-l-frame: an L-shaped frame (two 1 m steel tubes meeting at 90°, the arm along x, the
+/// leg along y, clamped at the arm's root) meshed by the frame mesher with the constant
+/// ECS → ICS transformations C̄, against the same frame assembled by hand in one straight
+/// global coordinate system with each element's matrices explicitly rotated,
+/// K = Σ Tᵀ K_e T, T = diag(Rᵀ, Rᵀ, Rᵀ, Rᵀ). The modes agree to round-off; the frame turned
+/// by an arbitrary rotation keeps its frequencies.
+#[test]
+fn ffr_l_frame_ics_equals_explicit_rotation() {
+    use icada_solver::ffr_beam::{mass_matrix, stiffness_matrix};
+    use nalgebra::{Matrix3, Rotation3, SMatrix};
+    let n = 6;
+    let section = Section::tube(0.02, 0.016).unwrap();
+    let member = |name: &str, a: Vector3<f64>, b: Vector3<f64>| Member {
+        name: name.into(),
+        points: vec![a, b],
+        section,
+        elements_per_segment: n,
+        up: None,
+    };
+    let corner = Vector3::new(1.0, 0.0, 0.0);
+    let l_frame = |rot: Matrix3<f64>| {
+        mesh_frame(
+            vec![
+                member("arm", Vector3::zeros(), rot * corner),
+                member("leg", rot * corner, rot * Vector3::new(1.0, 1.0, 0.0)),
+            ],
+            STEEL,
+            1e-9,
+        )
+        .unwrap()
+    };
+    let frame = l_frame(Matrix3::identity());
+    let root = frame.nodes.iter().position(|p| p.norm() < 1e-12).unwrap();
+    let count = 12;
+    let ics = frame.modes(&[root], count).unwrap();
+
+    // By hand: nodes 0..=n along the arm, n..=2n along the leg (node n the corner).
+    let nodes = 2 * n + 1;
+    let mut k = faer::Mat::<f64>::zeros(6 * nodes, 6 * nodes);
+    let mut m = faer::Mat::<f64>::zeros(6 * nodes, 6 * nodes);
+    let le = 1.0 / n as f64;
+    for e in 0..2 * n {
+        let dir = if e < n { Vector3::x() } else { Vector3::y() };
+        // Local axes: x along the element, z global z, y = z × x.
+        let r = Matrix3::from_columns(&[dir, Vector3::z().cross(&dir), Vector3::z()]);
+        let mut t = SMatrix::<f64, 12, 12>::zeros();
+        for b in 0..4 {
+            t.fixed_view_mut::<3, 3>(3 * b, 3 * b)
+                .copy_from(&r.transpose());
+        }
+        let ke = t.transpose() * stiffness_matrix(le, &section, &STEEL) * t;
+        let me = t.transpose() * mass_matrix(le, &section, STEEL.density) * t;
+        let dof = |a: usize| 6 * (e + a / 6) + a % 6;
+        for a in 0..12 {
+            for b in 0..12 {
+                k[(dof(a), dof(b))] += ke[(a, b)];
+                m[(dof(a), dof(b))] += me[(a, b)];
+            }
+        }
+    }
+    let free: Vec<usize> = (6..6 * nodes).collect();
+    let kf = faer::Mat::from_fn(free.len(), free.len(), |i, j| k[(free[i], free[j])]);
+    let mf = faer::Mat::from_fn(free.len(), free.len(), |i, j| m[(free[i], free[j])]);
+    let (values, _) = icada_solver::modes::symmetric_generalized(&kf, &mf).unwrap();
+    let mut worst: f64 = 0.0;
+    for (i, mode) in ics.iter().enumerate() {
+        let explicit = values[i].sqrt() / (2.0 * PI);
+        worst = worst.max((mode.frequency - explicit).abs() / explicit);
+    }
+    eprintln!(
+        "ffr-l-frame: {count} clamped modes {:.4}…{:.4} Hz, ICS vs explicit rotation max rel. diff {worst:.2e}",
+        ics[0].frequency,
+        ics[count - 1].frequency
+    );
+    assert!(worst < 1e-9, "{worst}");
+    // The same frame turned in space.
+    let turned = l_frame(Rotation3::from_euler_angles(0.4, -1.1, 2.3).into_inner());
+    let root = turned.nodes.iter().position(|p| p.norm() < 1e-12).unwrap();
+    let moved = turned.modes(&[root], count).unwrap();
+    for (a, b) in ics.iter().zip(&moved) {
+        assert!(
+            (a.frequency - b.frequency).abs() < 1e-9 * a.frequency,
+            "{} vs {}",
+            a.frequency,
+            b.frequency
+        );
+    }
+}

@@ -309,3 +309,99 @@ fn ffr_spinning_beam_against_ancf() {
         last = diff / peak;
     }
 }
+
+/// `[[ffr_body]]` input errors: one line each, naming the file, line and entity.
+#[test]
+fn ffr_body_input_errors_name_the_entity() {
+    let base = |member: &str, body: &str, extra: &str| {
+        format!(
+            r#"name = "ffr-errors"
+
+[[material]]
+name = "steel"
+youngs_modulus = 2.1e11
+poisson_ratio = 0.3
+density = 7850.0
+
+[[ffr_body]]
+name = "arm"
+material = "steel"
+{body}
+
+[[ffr_body.member]]
+name = "beam"
+points = [[0.0, 0.0, 0.0], [1.0, 0.0, 0.0]]
+{member}
+{extra}"#
+        )
+    };
+    let good_member = r#"section = { kind = "rectangle", width = 0.02, height = 0.02 }
+elements = 1"#;
+    let clamp = "\n[[ffr_body.reference]]\nnode = 0\ncomponents = [\"all\"]\n";
+    let build = |text: String| -> String {
+        let path = std::env::temp_dir().join(format!("icada-ffr-errors-{}.toml", text.len()));
+        std::fs::write(&path, &text).unwrap();
+        let loaded = icada_formats::model_file::parse_model(&path, text).unwrap();
+        let msg = icada_preprocessor::multibody_build::build_system(
+            &loaded,
+            &icada_preprocessor::structural::Overrides::default(),
+        )
+        .map(|_| "built".to_string())
+        .unwrap_or_else(|e| e.to_string());
+        let _ = std::fs::remove_file(&path);
+        msg
+    };
+    let cases = [
+        (
+            base(good_member, "modes = 7", clamp),
+            "7 modes asked but the frame has 6 free coordinates",
+        ),
+        (
+            base(
+                good_member,
+                "modes = 2",
+                "\n[[ffr_body.reference]]\nnode = 0\ncomponents = [\"x\", \"y\", \"z\"]\n\n[[ffr_body.reference]]\nnode = 1\ncomponents = [\"y\", \"z\"]\n",
+            ),
+            "leave 1 rigid-body motion(s) of the frame free",
+        ),
+        (
+            base(
+                good_member,
+                "modes = 2",
+                "\n[[ffr_body.reference]]\nnode = 0\ncomponents = [\"all\"]\n\n[[ffr_body.reference]]\nnode = 1\ncomponents = [\"y\"]\n",
+            ),
+            "7 reference conditions over-constrain the frame",
+        ),
+        (
+            base(
+                "section = { kind = \"rectangle\", width = 0.0, height = 0.02 }",
+                "modes = 2",
+                clamp,
+            ),
+            "member `beam`",
+        ),
+        (
+            base(
+                good_member,
+                "modes = 2",
+                &format!("{clamp}\n[[ffr_body.member]]\nname = \"stray\"\npoints = [[0.0, 1.0, 0.0], [1.0, 1.0, 0.0]]\nsection = {{ kind = \"tube\", outer_diameter = 0.02, wall = 0.002 }}\n"),
+            ),
+            "falls apart into 2 parts",
+        ),
+        (
+            base(good_member, "modes = 2", &format!("{clamp}\n[[joint]]\nname = \"pin\"\nkind = \"spherical\"\nparent = \"ground\"\nchild = {{ body = \"arm\", node = 9 }}\n")),
+            "FFR body `arm` has nodes 0..=1, not 9",
+        ),
+        (base(good_member, "modes = 2", ""), "needs reference conditions"),
+    ];
+    for (text, expected) in cases {
+        let msg = build(text);
+        eprintln!("{msg}");
+        assert!(msg.contains(expected), "{msg:?} lacks {expected:?}");
+        assert!(
+            msg.contains("icada-ffr-errors") && msg.contains(".toml:"),
+            "{msg}"
+        );
+        assert_eq!(msg.lines().count(), 1, "{msg}");
+    }
+}

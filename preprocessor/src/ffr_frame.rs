@@ -534,6 +534,8 @@ pub enum ReferenceError {
     Duplicate { node: usize, component: usize },
     #[error("the reference conditions leave {free} rigid-body motion(s) of the frame free (they restrain {rank} of 6)")]
     RigidMotionLeft { free: usize, rank: usize },
+    #[error("{count} reference conditions over-constrain the frame: six independent ones remove the rigid-body motion, the other {extra} would restrain its deformation")]
+    OverConstrained { count: usize, extra: usize },
     #[error(transparent)]
     Frame(#[from] FrameError),
 }
@@ -599,6 +601,12 @@ impl Frame {
             return Err(ReferenceError::RigidMotionLeft {
                 free: 6 - rank,
                 rank,
+            });
+        }
+        if conditions.len() > 6 {
+            return Err(ReferenceError::OverConstrained {
+                count: conditions.len(),
+                extra: conditions.len() - 6,
             });
         }
         let fixed: Vec<usize> = conditions
