@@ -106,9 +106,12 @@ enum Command {
         /// Frames: beam elements per tube.
         #[arg(long, default_value_t = 4)]
         per_member: usize,
-        /// Frames: write the mode shapes to this VTK file (.vtu).
+        /// Frames and FFR bodies: write the mode shapes to this VTK file (.vtu).
         #[arg(long)]
         vtk: Option<PathBuf>,
+        /// Frames: eigen solver (auto: sparse shift-invert Lanczos except tiny frames).
+        #[arg(long, value_enum, default_value_t = EigenSolver::Auto)]
+        solver: EigenSolver,
     },
     /// Run validation cases against the thesis and analytic solutions.
     Validate {
@@ -118,6 +121,14 @@ enum Command {
         #[arg(long)]
         json: bool,
     },
+}
+
+/// `icada modes --solver`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+enum EigenSolver {
+    Auto,
+    Dense,
+    Sparse,
 }
 
 fn main() -> ExitCode {
@@ -280,11 +291,18 @@ fn run(cli: Cli) -> anyhow::Result<()> {
             json,
             per_member,
             vtk,
+            solver,
         } if model.is_dir() => {
+            use icada_preprocessor::ffr_frame::EigenMethod;
             anyhow::ensure!(count > 0, "--count must be at least 1");
             let frame = package_io::read_frame_dir(&model, per_member)?;
+            let method = match solver {
+                EigenSolver::Auto => EigenMethod::Auto,
+                EigenSolver::Dense => EigenMethod::Dense,
+                EigenSolver::Sparse => EigenMethod::Sparse,
+            };
             let modes = frame
-                .modes(&[], count + 6)
+                .modes_using(&[], count + 6, method)
                 .map_err(|e| anyhow::anyhow!("{}: {e}", model.display()))?;
             // Free–free: the six lowest are the rigid-body modes.
             let elastic = &modes[6..];
@@ -320,9 +338,60 @@ fn run(cli: Cli) -> anyhow::Result<()> {
             }
         }
         Command::Modes {
-            model, count, json, ..
+            model,
+            count,
+            json,
+            vtk,
+            ..
         } => {
             let built = package_io::load(&model, &Overrides::default())?;
+            let flexible: Vec<_> = built
+                .system
+                .bodies
+                .iter()
+                .filter_map(|b| b.flexible.as_ref().map(|f| (b.name.clone(), f)))
+                .collect();
+            if !flexible.is_empty() && built.system.structural.elements.is_empty() {
+                // The FFR bodies' kept modes (under their reference conditions).
+                let mut bodies = Vec::new();
+                for (k, (name, f)) in flexible.iter().enumerate() {
+                    if let Some(out) = &vtk {
+                        let path = if flexible.len() == 1 {
+                            out.clone()
+                        } else {
+                            out.with_file_name(format!(
+                                "{}-{name}.vtu",
+                                out.file_stem().and_then(|s| s.to_str()).unwrap_or("modes")
+                            ))
+                        };
+                        package_io::write_modal_body_vtu(f, &path)?;
+                        eprintln!("wrote {}", path.display());
+                    }
+                    let report = built.ffr.get(k);
+                    bodies.push(serde_json::json!({
+                        "body": name,
+                        "modes": f.frequencies.iter().enumerate().map(|(i, h)| serde_json::json!({"mode": i + 1, "frequency_hz": h, "damping_ratio": report.and_then(|r| r.damping.get(i))})).collect::<Vec<_>>(),
+                    }));
+                    if !json {
+                        println!(
+                            "{}: FFR body {name}, {} kept modes under its reference conditions",
+                            built.system.structural.name,
+                            f.modes()
+                        );
+                        for (i, h) in f.frequencies.iter().enumerate() {
+                            println!("  mode {:>3}  {:>14.6} Hz", i + 1, h);
+                        }
+                    }
+                }
+                if json {
+                    print_json(&serde_json::json!({
+                        "model": built.system.structural.name,
+                        "kind": "ffr-bodies",
+                        "bodies": bodies,
+                    }))?;
+                }
+                return Ok(());
+            }
             anyhow::ensure!(
                 built.system.bodies.is_empty() && built.system.joints.is_empty(),
                 "{}: modes of systems with rigid bodies or joints are not supported yet",

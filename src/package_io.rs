@@ -414,48 +414,93 @@ pub fn write_frame_modes_vtu(
     modes: &[icada_preprocessor::ffr_frame::FrameMode],
     out: &Path,
 ) -> anyhow::Result<()> {
+    let points: Vec<[f64; 3]> = frame.nodes.iter().map(|p| [p.x, p.y, p.z]).collect();
+    let lines: Vec<[usize; 2]> = frame.elements.iter().map(|e| e.nodes).collect();
+    let shapes: Vec<(f64, Vec<[f64; 3]>)> = modes
+        .iter()
+        .map(|m| {
+            let d = (0..points.len())
+                .map(|n| [m.shape[6 * n], m.shape[6 * n + 1], m.shape[6 * n + 2]])
+                .collect();
+            (m.frequency, d)
+        })
+        .collect();
+    write_line_modes_vtu(&points, &lines, &shapes, out)
+}
+
+/// The kept modes of an FFR body (its nodes' modal translations Φ_t) as VTK lines.
+pub fn write_modal_body_vtu(
+    body: &icada_solver::multibody::ffr::ModalBody,
+    out: &Path,
+) -> anyhow::Result<()> {
+    let points: Vec<[f64; 3]> = body
+        .nodes
+        .iter()
+        .map(|n| [n.position.x, n.position.y, n.position.z])
+        .collect();
+    let lines: Vec<[usize; 2]> = body.stresses.iter().map(|e| e.nodes).collect();
+    let shapes: Vec<(f64, Vec<[f64; 3]>)> = (0..body.modes())
+        .map(|k| {
+            let d = body
+                .nodes
+                .iter()
+                .map(|n| {
+                    [
+                        n.translation[(0, k)],
+                        n.translation[(1, k)],
+                        n.translation[(2, k)],
+                    ]
+                })
+                .collect();
+            (body.frequencies[k], d)
+        })
+        .collect();
+    write_line_modes_vtu(&points, &lines, &shapes, out)
+}
+
+/// Line cells with one displacement vector per mode, named `mode N (F Hz)`.
+fn write_line_modes_vtu(
+    points: &[[f64; 3]],
+    lines: &[[usize; 2]],
+    shapes: &[(f64, Vec<[f64; 3]>)],
+    out: &Path,
+) -> anyhow::Result<()> {
     use std::fmt::Write as _;
-    let mut points = String::new();
-    for p in &frame.nodes {
-        let _ = write!(points, "{} {} {} ", p.x, p.y, p.z);
+    let mut pts = String::new();
+    for p in points {
+        let _ = write!(pts, "{} {} {} ", p[0], p[1], p[2]);
     }
     let mut conn = String::new();
     let mut offsets = String::new();
-    for (k, e) in frame.elements.iter().enumerate() {
-        let _ = write!(conn, "{} {} ", e.nodes[0], e.nodes[1]);
+    for (k, e) in lines.iter().enumerate() {
+        let _ = write!(conn, "{} {} ", e[0], e[1]);
         let _ = write!(offsets, "{} ", 2 * (k + 1));
     }
     let mut data = String::new();
-    for (i, m) in modes.iter().enumerate() {
+    for (i, (f, d)) in shapes.iter().enumerate() {
         let _ = write!(
             data,
             r#"<DataArray type="Float64" Name="mode {} ({:.3} Hz)" NumberOfComponents="3" format="ascii">"#,
             i + 1,
-            m.frequency
+            f
         );
-        for n in 0..frame.nodes.len() {
-            let _ = write!(
-                data,
-                "{} {} {} ",
-                m.shape[6 * n],
-                m.shape[6 * n + 1],
-                m.shape[6 * n + 2]
-            );
+        for v in d {
+            let _ = write!(data, "{} {} {} ", v[0], v[1], v[2]);
         }
         data.push_str("</DataArray>");
     }
-    let types = "3 ".repeat(frame.elements.len());
+    let types = "3 ".repeat(lines.len());
     let text = format!(
         r#"<?xml version="1.0"?>
 <VTKFile type="UnstructuredGrid" version="0.1" byte_order="LittleEndian">
 <UnstructuredGrid><Piece NumberOfPoints="{}" NumberOfCells="{}">
 <PointData>{data}</PointData>
-<Points><DataArray type="Float64" NumberOfComponents="3" format="ascii">{points}</DataArray></Points>
+<Points><DataArray type="Float64" NumberOfComponents="3" format="ascii">{pts}</DataArray></Points>
 <Cells><DataArray type="Int32" Name="connectivity" format="ascii">{conn}</DataArray><DataArray type="Int32" Name="offsets" format="ascii">{offsets}</DataArray><DataArray type="UInt8" Name="types" format="ascii">{types}</DataArray></Cells>
 </Piece></UnstructuredGrid></VTKFile>
 "#,
-        frame.nodes.len(),
-        frame.elements.len()
+        points.len(),
+        lines.len()
     );
     std::fs::write(out, text).map_err(|e| anyhow::anyhow!("{}: {e}", out.display()))?;
     Ok(())

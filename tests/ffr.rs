@@ -451,3 +451,53 @@ fn ffr_l_frame_ics_equals_explicit_rotation() {
         );
     }
 }
+
+/// The sparse shift-invert Lanczos path against the dense Cholesky-reduced solver (FSAE
+/// frame, 2 elements per tube, free–free: six rigid modes at zero, then the elastic ones).
+/// Measured: frequencies agree to 3e-9; the eigen-residuals ‖Kφ − ω²Mφ‖/‖Kφ‖ are 3.2e-8
+/// (sparse) against 1.0e-2 (dense, whose explicit L⁻¹ of the badly scaled mass, with
+/// translational and small rotary inertias, loses accuracy in the shapes).
+#[test]
+fn fsae_frame_sparse_modes_match_dense() {
+    use icada_preprocessor::ffr_frame::EigenMethod;
+    let frame = fsae_frame(2);
+    let t0 = std::time::Instant::now();
+    let dense = frame.modes_using(&[], 21, EigenMethod::Dense).unwrap();
+    let t1 = std::time::Instant::now();
+    let sparse = frame.modes_using(&[], 21, EigenMethod::Sparse).unwrap();
+    let t2 = std::time::Instant::now();
+    eprintln!(
+        "FSAE 774 coordinates, 21 modes: dense {:.3} s, sparse {:.3} s",
+        (t1 - t0).as_secs_f64(),
+        (t2 - t1).as_secs_f64()
+    );
+    // ‖Kφ − ω²Mφ‖ / ‖Kφ‖ of each solver's pair.
+    let (k, m) = frame.matrices();
+    let residual = |mode: &icada_preprocessor::ffr_frame::FrameMode| {
+        let n = mode.shape.len();
+        let phi = faer::Mat::from_fn(n, 1, |i, _| mode.shape[i]);
+        let l = (2.0 * PI * mode.frequency).powi(2);
+        let kp = &k * &phi;
+        let r = &kp - (&m * &phi) * faer::Scale(l);
+        r.norm_l2() / kp.norm_l2()
+    };
+    let (mut worst_dense, mut worst_sparse): (f64, f64) = (0.0, 0.0);
+    for (a, b) in dense[6..].iter().zip(&sparse[6..]) {
+        worst_dense = worst_dense.max(residual(a));
+        worst_sparse = worst_sparse.max(residual(b));
+    }
+    eprintln!("relative residuals: dense {worst_dense:.2e}, sparse {worst_sparse:.2e}");
+    for (i, (a, b)) in dense.iter().zip(&sparse).enumerate() {
+        if i < 6 {
+            assert!(b.frequency < 1e-3, "rigid {i}: {}", b.frequency);
+            continue;
+        }
+        assert!(
+            (a.frequency - b.frequency).abs() < 1e-8 * a.frequency,
+            "mode {i}: {} vs {}",
+            a.frequency,
+            b.frequency
+        );
+    }
+    assert!(worst_sparse < 1e-7, "{worst_sparse}");
+}

@@ -241,6 +241,16 @@ impl Frame {
 
     /// The `count` lowest modes with the six coordinates of the `clamped` nodes fixed.
     pub fn modes(&self, clamped: &[usize], count: usize) -> Result<Vec<FrameMode>, FrameError> {
+        self.modes_using(clamped, count, EigenMethod::Auto)
+    }
+
+    /// As [`Frame::modes`] with the eigen solver chosen.
+    pub fn modes_using(
+        &self,
+        clamped: &[usize],
+        count: usize,
+        method: EigenMethod,
+    ) -> Result<Vec<FrameMode>, FrameError> {
         if let Some(&node) = clamped.iter().find(|&&c| c >= self.nodes.len()) {
             return Err(FrameError::NoSuchNode {
                 node,
@@ -250,7 +260,7 @@ impl Frame {
         let fixed: Vec<usize> = (0..6 * self.nodes.len())
             .filter(|d| clamped.contains(&(d / 6)))
             .collect();
-        self.modes_with_fixed(&fixed, count)
+        self.modes_by(&fixed, count, method)
     }
 
     /// The `count` lowest modes of K φ = ω² M φ with the coordinates `fixed` removed
@@ -260,9 +270,23 @@ impl Frame {
         fixed: &[usize],
         count: usize,
     ) -> Result<Vec<FrameMode>, FrameError> {
-        let (k, m) = self.matrices();
+        self.modes_by(fixed, count, EigenMethod::Auto)
+    }
+
+    fn modes_by(
+        &self,
+        fixed: &[usize],
+        count: usize,
+        method: EigenMethod,
+    ) -> Result<Vec<FrameMode>, FrameError> {
+        let mut is_fixed = vec![false; 6 * self.nodes.len()];
+        for &d in fixed {
+            if let Some(x) = is_fixed.get_mut(d) {
+                *x = true;
+            }
+        }
         let free: Vec<usize> = (0..6 * self.nodes.len())
-            .filter(|d| !fixed.contains(d))
+            .filter(|&d| !is_fixed[d])
             .collect();
         if count > free.len() {
             return Err(FrameError::TooManyModes {
@@ -270,6 +294,15 @@ impl Frame {
                 dofs: free.len(),
             });
         }
+        let sparse = match method {
+            EigenMethod::Dense => false,
+            EigenMethod::Sparse => true,
+            EigenMethod::Auto => free.len() > DENSE_LIMIT,
+        };
+        if sparse {
+            return self.sparse_modes(&free, count);
+        }
+        let (k, m) = self.matrices();
         let nf = free.len();
         let kf = faer::Mat::from_fn(nf, nf, |i, j| k[(free[i], free[j])]);
         let mf = faer::Mat::from_fn(nf, nf, |i, j| m[(free[i], free[j])]);
@@ -285,6 +318,67 @@ impl Frame {
                 }
                 FrameMode {
                     frequency: values[i].max(0.0).sqrt() / (2.0 * std::f64::consts::PI),
+                    shape,
+                }
+            })
+            .collect())
+    }
+}
+
+/// Largest number of free coordinates solved densely by [`EigenMethod::Auto`]. Above it the
+/// shift-invert Lanczos path is both faster and more accurate: the dense reduction's
+/// explicit L⁻¹ of the mass (translational and small rotary inertias together) leaves
+/// eigen-residuals near 1e-2 in the shapes on the FSAE frame, the sparse path 3e-8.
+pub const DENSE_LIMIT: usize = 60;
+
+/// The eigen solver of a frame's modes.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum EigenMethod {
+    /// Dense up to [`DENSE_LIMIT`] free coordinates, sparse shift-invert Lanczos above.
+    Auto,
+    Dense,
+    Sparse,
+}
+
+impl Frame {
+    /// Shift-invert Lanczos ([`icada_solver::lanczos`]) on the free coordinates, shifted by
+    /// σ = −1 s⁻² (K − σM is positive definite even with rigid-body modes left).
+    fn sparse_modes(&self, free: &[usize], count: usize) -> Result<Vec<FrameMode>, FrameError> {
+        let n = 6 * self.nodes.len();
+        let mut index = vec![usize::MAX; n];
+        for (i, &d) in free.iter().enumerate() {
+            index[d] = i;
+        }
+        let (mut k, mut m) = (Vec::new(), Vec::new());
+        for e in &self.elements {
+            let s = &self.members[e.member].section;
+            let t = transformation(&e.axes);
+            let ke: Matrix12 = t.transpose() * stiffness_matrix(e.length, s, &self.material) * t;
+            let me: Matrix12 = t.transpose() * mass_matrix(e.length, s, self.material.density) * t;
+            let dof = |a: usize| index[6 * e.nodes[a / 6] + a % 6];
+            for a in 0..12 {
+                for b in 0..12 {
+                    let (r, c) = (dof(a), dof(b));
+                    if r != usize::MAX && c != usize::MAX {
+                        k.push((r, c, ke[(a, b)]));
+                        m.push((r, c, me[(a, b)]));
+                    }
+                }
+            }
+        }
+        let (values, vectors) =
+            icada_solver::lanczos::lowest_modes(free.len(), &k, &m, count, -1.0)
+                .map_err(|_| FrameError::Eigen)?;
+        Ok(values
+            .iter()
+            .zip(vectors)
+            .map(|(l, v)| {
+                let mut shape = vec![0.0; n];
+                for (r, &d) in free.iter().enumerate() {
+                    shape[d] = v[r];
+                }
+                FrameMode {
+                    frequency: l.max(0.0).sqrt() / (2.0 * std::f64::consts::PI),
                     shape,
                 }
             })

@@ -6,6 +6,7 @@ pub mod dynamics;
 pub mod elements;
 pub mod ffr_beam;
 pub mod hyperelastic;
+pub mod lanczos;
 pub mod material;
 pub mod model;
 pub mod modes;
