@@ -979,3 +979,78 @@ fn modes_of_a_frame_table_directory() {
     assert!(text.contains("Name=\"mode 15 ("));
     std::fs::remove_file(&vtk).ok();
 }
+
+/// The FSAE frame as a 15-mode FFR body: `icada run` writes each FFR probe's deformation and
+/// tube axial stresses, raw and low-passed, to MCAP and CSV; `icada modes` lists the kept
+/// modes; `icada inspect` the reference conditions; a cut-off above Nyquist is one line.
+#[test]
+fn fsae_frame_ffr_run_probes_modes_and_inspect() {
+    let model = sample("fsae_frame.toml");
+    let m = model.to_str().unwrap();
+    let dir = std::env::temp_dir().join(format!("icada-fsae-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let (mcap_path, csv_path) = (dir.join("fsae.mcap"), dir.join("fsae.csv"));
+    let (code, _, err) = icada(&[
+        "run",
+        m,
+        "--t-end",
+        "0.1",
+        "--lowpass",
+        "20",
+        "-o",
+        mcap_path.to_str().unwrap(),
+        "--csv",
+        csv_path.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let records: Vec<serde_json::Value> = payloads(&mcap_path)
+        .into_iter()
+        .filter(|(t, _)| t == "/ffr/chassis/hoop-top")
+        .map(|(_, d)| serde_json::from_slice(&d).unwrap())
+        .collect();
+    assert_eq!(records.len(), 11, "t = 0, 0.01, …, 0.1");
+    let last = records.last().unwrap();
+    assert_eq!(last["deformation"].as_array().unwrap().len(), 3);
+    let stresses = last["axial_stress"].as_object().unwrap();
+    assert!(!stresses.is_empty());
+    assert_eq!(
+        last["axial_stress_filtered"].as_object().unwrap().len(),
+        stresses.len()
+    );
+    // The frame sags under gravity: the hoop top moves.
+    let dz = last["deformation"][2].as_f64().unwrap();
+    assert!(dz.abs() > 1e-7, "{dz}");
+    let csv = std::fs::read_to_string(&csv_path).unwrap();
+    let header = csv.lines().next().unwrap();
+    assert!(header.contains("chassis_q15") && header.contains("chassis.hoop-top_sigma["));
+    assert!(header.contains("_filtered"));
+    assert_eq!(csv.lines().count(), 12);
+    // Above the Nyquist rate of the 0.01 s output.
+    let (code, _, err) = icada(&["run", m, "--t-end", "0.1", "--lowpass", "80"]);
+    assert_eq!(code, 1);
+    assert!(err.contains("below half the output rate"), "{err}");
+    assert_eq!(err.trim().lines().count(), 1, "{err}");
+
+    let (code, out, err) = icada(&["modes", m, "--json"]);
+    assert_eq!(code, 0, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    assert_eq!(v["kind"], "ffr-bodies");
+    let modes = v["bodies"][0]["modes"].as_array().unwrap();
+    assert_eq!(modes.len(), 15);
+    // Reduced-frame frequencies of the closing note (2 elements per tube): 11.804 Hz first.
+    let f1 = modes[0]["frequency_hz"].as_f64().unwrap();
+    assert!((f1 - 11.804).abs() < 1e-3, "{f1}");
+    assert_eq!(modes[5]["damping_ratio"], 0.05);
+
+    let (code, out, err) = icada(&["inspect", m]);
+    assert_eq!(code, 0, "{err}");
+    assert!(
+        out.contains("ffr body chassis: 129 frame nodes, 178 beam elements"),
+        "{out}"
+    );
+    assert!(
+        out.contains("reference conditions: 0.x 0.y 0.z 1.x 1.z 2.x"),
+        "{out}"
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}
