@@ -539,7 +539,11 @@ fn print_inspection(s: &package_io::Inspection) {
             f.frequencies.len(),
             f.mass
         );
-        println!("    reference conditions: {}", conditions.join(" "));
+        if f.reference_frame == "mean-axis" {
+            println!("    reference frame: mean axes (Tisserand; free-free elastic modes)");
+        } else {
+            println!("    reference conditions: {}", conditions.join(" "));
+        }
         let freqs: Vec<String> = f
             .frequencies
             .iter()

@@ -501,3 +501,43 @@ fn fsae_frame_sparse_modes_match_dense() {
     }
     assert!(worst_sparse < 1e-7, "{worst_sparse}");
 }
+
+/// Mean-axis (Tisserand) conditions: the kept modes are the free–free elastic ones, and the
+/// modal first moment S̄ and the linear rotational coupling ∫ρ ū₀ × S vanish (the body frame
+/// follows the mean motion).
+#[test]
+fn fsae_frame_mean_axis_conditions() {
+    let frame = fsae_frame(2);
+    let reduced = frame.reduce_mean_axis(15).unwrap();
+    let free = frame.modes(&[], 21).unwrap();
+    for (a, b) in reduced.modes.iter().zip(&free[6..]) {
+        assert!((a.frequency - b.frequency).abs() < 1e-9 * b.frequency);
+    }
+    let inv = frame.invariants(&reduced);
+    // Scale: m × the largest modal translation.
+    let umax = reduced
+        .modes
+        .iter()
+        .flat_map(|m| m.shape.iter())
+        .fold(0.0_f64, |a, x| a.max(x.abs()));
+    let scale = inv.mass * umax;
+    let s_bar = inv.s_bar.amax();
+    let coupling = (0..15)
+        .map(|j| {
+            let c = |a: usize, b: usize| inv.i_kl[a][b][j] - inv.i_kl[b][a][j];
+            c(1, 2).abs().max(c(2, 0).abs()).max(c(0, 1).abs())
+        })
+        .fold(0.0_f64, f64::max);
+    eprintln!(
+        "mean axes: |S̄| {:.2e}, |∫ρ ū₀ × S| {:.2e} of m·u_max",
+        s_bar / scale,
+        coupling / scale
+    );
+    assert!(s_bar < 1e-9 * scale && coupling < 1e-9 * scale);
+    assert!(matches!(
+        frame.reduce_mean_axis(6 * frame.nodes.len()),
+        Err(icada_preprocessor::ffr_frame::ReferenceError::Frame(
+            FrameError::TooManyModes { .. }
+        ))
+    ));
+}

@@ -744,6 +744,10 @@ pub struct FfrBodyInput {
     pub material: Option<String>,
     /// Number of deformation modes kept.
     pub modes: usize,
+    /// Reference frame: "nodal" (the `[[ffr_body.reference]]` conditions, default) or
+    /// "mean-axis" (Tisserand: the free–free elastic modes).
+    #[serde(default)]
+    pub reference_frame: Option<String>,
     #[serde(default, rename = "reference")]
     pub references: Vec<ReferenceConditionInput>,
     /// Modal damping ratio per mode; default 1 % for the first five, 5 % after (§5.4.2.2).

@@ -715,6 +715,29 @@ impl Frame {
     }
 }
 
+impl Frame {
+    /// Mean-axis (Tisserand) reference conditions: the body frame follows the mean motion,
+    /// ∫ρ u_f dV = 0 and ∫ρ ū × u_f dV = 0 to first order, which the free–free elastic
+    /// modes satisfy by their mass-orthogonality to the six rigid-body modes. Keeps the
+    /// `count` lowest of them (so S̄ = 0 and the linear part of m_ωf vanishes).
+    pub fn reduce_mean_axis(&self, count: usize) -> Result<ReducedFrame, ReferenceError> {
+        let elastic = 6 * self.nodes.len() - 6;
+        if count > elastic {
+            return Err(FrameError::TooManyModes {
+                asked: count,
+                dofs: elastic,
+            }
+            .into());
+        }
+        let all = self.modes_with_fixed(&[], count + 6)?;
+        let modes: Vec<FrameMode> = all.into_iter().skip(6).collect();
+        let damping = (0..count)
+            .map(|i| if i < 5 { 0.01 } else { 0.05 })
+            .collect();
+        Ok(ReducedFrame { modes, damping })
+    }
+}
+
 /// The inertia invariants of an FFR body with deformation modes Φ (thesis eq. 46, Shabana's
 /// Dynamics of Multibody Systems §5): with ū = ū₀ + N q_n the body-frame position of a point
 /// (N = C S C̄ B₁ per element, q_n = Φ p_f),

@@ -22,8 +22,10 @@ pub struct FfrBodyReport {
     pub frequencies: Vec<f64>,
     pub damping: Vec<f64>,
     /// (node, component) pairs fixed in the body frame; components 0–2 translations, 3–5
-    /// rotations.
+    /// rotations (empty with mean-axis conditions).
     pub conditions: Vec<(usize, usize)>,
+    /// "nodal" or "mean-axis".
+    pub reference_frame: String,
     pub mass: f64,
 }
 
@@ -127,10 +129,29 @@ pub fn build_ffr_body(
     let at = |k: &str| KeyPath::default().key("ffr_body").index(i).key(k);
     let err = |p: KeyPath, m: String| loaded.error(&p, m);
     let frame = frame_of(loaded, i, b)?;
-    if b.references.is_empty() {
+    let mean_axis = match b.reference_frame.as_deref() {
+        None | Some("nodal") => false,
+        Some("mean-axis") => true,
+        Some(other) => {
+            return Err(err(
+                at("reference_frame"),
+                format!("unknown reference frame `{other}` (nodal, mean-axis)"),
+            ))
+        }
+    };
+    if mean_axis && !b.references.is_empty() {
         return Err(err(
             at("reference"),
-            format!("FFR body `{}` needs reference conditions ([[ffr_body.reference]] node, components), e.g. a clamped node or six nodal translations", b.name),
+            format!(
+                "FFR body `{}`: mean-axis conditions take no nodal reference conditions",
+                b.name
+            ),
+        ));
+    }
+    if !mean_axis && b.references.is_empty() {
+        return Err(err(
+            at("reference"),
+            format!("FFR body `{}` needs reference conditions ([[ffr_body.reference]] node, components), e.g. a clamped node or six nodal translations, or reference_frame = \"mean-axis\"", b.name),
         ));
     }
     let mut conditions = Vec::new();
@@ -151,7 +172,12 @@ pub fn build_ffr_body(
     if b.modes == 0 {
         return Err(err(at("modes"), "must be at least 1".into()));
     }
-    let mut reduced = frame.reduce(&conditions, b.modes).map_err(|e| {
+    let reduced = if mean_axis {
+        frame.reduce_mean_axis(b.modes)
+    } else {
+        frame.reduce(&conditions, b.modes)
+    };
+    let mut reduced = reduced.map_err(|e| {
         let key = if matches!(
             e,
             crate::ffr_frame::ReferenceError::Frame(
@@ -220,6 +246,7 @@ pub fn build_ffr_body(
         frequencies: modal.frequencies.clone(),
         damping: reduced.damping.clone(),
         conditions: conditions.iter().map(|c| (c.node, c.component)).collect(),
+        reference_frame: if mean_axis { "mean-axis" } else { "nodal" }.into(),
         mass: modal.mass,
     };
     let body = RigidBody {
