@@ -32,6 +32,34 @@
 //! beam = "beam"
 //! node = "last"
 //! ```
+//!
+//! An FFR body (a beam frame reduced to its modes) with a motor driving one of its nodes:
+//!
+//! ```toml
+//! [[ffr_body]]
+//! name = "arm"
+//! material = "steel"              # or tables = "frame-dir" (nodes/elements/sections CSV)
+//! modes = 4
+//! damping = [0.0, 0.0, 0.0, 0.0]  # default: 1 % for five modes, 5 % after
+//! [[ffr_body.member]]
+//! name = "arm"
+//! points = [[0.0, 0.0, 0.0], [2.0, 0.0, 0.0]]
+//! section = { kind = "rectangle", width = 0.02, height = 0.02 }  # | { kind = "tube", outer_diameter, wall }
+//! elements = 8
+//! [[ffr_body.reference]]          # or reference_frame = "mean-axis"
+//! node = 0
+//! components = ["all"]            # x y z rx ry rz: exactly six independent conditions
+//! [[ffr_body.probe]]
+//! name = "tip"
+//! node = 8
+//! [[joint]]
+//! name = "drive"
+//! kind = "motor"
+//! parent = "ground"
+//! child = { body = "arm", node = 0 }
+//! axis = [0.0, 0.0, 1.0]
+//! motor = { rate = 2.0, duration = 2.0 }   # rad/s, s (smooth spin-up)
+//! ```
 
 use crate::diagnostic::{InputError, KeyPath, Source};
 use serde::{Deserialize, Serialize};
