@@ -560,7 +560,8 @@ step = 1e-3
 }
 
 /// `icada build` then `icada run PKG` gives MCAP payloads bit-identical to running the
-/// assembly, for ANCF meshes with eliminated constraints and for rigid bodies.
+/// assembly, for ANCF meshes with eliminated constraints, rigid bodies and FFR bodies (the
+/// reduced body with its invariants is stored in the package).
 #[test]
 fn package_runs_bit_identically_to_its_assembly() {
     let dir = std::env::temp_dir().join(format!("icada-pkg-{}", std::process::id()));
@@ -570,6 +571,8 @@ fn package_runs_bit_identically_to_its_assembly() {
         "double_pendulum.toml",
         "tire_rim_ring.toml",
         "airless_tire.toml",
+        "fsae_frame.toml",
+        "ffr_spinning_beam.toml",
     ] {
         let model = sample(name);
         let pkg = dir.join(format!("{name}.icpkg"));

@@ -508,6 +508,90 @@ impl Joint {
 mod tests {
     use super::*;
 
+    /// A rigid body (7) and an FFR body (7 + 3 modes) joined at an FFR mesh node: every row's
+    /// Jacobian (including the modal columns) and γ match finite differences.
+    #[test]
+    fn flexible_node_rows_match_finite_differences() {
+        let nm = 3;
+        let n = 14 + nm;
+        let t1 = Vector4::new(0.8, 0.1, -0.3, 0.5).normalize();
+        let t2 = Vector4::new(0.4, -0.6, 0.2, 0.7).normalize();
+        let (w1, w2) = (Vector3::new(0.3, -0.7, 1.1), Vector3::new(-0.4, 0.9, 0.2));
+        let mut q = vec![0.1, 0.2, -0.3];
+        q.extend(t1.iter());
+        q.extend([0.5, -0.1, 0.2]);
+        q.extend(t2.iter());
+        q.extend([0.05, -0.02, 0.03]);
+        let mut v = vec![0.2, 0.1, -0.5];
+        v.extend((0.5 * g_bar(&t1).transpose() * w1).iter());
+        v.extend([-0.3, 0.4, 0.1]);
+        v.extend((0.5 * g_bar(&t2).transpose() * w2).iter());
+        v.extend([0.7, -0.4, 0.2]);
+        let modes = |seed: f64| {
+            nalgebra::DMatrix::from_fn(3, nm, |i, j| ((i * 3 + j) as f64 * seed).sin() * 0.3)
+        };
+        let axes = nalgebra::Rotation3::from_euler_angles(0.2, -0.4, 0.9).into_inner();
+        let body = Endpoint::Body {
+            body: 0,
+            first: 0,
+            point: Vector3::new(0.2, -0.1, 0.3),
+            axes,
+        };
+        let flexible = Endpoint::FlexibleNode {
+            body: 1,
+            node: 0,
+            first: 7,
+            attachment: Box::new(ModalAttachment {
+                point: Vector3::new(-0.3, 0.2, 0.1),
+                translation: modes(0.7),
+                rotation: modes(1.3),
+                axes: axes.transpose(),
+            }),
+        };
+        for kind in [JointKind::Fixed, JointKind::Revolute, JointKind::Motor] {
+            let joint = Joint {
+                name: "j".into(),
+                kind,
+                i: body.clone(),
+                j: flexible.clone(),
+                node_gradients: Matrix3::identity(),
+                motor: Some(SpinProfile {
+                    rate: 1.1,
+                    duration: 0.5,
+                }),
+            };
+            let rows = joint.rows(&q, &v, 0.2);
+            for (r, row) in rows.iter().enumerate() {
+                let mut dense = vec![0.0; n];
+                for &(c, x) in &row.jacobian {
+                    dense[c] += x;
+                }
+                for c in 0..n {
+                    let h = 1e-7;
+                    let (mut qa, mut qb) = (q.clone(), q.clone());
+                    qa[c] += h;
+                    qb[c] -= h;
+                    let fd = (joint.rows(&qa, &v, 0.2)[r].value
+                        - joint.rows(&qb, &v, 0.2)[r].value)
+                        / (2.0 * h);
+                    assert!(
+                        (fd - dense[c]).abs() < 1e-7,
+                        "{} row {r} col {c}",
+                        kind.name()
+                    );
+                }
+                let h = 1e-6;
+                let rate = |s: f64| {
+                    let qs: Vec<f64> = q.iter().zip(&v).map(|(a, b)| a + s * b).collect();
+                    let row = &joint.rows(&qs, &v, 0.2 + s)[r];
+                    row.jacobian.iter().map(|&(c, x)| x * v[c]).sum::<f64>() + row.time_rate
+                };
+                let fd = -(rate(h) - rate(-h)) / (2.0 * h);
+                assert!((fd - row.gamma).abs() < 1e-6, "{} row {r}: γ", kind.name());
+            }
+        }
+    }
+
     /// Two bodies (7 coordinates each) in random states: every row's Jacobian matches
     /// finite differences and γ matches −d/dt(Φ_q) q̇ by finite differences along q̇.
     #[test]
