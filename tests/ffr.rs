@@ -541,3 +541,67 @@ fn fsae_frame_mean_axis_conditions() {
         ))
     ));
 }
+
+/// Craig–Bampton: fixed-interface modes plus static constraint modes at the tip of the
+/// cantilevered tube reproduce the static tip deflection F L³/(3EI) (exact at the nodes for
+/// cubic beam elements) that the same number of normal modes only approaches; the reduced
+/// frequencies bound the full ones from above (Rayleigh–Ritz).
+#[test]
+fn craig_bampton_static_modes_capture_the_tip_deflection() {
+    use icada_preprocessor::ffr_frame::ReferenceCondition as Rc;
+    let frame = beam(20);
+    let root = frame.nodes.iter().position(|p| p.norm() < 1e-12).unwrap();
+    let tip = frame
+        .nodes
+        .iter()
+        .position(|p| (p.x - LENGTH).abs() < 1e-12)
+        .unwrap();
+    let clamp: Vec<Rc> = (0..6)
+        .map(|c| Rc {
+            node: root,
+            component: c,
+        })
+        .collect();
+    let s = Section::tube(0.02, 0.016).unwrap();
+    let force = 100.0;
+    let exact = force * LENGTH.powi(3) / (3.0 * STEEL.youngs_modulus * s.iy);
+    let tip_deflection = |reduced: &icada_preprocessor::ffr_frame::ReducedFrame| {
+        let body = frame.modal_body(reduced);
+        let dof = 6 * tip + 1;
+        let q_gen = nalgebra::DVector::from_fn(reduced.modes.len(), |j, _| {
+            reduced.modes[j].shape[dof] * force
+        });
+        let q = body.stiffness.clone().lu().solve(&q_gen).unwrap();
+        let u: f64 = (0..reduced.modes.len())
+            .map(|j| q[j] * reduced.modes[j].shape[dof])
+            .sum();
+        (u, body.frequencies)
+    };
+    let cb = frame.reduce_craig_bampton(&clamp, &[tip], 4).unwrap();
+    assert_eq!(cb.modes.len(), 10);
+    let normal = frame.reduce(&clamp, 10).unwrap();
+    let (u_cb, f_cb) = tip_deflection(&cb);
+    let (u_modal, f_modal) = tip_deflection(&normal);
+    let (e_cb, e_modal) = ((u_cb - exact) / exact, (u_modal - exact) / exact);
+    eprintln!(
+        "Craig–Bampton tip deflection {u_cb:.6e} m ({e_cb:+.1e}), 10 normal modes {u_modal:.6e} m ({e_modal:+.1e}), F L³/3EI = {exact:.6e} m"
+    );
+    assert!(e_cb.abs() < 1e-9, "{e_cb}");
+    assert!(e_modal.abs() > 1e-4, "{e_modal}");
+    // The reduced body's frequencies are upper bounds of the full cantilever's.
+    let full = frame.modes(&[root], 10).unwrap();
+    for (k, f) in f_cb.iter().enumerate() {
+        assert!(*f >= full[k].frequency * (1.0 - 1e-9), "mode {k}: {f}");
+    }
+    // More fixed-interface modes: the first frequency converges from above (measured
+    // 5.8e-5 with 4 and smaller with 8).
+    let (_, f_cb8) = tip_deflection(&frame.reduce_craig_bampton(&clamp, &[tip], 8).unwrap());
+    let err = |f: f64| (f - full[0].frequency) / full[0].frequency;
+    eprintln!(
+        "first frequency error: Craig–Bampton 4 + 6 {:.2e}, 8 + 6 {:.2e}",
+        err(f_cb[0]),
+        err(f_cb8[0])
+    );
+    assert!(err(f_cb8[0]) < err(f_cb[0]) && err(f_cb[0]) < 1e-3);
+    assert!((f_modal[0] - full[0].frequency).abs() < 1e-9 * full[0].frequency);
+}

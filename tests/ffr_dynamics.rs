@@ -405,3 +405,55 @@ elements = 1"#;
         assert_eq!(msg.lines().count(), 1, "{msg}");
     }
 }
+
+/// Craig–Bampton from the assembly file (`interface = [tip]`): the spinning beam with 4
+/// fixed-interface modes and 6 static tip modes follows the 4-normal-mode model.
+#[test]
+fn ffr_spinning_beam_craig_bampton_matches_normal_modes() {
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("samples/cases/ffr_spinning_beam.toml");
+    let text = std::fs::read_to_string(&path)
+        .unwrap()
+        .replace("modes = 4\n", "modes = 4\ninterface = [8]\n")
+        .replace(
+            "damping = [0.0, 0.0, 0.0, 0.0]\n",
+            "damping = [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0]\n",
+        );
+    let loaded = icada_formats::model_file::parse_model(&path, text).unwrap();
+    let cb = icada_preprocessor::multibody_build::build_system(
+        &loaded,
+        &icada_preprocessor::structural::Overrides::default(),
+    )
+    .unwrap();
+    let normal = built("ffr_spinning_beam.toml");
+    let tip_history = |b: &icada_preprocessor::multibody_build::BuiltSystem| {
+        let sol = solve_system(&b.system, b.dynamics.as_ref().unwrap()).unwrap();
+        let modal = b.system.bodies[0].flexible.as_ref().unwrap();
+        let tip = modal
+            .nodes
+            .iter()
+            .position(|n| (n.position - Vector3::new(2.0, 0.0, 0.0)).norm() < 1e-9)
+            .unwrap();
+        assert_eq!(tip, 8);
+        (
+            modal.modes(),
+            sol.samples
+                .iter()
+                .map(|s| modal.node_deformation(tip, &s.bodies[0])[1])
+                .collect::<Vec<f64>>(),
+        )
+    };
+    let (n_cb, a) = tip_history(&cb);
+    let (n_normal, b) = tip_history(&normal);
+    assert_eq!((n_cb, n_normal), (10, 4));
+    let peak = b.iter().fold(0.0_f64, |m, x| m.max(x.abs()));
+    let diff = a
+        .iter()
+        .zip(&b)
+        .fold(0.0_f64, |m, (x, y)| m.max((x - y).abs()));
+    eprintln!(
+        "spinning beam, Craig–Bampton vs normal modes: max diff {:.2e} of the peak",
+        diff / peak
+    );
+    assert!(diff < 5e-3 * peak, "{diff} vs {peak}");
+}

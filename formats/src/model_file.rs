@@ -772,13 +772,18 @@ pub struct FfrBodyInput {
     pub material: Option<String>,
     /// Number of deformation modes kept.
     pub modes: usize,
+    /// Craig–Bampton: interface nodes (where joints attach) whose static constraint modes
+    /// join the `modes` fixed-interface normal modes.
+    #[serde(default)]
+    pub interface: Vec<usize>,
     /// Reference frame: "nodal" (the `[[ffr_body.reference]]` conditions, default) or
     /// "mean-axis" (Tisserand: the free–free elastic modes).
     #[serde(default)]
     pub reference_frame: Option<String>,
     #[serde(default, rename = "reference")]
     pub references: Vec<ReferenceConditionInput>,
-    /// Modal damping ratio per mode; default 1 % for the first five, 5 % after (§5.4.2.2).
+    /// Modal damping ratio per mode of the reduced body (modes plus static modes); default
+    /// 1 % for the first five, 5 % after (§5.4.2.2).
     #[serde(default)]
     pub damping: Option<Vec<f64>>,
     /// Frame origin in the world (m).

@@ -345,6 +345,31 @@ impl Frame {
     /// σ = −1 s⁻² (K − σM is positive definite even with rigid-body modes left).
     fn sparse_modes(&self, free: &[usize], count: usize) -> Result<Vec<FrameMode>, FrameError> {
         let n = 6 * self.nodes.len();
+        let (k, m) = self.triplets(free);
+        let (values, vectors) =
+            icada_solver::lanczos::lowest_modes(free.len(), &k, &m, count, -1.0)
+                .map_err(|_| FrameError::Eigen)?;
+        Ok(values
+            .iter()
+            .zip(vectors)
+            .map(|(l, v)| {
+                let mut shape = vec![0.0; n];
+                for (r, &d) in free.iter().enumerate() {
+                    shape[d] = v[r];
+                }
+                FrameMode {
+                    frequency: l.max(0.0).sqrt() / (2.0 * std::f64::consts::PI),
+                    shape,
+                }
+            })
+            .collect())
+    }
+
+    /// (row, column, value) entries of K and M on the coordinates `free` (renumbered in
+    /// their order).
+    #[allow(clippy::type_complexity)]
+    fn triplets(&self, free: &[usize]) -> (Vec<(usize, usize, f64)>, Vec<(usize, usize, f64)>) {
+        let n = 6 * self.nodes.len();
         let mut index = vec![usize::MAX; n];
         for (i, &d) in free.iter().enumerate() {
             index[d] = i;
@@ -366,23 +391,7 @@ impl Frame {
                 }
             }
         }
-        let (values, vectors) =
-            icada_solver::lanczos::lowest_modes(free.len(), &k, &m, count, -1.0)
-                .map_err(|_| FrameError::Eigen)?;
-        Ok(values
-            .iter()
-            .zip(vectors)
-            .map(|(l, v)| {
-                let mut shape = vec![0.0; n];
-                for (r, &d) in free.iter().enumerate() {
-                    shape[d] = v[r];
-                }
-                FrameMode {
-                    frequency: l.max(0.0).sqrt() / (2.0 * std::f64::consts::PI),
-                    shape,
-                }
-            })
-            .collect())
+        (k, m)
     }
 }
 
@@ -716,6 +725,104 @@ impl Frame {
 }
 
 impl Frame {
+    /// Craig–Bampton reduction under NDRC: `count` fixed-interface normal modes (the
+    /// `interface` nodes' six coordinates held as well as the reference conditions) and one
+    /// static constraint mode per interface coordinate left free by the conditions,
+    /// ψ_b = [−K_ii⁻¹ K_ib e_b; e_b] (K_ii by faer's sparse Cholesky). The basis is neither
+    /// M- nor K-orthogonal; [`Frame::modal_body`] projects K and M on it. The damping ratios
+    /// apply to the reduced body's own modes (1 % for five, 5 % after).
+    pub fn reduce_craig_bampton(
+        &self,
+        conditions: &[ReferenceCondition],
+        interface: &[usize],
+        count: usize,
+    ) -> Result<ReducedFrame, ReferenceError> {
+        use faer::linalg::solvers::SolveCore;
+        let rank = self.reference_rank(conditions)?;
+        if rank < 6 {
+            return Err(ReferenceError::RigidMotionLeft {
+                free: 6 - rank,
+                rank,
+            });
+        }
+        if conditions.len() > 6 {
+            return Err(ReferenceError::OverConstrained {
+                count: conditions.len(),
+                extra: conditions.len() - 6,
+            });
+        }
+        if let Some(&node) = interface.iter().find(|&&i| i >= self.nodes.len()) {
+            return Err(FrameError::NoSuchNode {
+                node,
+                nodes: self.nodes.len(),
+            }
+            .into());
+        }
+        let n = 6 * self.nodes.len();
+        let mut reference = vec![false; n];
+        for c in conditions {
+            reference[6 * c.node + c.component] = true;
+        }
+        let mut boundary: Vec<usize> = interface
+            .iter()
+            .flat_map(|&i| (0..6).map(move |c| 6 * i + c))
+            .filter(|&d| !reference[d])
+            .collect();
+        boundary.sort_unstable();
+        boundary.dedup();
+        let held: Vec<usize> = (0..n)
+            .filter(|&d| reference[d] || boundary.binary_search(&d).is_ok())
+            .collect();
+        let mut modes = self.modes_with_fixed(&held, count)?;
+        // Static modes: K_ii x = −K_ib e_b on the interior coordinates.
+        let interior: Vec<usize> = (0..n)
+            .filter(|&d| !reference[d] && boundary.binary_search(&d).is_err())
+            .collect();
+        let mut at = vec![usize::MAX; n];
+        for (i, &d) in interior.iter().enumerate() {
+            at[d] = i;
+        }
+        let (k_ii, _) = self.triplets(&interior);
+        let lower: Vec<faer::sparse::Triplet<usize, usize, f64>> = k_ii
+            .iter()
+            .filter(|e| e.0 >= e.1)
+            .map(|&(r, c, v)| faer::sparse::Triplet::new(r, c, v))
+            .collect();
+        let ni = interior.len();
+        let kmat = faer::sparse::SparseColMat::try_new_from_triplets(ni, ni, &lower)
+            .map_err(|_| FrameError::Eigen)?;
+        let llt = kmat
+            .sp_cholesky(faer::Side::Lower)
+            .map_err(|_| FrameError::SingularMass)?;
+        // K_ib columns from the full assembly.
+        let (k_full, _) = self.triplets(&(0..n).collect::<Vec<_>>());
+        for &b in &boundary {
+            let mut rhs = vec![0.0; ni];
+            for &(r, c, v) in &k_full {
+                if c == b && at[r] != usize::MAX {
+                    rhs[at[r]] -= v;
+                }
+            }
+            llt.solve_in_place_with_conj(
+                faer::Conj::No,
+                faer::MatMut::from_column_major_slice_mut(&mut rhs, ni, 1),
+            );
+            let mut shape = vec![0.0; n];
+            for (i, &d) in interior.iter().enumerate() {
+                shape[d] = rhs[i];
+            }
+            shape[b] = 1.0;
+            modes.push(FrameMode {
+                frequency: f64::NAN,
+                shape,
+            });
+        }
+        let damping = (0..modes.len())
+            .map(|i| if i < 5 { 0.01 } else { 0.05 })
+            .collect();
+        Ok(ReducedFrame { modes, damping })
+    }
+
     /// Mean-axis (Tisserand) reference conditions: the body frame follows the mean motion,
     /// ∫ρ u_f dV = 0 and ∫ρ ū × u_f dV = 0 to first order, which the free–free elastic
     /// modes satisfy by their mass-orthogonality to the six rigid-body modes. Keeps the
@@ -836,8 +943,9 @@ impl Frame {
 }
 
 impl Frame {
-    /// The solver's FFR body for the modes of `reduced`: the invariants, K_ff = diag(ω²)
-    /// and D_ff = diag(2ζω) of the mass-normalized modes, every mesh node's modal
+    /// The solver's FFR body for the modes of `reduced`: the invariants, K_ff = ΦᵀKΦ
+    /// (diag(ω²) for mass-normalized modes), D_ff from the damping ratios of the reduced
+    /// body's own modes (diag(2ζω) for mass-normalized modes), every mesh node's modal
     /// translation Φ_t and rotation Φ_r, and each element's axial stress
     /// σ = E e_xᵀ(u_b − u_a)/L per modal coordinate.
     pub fn modal_body(&self, reduced: &ReducedFrame) -> icada_solver::multibody::ffr::ModalBody {
@@ -845,12 +953,31 @@ impl Frame {
         use nalgebra::{DMatrix, DVector};
         let inv = self.invariants(reduced);
         let nm = reduced.modes.len();
-        let omega: Vec<f64> = reduced
-            .modes
-            .iter()
-            .map(|m| 2.0 * std::f64::consts::PI * m.frequency)
-            .collect();
         let shape = |row: usize, k: usize| reduced.modes[k].shape[row];
+        // K_ff = Φᵀ K Φ; the reduced body's own modes X (XᵀM_ffX = 1, XᵀK_ffX = Ω²) carry
+        // the damping: D_ff = M_ff X diag(2ζω) Xᵀ M_ff.
+        let n = 6 * self.nodes.len();
+        let (k_all, _) = self.triplets(&(0..n).collect::<Vec<_>>());
+        let mut k_phi = DMatrix::<f64>::zeros(n, nm);
+        for &(r, c, v) in &k_all {
+            for j in 0..nm {
+                k_phi[(r, j)] += v * shape(c, j);
+            }
+        }
+        let k_ff = DMatrix::from_fn(nm, nm, |i, j| {
+            let v: f64 = (0..n).map(|r| shape(r, i) * k_phi[(r, j)]).sum();
+            v
+        });
+        let k_ff = (&k_ff + k_ff.transpose()) * 0.5;
+        let m_ff = inv.modal_mass();
+        let to_faer = |a: &DMatrix<f64>| faer::Mat::from_fn(nm, nm, |i, j| a[(i, j)]);
+        let (lambda, x) = symmetric_generalized(&to_faer(&k_ff), &to_faer(&m_ff))
+            .unwrap_or_else(|_| (vec![0.0; nm], faer::Mat::identity(nm, nm)));
+        let omega: Vec<f64> = lambda.iter().map(|l| l.max(0.0).sqrt()).collect();
+        let x = DMatrix::from_fn(nm, nm, |i, j| x[(i, j)]);
+        let zeta = DVector::from_fn(nm, |k, _| 2.0 * reduced.damping[k] * omega[k]);
+        let mx = &m_ff * &x;
+        let d_ff = &mx * DMatrix::from_diagonal(&zeta) * mx.transpose();
         let nodes = self
             .nodes
             .iter()
@@ -891,11 +1018,12 @@ impl Frame {
             s_bar: inv.s_bar.clone(),
             s_kl: inv.s_kl.iter().flatten().cloned().collect(),
             i_kl: inv.i_kl.iter().flatten().cloned().collect(),
-            stiffness: DMatrix::from_diagonal(&DVector::from_fn(nm, |k, _| omega[k] * omega[k])),
-            damping: DMatrix::from_diagonal(&DVector::from_fn(nm, |k, _| {
-                2.0 * reduced.damping[k] * omega[k]
-            })),
-            frequencies: reduced.modes.iter().map(|m| m.frequency).collect(),
+            stiffness: k_ff,
+            damping: d_ff,
+            frequencies: omega
+                .iter()
+                .map(|w| w / (2.0 * std::f64::consts::PI))
+                .collect(),
             nodes,
             stresses,
             probes: Vec::new(),

@@ -172,8 +172,16 @@ pub fn build_ffr_body(
     if b.modes == 0 {
         return Err(err(at("modes"), "must be at least 1".into()));
     }
+    if mean_axis && !b.interface.is_empty() {
+        return Err(err(
+            at("interface"),
+            "Craig–Bampton interface modes need nodal reference conditions".into(),
+        ));
+    }
     let reduced = if mean_axis {
         frame.reduce_mean_axis(b.modes)
+    } else if !b.interface.is_empty() {
+        frame.reduce_craig_bampton(&conditions, &b.interface, b.modes)
     } else {
         frame.reduce(&conditions, b.modes)
     };
@@ -191,12 +199,12 @@ pub fn build_ffr_body(
         err(key, format!("FFR body `{}`: {e}", b.name))
     })?;
     if let Some(d) = &b.damping {
-        if d.len() != b.modes || d.iter().any(|z| !(0.0..1.0).contains(z)) {
+        let n = reduced.modes.len();
+        if d.len() != n || d.iter().any(|z| !(0.0..1.0).contains(z)) {
             return Err(err(
                 at("damping"),
                 format!(
-                    "needs {} ratios in [0, 1), one per mode (got {})",
-                    b.modes,
+                    "needs {n} ratios in [0, 1), one per mode of the reduced body (got {})",
                     d.len()
                 ),
             ));
