@@ -217,3 +217,57 @@ fn faer_gemm(bencher: divan::Bencher, n: usize) {
         divan::black_box(&c);
     });
 }
+
+/// An FFR body with `n` modes from a cloud of 50 point masses with arbitrary shapes.
+fn ffr_body(n: usize) -> icada_solver::multibody::ffr::ModalBody {
+    use nalgebra::{DMatrix, DVector, Matrix3, Vector3};
+    let mut b = icada_solver::multibody::ffr::ModalBody {
+        mass: 0.0,
+        first_moment: Vector3::zeros(),
+        second_moment: Matrix3::zeros(),
+        s_bar: DMatrix::zeros(3, n),
+        s_kl: vec![DMatrix::zeros(n, n); 9],
+        i_kl: vec![DVector::zeros(n); 9],
+        stiffness: DMatrix::from_diagonal(&DVector::from_fn(n, |i, _| 1e4 * (i + 1) as f64)),
+        damping: DMatrix::zeros(n, n),
+        frequencies: vec![0.0; n],
+        nodes: vec![],
+        stresses: vec![],
+        probes: vec![],
+    };
+    for p in 0..50 {
+        let f = |k: usize| ((p * 31 + k * 17) % 23) as f64 / 23.0 - 0.5;
+        let u = Vector3::new(f(0), f(1), f(2));
+        let s = DMatrix::from_fn(3, n, |i, j| f(3 + 3 * j + i) * 0.1);
+        b.mass += 1.0;
+        b.first_moment += u;
+        b.second_moment += u * u.transpose();
+        b.s_bar += &s;
+        for k in 0..3 {
+            for l in 0..3 {
+                b.s_kl[3 * k + l] += s.row(k).transpose() * s.row(l);
+                b.i_kl[3 * k + l] += s.row(l).transpose() * u[k];
+            }
+        }
+    }
+    b
+}
+
+/// One FFR body's mass matrix (7 + n)² and force vector (Q_v, elastic, gravity), n modes.
+#[divan::bench(args = [4, 15, 40])]
+fn ffr_body_mass_and_forces(bencher: divan::Bencher, n: usize) {
+    let body = ffr_body(n);
+    let t = nalgebra::Vector4::new(0.8, 0.1, -0.3, 0.5).normalize();
+    let mut q = vec![0.1, 0.2, 0.3];
+    q.extend(t.iter());
+    q.extend((0..n).map(|i| 1e-3 * i as f64));
+    let mut v = vec![0.5; 7 + n];
+    v[3..7].copy_from_slice(&[0.0, 0.3, -0.2, 0.1]);
+    let g = nalgebra::Vector3::new(0.0, 0.0, -9.81);
+    let z = nalgebra::Vector3::zeros();
+    bencher.bench_local(|| {
+        let m = body.mass_matrix(divan::black_box(&q));
+        let f = body.forces(&q, &v, &g, &z, &z);
+        divan::black_box((m, f));
+    });
+}
