@@ -628,6 +628,13 @@ pub struct ReducedFrame {
     pub damping: Vec<f64>,
 }
 
+/// Modal damping ratios of §5.4.2.2: 1 % for the first five modes, 5 % after.
+pub fn thesis_damping(count: usize) -> Vec<f64> {
+    (0..count)
+        .map(|i| if i < 5 { 0.01 } else { 0.05 })
+        .collect()
+}
+
 /// Reference-condition errors.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum ReferenceError {
@@ -692,13 +699,9 @@ impl Frame {
             .count())
     }
 
-    /// Component-mode reduction under NDRC: K_ff φ = ω² M_ff φ on the coordinates the
-    /// conditions leave, keeping the `count` lowest modes.
-    pub fn reduce(
-        &self,
-        conditions: &[ReferenceCondition],
-        count: usize,
-    ) -> Result<ReducedFrame, ReferenceError> {
+    /// Exactly six independent conditions: fewer leave rigid-body motion, more restrain the
+    /// deformation.
+    fn check_reference(&self, conditions: &[ReferenceCondition]) -> Result<(), ReferenceError> {
         let rank = self.reference_rank(conditions)?;
         if rank < 6 {
             return Err(ReferenceError::RigidMotionLeft {
@@ -712,14 +715,23 @@ impl Frame {
                 extra: conditions.len() - 6,
             });
         }
+        Ok(())
+    }
+
+    /// Component-mode reduction under NDRC: K_ff φ = ω² M_ff φ on the coordinates the
+    /// conditions leave, keeping the `count` lowest modes.
+    pub fn reduce(
+        &self,
+        conditions: &[ReferenceCondition],
+        count: usize,
+    ) -> Result<ReducedFrame, ReferenceError> {
+        self.check_reference(conditions)?;
         let fixed: Vec<usize> = conditions
             .iter()
             .map(|c| 6 * c.node + c.component)
             .collect();
         let modes = self.modes_with_fixed(&fixed, count)?;
-        let damping = (0..count)
-            .map(|i| if i < 5 { 0.01 } else { 0.05 })
-            .collect();
+        let damping = thesis_damping(count);
         Ok(ReducedFrame { modes, damping })
     }
 }
@@ -738,19 +750,7 @@ impl Frame {
         count: usize,
     ) -> Result<ReducedFrame, ReferenceError> {
         use faer::linalg::solvers::SolveCore;
-        let rank = self.reference_rank(conditions)?;
-        if rank < 6 {
-            return Err(ReferenceError::RigidMotionLeft {
-                free: 6 - rank,
-                rank,
-            });
-        }
-        if conditions.len() > 6 {
-            return Err(ReferenceError::OverConstrained {
-                count: conditions.len(),
-                extra: conditions.len() - 6,
-            });
-        }
+        self.check_reference(conditions)?;
         if let Some(&node) = interface.iter().find(|&&i| i >= self.nodes.len()) {
             return Err(FrameError::NoSuchNode {
                 node,
@@ -817,9 +817,7 @@ impl Frame {
                 shape,
             });
         }
-        let damping = (0..modes.len())
-            .map(|i| if i < 5 { 0.01 } else { 0.05 })
-            .collect();
+        let damping = thesis_damping(modes.len());
         Ok(ReducedFrame { modes, damping })
     }
 
@@ -838,9 +836,7 @@ impl Frame {
         }
         let all = self.modes_with_fixed(&[], count + 6)?;
         let modes: Vec<FrameMode> = all.into_iter().skip(6).collect();
-        let damping = (0..count)
-            .map(|i| if i < 5 { 0.01 } else { 0.05 })
-            .collect();
+        let damping = thesis_damping(count);
         Ok(ReducedFrame { modes, damping })
     }
 }

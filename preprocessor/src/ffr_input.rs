@@ -8,7 +8,7 @@ use icada_formats::model_file::{FfrBodyInput, LoadedModel, SectionInput};
 use icada_formats::{InputError, KeyPath};
 use icada_solver::ffr_beam::{BeamMaterial, Section};
 use icada_solver::multibody::rigid::RigidBody;
-use nalgebra::{Matrix3, Rotation3, Unit, Vector3};
+use nalgebra::{Matrix3, Vector3};
 
 /// What was built for one FFR body, for reports (kept in the package).
 #[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
@@ -227,20 +227,12 @@ pub fn build_ffr_body(
         let probe = modal.probe_at(&p.name, p.node);
         modal.probes.push(probe);
     }
-    let orientation = match b.orientation {
-        None => Matrix3::identity(),
-        Some(o) => {
-            let axis = Vector3::from(o.axis);
-            if axis.norm() == 0.0 || axis.norm().is_nan() {
-                return Err(err(
-                    at("orientation").key("axis"),
-                    "must be a non-zero vector".into(),
-                ));
-            }
-            Rotation3::from_axis_angle(&Unit::new_normalize(axis), o.angle_deg.to_radians())
-                .into_inner()
-        }
-    };
+    let orientation = crate::multibody_build::orientation_of(b.orientation).ok_or_else(|| {
+        err(
+            at("orientation").key("axis"),
+            "must be a non-zero vector".into(),
+        )
+    })?;
     // Inertia about the centre of mass (reports only; the solver uses the invariants).
     let c = modal.first_moment / modal.mass;
     let about_origin = Matrix3::identity() * modal.second_moment.trace() - modal.second_moment;

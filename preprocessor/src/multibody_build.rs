@@ -43,6 +43,24 @@ fn frame_with_z(axis: &Vector3<f64>) -> Matrix3<f64> {
     Matrix3::from_columns(&[x, y, z])
 }
 
+/// The rotation of an `orientation = { axis, angle_deg }` (identity when absent); None for
+/// a zero or non-finite axis.
+pub(crate) fn orientation_of(
+    o: Option<icada_formats::model_file::AxisAngleInput>,
+) -> Option<Matrix3<f64>> {
+    let Some(o) = o else {
+        return Some(Matrix3::identity());
+    };
+    let axis = Vector3::from(o.axis);
+    if axis.norm() == 0.0 || !axis.norm().is_finite() {
+        return None;
+    }
+    Some(
+        Rotation3::from_axis_angle(&Unit::new_normalize(axis), o.angle_deg.to_radians())
+            .into_inner(),
+    )
+}
+
 /// Builds the multibody system of a parsed model file.
 pub fn build_system(
     loaded: &LoadedModel,
@@ -88,20 +106,12 @@ fn build_merged(loaded: &LoadedModel, overrides: &Overrides) -> Result<BuiltSyst
         {
             return Err(err(at("inertia"), format!("is not a physical inertia (principal moments {e0:.4e}, {e1:.4e}, {e2:.4e} must be positive and satisfy the triangle inequality)")));
         }
-        let orientation = match b.orientation {
-            None => Matrix3::identity(),
-            Some(o) => {
-                let axis = Vector3::from(o.axis);
-                if axis.norm() == 0.0 || axis.norm().is_nan() {
-                    return Err(err(
-                        at("orientation").key("axis"),
-                        "must be a non-zero vector".to_string(),
-                    ));
-                }
-                Rotation3::from_axis_angle(&Unit::new_normalize(axis), o.angle_deg.to_radians())
-                    .into_inner()
-            }
-        };
+        let orientation = orientation_of(b.orientation).ok_or_else(|| {
+            err(
+                at("orientation").key("axis"),
+                "must be a non-zero vector".to_string(),
+            )
+        })?;
         if names.insert(b.name.clone(), i).is_some() || b.name == "ground" {
             return Err(err(
                 at("name"),

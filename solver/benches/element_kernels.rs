@@ -220,37 +220,20 @@ fn faer_gemm(bencher: divan::Bencher, n: usize) {
 
 /// An FFR body with `n` modes from a cloud of 50 point masses with arbitrary shapes.
 fn ffr_body(n: usize) -> icada_solver::multibody::ffr::ModalBody {
-    use nalgebra::{DMatrix, DVector, Matrix3, Vector3};
-    let mut b = icada_solver::multibody::ffr::ModalBody {
-        mass: 0.0,
-        first_moment: Vector3::zeros(),
-        second_moment: Matrix3::zeros(),
-        s_bar: DMatrix::zeros(3, n),
-        s_kl: vec![DMatrix::zeros(n, n); 9],
-        i_kl: vec![DVector::zeros(n); 9],
-        stiffness: DMatrix::from_diagonal(&DVector::from_fn(n, |i, _| 1e4 * (i + 1) as f64)),
-        damping: DMatrix::zeros(n, n),
-        frequencies: vec![0.0; n],
-        nodes: vec![],
-        stresses: vec![],
-        probes: vec![],
-    };
-    for p in 0..50 {
-        let f = |k: usize| ((p * 31 + k * 17) % 23) as f64 / 23.0 - 0.5;
-        let u = Vector3::new(f(0), f(1), f(2));
-        let s = DMatrix::from_fn(3, n, |i, j| f(3 + 3 * j + i) * 0.1);
-        b.mass += 1.0;
-        b.first_moment += u;
-        b.second_moment += u * u.transpose();
-        b.s_bar += &s;
-        for k in 0..3 {
-            for l in 0..3 {
-                b.s_kl[3 * k + l] += s.row(k).transpose() * s.row(l);
-                b.i_kl[3 * k + l] += s.row(l).transpose() * u[k];
-            }
-        }
-    }
-    b
+    use nalgebra::{DMatrix, DVector, Vector3};
+    let points: Vec<icada_solver::multibody::ffr::PointMass> = (0..50)
+        .map(|p| {
+            let f = |k: usize| ((p * 31 + k * 17) % 23) as f64 / 23.0 - 0.5;
+            let shapes = DMatrix::from_fn(3, n, |i, j| f(3 + 3 * j + i) * 0.1);
+            (1.0, Vector3::new(f(0), f(1), f(2)), shapes)
+        })
+        .collect();
+    let stiffness = DMatrix::from_diagonal(&DVector::from_fn(n, |i, _| 1e4 * (i + 1) as f64));
+    icada_solver::multibody::ffr::ModalBody::from_point_masses(
+        &points,
+        stiffness,
+        DMatrix::zeros(n, n),
+    )
 }
 
 /// One FFR body's mass matrix (7 + n)² and force vector (Q_v, elastic, gravity), n modes.

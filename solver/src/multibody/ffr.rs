@@ -24,6 +24,9 @@ use super::rigid::{g_bar, rotation, skew};
 use nalgebra::{DMatrix, DVector, Matrix3, Vector3, Vector4};
 use serde::{Deserialize, Serialize};
 
+/// A lumped mass of [`ModalBody::from_point_masses`]: m, ū₀ and its shapes S (3 × N).
+pub type PointMass = (f64, Vector3<f64>, DMatrix<f64>);
+
 /// A mesh node of an FFR body: reference position and its modal translation and rotation.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct ModalNode {
@@ -103,6 +106,43 @@ struct State {
 }
 
 impl ModalBody {
+    /// A body of lumped masses m_p at ū₀_p that move with shapes S_p (3 × N): the invariants
+    /// are the sums m = Σm_p, ∫ρū₀ = Σm_p ū₀_p, S̄_kl = Σm_p S_p,kᵀ S_p,l, … (no nodes).
+    pub fn from_point_masses(
+        points: &[PointMass],
+        stiffness: DMatrix<f64>,
+        damping: DMatrix<f64>,
+    ) -> ModalBody {
+        let n = stiffness.nrows();
+        let mut b = ModalBody {
+            mass: 0.0,
+            first_moment: Vector3::zeros(),
+            second_moment: Matrix3::zeros(),
+            s_bar: DMatrix::zeros(3, n),
+            s_kl: vec![DMatrix::zeros(n, n); 9],
+            i_kl: vec![DVector::zeros(n); 9],
+            stiffness,
+            damping,
+            frequencies: vec![0.0; n],
+            nodes: vec![],
+            stresses: vec![],
+            probes: vec![],
+        };
+        for (m, u, s) in points {
+            b.mass += m;
+            b.first_moment += u * *m;
+            b.second_moment += u * u.transpose() * *m;
+            b.s_bar += s * *m;
+            for k in 0..3 {
+                for l in 0..3 {
+                    b.s_kl[3 * k + l] += s.row(k).transpose() * s.row(l) * *m;
+                    b.i_kl[3 * k + l] += s.row(l).transpose() * (u[k] * m);
+                }
+            }
+        }
+        b
+    }
+
     /// Number of modal coordinates N.
     pub fn modes(&self) -> usize {
         self.s_bar.ncols()
@@ -328,12 +368,12 @@ impl ModalBody {
 }
 
 #[cfg(test)]
-pub(crate) mod tests {
+mod tests {
     use super::*;
 
     /// A cloud of point masses with arbitrary "mode shapes": its invariants, and the
     /// point data for direct sums.
-    pub(crate) fn point_cloud(n: usize) -> (ModalBody, Vec<(f64, Vector3<f64>, DMatrix<f64>)>) {
+    fn point_cloud(n: usize) -> (ModalBody, Vec<PointMass>) {
         let mut pts = Vec::new();
         let mut seed = 0.37_f64;
         let mut rnd = || {
@@ -346,32 +386,8 @@ pub(crate) mod tests {
             let s = DMatrix::from_fn(3, n, |_, _| rnd() * 0.3);
             pts.push((m, u, s));
         }
-        let mut b = ModalBody {
-            mass: 0.0,
-            first_moment: Vector3::zeros(),
-            second_moment: Matrix3::zeros(),
-            s_bar: DMatrix::zeros(3, n),
-            s_kl: vec![DMatrix::zeros(n, n); 9],
-            i_kl: vec![DVector::zeros(n); 9],
-            stiffness: DMatrix::from_diagonal(&DVector::from_fn(n, |i, _| 10.0 * (i + 1) as f64)),
-            damping: DMatrix::zeros(n, n),
-            frequencies: vec![0.0; n],
-            nodes: vec![],
-            stresses: vec![],
-            probes: vec![],
-        };
-        for (m, u, s) in &pts {
-            b.mass += m;
-            b.first_moment += u * *m;
-            b.second_moment += u * u.transpose() * *m;
-            b.s_bar += s * *m;
-            for k in 0..3 {
-                for l in 0..3 {
-                    b.s_kl[3 * k + l] += s.row(k).transpose() * s.row(l) * *m;
-                    b.i_kl[3 * k + l] += s.row(l).transpose() * (u[k] * m);
-                }
-            }
-        }
+        let stiffness = DMatrix::from_diagonal(&DVector::from_fn(n, |i, _| 10.0 * (i + 1) as f64));
+        let b = ModalBody::from_point_masses(&pts, stiffness, DMatrix::zeros(n, n));
         (b, pts)
     }
 
