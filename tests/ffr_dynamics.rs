@@ -457,3 +457,33 @@ fn ffr_spinning_beam_craig_bampton_matches_normal_modes() {
     );
     assert!(diff < 5e-3 * peak, "{diff} vs {peak}");
 }
+
+/// FFR and ANCF bodies in one system (eq. 55): an FFR beam pinned to the ground carries an
+/// ANCF beam on a spherical joint at its tip node. With α = 0 and no damping the total
+/// energy (kinetic, potential, FFR and ANCF strain) is conserved and the joints hold.
+#[test]
+fn ffr_and_ancf_double_pendulum_conserves_energy() {
+    let b = built("ffr_ancf_double_pendulum.toml");
+    assert_eq!(b.system.bodies.len(), 1);
+    assert!(!b.system.structural.elements.is_empty());
+    let sol = solve_system(&b.system, b.dynamics.as_ref().unwrap()).unwrap();
+    let e = icada::run_dynamic::energy_statistics(&sol).unwrap();
+    let swing = sol
+        .samples
+        .iter()
+        .map(|s| s.kinetic_energy)
+        .fold(0.0, f64::max);
+    let strain = sol
+        .samples
+        .iter()
+        .map(|s| s.strain_energy.unwrap())
+        .fold(0.0, f64::max);
+    eprintln!(
+        "FFR + ANCF double pendulum, 0.5 s: energy drift {:.2e}, max deviation {:.2e}, max kinetic {swing:.3} J, max strain {strain:.3e} J, |Φ| ≤ {:.1e}",
+        e.drift, e.max_deviation, sol.max_position_violation
+    );
+    assert!(swing > 10.0 && strain > 1e-6);
+    // Measured 2.2e-6 (h = 5e-4): the trapezoidal rule's O(h²) energy error.
+    assert!(e.drift.abs() < 1e-5 && e.max_deviation < 1e-5, "{e:?}");
+    assert!(sol.max_position_violation < 1e-10);
+}
