@@ -508,12 +508,52 @@ impl Joint {
 mod tests {
     use super::*;
 
+    /// Every row's Jacobian against central differences in q, Φ_t in t, and γ against
+    /// −d/dt(Φ_q q̇ + Φ_t) along the flow (q + s q̇, t + s).
+    fn check_rows_by_differences(joint: &Joint, q: &[f64], v: &[f64], t: f64) {
+        let rows = joint.rows(q, v, t);
+        let name = joint.kind.name();
+        for (r, row) in rows.iter().enumerate() {
+            let mut dense = vec![0.0; q.len()];
+            for &(c, x) in &row.jacobian {
+                dense[c] += x;
+            }
+            for c in 0..q.len() {
+                let h = 1e-7;
+                let (mut qa, mut qb) = (q.to_vec(), q.to_vec());
+                qa[c] += h;
+                qb[c] -= h;
+                let fd =
+                    (joint.rows(&qa, v, t)[r].value - joint.rows(&qb, v, t)[r].value) / (2.0 * h);
+                assert!(
+                    (fd - dense[c]).abs() < 1e-7,
+                    "{name} row {r} col {c}: {} vs {fd}",
+                    dense[c]
+                );
+            }
+            let h = 1e-6;
+            let ft =
+                (joint.rows(q, v, t + h)[r].value - joint.rows(q, v, t - h)[r].value) / (2.0 * h);
+            assert!((ft - row.time_rate).abs() < 1e-7, "{name} row {r}: Φ_t");
+            let rate = |s: f64| {
+                let qs: Vec<f64> = q.iter().zip(v).map(|(a, b)| a + s * b).collect();
+                let row = &joint.rows(&qs, v, t + s)[r];
+                row.jacobian.iter().map(|&(c, x)| x * v[c]).sum::<f64>() + row.time_rate
+            };
+            let fd = -(rate(h) - rate(-h)) / (2.0 * h);
+            assert!(
+                (fd - row.gamma).abs() < 1e-6,
+                "{name} row {r}: γ {} vs {fd}",
+                row.gamma
+            );
+        }
+    }
+
     /// A rigid body (7) and an FFR body (7 + 3 modes) joined at an FFR mesh node: every row's
     /// Jacobian (including the modal columns) and γ match finite differences.
     #[test]
     fn flexible_node_rows_match_finite_differences() {
         let nm = 3;
-        let n = 14 + nm;
         let t1 = Vector4::new(0.8, 0.1, -0.3, 0.5).normalize();
         let t2 = Vector4::new(0.4, -0.6, 0.2, 0.7).normalize();
         let (w1, w2) = (Vector3::new(0.3, -0.7, 1.1), Vector3::new(-0.4, 0.9, 0.2));
@@ -527,6 +567,7 @@ mod tests {
         v.extend([-0.3, 0.4, 0.1]);
         v.extend((0.5 * g_bar(&t2).transpose() * w2).iter());
         v.extend([0.7, -0.4, 0.2]);
+        assert_eq!(q.len(), 14 + nm);
         let modes = |seed: f64| {
             nalgebra::DMatrix::from_fn(3, nm, |i, j| ((i * 3 + j) as f64 * seed).sin() * 0.3)
         };
@@ -560,35 +601,7 @@ mod tests {
                     duration: 0.5,
                 }),
             };
-            let rows = joint.rows(&q, &v, 0.2);
-            for (r, row) in rows.iter().enumerate() {
-                let mut dense = vec![0.0; n];
-                for &(c, x) in &row.jacobian {
-                    dense[c] += x;
-                }
-                for c in 0..n {
-                    let h = 1e-7;
-                    let (mut qa, mut qb) = (q.clone(), q.clone());
-                    qa[c] += h;
-                    qb[c] -= h;
-                    let fd = (joint.rows(&qa, &v, 0.2)[r].value
-                        - joint.rows(&qb, &v, 0.2)[r].value)
-                        / (2.0 * h);
-                    assert!(
-                        (fd - dense[c]).abs() < 1e-7,
-                        "{} row {r} col {c}",
-                        kind.name()
-                    );
-                }
-                let h = 1e-6;
-                let rate = |s: f64| {
-                    let qs: Vec<f64> = q.iter().zip(&v).map(|(a, b)| a + s * b).collect();
-                    let row = &joint.rows(&qs, &v, 0.2 + s)[r];
-                    row.jacobian.iter().map(|&(c, x)| x * v[c]).sum::<f64>() + row.time_rate
-                };
-                let fd = -(rate(h) - rate(-h)) / (2.0 * h);
-                assert!((fd - row.gamma).abs() < 1e-6, "{} row {r}: γ", kind.name());
-            }
+            check_rows_by_differences(&joint, &q, &v, 0.2);
         }
     }
 
@@ -642,52 +655,8 @@ mod tests {
                     duration: 0.8,
                 }),
             };
-            let rows = joint.rows(&q, &v, 0.3);
-            assert_eq!(rows.len(), kind.equations());
-            for (r, row) in rows.iter().enumerate() {
-                let mut dense = [0.0; 14];
-                for &(c, x) in &row.jacobian {
-                    dense[c] += x;
-                }
-                for c in 0..14 {
-                    let h = 1e-7;
-                    let (mut qa, mut qb) = (q.clone(), q.clone());
-                    qa[c] += h;
-                    qb[c] -= h;
-                    let fd = (joint.rows(&qa, &v, 0.3)[r].value
-                        - joint.rows(&qb, &v, 0.3)[r].value)
-                        / (2.0 * h);
-                    assert!(
-                        (fd - dense[c]).abs() < 1e-7,
-                        "{} row {r} col {c}: {} vs {fd}",
-                        kind.name(),
-                        dense[c]
-                    );
-                }
-                // Φ_t by differences in time.
-                let h = 1e-6;
-                let ft = (joint.rows(&q, &v, 0.3 + h)[r].value
-                    - joint.rows(&q, &v, 0.3 - h)[r].value)
-                    / (2.0 * h);
-                assert!(
-                    (ft - row.time_rate).abs() < 1e-7,
-                    "{} row {r}: Φ_t",
-                    kind.name()
-                );
-                // γ = −d/dt(Φ_q q̇ + Φ_t) at fixed q̇: along the flow (q + s q̇, t + s).
-                let rate = |s: f64| {
-                    let qs: Vec<f64> = q.iter().zip(&v).map(|(a, b)| a + s * b).collect();
-                    let row = &joint.rows(&qs, &v, 0.3 + s)[r];
-                    row.jacobian.iter().map(|&(c, x)| x * v[c]).sum::<f64>() + row.time_rate
-                };
-                let fd = -(rate(h) - rate(-h)) / (2.0 * h);
-                assert!(
-                    (fd - row.gamma).abs() < 1e-6,
-                    "{} row {r}: γ {} vs {fd}",
-                    kind.name(),
-                    row.gamma
-                );
-            }
+            assert_eq!(joint.rows(&q, &v, 0.3).len(), kind.equations());
+            check_rows_by_differences(&joint, &q, &v, 0.3);
         }
     }
 }
