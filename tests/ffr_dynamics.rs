@@ -224,24 +224,48 @@ fn ffr_pendulum_conserves_energy() {
     assert!(drift < 1e-6, "{drift}");
 }
 
-fn built(sample: &str) -> icada_preprocessor::multibody_build::BuiltSystem {
-    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("samples/cases")
-        .join(sample);
-    let text = std::fs::read_to_string(&path).unwrap();
-    let loaded = icada_formats::model_file::parse_model(&path, text).unwrap();
+type Built = icada_preprocessor::multibody_build::BuiltSystem;
+
+/// Builds an assembly from its text (as if read from `path`).
+fn build_text(path: &std::path::Path, text: String) -> Result<Built, String> {
+    let loaded = icada_formats::model_file::parse_model(path, text).map_err(|e| e.to_string())?;
     icada_preprocessor::multibody_build::build_system(
         &loaded,
         &icada_preprocessor::structural::Overrides::default(),
     )
-    .unwrap()
+    .map_err(|e| e.to_string())
+}
+
+fn sample_path(sample: &str) -> std::path::PathBuf {
+    std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("samples/cases")
+        .join(sample)
+}
+
+fn built(sample: &str) -> Built {
+    let path = sample_path(sample);
+    build_text(&path, std::fs::read_to_string(&path).unwrap()).unwrap()
+}
+
+/// The spinning beam's FFR tip deflection across the beam in its body (hub) frame.
+fn ffr_tip_deflection(b: &Built, sol: &icada_solver::dynamics::DynamicSolution) -> Vec<f64> {
+    let modal = b.system.bodies[0].flexible.as_ref().unwrap();
+    let tip = modal
+        .nodes
+        .iter()
+        .position(|n| (n.position - Vector3::new(2.0, 0.0, 0.0)).norm() < 1e-9)
+        .unwrap();
+    sol.samples
+        .iter()
+        .map(|s| modal.node_deformation(tip, &s.bodies[0])[1])
+        .collect()
 }
 
 /// Tip deflection across the beam in the hub frame, v(t) = (r_tip − r_axis)·y_hub, from the
 /// FFR model (its body frame is the hub frame) and the ANCF model (tip probe, y_hub from the
 /// prescribed angle), for a spin-up to `rate`.
 fn spinning_beam_histories(rate: f64) -> (Vec<f64>, Vec<f64>, Vec<f64>) {
-    let set_rate = |b: &mut icada_preprocessor::multibody_build::BuiltSystem| {
+    let set_rate = |b: &mut Built| {
         for j in &mut b.system.joints {
             if let Some(m) = &mut j.motor {
                 m.rate = rate;
@@ -255,17 +279,7 @@ fn spinning_beam_histories(rate: f64) -> (Vec<f64>, Vec<f64>, Vec<f64>) {
     let profile = ancf.system.joints[0].motor.unwrap();
     let fa = solve_system(&ffr.system, ffr.dynamics.as_ref().unwrap()).unwrap();
     let fb = solve_system(&ancf.system, ancf.dynamics.as_ref().unwrap()).unwrap();
-    let modal = ffr.system.bodies[0].flexible.as_ref().unwrap();
-    let tip = modal
-        .nodes
-        .iter()
-        .position(|n| (n.position - Vector3::new(2.0, 0.0, 0.0)).norm() < 1e-9)
-        .unwrap();
-    let v_ffr = fa
-        .samples
-        .iter()
-        .map(|s| modal.node_deformation(tip, &s.bodies[0])[1])
-        .collect();
+    let v_ffr = ffr_tip_deflection(&ffr, &fa);
     let t = fb.samples.iter().map(|s| s.t).collect();
     let v_ancf = fb
         .samples
@@ -341,13 +355,7 @@ elements = 1"#;
     let build = |text: String| -> String {
         let path = std::env::temp_dir().join(format!("icada-ffr-errors-{}.toml", text.len()));
         std::fs::write(&path, &text).unwrap();
-        let loaded = icada_formats::model_file::parse_model(&path, text).unwrap();
-        let msg = icada_preprocessor::multibody_build::build_system(
-            &loaded,
-            &icada_preprocessor::structural::Overrides::default(),
-        )
-        .map(|_| "built".to_string())
-        .unwrap_or_else(|e| e.to_string());
+        let msg = build_text(&path, text).map_or_else(|e| e, |_| "built".to_string());
         let _ = std::fs::remove_file(&path);
         msg
     };
@@ -410,8 +418,7 @@ elements = 1"#;
 /// fixed-interface modes and 6 static tip modes follows the 4-normal-mode model.
 #[test]
 fn ffr_spinning_beam_craig_bampton_matches_normal_modes() {
-    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("samples/cases/ffr_spinning_beam.toml");
+    let path = sample_path("ffr_spinning_beam.toml");
     let text = std::fs::read_to_string(&path)
         .unwrap()
         .replace("modes = 4\n", "modes = 4\ninterface = [8]\n")
@@ -419,29 +426,17 @@ fn ffr_spinning_beam_craig_bampton_matches_normal_modes() {
             "damping = [0.0, 0.0, 0.0, 0.0]\n",
             "damping = [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0]\n",
         );
-    let loaded = icada_formats::model_file::parse_model(&path, text).unwrap();
-    let cb = icada_preprocessor::multibody_build::build_system(
-        &loaded,
-        &icada_preprocessor::structural::Overrides::default(),
-    )
-    .unwrap();
+    let cb = build_text(&path, text).unwrap();
+    let tip_node = &cb.system.bodies[0].flexible.as_ref().unwrap().nodes[8];
+    assert!(
+        (tip_node.position - Vector3::new(2.0, 0.0, 0.0)).norm() < 1e-9,
+        "interface is the tip"
+    );
     let normal = built("ffr_spinning_beam.toml");
-    let tip_history = |b: &icada_preprocessor::multibody_build::BuiltSystem| {
+    let tip_history = |b: &Built| {
         let sol = solve_system(&b.system, b.dynamics.as_ref().unwrap()).unwrap();
-        let modal = b.system.bodies[0].flexible.as_ref().unwrap();
-        let tip = modal
-            .nodes
-            .iter()
-            .position(|n| (n.position - Vector3::new(2.0, 0.0, 0.0)).norm() < 1e-9)
-            .unwrap();
-        assert_eq!(tip, 8);
-        (
-            modal.modes(),
-            sol.samples
-                .iter()
-                .map(|s| modal.node_deformation(tip, &s.bodies[0])[1])
-                .collect::<Vec<f64>>(),
-        )
+        let modes = b.system.bodies[0].flexible.as_ref().unwrap().modes();
+        (modes, ffr_tip_deflection(b, &sol))
     };
     let (n_cb, a) = tip_history(&cb);
     let (n_normal, b) = tip_history(&normal);

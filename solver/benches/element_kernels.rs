@@ -157,35 +157,17 @@ fn plate_force_and_tangent(bencher: divan::Bencher, rule: usize) {
     });
 }
 
-/// Follower pressure (Nanson, §2.2.1) on a plate at 4×4 (arg 4) and 10×10 (arg 10) points:
-/// force, and force with its load stiffness.
-#[divan::bench(args = [4, 10])]
-fn plate_pressure(bencher: divan::Bencher, points: usize) {
-    let (el, e) = plate(Formulation::Gcm, PLATE_RULES[1]);
-    let mut q = vec![0.0; 48];
-    bencher.bench_local(|| {
-        q.iter_mut().for_each(|x| *x = 0.0);
-        icada_solver::pressure::add_plate_pressure(
-            &el,
-            divan::black_box(&e),
-            2e5,
-            -0.025,
-            points,
-            &mut q,
-            None,
-        );
-        divan::black_box(&q);
-    });
-}
-
-#[divan::bench(args = [4, 10])]
-fn plate_pressure_and_stiffness(bencher: divan::Bencher, points: usize) {
+/// Follower pressure (Nanson, §2.2.1) on a plate at `points`² points, with its load
+/// stiffness when `stiffness`.
+fn bench_plate_pressure(bencher: divan::Bencher, points: usize, stiffness: bool) {
     let (el, e) = plate(Formulation::Gcm, PLATE_RULES[1]);
     let mut q = vec![0.0; 48];
     let mut k = vec![0.0; 48 * 48];
     bencher.bench_local(|| {
         q.iter_mut().for_each(|x| *x = 0.0);
-        k.iter_mut().for_each(|x| *x = 0.0);
+        if stiffness {
+            k.iter_mut().for_each(|x| *x = 0.0);
+        }
         icada_solver::pressure::add_plate_pressure(
             &el,
             divan::black_box(&e),
@@ -193,10 +175,22 @@ fn plate_pressure_and_stiffness(bencher: divan::Bencher, points: usize) {
             -0.025,
             points,
             &mut q,
-            Some(&mut k),
+            stiffness.then_some(k.as_mut_slice()),
         );
         divan::black_box((&q, &k));
     });
+}
+
+/// Pressure force at 4×4 (arg 4) and 10×10 (arg 10) points.
+#[divan::bench(args = [4, 10])]
+fn plate_pressure(bencher: divan::Bencher, points: usize) {
+    bench_plate_pressure(bencher, points, false);
+}
+
+/// Pressure force and load stiffness.
+#[divan::bench(args = [4, 10])]
+fn plate_pressure_and_stiffness(bencher: divan::Bencher, points: usize) {
+    bench_plate_pressure(bencher, points, true);
 }
 
 /// faer dense C = A·B (n × n), the reference floating-point rate (2n³ flops per call).

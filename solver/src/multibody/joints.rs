@@ -508,6 +508,25 @@ impl Joint {
 mod tests {
     use super::*;
 
+    /// Two bodies in a tumbling state, [r, θ] each (the second followed by `modal` coordinates
+    /// with rates `modal_rates`), and their velocities (θ̇ = ½Ḡᵀω').
+    fn two_body_state(modal: &[f64], modal_rates: &[f64]) -> (Vec<f64>, Vec<f64>) {
+        let t1 = Vector4::new(0.8, 0.1, -0.3, 0.5).normalize();
+        let t2 = Vector4::new(0.4, -0.6, 0.2, 0.7).normalize();
+        let (w1, w2) = (Vector3::new(0.3, -0.7, 1.1), Vector3::new(-0.4, 0.9, 0.2));
+        let mut q = vec![0.1, 0.2, -0.3];
+        q.extend(t1.iter());
+        q.extend([0.5, -0.1, 0.2]);
+        q.extend(t2.iter());
+        q.extend(modal);
+        let mut v = vec![0.2, 0.1, -0.5];
+        v.extend((0.5 * g_bar(&t1).transpose() * w1).iter());
+        v.extend([-0.3, 0.4, 0.1]);
+        v.extend((0.5 * g_bar(&t2).transpose() * w2).iter());
+        v.extend(modal_rates);
+        (q, v)
+    }
+
     /// Every row's Jacobian against central differences in q, Φ_t in t, and γ against
     /// −d/dt(Φ_q q̇ + Φ_t) along the flow (q + s q̇, t + s).
     fn check_rows_by_differences(joint: &Joint, q: &[f64], v: &[f64], t: f64) {
@@ -554,19 +573,7 @@ mod tests {
     #[test]
     fn flexible_node_rows_match_finite_differences() {
         let nm = 3;
-        let t1 = Vector4::new(0.8, 0.1, -0.3, 0.5).normalize();
-        let t2 = Vector4::new(0.4, -0.6, 0.2, 0.7).normalize();
-        let (w1, w2) = (Vector3::new(0.3, -0.7, 1.1), Vector3::new(-0.4, 0.9, 0.2));
-        let mut q = vec![0.1, 0.2, -0.3];
-        q.extend(t1.iter());
-        q.extend([0.5, -0.1, 0.2]);
-        q.extend(t2.iter());
-        q.extend([0.05, -0.02, 0.03]);
-        let mut v = vec![0.2, 0.1, -0.5];
-        v.extend((0.5 * g_bar(&t1).transpose() * w1).iter());
-        v.extend([-0.3, 0.4, 0.1]);
-        v.extend((0.5 * g_bar(&t2).transpose() * w2).iter());
-        v.extend([0.7, -0.4, 0.2]);
+        let (q, v) = two_body_state(&[0.05, -0.02, 0.03], &[0.7, -0.4, 0.2]);
         assert_eq!(q.len(), 14 + nm);
         let modes = |seed: f64| {
             nalgebra::DMatrix::from_fn(3, nm, |i, j| ((i * 3 + j) as f64 * seed).sin() * 0.3)
@@ -609,20 +616,7 @@ mod tests {
     /// finite differences and γ matches −d/dt(Φ_q) q̇ by finite differences along q̇.
     #[test]
     fn jacobians_and_gamma_match_finite_differences() {
-        let mut q = vec![0.0; 14];
-        let mut v = vec![0.0; 14];
-        let t1 = Vector4::new(0.8, 0.1, -0.3, 0.5).normalize();
-        let t2 = Vector4::new(0.4, -0.6, 0.2, 0.7).normalize();
-        q[..3].copy_from_slice(&[0.1, 0.2, -0.3]);
-        q[3..7].copy_from_slice(t1.as_slice());
-        q[7..10].copy_from_slice(&[0.5, -0.1, 0.2]);
-        q[10..14].copy_from_slice(t2.as_slice());
-        let w1 = Vector3::new(0.3, -0.7, 1.1);
-        let w2 = Vector3::new(-0.4, 0.9, 0.2);
-        v[..3].copy_from_slice(&[0.2, 0.1, -0.5]);
-        v[3..7].copy_from_slice((0.5 * g_bar(&t1).transpose() * w1).as_slice());
-        v[7..10].copy_from_slice(&[-0.3, 0.4, 0.1]);
-        v[10..14].copy_from_slice((0.5 * g_bar(&t2).transpose() * w2).as_slice());
+        let (q, v) = two_body_state(&[], &[]);
         let axes = nalgebra::Rotation3::from_euler_angles(0.2, -0.4, 0.9).into_inner();
         let b1 = Endpoint::Body {
             body: 0,
