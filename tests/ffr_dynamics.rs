@@ -324,6 +324,35 @@ fn ffr_spinning_beam_against_ancf() {
     }
 }
 
+/// A tight Newton tolerance on small net forces: the ANCF reference of the spinning beam
+/// (a light 1 kg hub) early in its spin-up, where the net forces are ~1e-4 N and the
+/// residual's round-off (axial EA/L = 6.7e8 N/m times the coordinates' resolution) sits
+/// above 1e-10 of them. Newton stops at the arithmetic's floor instead of halving the
+/// step to the minimum (which it did before: no convergence at t = 0.0088 s). Measured:
+/// tip at t = 0.5 s equal to 2e-17 m at tolerances 1e-10 and 1e-12, 3e-10 m from 1e-6.
+#[test]
+fn tight_tolerance_stops_at_the_round_off_floor() {
+    let tip_at = |tolerance: f64| {
+        let mut b = built("ffr_spinning_beam_ancf.toml");
+        let settings = b.dynamics.as_mut().unwrap();
+        settings.t_end = 0.2;
+        settings.tolerance = tolerance;
+        let sol = solve_system(&b.system, settings).unwrap();
+        assert_eq!(
+            (sol.steps, sol.step_halvings),
+            (100, 0),
+            "tolerance {tolerance}"
+        );
+        Vector3::from_column_slice(&sol.samples.last().unwrap().probes[0])
+    };
+    let (tight, tighter) = (tip_at(1e-10), tip_at(1e-12));
+    assert!(
+        (tight - tighter).norm() < 1e-12,
+        "{}",
+        (tight - tighter).norm()
+    );
+}
+
 /// `[[ffr_body]]` input errors: one line each, naming the file, line and entity.
 #[test]
 fn ffr_body_input_errors_name_the_entity() {
@@ -401,6 +430,30 @@ elements = 1"#;
             "FFR body `arm` has nodes 0..=1, not 9",
         ),
         (base(good_member, "modes = 2", ""), "needs reference conditions"),
+        (
+            base(good_member, "modes = 2\ninterface = [5]", clamp),
+            "FFR body `arm` has nodes 0..=1, not 5",
+        ),
+        (
+            base(good_member, "modes = 2\ndamping = [0.01]", clamp),
+            "needs 2 ratios in [0, 1)",
+        ),
+        (
+            base(
+                good_member,
+                "modes = 2",
+                &format!("{clamp}\n[[ffr_body.probe]]\nname = \"tip\"\nnode = 4\n"),
+            ),
+            "probe `tip`: FFR body `arm` has nodes 0..=1",
+        ),
+        (
+            base(
+                good_member,
+                "modes = 2",
+                "\n[[ffr_body.reference]]\nnode = 3\ncomponents = [\"all\"]\n",
+            ),
+            "reference condition on node 3 component 0: no such node",
+        ),
     ];
     for (text, expected) in cases {
         let msg = build(text);

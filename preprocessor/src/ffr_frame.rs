@@ -70,7 +70,7 @@ pub enum FrameError {
     UnusedNode { node: usize },
     #[error("{asked} modes asked but the frame has {dofs} free coordinates")]
     TooManyModes { asked: usize, dofs: usize },
-    #[error("node {node} to clamp does not exist ({nodes} nodes)")]
+    #[error("node {node} does not exist (the frame has {nodes} nodes)")]
     NoSuchNode { node: usize, nodes: usize },
     #[error("the frame's mass matrix is singular")]
     SingularMass,

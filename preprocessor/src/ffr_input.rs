@@ -172,6 +172,21 @@ pub fn build_ffr_body(
     if b.modes == 0 {
         return Err(err(at("modes"), "must be at least 1".into()));
     }
+    if let Some((k, &node)) = b
+        .interface
+        .iter()
+        .enumerate()
+        .find(|(_, &n)| n >= frame.nodes.len())
+    {
+        return Err(err(
+            at("interface").index(k),
+            format!(
+                "FFR body `{}` has nodes 0..={}, not {node}",
+                b.name,
+                frame.nodes.len() - 1
+            ),
+        ));
+    }
     if mean_axis && !b.interface.is_empty() {
         return Err(err(
             at("interface"),

@@ -14,6 +14,11 @@
 //! matrix [[M + c βh² K + c γh D, Φ_qᵀ], [Φ_q, 0]], c = (1−α_f)/(1−α_m), on the fixed
 //! sparse pattern of [`SystemPattern`] with one symbolic LU; modified Newton keeps the
 //! factorization while the increments contract by at least half and refreshes it otherwise.
+//! A step converges when the residual, relative to the largest of |F − Q|, |M q̈| and
+//! |Φ_qᵀλ|, is below the tolerance with |Φ| below the constraint tolerance, or when Newton
+//! has reached the arithmetic's floor: a fresh tangent's position increment below the
+//! coordinates' resolution while the residual no longer falls (round-off of stiff elastic
+//! forces, which a tight tolerance on small net forces can sit below).
 //! A step that fails is halved down to `min_step`, then reported with time, step and
 //! residual history. The initial accelerations are consistent:
 //! [[M, Φ_qᵀ], [Φ_q, 0]][q̈₀; λ₀] = [F − Q; γ], and a₀ = q̈₀.
@@ -430,6 +435,7 @@ pub fn solve_system_with_progress(
         let mut converged = false;
         let mut last_inc = f64::INFINITY;
         let mut fresh = false;
+        let mut last_inc_fresh = false;
         let mut f1 = f0.clone();
         let mut rows1 = Vec::new();
         for it in 0..settings.max_iterations {
@@ -475,6 +481,19 @@ pub fn solve_system_with_progress(
             if it > 1
                 && last_inc <= ROUND_OFF_INCREMENT
                 && rel <= 1e3 * fixed_tol
+                && phi <= settings.constraint_tolerance
+            {
+                converged = true;
+                break;
+            }
+            // Newton cannot move q any further: the exact (fresh) tangent's last position
+            // increment is below the coordinates' resolution and the residual has stopped
+            // falling. What is left is the force round-off of stiff directions (EA/L·ε|q|,
+            // which a tight tolerance on small net forces can ask to go below).
+            if it > 1
+                && last_inc_fresh
+                && last_inc <= ROUND_OFF_INCREMENT
+                && rel > 0.5 * history[history.len() - 2]
                 && phi <= settings.constraint_tolerance
             {
                 converged = true;
@@ -546,6 +565,7 @@ pub fn solve_system_with_progress(
             if (inc > 0.5 * last_inc || it >= 5) && !fresh {
                 factor = None;
             }
+            last_inc_fresh = fresh;
             fresh = false;
             last_inc = inc;
         }
