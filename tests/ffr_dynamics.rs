@@ -454,6 +454,10 @@ elements = 1"#;
             ),
             "reference condition on node 3 component 0: no such node",
         ),
+        (
+            base(good_member, "modes = 2", &format!("{clamp}\n[[spring]]\nname = \"pull\"\nkind = \"linear\"\nparent = \"ground\"\nchild = {{ body = \"arm\", node = 2 }}\nparent_point = [0.0, 1.0, 0.0]\nstiffness = 1.0\n")),
+            "FFR body `arm` has nodes 0..=1, not 2",
+        ),
     ];
     for (text, expected) in cases {
         let msg = build(text);
@@ -533,5 +537,79 @@ fn ffr_and_ancf_double_pendulum_conserves_energy() {
     assert!(swing > 10.0 && strain > 1e-6);
     // Measured 2.2e-6 (h = 5e-4): the trapezoidal rule's O(h²) energy error.
     assert!(e.drift.abs() < 1e-5 && e.max_deviation < 1e-5, "{e:?}");
+    assert!(sol.max_position_violation < 1e-10);
+}
+
+/// Spring–dampers on FFR mesh nodes: the upper beam of the double pendulum sample alone,
+/// pinned at node 0, with a torsional spring (ground–node 0 about z) and a linear spring
+/// from the ground to a point 5 cm off the tip node (riding on the node's small rotation).
+/// With α = 0 and no damping the energy, springs included, is conserved, and the springs
+/// store a real share of it.
+#[test]
+fn springs_on_ffr_nodes_conserve_energy() {
+    let path = sample_path("ffr_ancf_double_pendulum.toml");
+    let text = std::fs::read_to_string(&path).unwrap();
+    let upper = &text[..text.find("[[beam]]").unwrap()];
+    let text = format!(
+        r#"{upper}
+[[joint]]
+name = "pin"
+kind = "revolute"
+parent = "ground"
+child = {{ body = "upper", node = 0 }}
+axis = [0.0, 0.0, 1.0]
+
+[[spring]]
+name = "twist"
+kind = "torsional"
+parent = "ground"
+child = {{ body = "upper", node = 0 }}
+position = [0.0, 0.0, 0.0]
+axis = [0.0, 0.0, 1.0]
+stiffness = 40.0
+
+[[spring]]
+name = "pull"
+kind = "linear"
+parent = "ground"
+child = {{ body = "upper", node = 8 }}
+parent_point = [1.0, 1.0, 0.0]
+child_point = [1.0, 0.05, 0.0]
+stiffness = 300.0
+
+[dynamics]
+t_end = 0.5
+step = 5.0e-4
+alpha = 0.0
+tolerance = 1e-10
+"#
+    );
+    let b = build_text(&path, text).unwrap();
+    assert_eq!(b.system.force_elements.len(), 2);
+    let sol = solve_system(&b.system, b.dynamics.as_ref().unwrap()).unwrap();
+    let e = icada::run_dynamic::energy_statistics(&sol).unwrap();
+    let zeros = vec![0.0; b.system.bodies[0].coordinate_count()];
+    let spring_energy = sol
+        .samples
+        .iter()
+        .map(|s| {
+            b.system
+                .force_elements
+                .iter()
+                .map(|f| f.potential(&s.bodies[0], &zeros))
+                .sum::<f64>()
+        })
+        .fold(0.0, f64::max);
+    let swing = sol
+        .samples
+        .iter()
+        .map(|s| s.kinetic_energy)
+        .fold(0.0, f64::max);
+    eprintln!(
+        "springs on FFR nodes, 0.5 s: energy drift {:.2e}, max deviation {:.2e}, max spring energy {spring_energy:.3} J, max kinetic {swing:.3} J, |Φ| ≤ {:.1e}",
+        e.drift, e.max_deviation, sol.max_position_violation
+    );
+    assert!(spring_energy > 0.1 * swing && swing > 0.1);
+    assert!(e.drift.abs() < 1e-6 && e.max_deviation < 1e-6, "{e:?}");
     assert!(sol.max_position_violation < 1e-10);
 }

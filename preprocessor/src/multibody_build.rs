@@ -62,6 +62,70 @@ pub(crate) fn orientation_of(
 }
 
 /// Builds the multibody system of a parsed model file.
+/// The index of FFR body `body`, checking that it is flexible and has node `node`.
+fn flexible_body(
+    names: &std::collections::HashMap<String, usize>,
+    system: &MultibodySystem,
+    body: &str,
+    node: usize,
+) -> Result<usize, String> {
+    let &b = names
+        .get(body)
+        .ok_or_else(|| format!("no body named `{body}`"))?;
+    let Some(flex) = &system.bodies[b].flexible else {
+        return Err(format!(
+            "body `{body}` is rigid; mesh nodes belong to FFR bodies"
+        ));
+    };
+    if node >= flex.nodes.len() {
+        return Err(format!(
+            "FFR body `{body}` has nodes 0..={}, not {node}",
+            flex.nodes.len() - 1
+        ));
+    }
+    Ok(b)
+}
+
+/// Initial world position of node `node` of FFR body `b`.
+fn endpoint_world_position(system: &MultibodySystem, b: usize, node: usize) -> Vector3<f64> {
+    let body = &system.bodies[b];
+    let flex = body.flexible.as_ref().expect("checked by flexible_body");
+    body.position + body.orientation * flex.nodes[node].position
+}
+
+/// The endpoint at `point` (world, initial) carried by node `node` of FFR body `b`, with world
+/// axes `frame`. A point off the node rides on the node's small rotation: with d its body-frame
+/// offset, its translation modes are Φ_t − [d]×Φ_r (ψ × d for the node rotation ψ = Φ_r q_f).
+fn flexible_endpoint(
+    system: &MultibodySystem,
+    b: usize,
+    node: usize,
+    point: Vector3<f64>,
+    frame: &Matrix3<f64>,
+) -> Endpoint {
+    let body = &system.bodies[b];
+    let nd = &body
+        .flexible
+        .as_ref()
+        .expect("checked by flexible_body")
+        .nodes[node];
+    let at = body.orientation.transpose();
+    let d = at * (point - endpoint_world_position(system, b, node));
+    let skew = d.cross_matrix();
+    let skew = DMatrix::from_fn(3, 3, |i, j| skew[(i, j)]);
+    Endpoint::FlexibleNode {
+        body: b,
+        node,
+        first: system.body_first(b),
+        attachment: Box::new(ModalAttachment {
+            point: nd.position + d,
+            translation: &nd.translation - skew * &nd.rotation,
+            rotation: nd.rotation.clone(),
+            axes: at * frame,
+        }),
+    }
+}
+
 pub fn build_system(
     loaded: &LoadedModel,
     overrides: &Overrides,
@@ -222,24 +286,8 @@ fn build_merged(loaded: &LoadedModel, overrides: &Overrides) -> Result<BuiltSyst
                     Ok(End::Node(nodes[0], first))
                 }
                 JointEnd::FlexibleNode { body, node } => {
-                    let &b = names
-                        .get(body)
-                        .ok_or_else(|| err(at(key), format!("no body named `{body}`")))?;
-                    let Some(flex) = &system.bodies[b].flexible else {
-                        return Err(err(
-                            at(key),
-                            format!("body `{body}` is rigid; mesh nodes belong to FFR bodies"),
-                        ));
-                    };
-                    if *node >= flex.nodes.len() {
-                        return Err(err(
-                            at(key),
-                            format!(
-                                "FFR body `{body}` has nodes 0..={}, not {node}",
-                                flex.nodes.len() - 1
-                            ),
-                        ));
-                    }
+                    let b = flexible_body(&names, &system, body, *node)
+                        .map_err(|msg| err(at(key), msg))?;
                     Ok(End::Flexible(b, *node))
                 }
             }
@@ -249,11 +297,7 @@ fn build_merged(loaded: &LoadedModel, overrides: &Overrides) -> Result<BuiltSyst
             End::Node(_, f) => Some(Vector3::from_column_slice(
                 &system.structural.reference[*f..*f + 3],
             )),
-            End::Flexible(b, n) => {
-                let body = &system.bodies[*b];
-                let flex = body.flexible.as_ref().expect("resolved as flexible");
-                Some(body.position + body.orientation * flex.nodes[*n].position)
-            }
+            End::Flexible(b, n) => Some(endpoint_world_position(&system, *b, *n)),
             _ => None,
         };
         let position = match (j.position, node_position(&pe).or(node_position(&ce))) {
@@ -319,21 +363,7 @@ fn build_merged(loaded: &LoadedModel, overrides: &Overrides) -> Result<BuiltSyst
                         frame,
                     }
                 }
-                End::Flexible(b, n) => {
-                    let body = &system.bodies[*b];
-                    let nd = &body.flexible.as_ref().expect("resolved as flexible").nodes[*n];
-                    Endpoint::FlexibleNode {
-                        body: *b,
-                        node: *n,
-                        first: system.body_first(*b),
-                        attachment: Box::new(ModalAttachment {
-                            point: nd.position,
-                            translation: nd.translation.clone(),
-                            rotation: nd.rotation.clone(),
-                            axes: body.orientation.transpose() * frame,
-                        }),
-                    }
-                }
+                End::Flexible(b, n) => flexible_endpoint(&system, *b, *n, position, &frame),
             }
         };
         let plain_node = |e: &End| matches!(e, End::Node(_, f) if !is_reference(*f));
@@ -432,11 +462,14 @@ fn build_merged(loaded: &LoadedModel, overrides: &Overrides) -> Result<BuiltSyst
                         p,
                     ))
                 }
-                JointEnd::FlexibleNode { .. } => Err(err(
-                    at(key),
-                    "springs attach to bodies, the ground or ANCF nodes, not FFR mesh nodes"
-                        .to_string(),
-                )),
+                JointEnd::FlexibleNode { body, node } => {
+                    let b = flexible_body(&names, &system, body, *node)
+                        .map_err(|msg| err(at(key), msg))?;
+                    let p = point
+                        .map(Vector3::from)
+                        .unwrap_or_else(|| endpoint_world_position(&system, b, *node));
+                    Ok((flexible_endpoint(&system, b, *node, p, frame), p))
+                }
                 JointEnd::Node { mesh, node } => {
                     let nodes =
                         mesh_nodes(&structural, mesh, node).map_err(|msg| err(at(key), msg))?;
@@ -492,7 +525,8 @@ fn build_merged(loaded: &LoadedModel, overrides: &Overrides) -> Result<BuiltSyst
                 {
                     return Err(err(
                         at("kind"),
-                        "torsional springs connect bodies or the ground".to_string(),
+                        "torsional springs connect bodies, FFR mesh nodes or the ground"
+                            .to_string(),
                     ));
                 }
                 let (ie, _) = end("parent", &sp.parent, Some(position), &frame)?;

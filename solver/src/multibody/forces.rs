@@ -1,15 +1,16 @@
-//! Force elements between joint endpoints (ground, rigid bodies, ANCF nodes).
+//! Force elements between joint endpoints (ground, rigid bodies, ANCF nodes, FFR mesh
+//! nodes).
 //!
 //! - Linear spring–damper: d = p_j − p_i, ℓ = |d|, n = d/ℓ, ℓ̇ = n·(ṗ_j − ṗ_i);
 //!   tension f = k(ℓ − ℓ₀) + c ℓ̇ acts as +f n on i and −f n on j, i.e.
 //!   Q = f (∂p_i/∂q − ∂p_j/∂q)ᵀ n.
 //! - Torsional spring–damper about the axis z_i of a joint frame: φ = atan2((x_i × x_j)·z_i,
-//!   x_i·x_j), φ̇ = (ω_j − ω_i)·z_i; torque τ = −k(φ − φ₀) − c φ̇ acts as +τ z_i on j and
-//!   −τ z_i on i; on a body a world torque T enters as Q_θ = 2ḠᵀAᵀT.
+//!   x_i·x_j), φ̇ = (∂φ/∂q) q̇; the moment τ = −k(φ − φ₀) − c φ̇ enters as Q = τ (∂φ/∂q)ᵀ,
+//!   the exact gradient of the potential ½k(φ − φ₀)² for any endpoint with axes (bodies,
+//!   reference-node frames, FFR mesh nodes), where z_j need not stay along z_i.
 
 use super::joints::{endpoint_axis, endpoint_point, Endpoint};
-use super::rigid::{g_bar, rotation};
-use nalgebra::{Vector3, Vector4};
+use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
 
 /// Force element kinds.
@@ -36,35 +37,35 @@ pub struct ForceElement {
     pub j: Endpoint,
 }
 
-fn body_world_angular_velocity(e: &Endpoint, q: &[f64], v: &[f64]) -> Vector3<f64> {
-    match e {
-        Endpoint::Body { first, .. } => {
-            let t = Vector4::from_column_slice(&q[first + 3..first + 7]);
-            let td = Vector4::from_column_slice(&v[first + 3..first + 7]);
-            rotation(&t) * (2.0 * g_bar(&t) * td)
-        }
-        _ => Vector3::zeros(),
-    }
-}
-
-fn add_torque(e: &Endpoint, q: &[f64], torque: &Vector3<f64>, out: &mut [f64]) {
-    if let Endpoint::Body { first, .. } = e {
-        let t = Vector4::from_column_slice(&q[first + 3..first + 7]);
-        let qt = 2.0 * g_bar(&t).transpose() * (rotation(&t).transpose() * torque);
-        for k in 0..4 {
-            out[first + 3 + k] += qt[k];
-        }
-    }
-}
-
-/// Relative rotation φ = atan2((x_i × x_j)·z_i, x_i·x_j) about z_i and the axis z_i.
-fn torsion_angle(i: &Endpoint, j: &Endpoint, q: &[f64], v: &[f64]) -> (f64, Vector3<f64>) {
-    let (xi, zi) = (
-        endpoint_axis(i, q, v, 0).value,
-        endpoint_axis(i, q, v, 2).value,
+/// Relative rotation φ = atan2((x_i × x_j)·z_i, x_i·x_j) about z_i and its gradient ∂φ/∂q
+/// (sparse, system coordinates) from the axes' Jacobians:
+/// dφ = (c ds − s dc)/(s² + c²), ds = dx_i·(x_j × z_i) + dx_j·(z_i × x_i) + dz_i·(x_i × x_j),
+/// dc = dx_i·x_j + dx_j·x_i.
+fn torsion_angle(i: &Endpoint, j: &Endpoint, q: &[f64], v: &[f64]) -> (f64, Vec<(usize, f64)>) {
+    let (xi, zi, xj) = (
+        endpoint_axis(i, q, v, 0),
+        endpoint_axis(i, q, v, 2),
+        endpoint_axis(j, q, v, 0),
     );
-    let xj = endpoint_axis(j, q, v, 0).value;
-    (xi.cross(&xj).dot(&zi).atan2(xi.dot(&xj)), zi)
+    let (s, c) = (
+        xi.value.cross(&xj.value).dot(&zi.value),
+        xi.value.dot(&xj.value),
+    );
+    let r2 = s * s + c * c;
+    let mut gradient: Vec<(usize, f64)> = Vec::new();
+    let mut add = |kin: &super::joints::Kin, ds: Vector3<f64>, dc: Vector3<f64>| {
+        for (k, col) in &kin.jac {
+            let g = (c * ds.dot(col) - s * dc.dot(col)) / r2;
+            match gradient.iter_mut().find(|(m, _)| m == k) {
+                Some((_, x)) => *x += g,
+                None => gradient.push((*k, g)),
+            }
+        }
+    };
+    add(&xi, xj.value.cross(&zi.value), xj.value);
+    add(&xj, zi.value.cross(&xi.value), xi.value);
+    add(&zi, xi.value.cross(&xj.value), Vector3::zeros());
+    (s.atan2(c), gradient)
 }
 
 impl ForceElement {
@@ -96,13 +97,12 @@ impl ForceElement {
                 damping,
                 angle0,
             } => {
-                let (phi, zi) = torsion_angle(&self.i, &self.j, q, v);
-                let rate = (body_world_angular_velocity(&self.j, q, v)
-                    - body_world_angular_velocity(&self.i, q, v))
-                .dot(&zi);
+                let (phi, gradient) = torsion_angle(&self.i, &self.j, q, v);
+                let rate: f64 = gradient.iter().map(|&(k, g)| g * v[k]).sum();
                 let tau = -stiffness * (phi - angle0) - damping * rate;
-                add_torque(&self.j, q, &(tau * zi), out);
-                add_torque(&self.i, q, &(-tau * zi), out);
+                for (k, g) in gradient {
+                    out[k] += tau * g;
+                }
             }
         }
     }
@@ -123,6 +123,85 @@ impl ForceElement {
             } => {
                 let (phi, _) = torsion_angle(&self.i, &self.j, q, v);
                 0.5 * stiffness * (phi - angle0).powi(2)
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::super::joints::fixtures::{body_and_flexible_ends, two_body_state};
+    use super::*;
+
+    /// A spring–damper between a rigid body and an FFR mesh node in a tumbling state: the
+    /// stiffness part of Q is −∂V/∂q (central differences of the potential), and the
+    /// damping part is −c (dℓ/dt or dφ/dt along q̇) times the same gradient.
+    #[test]
+    fn forces_are_the_potential_gradient_and_rate() {
+        let (q, v) = two_body_state(&[0.05, -0.02, 0.03], &[0.7, -0.4, 0.2]);
+        let (body, flexible) = body_and_flexible_ends(3);
+        for kind in [
+            ForceKind::Linear {
+                stiffness: 3.0,
+                damping: 0.0,
+                free_length: 0.2,
+            },
+            ForceKind::Torsional {
+                stiffness: 3.0,
+                damping: 0.0,
+                angle0: 0.4,
+            },
+        ] {
+            let spring = ForceElement {
+                name: "s".into(),
+                kind: kind.clone(),
+                i: body.clone(),
+                j: flexible.clone(),
+            };
+            let mut f = vec![0.0; q.len()];
+            spring.add_forces(&q, &v, &mut f);
+            let h = 1e-6;
+            let mut rate = 0.0;
+            for c in 0..q.len() {
+                let (mut qa, mut qb) = (q.clone(), q.clone());
+                qa[c] += h;
+                qb[c] -= h;
+                let dv = (spring.potential(&qa, &v) - spring.potential(&qb, &v)) / (2.0 * h);
+                assert!(
+                    (f[c] + dv).abs() < 1e-7,
+                    "{kind:?} coordinate {c}: {} vs {}",
+                    f[c],
+                    -dv
+                );
+                rate += dv * v[c];
+            }
+            // Damping alone: Q_d = −c ξ̇ ∇ξ with ξ the stretch or angle, V = ½kξ².
+            let damped = ForceElement {
+                kind: match kind {
+                    ForceKind::Linear { free_length, .. } => ForceKind::Linear {
+                        stiffness: 0.0,
+                        damping: 2.0,
+                        free_length,
+                    },
+                    ForceKind::Torsional { angle0, .. } => ForceKind::Torsional {
+                        stiffness: 0.0,
+                        damping: 2.0,
+                        angle0,
+                    },
+                },
+                ..spring.clone()
+            };
+            let mut fd = vec![0.0; q.len()];
+            damped.add_forces(&q, &v, &mut fd);
+            // With V = ½kξ²: ∇V = kξ∇ξ and dV/dt = kξ ξ̇, so ξ̇∇ξ = (dV/dt) ∇V / (2 k V).
+            let potential = spring.potential(&q, &v);
+            for c in 0..q.len() {
+                let expected = -2.0 * rate * (-f[c]) / (2.0 * 3.0 * potential);
+                assert!(
+                    (fd[c] - expected).abs() < 1e-6 * (1.0 + expected.abs()),
+                    "{kind:?} damping {c}: {} vs {expected}",
+                    fd[c]
+                );
             }
         }
     }

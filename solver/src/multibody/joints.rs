@@ -504,13 +504,14 @@ impl Joint {
     }
 }
 
+/// Test states shared by the joint and force-element tests.
 #[cfg(test)]
-mod tests {
+pub(crate) mod fixtures {
     use super::*;
 
     /// Two bodies in a tumbling state, [r, θ] each (the second followed by `modal` coordinates
     /// with rates `modal_rates`), and their velocities (θ̇ = ½Ḡᵀω').
-    fn two_body_state(modal: &[f64], modal_rates: &[f64]) -> (Vec<f64>, Vec<f64>) {
+    pub(crate) fn two_body_state(modal: &[f64], modal_rates: &[f64]) -> (Vec<f64>, Vec<f64>) {
         let t1 = Vector4::new(0.8, 0.1, -0.3, 0.5).normalize();
         let t2 = Vector4::new(0.4, -0.6, 0.2, 0.7).normalize();
         let (w1, w2) = (Vector3::new(0.3, -0.7, 1.1), Vector3::new(-0.4, 0.9, 0.2));
@@ -526,6 +527,39 @@ mod tests {
         v.extend(modal_rates);
         (q, v)
     }
+
+    /// Endpoints on a rigid body (body 0, first 0) and on node 0 of an FFR body (body 1,
+    /// first 7) with `modes` smooth made-up translation and rotation mode rows.
+    pub(crate) fn body_and_flexible_ends(modes: usize) -> (Endpoint, Endpoint) {
+        let shapes = |seed: f64| {
+            nalgebra::DMatrix::from_fn(3, modes, |i, j| ((i * 3 + j) as f64 * seed).sin() * 0.3)
+        };
+        let axes = nalgebra::Rotation3::from_euler_angles(0.2, -0.4, 0.9).into_inner();
+        let body = Endpoint::Body {
+            body: 0,
+            first: 0,
+            point: Vector3::new(0.2, -0.1, 0.3),
+            axes,
+        };
+        let flexible = Endpoint::FlexibleNode {
+            body: 1,
+            node: 0,
+            first: 7,
+            attachment: Box::new(ModalAttachment {
+                point: Vector3::new(-0.3, 0.2, 0.1),
+                translation: shapes(0.7),
+                rotation: shapes(1.3),
+                axes: axes.transpose(),
+            }),
+        };
+        (body, flexible)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::fixtures::*;
+    use super::*;
 
     /// Every row's Jacobian against central differences in q, Φ_t in t, and γ against
     /// −d/dt(Φ_q q̇ + Φ_t) along the flow (q + s q̇, t + s).
@@ -575,27 +609,7 @@ mod tests {
         let nm = 3;
         let (q, v) = two_body_state(&[0.05, -0.02, 0.03], &[0.7, -0.4, 0.2]);
         assert_eq!(q.len(), 14 + nm);
-        let modes = |seed: f64| {
-            nalgebra::DMatrix::from_fn(3, nm, |i, j| ((i * 3 + j) as f64 * seed).sin() * 0.3)
-        };
-        let axes = nalgebra::Rotation3::from_euler_angles(0.2, -0.4, 0.9).into_inner();
-        let body = Endpoint::Body {
-            body: 0,
-            first: 0,
-            point: Vector3::new(0.2, -0.1, 0.3),
-            axes,
-        };
-        let flexible = Endpoint::FlexibleNode {
-            body: 1,
-            node: 0,
-            first: 7,
-            attachment: Box::new(ModalAttachment {
-                point: Vector3::new(-0.3, 0.2, 0.1),
-                translation: modes(0.7),
-                rotation: modes(1.3),
-                axes: axes.transpose(),
-            }),
-        };
+        let (body, flexible) = body_and_flexible_ends(nm);
         for kind in [JointKind::Fixed, JointKind::Revolute, JointKind::Motor] {
             let joint = Joint {
                 name: "j".into(),
