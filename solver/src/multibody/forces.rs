@@ -107,6 +107,67 @@ impl ForceElement {
         }
     }
 
+    /// The system coordinates the element's forces depend on (its endpoints' coordinates).
+    pub fn coordinates(&self, q: &[f64], v: &[f64]) -> Vec<usize> {
+        let mut kins = vec![endpoint_point(&self.i, q, v), endpoint_point(&self.j, q, v)];
+        if matches!(self.kind, ForceKind::Torsional { .. }) {
+            kins = vec![
+                endpoint_axis(&self.i, q, v, 0),
+                endpoint_axis(&self.i, q, v, 2),
+                endpoint_axis(&self.j, q, v, 0),
+            ];
+        }
+        let mut out: Vec<usize> = kins
+            .iter()
+            .flat_map(|k| k.jac.iter().map(|&(c, _)| c))
+            .collect();
+        out.sort_unstable();
+        out.dedup();
+        out
+    }
+
+    /// −∂Q/∂q and −∂Q/∂q̇ on `coordinates` (row-major, n × n), by central differences of
+    /// [`Self::add_forces`] (the element's own tangent, computed per element, so bodies or
+    /// nodes that only a spring connects are coupled in the Newton matrix).
+    pub fn tangent(&self, q: &[f64], v: &[f64], coordinates: &[usize]) -> (Vec<f64>, Vec<f64>) {
+        let n = coordinates.len();
+        let forces = |qq: &[f64], vv: &[f64]| {
+            let mut out = vec![0.0; q.len()];
+            self.add_forces(qq, vv, &mut out);
+            coordinates.iter().map(|&c| out[c]).collect::<Vec<f64>>()
+        };
+        // Column `col` of −∂Q/∂x by central differences, x = q (`of_rates` false) or q̇.
+        let column = |col: usize, of_rates: bool| {
+            let c = coordinates[col];
+            let (mut plus, mut minus) = if of_rates {
+                (v.to_vec(), v.to_vec())
+            } else {
+                (q.to_vec(), q.to_vec())
+            };
+            let h = 1e-7 * (1.0 + plus[c].abs());
+            plus[c] += h;
+            minus[c] -= h;
+            let (fp, fm) = if of_rates {
+                (forces(q, &plus), forces(q, &minus))
+            } else {
+                (forces(&plus, v), forces(&minus, v))
+            };
+            fp.iter()
+                .zip(&fm)
+                .map(|(a, b)| -(a - b) / (2.0 * h))
+                .collect::<Vec<f64>>()
+        };
+        let (mut k, mut d) = (vec![0.0; n * n], vec![0.0; n * n]);
+        for col in 0..n {
+            for (of_rates, target) in [(false, &mut k), (true, &mut d)] {
+                for (row, x) in column(col, of_rates).into_iter().enumerate() {
+                    target[row * n + col] = x;
+                }
+            }
+        }
+        (k, d)
+    }
+
     /// Potential energy of the spring part (J).
     pub fn potential(&self, q: &[f64], v: &[f64]) -> f64 {
         match self.kind {
@@ -132,6 +193,68 @@ impl ForceElement {
 mod tests {
     use super::super::joints::fixtures::{body_and_flexible_ends, two_body_state};
     use super::*;
+    use nalgebra::Matrix3;
+
+    /// The finite-difference tangent of a linear spring–damper between two points (ANCF node
+    /// positions) against the analytic one: −∂Q_j/∂p_j = k n nᵀ + (f/ℓ)(1 − n nᵀ) (f the
+    /// spring tension) and −∂Q_j/∂ṗ_j = c n nᵀ, with the opposite sign on the i–j blocks.
+    #[test]
+    fn linear_spring_tangent_matches_the_analytic_one() {
+        let (k, c, l0) = (250.0, 3.0, 0.4);
+        let spring = ForceElement {
+            name: "s".into(),
+            kind: ForceKind::Linear {
+                stiffness: k,
+                damping: c,
+                free_length: l0,
+            },
+            i: Endpoint::Node {
+                node: 0,
+                first: 0,
+                frame: None,
+            },
+            j: Endpoint::Node {
+                node: 1,
+                first: 3,
+                frame: None,
+            },
+        };
+        let q = [0.1, -0.2, 0.3, 0.5, 0.2, -0.1];
+        let v = [0.0, 0.0, 0.0, 0.3, -0.2, 0.1];
+        let coordinates = spring.coordinates(&q, &v);
+        assert_eq!(coordinates, vec![0, 1, 2, 3, 4, 5]);
+        let (kt, dt) = spring.tangent(&q, &v, &coordinates);
+        let d: Vector3<f64> = Vector3::new(0.4, 0.4, -0.4);
+        let rel: Vector3<f64> = Vector3::new(0.3, -0.2, 0.1);
+        let l = d.norm();
+        let n = d / l;
+        let f = k * (l - l0) + c * n.dot(&rel);
+        let across = Matrix3::identity() - n * n.transpose();
+        // ∂(f n)/∂p_j = n (k nᵀ + c relᵀ(1 − n nᵀ)/ℓ) + f (1 − n nᵀ)/ℓ: the damping force
+        // turns with n too.
+        let kk: Matrix3<f64> =
+            k * n * n.transpose() + (c / l) * n * (rel.transpose() * across) + (f / l) * across;
+        let dd: Matrix3<f64> = c * n * n.transpose();
+        for (a, b) in [(0, 0), (0, 1), (1, 0), (1, 1)] {
+            let sign = if a == b { 1.0 } else { -1.0 };
+            for r in 0..3 {
+                for s in 0..3 {
+                    let at = (3 * a + r) * 6 + 3 * b + s;
+                    let (ek, ed) = (sign * kk[(r, s)], sign * dd[(r, s)]);
+                    assert!(
+                        (kt[at] - ek).abs() < 1e-5,
+                        "K ({a},{b}) [{r},{s}]: {} vs {ek}",
+                        kt[at]
+                    );
+                    assert!(
+                        (dt[at] - ed).abs() < 1e-6,
+                        "D ({a},{b}) [{r},{s}]: {} vs {ed}",
+                        dt[at]
+                    );
+                }
+            }
+        }
+    }
 
     /// A spring–damper between a rigid body and an FFR mesh node in a tumbling state: the
     /// stiffness part of Q is −∂V/∂q (central differences of the potential), and the

@@ -12,7 +12,9 @@
 //!   r = M(q₁) q̈₁ + Q₁ − F₁ + Φ_qᵀλ₁ = 0,   Φ(q₁)/(βh²) = 0
 //! (the constraint scaled so both blocks have comparable size). Newton uses the iteration
 //! matrix [[M + c βh² K + c γh D, Φ_qᵀ], [Φ_q, 0]], c = (1−α_f)/(1−α_m), on the fixed
-//! sparse pattern of [`SystemPattern`] with one symbolic LU; modified Newton keeps the
+//! sparse pattern of [`SystemPattern`] with one symbolic LU (K and D include each body's
+//! own tangent and each spring–damper's, by central differences, so that bodies and nodes
+//! joined only by a spring are coupled); modified Newton keeps the
 //! factorization while the increments contract by at least half and refreshes it otherwise.
 //! A step converges when the residual, relative to the largest of |F − Q|, |M q̈| and
 //! |Φ_qᵀλ|, is below the tolerance with |Φ| below the constraint tolerance, or when Newton
@@ -137,16 +139,8 @@ fn rigid_tangent(
     // Body residual part ρ_b(q, v) = M_b(q) q̈_b − F_b(q, v).
     let body_residual = |qq: &[f64], vv: &[f64]| -> Vec<f64> {
         let ma = pat.mass_times(system, qq, &[], a);
-        let mut f = system.body_forces(qq, vv, t);
-        if !system.force_elements.is_empty() {
-            let fe = system.element_forces(qq, vv);
-            for (b, fb) in f.iter_mut().enumerate() {
-                let first = system.body_first(b);
-                for (i, x) in fb.iter_mut().enumerate() {
-                    *x += fe[first + i];
-                }
-            }
-        }
+        // Force elements have their own tangent ([`SystemPattern::add_force_tangents`]).
+        let f = system.body_forces(qq, vv, t);
         (0..nb)
             .flat_map(|b| (0..blocks[b].1).map(move |i| (b, i)))
             .map(|(b, i)| ma[blocks[b].0 + i] - f[b][i])
@@ -535,6 +529,7 @@ pub fn solve_system_with_progress(
                     c,
                     1.0,
                 );
+                pat.add_force_tangents(system, &q1, &v1_full, c, c_acc * gamma * ht, &mut vals);
                 match factor_of(&mut vals, ht) {
                     Some(f) => factor = Some(f),
                     None => break,

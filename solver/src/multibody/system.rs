@@ -334,6 +334,21 @@ pub struct SystemPattern {
     pub blocks: Vec<(usize, usize)>,
     /// (row, column) of every value slot, in value order.
     pub pairs: Vec<(usize, usize)>,
+    /// Per force element: where its tangent goes (see [`ForceBlock`]).
+    force_blocks: Vec<ForceBlock>,
+    /// Value slots appended for force-element couplings not already in the pattern.
+    force_extra_slots: usize,
+}
+
+/// A force element's place in the Newton matrix: its system coordinates, each one's
+/// expansion over the element's local unknowns (local index, coefficient of B), and the
+/// value slot of every (local unknown, local unknown) pair, row-major.
+#[derive(Debug, Clone)]
+struct ForceBlock {
+    coordinates: Vec<usize>,
+    expansion: Vec<Vec<(usize, f64)>>,
+    unknowns: usize,
+    slots: Vec<usize>,
 }
 
 /// Extra body tangent blocks (row-major): per body (size²), then per coupling (rows of the
@@ -444,6 +459,56 @@ impl SystemPattern {
                 col: n_q + r,
             });
         }
+        // Force elements: couple every unknown their forces depend on.
+        let mut slot_of: std::collections::HashMap<(usize, usize), usize> = pairs
+            .iter()
+            .enumerate()
+            .map(|(k, p)| ((p.row, p.col), k))
+            .collect();
+        let base_slots = pairs.len();
+        let force_blocks: Vec<ForceBlock> = system
+            .force_elements
+            .iter()
+            .map(|f| {
+                let coordinates = f.coordinates(&q, &v);
+                let mut locals: Vec<usize> = Vec::new();
+                let mut local = |u: usize| {
+                    locals.iter().position(|&x| x == u).unwrap_or_else(|| {
+                        locals.push(u);
+                        locals.len() - 1
+                    })
+                };
+                let expansion: Vec<Vec<(usize, f64)>> = coordinates
+                    .iter()
+                    .map(|&c| {
+                        let global: Vec<(usize, f64)> = if c < ns {
+                            asm.expansion[c].clone()
+                        } else {
+                            vec![(nf + c - ns, 1.0)]
+                        };
+                        global.into_iter().map(|(u, x)| (local(u), x)).collect()
+                    })
+                    .collect();
+                let mut slots = Vec::with_capacity(locals.len() * locals.len());
+                for &a in &locals {
+                    for &b in &locals {
+                        let next = pairs.len();
+                        let slot = *slot_of.entry((a, b)).or_insert_with(|| {
+                            pairs.push(Pair { row: a, col: b });
+                            next
+                        });
+                        slots.push(slot);
+                    }
+                }
+                ForceBlock {
+                    coordinates,
+                    expansion,
+                    unknowns: locals.len(),
+                    slots,
+                }
+            })
+            .collect();
+        let force_extra_slots = pairs.len() - base_slots;
         let n = n_q + n_c;
         let (symbolic, argsort) = SymbolicSparseColMat::try_new_from_indices(n, n, &pairs)
             .expect("pattern indices within the unknowns");
@@ -461,6 +526,43 @@ impl SystemPattern {
             couplings,
             blocks,
             pairs,
+            force_blocks,
+            force_extra_slots,
+        }
+    }
+
+    /// Adds the force elements' tangent c_q (−∂Q/∂q) + c_v (−∂Q/∂q̇), mapped over B, to the
+    /// Newton matrix values.
+    pub fn add_force_tangents(
+        &self,
+        system: &MultibodySystem,
+        q: &[f64],
+        v: &[f64],
+        c_q: f64,
+        c_v: f64,
+        values: &mut [f64],
+    ) {
+        for (f, block) in system.force_elements.iter().zip(&self.force_blocks) {
+            let (k, d) = f.tangent(q, v, &block.coordinates);
+            let n = block.coordinates.len();
+            let m = block.unknowns;
+            let mut local = vec![0.0; m * m];
+            for (i, ei) in block.expansion.iter().enumerate() {
+                for (j, ej) in block.expansion.iter().enumerate() {
+                    let x = c_q * k[i * n + j] + c_v * d[i * n + j];
+                    if x == 0.0 {
+                        continue;
+                    }
+                    for &(a, ca) in ei {
+                        for &(b, cb) in ej {
+                            local[a * m + b] += ca * cb * x;
+                        }
+                    }
+                }
+            }
+            for (slot, x) in block.slots.iter().zip(local) {
+                values[*slot] += x;
+            }
         }
     }
 
@@ -507,7 +609,7 @@ impl SystemPattern {
                 values.push(c_l * x);
             }
         }
-        values.extend(std::iter::repeat_n(0.0, self.n_c));
+        values.extend(std::iter::repeat_n(0.0, self.n_c + self.force_extra_slots));
         values
     }
 
