@@ -20,7 +20,8 @@ struct Cli {
 
 #[derive(Subcommand, Debug)]
 enum Command {
-    /// Solve the static equilibrium of a model file and report its probes.
+    /// Solve the static equilibrium of a model (ANCF structure, or bodies, joints and
+    /// springs with multipliers) and report its probes and body poses.
     Static {
         /// Model: a package or an assembly file (TOML).
         model: PathBuf,
@@ -145,8 +146,7 @@ fn main() -> ExitCode {
 fn run(cli: Cli) -> anyhow::Result<()> {
     match cli.command {
         Command::Static { model, json } => {
-            let (built, solution) = run_static::solve_file(&model, &Overrides::default())?;
-            let report = run_static::report(&built, &solution);
+            let report = run_static::solve_and_report(&model)?;
             if json {
                 print_json(&report)?;
             } else {
@@ -161,6 +161,22 @@ fn run(cli: Cli) -> anyhow::Result<()> {
                         fmt(&p.position),
                         fmt(&p.displacement)
                     );
+                }
+                for b in &report.bodies {
+                    println!(
+                        "  body  {:<12} position {:?}  euler parameters {:?}{}",
+                        b.name,
+                        fmt(&b.position),
+                        fmt(&b.euler_parameters),
+                        if b.modal_coordinates.is_empty() {
+                            String::new()
+                        } else {
+                            format!("  modal {:?}", fmt(&b.modal_coordinates))
+                        }
+                    );
+                }
+                for j in &report.joints {
+                    println!("  joint {:<12} force {:?} N", j.name, fmt(&j.force));
                 }
             }
         }

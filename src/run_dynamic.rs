@@ -47,6 +47,34 @@ pub struct FinalBody {
     pub modal_coordinates: Vec<f64>,
 }
 
+impl FinalBody {
+    /// The pose of body `name` from its coordinates [r, θ(, q_f)].
+    pub fn of(name: &str, q: &[f64]) -> FinalBody {
+        FinalBody {
+            name: name.to_string(),
+            position: q[..3].to_vec(),
+            euler_parameters: q[3..7].to_vec(),
+            modal_coordinates: q[7..].to_vec(),
+        }
+    }
+}
+
+/// The poses of every body of `system` at system coordinates `q`.
+pub fn final_bodies(
+    system: &icada_solver::multibody::system::MultibodySystem,
+    q: &[f64],
+) -> Vec<FinalBody> {
+    system
+        .bodies
+        .iter()
+        .enumerate()
+        .map(|(b, body)| {
+            let first = system.body_first(b);
+            FinalBody::of(&body.name, &q[first..first + body.coordinate_count()])
+        })
+        .collect()
+}
+
 /// The history of one FFR probe: deformation (body frame) and the axial stress of each
 /// element meeting its node, raw and (with a cut-off) low-passed.
 #[derive(Debug, Clone, Serialize)]
@@ -342,12 +370,7 @@ pub fn report(
             .bodies
             .iter()
             .zip(&last.bodies)
-            .map(|(b, q)| FinalBody {
-                name: b.name.clone(),
-                position: q[..3].to_vec(),
-                euler_parameters: q[3..7].to_vec(),
-                modal_coordinates: q[7..].to_vec(),
-            })
+            .map(|(b, q)| FinalBody::of(&b.name, q))
             .collect(),
         max_kinetic_energy: sol
             .samples

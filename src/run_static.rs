@@ -1,7 +1,12 @@
 //! `icada static`: build a model file, solve its static equilibrium, report the probes.
+//! Structural models go to the ANCF statics (eliminated constraints only); models with
+//! bodies, joints, springs or nonlinear (rigidity) constraints go to the multibody statics
+//! with multipliers.
 
 use icada_formats::model_file::read_model;
+use icada_preprocessor::multibody_build::BuiltSystem;
 use icada_preprocessor::structural::{build_structural, BuiltModel, Overrides};
+use icada_solver::multibody::statics::{joint_reactions, solve_static_system};
 use icada_solver::statics::{solve_static, StaticSolution};
 use serde::Serialize;
 use std::path::Path;
@@ -29,6 +34,20 @@ pub struct StaticReport {
     pub free_coordinates: usize,
     pub elements: usize,
     pub probes: Vec<ProbeReport>,
+    /// Multibody statics: the bodies' equilibrium poses (and FFR modal coordinates).
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub bodies: Vec<crate::run_dynamic::FinalBody>,
+    /// Multibody statics: each joint's force on its child end (world, N).
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub joints: Vec<JointReaction>,
+}
+
+/// A joint's reaction force at equilibrium.
+#[derive(Debug, Clone, Serialize)]
+pub struct JointReaction {
+    pub name: String,
+    /// Force on the child end (its parent end when the child is the ground), world (N).
+    pub force: [f64; 3],
 }
 
 /// Reads, builds and solves a model file.
@@ -81,5 +100,57 @@ pub fn report(built: &BuiltModel, solution: &StaticSolution) -> StaticReport {
         free_coordinates: m.fixed.iter().filter(|f| !**f).count(),
         elements: m.elements.len(),
         probes: probes(built, solution),
+        bodies: Vec::new(),
+        joints: Vec::new(),
     }
+}
+
+/// Whether statics needs multipliers and bodies: anything beyond an ANCF structure with
+/// eliminated constraints.
+pub fn is_multibody(built: &BuiltSystem) -> bool {
+    let s = &built.system;
+    !(s.bodies.is_empty()
+        && s.joints.is_empty()
+        && s.force_elements.is_empty()
+        && s.structural.rigidity.is_empty())
+}
+
+/// Solves a package or assembly file's static equilibrium (structural or multibody) and
+/// reports it.
+pub fn solve_and_report(path: &Path) -> anyhow::Result<StaticReport> {
+    let built = crate::package_io::load(path, &Overrides::default())?;
+    if !is_multibody(&built) {
+        let solution = solve_static(&built.structural.model, &built.structural.settings)
+            .map_err(|e| anyhow::anyhow!("{}: {e}", path.display()))?;
+        return Ok(report(&built.structural, &solution));
+    }
+    let solution = solve_static_system(&built.system, &built.structural.settings)
+        .map_err(|e| anyhow::anyhow!("{}: {e}", path.display()))?;
+    let m = &built.structural.model;
+    let ns = built.system.structural_count();
+    let structural = StaticSolution {
+        p: solution.q[..ns].to_vec(),
+        steps: solution.steps.clone(),
+        iterations: solution.iterations,
+    };
+    let mut out = report(&built.structural, &structural);
+    out.coordinates = solution.q.len();
+    out.free_coordinates =
+        m.fixed.iter().filter(|f| !**f).count() + built.system.body_coordinate_count();
+    out.bodies = crate::run_dynamic::final_bodies(&built.system, &solution.q);
+    out.joints = built
+        .system
+        .joints
+        .iter()
+        .zip(joint_reactions(
+            &built.system,
+            &solution.q,
+            &solution.lambda,
+        ))
+        .map(|(j, force)| JointReaction {
+            name: j.name.clone(),
+            force,
+        })
+        .collect();
+    Ok(out)
 }

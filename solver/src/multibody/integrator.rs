@@ -28,7 +28,7 @@
 //! not damp that drift); with `project_velocities` each step ends with the mass-orthogonal
 //! projection of q̇ onto Φ_q q̇ = 0.
 
-use super::system::{MultibodySystem, RigidTangent, SystemPattern};
+use super::system::{Loading, MultibodySystem, RigidTangent, SystemPattern};
 use crate::assembly::equilibrate;
 use crate::dynamics::{DynamicError, DynamicSettings, DynamicSolution, Sample};
 use faer::linalg::solvers::SolveCore;
@@ -61,13 +61,13 @@ fn solve(f: &Factor, mut b: Vec<f64>) -> Vec<f64> {
     b
 }
 
-/// Forces on the coordinate unknowns: F − Q (applied minus elastic), at q, v, t.
-fn applied_minus_internal(
+/// Forces on the coordinate unknowns: F − Q (applied minus elastic), at q, v under `loading`.
+pub(crate) fn applied_minus_internal(
     system: &MultibodySystem,
     pat: &SystemPattern,
     q: &[f64],
     v: &[f64],
-    t: f64,
+    loading: Loading,
     k_values: Option<&mut Vec<f64>>,
 ) -> Vec<f64> {
     let s = &system.structural;
@@ -75,12 +75,20 @@ fn applied_minus_internal(
     let ns = system.structural_count();
     let mut k_values = k_values;
     let qint = pat.asm.internal(s, &q[..ns], k_values.as_deref_mut());
-    let mut fext = pat.asm.reduce(&s.external_load_at(t));
+    let mut fext = match loading {
+        Loading::At(t) => pat.asm.reduce(&s.external_load_at(t)),
+        Loading::Static(f) => pat
+            .asm
+            .reduce(&s.external_load())
+            .into_iter()
+            .map(|x| f * x)
+            .collect(),
+    };
     if !s.pressures.is_empty() {
         let qp = pat.asm.follower(
             s,
             &q[..ns],
-            |l| l.function.value(t) * l.pressure,
+            |l| loading.factor(&l.function) * l.pressure,
             k_values.map(|v| v.as_mut_slice()),
         );
         fext.iter_mut().zip(&qp).for_each(|(f, p)| *f += p);
@@ -89,7 +97,7 @@ fn applied_minus_internal(
     for j in 0..nf {
         out[j] = fext[j] - qint[j];
     }
-    for (f, &(first, n)) in system.body_forces(q, v, t).iter().zip(&pat.blocks) {
+    for (f, &(first, n)) in system.body_forces(q, v, loading).iter().zip(&pat.blocks) {
         out[first..first + n].copy_from_slice(f);
     }
     if !system.force_elements.is_empty() {
@@ -111,7 +119,7 @@ fn applied_minus_internal(
 /// ∂(M q̈)/∂q·c_q − ∂F/∂q·c_q − ∂F/∂v·c_v on each body, and the multiplier term
 /// ∂(Φ_qᵀλ)/∂q·c_q on each body and each jointed body pair. These make Newton converge
 /// quadratically despite the configuration-dependent Euler-parameter mass.
-fn rigid_tangent(
+pub(crate) fn rigid_tangent(
     system: &MultibodySystem,
     pat: &SystemPattern,
     q: &[f64],
@@ -119,6 +127,7 @@ fn rigid_tangent(
     a: &[f64],
     lambda: &[f64],
     t: f64,
+    loading: Loading,
     c_q: f64,
     c_v: f64,
 ) -> RigidTangent {
@@ -140,7 +149,7 @@ fn rigid_tangent(
     let body_residual = |qq: &[f64], vv: &[f64]| -> Vec<f64> {
         let ma = pat.mass_times(system, qq, &[], a);
         // Force elements have their own tangent ([`SystemPattern::add_force_tangents`]).
-        let f = system.body_forces(qq, vv, t);
+        let f = system.body_forces(qq, vv, loading);
         (0..nb)
             .flat_map(|b| (0..blocks[b].1).map(move |i| (b, i)))
             .map(|(b, i)| ma[blocks[b].0 + i] - f[b][i])
@@ -200,7 +209,7 @@ fn rigid_tangent(
 
 /// Adds λ ∂²Φ/∂p² of the reference-node rigidity rows r_a·r_b − δ_ab (λ I on the (a, b)
 /// and (b, a) gradient blocks, 2λ I when a = b) to the structural tangent values.
-fn add_rigidity_hessian(
+pub(crate) fn add_rigidity_hessian(
     system: &MultibodySystem,
     pat: &SystemPattern,
     lambda: &[f64],
@@ -302,7 +311,7 @@ pub fn solve_system_with_progress(
 
     // Consistent initial accelerations and multipliers.
     let rows0 = system.constraint_rows(&q, &v_full, 0.0);
-    let mut f0 = applied_minus_internal(system, &pat, &q, &v_full, 0.0, None);
+    let mut f0 = applied_minus_internal(system, &pat, &q, &v_full, Loading::At(0.0), None);
     let mut kkt = pat.values(system, &q, &smass, None, &rows0, None, 1.0, 0.0, 1.0);
     let fct = factor_of(&mut kkt, 0.0).ok_or(DynamicError::SingularMass {
         model: name.clone(),
@@ -452,7 +461,7 @@ pub fn solve_system_with_progress(
                 &pat,
                 &q1,
                 &v1_full,
-                t1,
+                Loading::At(t1),
                 need_k.then_some(&mut k_values),
             );
             rows1 = system.constraint_rows(&q1, &v1_full, t1);
@@ -513,6 +522,7 @@ pub fn solve_system_with_progress(
                     &qdd1,
                     &l1,
                     t1,
+                    Loading::At(t1),
                     c_acc * beta * ht * ht,
                     c_acc * gamma * ht,
                 );

@@ -64,6 +64,16 @@ pub enum Endpoint {
     },
 }
 
+impl Endpoint {
+    /// The body (rigid or FFR) this endpoint is on, if any.
+    pub fn body(&self) -> Option<usize> {
+        match self {
+            Endpoint::Body { body, .. } | Endpoint::FlexibleNode { body, .. } => Some(*body),
+            Endpoint::Ground { .. } | Endpoint::Node { .. } => None,
+        }
+    }
+}
+
 /// A joint frame at an FFR mesh node: ū₀ and the node's modal translation Φ_t and rotation
 /// Φ_r (3 × N, body frame), and the joint axes ā (columns, body frame) at q_f = 0.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]

@@ -6,4 +6,5 @@ pub mod forces;
 pub mod integrator;
 pub mod joints;
 pub mod rigid;
+pub mod statics;
 pub mod system;

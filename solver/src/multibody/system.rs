@@ -25,6 +25,34 @@ pub struct BodyLoad {
     pub function: TimeFunction,
 }
 
+/// Which loads a residual carries.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Loading {
+    /// The dynamic load histories at time t (s).
+    At(f64),
+    /// Every load (gravity, nodal and body loads, pressures) at its full magnitude times this
+    /// load factor: statics, where time histories do not apply.
+    Static(f64),
+}
+
+impl Loading {
+    /// The factor on a load with time history `f`.
+    pub fn factor(&self, f: &TimeFunction) -> f64 {
+        match *self {
+            Loading::At(t) => f.value(t),
+            Loading::Static(s) => s,
+        }
+    }
+
+    /// The factor on gravity.
+    pub fn gravity_factor(&self) -> f64 {
+        match *self {
+            Loading::At(_) => 1.0,
+            Loading::Static(s) => s,
+        }
+    }
+}
+
 /// The described system.
 #[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct MultibodySystem {
@@ -192,29 +220,30 @@ impl MultibodySystem {
     }
 
     /// Body applied forces on [r, θ(, q_f)] (gravity, loads, quadratic velocity, and the
-    /// elastic and damping forces of FFR bodies) at time t.
-    pub fn body_forces(&self, q: &[f64], v: &[f64], t: f64) -> Vec<Vec<f64>> {
+    /// elastic and damping forces of FFR bodies) under `loading`.
+    pub fn body_forces(&self, q: &[f64], v: &[f64], loading: Loading) -> Vec<Vec<f64>> {
         let mut out: Vec<Vec<f64>> = Vec::with_capacity(self.bodies.len());
+        let gravity = loading.gravity_factor() * self.gravity;
         for (b, body) in self.bodies.iter().enumerate() {
             let f = self.body_first(b);
             if let Some(flex) = &body.flexible {
                 let (mut force, mut torque) = (Vector3::zeros(), Vector3::zeros());
                 for l in self.body_loads.iter().filter(|l| l.body == b) {
-                    let s = l.function.value(t);
+                    let s = loading.factor(&l.function);
                     force += s * l.force;
                     torque += s * l.torque;
                 }
                 let n = body.coordinate_count();
-                out.push(flex.forces(&q[f..f + n], &v[f..f + n], &self.gravity, &force, &torque));
+                out.push(flex.forces(&q[f..f + n], &v[f..f + n], &gravity, &force, &torque));
                 continue;
             }
             let th = Vector4::from_column_slice(&q[f + 3..f + 7]);
             let td = Vector4::from_column_slice(&v[f + 3..f + 7]);
             let qv = body.quadratic_velocity(&th, &td);
-            let mut force = body.mass * self.gravity;
+            let mut force = body.mass * gravity;
             let mut torque_body = Vector3::zeros();
             for l in self.body_loads.iter().filter(|l| l.body == b) {
-                let s = l.function.value(t);
+                let s = loading.factor(&l.function);
                 force += s * l.force;
                 torque_body += s * (super::rigid::rotation(&th).transpose() * l.torque);
             }
@@ -406,12 +435,7 @@ impl SystemPattern {
             .collect();
         let mut couplings = Vec::new();
         for joint in &system.joints {
-            let body_of = |e: &super::joints::Endpoint| match e {
-                super::joints::Endpoint::Body { body, .. }
-                | super::joints::Endpoint::FlexibleNode { body, .. } => Some(*body),
-                _ => None,
-            };
-            if let (Some(a), Some(b)) = (body_of(&joint.i), body_of(&joint.j)) {
+            if let (Some(a), Some(b)) = (joint.i.body(), joint.j.body()) {
                 for pair in [(a, b), (b, a)] {
                     if a != b && !couplings.contains(&pair) {
                         couplings.push(pair);
