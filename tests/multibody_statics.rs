@@ -6,17 +6,21 @@ use icada_solver::statics::StaticSettings;
 
 type Built = icada_preprocessor::multibody_build::BuiltSystem;
 
-fn build(name: &str, text: &str) -> Built {
-    let path = std::env::temp_dir().join(format!("icada-statics-{name}.toml"));
-    std::fs::write(&path, text).unwrap();
-    let loaded = icada_formats::model_file::parse_model(&path, text.to_string()).unwrap();
-    let built = icada_preprocessor::multibody_build::build_system(
+/// Builds an assembly from its text, as if read from `path` (relative paths resolve there).
+fn build_at(path: &std::path::Path, text: &str) -> Built {
+    let loaded = icada_formats::model_file::parse_model(path, text.to_string()).unwrap();
+    icada_preprocessor::multibody_build::build_system(
         &loaded,
         &icada_preprocessor::structural::Overrides::default(),
     )
-    .unwrap();
-    let _ = std::fs::remove_file(&path);
-    built
+    .unwrap()
+}
+
+fn build(name: &str, text: &str) -> Built {
+    build_at(
+        &std::env::temp_dir().join(format!("icada-statics-{name}.toml")),
+        text,
+    )
 }
 
 const BLOCK: &str = r#"name = "hanging-block"
@@ -202,4 +206,80 @@ position = [0.0, 0.5, 0.0]
         "{err}"
     );
     assert_eq!(err.lines().count(), 1);
+}
+
+/// `fsae_frame.toml` at rest under gravity on its four spherical supports (nodes 0, 1, 26,
+/// 27): statically indeterminate, so the support reactions depend on the frame's
+/// flexibility. Reference: the full beam model of the same mesh (2 beams per tube,
+/// K u = f + r with the supports' translations fixed, f the consistent gravity load M g).
+/// The 15 free-interface (NDRC) modes cannot deform the frame the way the supports impose,
+/// and lock it: measured, the rear supports carry ±871 N sideways against ±10 N (worst
+/// difference 2.0 × the weight). Craig–Bampton static modes at the four support nodes span
+/// the support displacements and recover the reactions: worst difference 1.2e-6 of the
+/// weight (the fixed-interface truncation for the distributed load), asserted below 1e-5.
+/// Both carry the weight exactly (the sum is the equilibrium of the whole body).
+#[test]
+fn fsae_frame_support_reactions_match_the_full_beam_model() {
+    let path = icada_samples::cases_dir().join("fsae_frame.toml");
+    let text = std::fs::read_to_string(&path).unwrap();
+    let dir = path
+        .parent()
+        .unwrap()
+        .join("../../../shared/data/fe_chassis_frame_xangoer");
+    let frame = icada_preprocessor::ffr_frame::read_frame_dir(&dir, 2).unwrap();
+    let supports = [0usize, 1, 26, 27];
+    // Full beam model: K u = M g + r, translations of the supports fixed.
+    let (k, m) = frame.matrices();
+    let n = k.nrows();
+    let kd = nalgebra::DMatrix::from_fn(n, n, |i, j| k[(i, j)]);
+    let md = nalgebra::DMatrix::from_fn(n, n, |i, j| m[(i, j)]);
+    let g = nalgebra::DVector::from_fn(n, |i, _| if i % 6 == 2 { -9.81 } else { 0.0 });
+    let f = &md * g;
+    let fixed: Vec<usize> = supports
+        .iter()
+        .flat_map(|&s| (0..3).map(move |c| 6 * s + c))
+        .collect();
+    let free: Vec<usize> = (0..n).filter(|i| !fixed.contains(i)).collect();
+    let kff = kd.select_rows(&free).select_columns(&free);
+    let u_free = kff.lu().solve(&f.select_rows(&free)).unwrap();
+    let mut u = nalgebra::DVector::zeros(n);
+    for (k, &i) in free.iter().enumerate() {
+        u[i] = u_free[k];
+    }
+    let r = &kd * &u - &f;
+    let weight = frame.mass() * 9.81;
+    let mut errors = Vec::new();
+    for (label, edit) in [
+        ("15 NDRC modes", text.clone()),
+        (
+            "Craig–Bampton, 15 + 24 static modes",
+            text.replace("modes = 15\n", "modes = 15\ninterface = [0, 1, 26, 27]\n"),
+        ),
+    ] {
+        let b = build_at(&path, &edit);
+        let sol = solve_static_system(&b.system, &StaticSettings::default()).unwrap();
+        let reactions =
+            icada_solver::multibody::statics::joint_reactions(&b.system, &sol.q, &sol.lambda);
+        let total: f64 = reactions.iter().map(|r| r[2]).sum();
+        assert!(
+            (total - weight).abs() < 1e-9 * weight,
+            "{total} vs {weight}"
+        );
+        let worst = supports
+            .iter()
+            .zip(&reactions)
+            .flat_map(|(&s, force)| {
+                let r = &r;
+                (0..3).map(move |c| (force[c] - r[6 * s + c]).abs())
+            })
+            .fold(0.0_f64, f64::max);
+        eprintln!(
+            "FSAE supports, {label}: reactions {:?} N vs full {:?} N; worst difference {:.3e} of the weight",
+            reactions.iter().map(|f| [f[0].round(), f[1].round(), f[2].round()]).collect::<Vec<_>>(),
+            supports.iter().map(|&s| [r[6 * s].round(), r[6 * s + 1].round(), r[6 * s + 2].round()]).collect::<Vec<_>>(),
+            worst / weight
+        );
+        errors.push(worst / weight);
+    }
+    assert!(errors[1] < 1e-5, "{errors:?}");
 }
