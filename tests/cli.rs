@@ -1057,3 +1057,37 @@ fn fsae_frame_ffr_run_probes_modes_and_inspect() {
     );
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// `icada static` on an assembly with bodies and joints solves the multibody equilibrium:
+/// the FSAE frame on its four supports reports its pose, modal coordinates and the
+/// supports' forces, which carry its weight (44.6456 kg × 9.81); a vehicle that nothing
+/// ties to the ground (the Jackal without ground contact) is one error naming its parts.
+#[test]
+fn static_solves_multibody_assemblies() {
+    let path = sample("fsae_frame.toml");
+    let (code, out, err) = icada(&["static", path.to_str().unwrap(), "--json"]);
+    assert_eq!(code, 0, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    assert_eq!(v["converged"], true);
+    assert_eq!(v["bodies"][0]["name"], "chassis");
+    assert_eq!(
+        v["bodies"][0]["modal_coordinates"]
+            .as_array()
+            .unwrap()
+            .len(),
+        15
+    );
+    let joints = v["joints"].as_array().unwrap();
+    assert_eq!(joints.len(), 4);
+    let lift: f64 = joints.iter().map(|j| j["force"][2].as_f64().unwrap()).sum();
+    let weight = 44.6456 * 9.81;
+    assert!((lift - weight).abs() < 1e-4 * weight, "{lift} vs {weight}");
+    let jackal = sample("jackal_flexible_tires.toml");
+    let (code, _, err) = icada(&["static", jackal.to_str().unwrap()]);
+    assert_ne!(code, 0);
+    assert!(
+        err.contains("body `base_link`, the ANCF meshes: no chain of joints"),
+        "{err}"
+    );
+    assert_eq!(err.trim().lines().count(), 1, "{err}");
+}
