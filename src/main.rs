@@ -178,6 +178,21 @@ fn run(cli: Cli) -> anyhow::Result<()> {
                 for j in &report.joints {
                     println!("  joint {:<12} force {:?} N", j.name, fmt(&j.force));
                 }
+                for p in &report.ffr_probes {
+                    let stresses: Vec<String> = p
+                        .reading
+                        .axial_stress
+                        .iter()
+                        .map(|(e, s)| format!("{e} {s:.4e}"))
+                        .collect();
+                    println!(
+                        "  ffr probe {}/{} deformation {:?} m  axial stress (Pa) {}",
+                        p.body,
+                        p.probe,
+                        fmt(&p.reading.deformation),
+                        stresses.join(", ")
+                    );
+                }
             }
         }
         Command::Run {

@@ -40,6 +40,18 @@ pub struct StaticReport {
     /// Multibody statics: each joint's force on its child end (world, N).
     #[serde(skip_serializing_if = "Vec::is_empty")]
     pub joints: Vec<JointReaction>,
+    /// Multibody statics: the FFR probes' position, deformation and axial stresses.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub ffr_probes: Vec<FfrProbeReport>,
+}
+
+/// An FFR probe at equilibrium.
+#[derive(Debug, Clone, Serialize)]
+pub struct FfrProbeReport {
+    pub body: String,
+    pub probe: String,
+    #[serde(flatten)]
+    pub reading: icada_solver::multibody::ffr::ProbeReading,
 }
 
 /// A joint's reaction force at equilibrium.
@@ -102,6 +114,7 @@ pub fn report(built: &BuiltModel, solution: &StaticSolution) -> StaticReport {
         probes: probes(built, solution),
         bodies: Vec::new(),
         joints: Vec::new(),
+        ffr_probes: Vec::new(),
     }
 }
 
@@ -152,5 +165,19 @@ pub fn solve_and_report(path: &Path) -> anyhow::Result<StaticReport> {
             force,
         })
         .collect();
+    for (b, body) in built.system.bodies.iter().enumerate() {
+        let Some(flex) = &body.flexible else {
+            continue;
+        };
+        let first = built.system.body_first(b);
+        let q = &solution.q[first..first + body.coordinate_count()];
+        for (k, p) in flex.probes.iter().enumerate() {
+            out.ffr_probes.push(FfrProbeReport {
+                body: body.name.clone(),
+                probe: p.name.clone(),
+                reading: flex.read_probe(k, q),
+            });
+        }
+    }
     Ok(out)
 }

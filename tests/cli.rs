@@ -1082,6 +1082,11 @@ fn static_solves_multibody_assemblies() {
     let lift: f64 = joints.iter().map(|j| j["force"][2].as_f64().unwrap()).sum();
     let weight = 44.6456 * 9.81;
     assert!((lift - weight).abs() < 1e-4 * weight, "{lift} vs {weight}");
+    let probes = v["ffr_probes"].as_array().unwrap();
+    assert_eq!(probes.len(), 2);
+    assert_eq!(probes[0]["probe"], "hoop-top");
+    assert!(probes[0]["deformation"][2].as_f64().unwrap().is_finite());
+    assert!(!probes[0]["axial_stress"].as_array().unwrap().is_empty());
     let jackal = sample("jackal_flexible_tires.toml");
     let (code, _, err) = icada(&["static", jackal.to_str().unwrap()]);
     assert_ne!(code, 0);
