@@ -641,13 +641,8 @@ mod tests {
     #[test]
     fn jacobians_and_gamma_match_finite_differences() {
         let (q, v) = two_body_state(&[], &[]);
+        let (b1, _) = body_and_flexible_ends(0);
         let axes = nalgebra::Rotation3::from_euler_angles(0.2, -0.4, 0.9).into_inner();
-        let b1 = Endpoint::Body {
-            body: 0,
-            first: 0,
-            point: Vector3::new(0.2, -0.1, 0.3),
-            axes,
-        };
         let b2 = Endpoint::Body {
             body: 1,
             first: 7,
