@@ -95,6 +95,15 @@ position = [0.0, 0.0, 0.0]
 axis = [0.0, 0.0, 1.0]
 stiffness = 30.0
 "#;
+    // Without the spring the horizontal rod has no stiffness against gravity: refused.
+    let loose = build("loose-rod", &text[..text.find("[[spring]]").unwrap()]);
+    let err = solve_static_system(&loose.system, &StaticSettings::default())
+        .unwrap_err()
+        .to_string();
+    assert!(
+        err.contains("the Newton matrix is singular") && err.contains("pendulum"),
+        "{err}"
+    );
     let b = build("rod", text);
     let sol = solve_static_system(&b.system, &StaticSettings::default()).unwrap();
     let phi = 2.0 * sol.q[6].atan2(sol.q[3]);

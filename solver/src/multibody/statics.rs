@@ -45,7 +45,7 @@ pub enum SystemStaticError {
     NothingToSolve { model: String },
     #[error("model `{model}`: {bodies}: no chain of joints, springs or clamps reaches the ground, so statics cannot place them (ground contact is not modelled)")]
     Floating { model: String, bodies: String },
-    #[error("model `{model}`: the Newton matrix is singular at load factor {load_factor:.6}: a free rigid-body motion or an unrestrained mechanism (add joints, springs or clamps)")]
+    #[error("model `{model}`: the Newton matrix is singular at load factor {load_factor:.6}: a free rigid-body motion, or a mechanism with no stiffness against its load where it starts (a pendulum released sideways): add joints, springs or clamps, or start it near its rest position")]
     Singular { model: String, load_factor: f64 },
     #[error("model `{model}`: no convergence at load factor {load_factor:.6} (increment {increment:.3e}), iteration {iteration}: residual {residual:.3e}; residual history {history:?}")]
     NoConvergence {
@@ -310,7 +310,10 @@ fn newton(
         r.iter_mut().zip(&d_scale).for_each(|(x, d)| *x *= d);
         lu.solve_in_place_with_conj(Conj::No, MatMut::from_column_major_slice_mut(&mut r, n, 1));
         r.iter_mut().zip(&d_scale).for_each(|(x, d)| *x *= d);
-        if r.iter().any(|x| !x.is_finite()) {
+        // A step far beyond the model's size is a null direction of the Newton matrix that
+        // round-off kept from being exactly singular.
+        let size = q.iter().fold(1.0_f64, |m, x| m.max(x.abs()));
+        if r.iter().any(|x| !x.is_finite()) || r[..n_q].iter().any(|x| x.abs() > 1e6 * size) {
             return Attempt::Singular;
         }
         let mut inc: f64 = 0.0;
