@@ -329,7 +329,7 @@ fn ffr_spinning_beam_against_ancf() {
 /// residual's round-off (axial EA/L = 6.7e8 N/m times the coordinates' resolution) sits
 /// above 1e-10 of them. Newton stops at the arithmetic's floor instead of halving the
 /// step to the minimum (which it did before: no convergence at t = 0.0088 s). Measured:
-/// tip at t = 0.5 s equal to 2e-17 m at tolerances 1e-10 and 1e-12, 3e-10 m from 1e-6.
+/// tip at t = 0.5 s within 2.2e-15 m at tolerances 1e-10 and 1e-12, 3.0e-10 m from 1e-6.
 #[test]
 fn tight_tolerance_stops_at_the_round_off_floor() {
     let tip_at = |tolerance: f64| {
