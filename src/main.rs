@@ -178,6 +178,9 @@ fn run(cli: Cli) -> anyhow::Result<()> {
                 for j in &report.joints {
                     println!("  joint {:<12} force {:?} N", j.name, fmt(&j.force));
                 }
+                for sp in &report.springs {
+                    println!("  spring {:<11} load {:.9e}", sp.name, sp.load);
+                }
                 for p in &report.ffr_probes {
                     let stresses: Vec<String> = p
                         .reading

@@ -40,9 +40,20 @@ pub struct StaticReport {
     /// Multibody statics: each joint's force on its child end (world, N).
     #[serde(skip_serializing_if = "Vec::is_empty")]
     pub joints: Vec<JointReaction>,
+    /// Multibody statics: each spring's tension (N) or moment (N m).
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub springs: Vec<SpringLoad>,
     /// Multibody statics: the FFR probes' position, deformation and axial stresses.
     #[serde(skip_serializing_if = "Vec::is_empty")]
     pub ffr_probes: Vec<FfrProbeReport>,
+}
+
+/// A spring's load at equilibrium.
+#[derive(Debug, Clone, Serialize)]
+pub struct SpringLoad {
+    pub name: String,
+    /// Tension (N, linear) or moment (N m, torsional).
+    pub load: f64,
 }
 
 /// An FFR probe at equilibrium.
@@ -114,6 +125,7 @@ pub fn report(built: &BuiltModel, solution: &StaticSolution) -> StaticReport {
         probes: probes(built, solution),
         bodies: Vec::new(),
         joints: Vec::new(),
+        springs: Vec::new(),
         ffr_probes: Vec::new(),
     }
 }
@@ -163,6 +175,16 @@ pub fn solve_and_report(path: &Path) -> anyhow::Result<StaticReport> {
         .map(|(j, force)| JointReaction {
             name: j.name.clone(),
             force,
+        })
+        .collect();
+    let at_rest = vec![0.0; solution.q.len()];
+    out.springs = built
+        .system
+        .force_elements
+        .iter()
+        .map(|f| SpringLoad {
+            name: f.name.clone(),
+            load: f.load(&solution.q, &at_rest),
         })
         .collect();
     for (b, body) in built.system.bodies.iter().enumerate() {

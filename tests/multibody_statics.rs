@@ -292,3 +292,54 @@ fn fsae_frame_support_reactions_match_the_full_beam_model() {
     }
     assert!(errors[1] < 1e-5, "{errors:?}");
 }
+
+/// `fsae_frame_on_springs.toml`: the frame on four spring-damper corners (vertical springs
+/// and horizontal links at FFR mesh nodes, Craig–Bampton modes there). Released from the
+/// springs' free lengths, the overdamped dynamics (ζ ≈ 1.06) settles onto the static
+/// equilibrium: measured, after 0.6 s the pose differs from the statics by 4.0e-10 m
+/// (against a 6.1 mm sag); the modal coordinates by 1.7e-5 of the largest, the frame's own
+/// modes ringing down at their 1 % damping (§5.4.2.2). The vertical springs carry the weight
+/// but for the links' share through their tilt: measured 99.1 %.
+#[test]
+fn frame_on_springs_settles_onto_its_static_equilibrium() {
+    let path = icada_samples::cases_dir().join("fsae_frame_on_springs.toml");
+    let b = build_at(&path, &std::fs::read_to_string(&path).unwrap());
+    let statics = solve_static_system(&b.system, &StaticSettings::default()).unwrap();
+    let mut settings = b.dynamics.clone().unwrap();
+    settings.t_end = 0.6;
+    let sol = icada_solver::multibody::integrator::solve_system(&b.system, &settings).unwrap();
+    let last = &sol.samples.last().unwrap().bodies[0];
+    let n = last.len();
+    let fixed = &statics.q[..n];
+    let pose = (0..3)
+        .map(|k| (last[k] - fixed[k]).abs())
+        .fold(0.0, f64::max);
+    let modal_size = fixed[7..].iter().fold(0.0_f64, |m, x| m.max(x.abs()));
+    let modal = (7..n)
+        .map(|k| (last[k] - fixed[k]).abs())
+        .fold(0.0, f64::max)
+        / modal_size;
+    let sag = -fixed[2];
+    eprintln!(
+        "frame on springs: sag {sag:.4e} m, settled pose − static {pose:.2e} m, modal {modal:.2e}"
+    );
+    assert!(sag > 5e-3 && sag < 7e-3, "{sag}");
+    assert!(pose < 1e-8 && modal < 1e-3, "{pose} {modal}");
+    let weight = b.system.total_mass() * 9.81;
+    let zeros = vec![0.0; statics.q.len()];
+    let carried: f64 = b
+        .system
+        .force_elements
+        .iter()
+        .filter(|f| f.name.ends_with("-spring"))
+        .map(|f| -f.load(&statics.q, &zeros))
+        .sum();
+    eprintln!(
+        "vertical springs carry {:.4} of the weight",
+        carried / weight
+    );
+    assert!(
+        (carried / weight - 1.0).abs() < 0.02,
+        "{carried} vs {weight}"
+    );
+}

@@ -9,7 +9,7 @@
 //!   the exact gradient of the potential ½k(φ − φ₀)² for any endpoint with axes (bodies,
 //!   reference-node frames, FFR mesh nodes), where z_j need not stay along z_i.
 
-use super::joints::{endpoint_axis, endpoint_point, Endpoint};
+use super::joints::{endpoint_axis, endpoint_point, Endpoint, Kin};
 use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
 
@@ -69,6 +69,41 @@ fn torsion_angle(i: &Endpoint, j: &Endpoint, q: &[f64], v: &[f64]) -> (f64, Vec<
 }
 
 impl ForceElement {
+    /// A linear element's end kinematics, unit direction n (i → j) and tension f, or None
+    /// when its ends coincide (no direction).
+    fn linear_state(
+        &self,
+        q: &[f64],
+        v: &[f64],
+        stiffness: f64,
+        damping: f64,
+        free_length: f64,
+    ) -> Option<(Kin, Kin, Vector3<f64>, f64)> {
+        let (pi, pj) = (endpoint_point(&self.i, q, v), endpoint_point(&self.j, q, v));
+        let d = pj.value - pi.value;
+        let l = d.norm();
+        if l == 0.0 {
+            return None;
+        }
+        let n = d / l;
+        let f = stiffness * (l - free_length) + damping * n.dot(&(pj.rate - pi.rate));
+        Some((pi, pj, n, f))
+    }
+
+    /// A torsional element's angle gradient ∂φ/∂q and moment τ.
+    fn torsional_state(
+        &self,
+        q: &[f64],
+        v: &[f64],
+        stiffness: f64,
+        damping: f64,
+        angle0: f64,
+    ) -> (Vec<(usize, f64)>, f64) {
+        let (phi, gradient) = torsion_angle(&self.i, &self.j, q, v);
+        let rate: f64 = gradient.iter().map(|&(k, g)| g * v[k]).sum();
+        (gradient, -stiffness * (phi - angle0) - damping * rate)
+    }
+
     /// Adds the generalized forces (system coordinates) at q, v to `out`.
     pub fn add_forces(&self, q: &[f64], v: &[f64], out: &mut [f64]) {
         match self.kind {
@@ -77,14 +112,10 @@ impl ForceElement {
                 damping,
                 free_length,
             } => {
-                let (pi, pj) = (endpoint_point(&self.i, q, v), endpoint_point(&self.j, q, v));
-                let d = pj.value - pi.value;
-                let l = d.norm();
-                if l == 0.0 {
+                let Some((pi, pj, n, f)) = self.linear_state(q, v, stiffness, damping, free_length)
+                else {
                     return;
-                }
-                let n = d / l;
-                let f = stiffness * (l - free_length) + damping * n.dot(&(pj.rate - pi.rate));
+                };
                 for (c, col) in &pi.jac {
                     out[*c] += f * n.dot(col);
                 }
@@ -97,13 +128,31 @@ impl ForceElement {
                 damping,
                 angle0,
             } => {
-                let (phi, gradient) = torsion_angle(&self.i, &self.j, q, v);
-                let rate: f64 = gradient.iter().map(|&(k, g)| g * v[k]).sum();
-                let tau = -stiffness * (phi - angle0) - damping * rate;
+                let (gradient, tau) = self.torsional_state(q, v, stiffness, damping, angle0);
                 for (k, g) in gradient {
                     out[k] += tau * g;
                 }
             }
+        }
+    }
+
+    /// The element's load at q, q̇: the tension f = k(ℓ − ℓ₀) + c ℓ̇ (N) of a linear
+    /// spring–damper (0 when its ends coincide), the moment τ = −k(φ − φ₀) − c φ̇ (N m) of a
+    /// torsional one.
+    pub fn load(&self, q: &[f64], v: &[f64]) -> f64 {
+        match self.kind {
+            ForceKind::Linear {
+                stiffness,
+                damping,
+                free_length,
+            } => self
+                .linear_state(q, v, stiffness, damping, free_length)
+                .map_or(0.0, |(_, _, _, f)| f),
+            ForceKind::Torsional {
+                stiffness,
+                damping,
+                angle0,
+            } => self.torsional_state(q, v, stiffness, damping, angle0).1,
         }
     }
 
@@ -318,6 +367,9 @@ mod tests {
             damped.add_forces(&q, &v, &mut fd);
             // With V = ½kξ²: ∇V = kξ∇ξ and dV/dt = kξ ξ̇, so ξ̇∇ξ = (dV/dt) ∇V / (2 k V).
             let potential = spring.potential(&q, &v);
+            // |load| = k|ξ| = √(2kV) (tension or moment, sign aside).
+            let load = spring.load(&q, &v);
+            assert!((load * load - 2.0 * 3.0 * potential).abs() < 1e-12 * (1.0 + potential));
             for c in 0..q.len() {
                 let expected = -2.0 * rate * (-f[c]) / (2.0 * 3.0 * potential);
                 assert!(
