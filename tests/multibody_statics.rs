@@ -261,7 +261,7 @@ fn fsae_frame_support_reactions_match_the_full_beam_model() {
     for (label, edit) in [
         ("15 NDRC modes", text.clone()),
         (
-            "Craig–Bampton, 15 + 24 static modes",
+            "Craig–Bampton, 15 fixed-interface + 19 static modes",
             text.replace("modes = 15\n", "modes = 15\ninterface = [0, 1, 26, 27]\n"),
         ),
     ] {
