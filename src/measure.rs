@@ -353,6 +353,26 @@ pub fn measure(
                 element: "ffr-beam".into(),
             })
         }
+        Measure::FfrFrequency { index } => {
+            let built = crate::package_io::load(path, overrides)?;
+            let body = built
+                .ffr
+                .first()
+                .ok_or_else(|| anyhow::anyhow!("{}: no [[ffr_body]]", path.display()))?;
+            let value = *body.frequencies.get(index - 1).ok_or_else(|| {
+                anyhow::anyhow!(
+                    "{}: FFR body `{}` keeps only {} modes",
+                    path.display(),
+                    body.name,
+                    body.frequencies.len()
+                )
+            })?;
+            Ok(Measured {
+                value,
+                iterations: None,
+                element: "ffr-beam".into(),
+            })
+        }
         Measure::VolumeRatioDeviation => {
             let (built, solution) = solve_file(path, overrides)?;
             let m = &built.model;

@@ -107,7 +107,8 @@ pub fn run_one(case: &Case, run: &Run) -> ResultReport {
         quantity: run.quantity.map(str::to_string),
         mode: match run.measure {
             icada_samples::Measure::ModeFrequency { index }
-            | icada_samples::Measure::FrameFrequency { index, .. } => Some(index),
+            | icada_samples::Measure::FrameFrequency { index, .. }
+            | icada_samples::Measure::FfrFrequency { index } => Some(index),
             _ => None,
         },
         t: run.time,

@@ -463,6 +463,23 @@ fn tire_rim_ring_spins_rigidly() {
     }
 }
 
+/// ffr-beam-modes through `icada validate`: the reduced FFR tube's bending frequencies,
+/// free–free (mean-axis) and cantilevered, within the 0.5 % of Euler–Bernoulli
+/// theory (the rotary inertia in the App. C.1 mass lowers them by up to 0.27 %).
+#[test]
+fn ffr_beam_modes_match_euler_bernoulli() {
+    for (run, v) in run_values("ffr-beam-modes", |_| true) {
+        let r = run.reference.unwrap();
+        let rel = (v - r) / r;
+        eprintln!("{:?}: {v:.4} Hz vs {r:.4} Hz ({rel:+.2e})", run.quantity);
+        assert!(
+            rel.abs() <= run.tolerance.unwrap(),
+            "{:?}: {v} vs {r}",
+            run.quantity
+        );
+    }
+}
+
 /// A copy of sample `name` with extra TOML appended and `[dynamics]` keys replaced.
 fn variant(name: &str, edits: &[(&str, &str)], extra: &str) -> std::path::PathBuf {
     let src = icada_samples::cases_dir().join(name);

@@ -102,6 +102,9 @@ pub enum Measure {
     /// `per_member` beam elements per tube, free–free; frequency of elastic mode `index`
     /// (1-based, after the six rigid-body modes, Hz).
     FrameFrequency { index: usize, per_member: usize },
+    /// The assembly's first FFR body as reduced by the preprocessor; frequency of kept mode
+    /// `index` (1-based, Hz).
+    FfrFrequency { index: usize },
     /// Dynamics; max over time and over the nodes whose name starts with `prefix` of
     /// |ρ(t) − ρ(0)| / ρ(0), ρ the distance of the node position from the Z axis.
     RadialDeviation { prefix: &'static str },
@@ -285,11 +288,39 @@ fn held_out(formulations: &[&'static str], source: &'static str, component: usiz
 /// Beam-theory tip displacements of the spatial cantilever samples.
 pub mod beam_theory {
     /// Roots β_n L of the clamped–free Euler–Bernoulli beam, 1 + cos βL cosh βL = 0.
-    pub const CANTILEVER_ROOTS: [f64; 3] = [
+    pub const CANTILEVER_ROOTS: [f64; 5] = [
         1.875_104_068_711_961,
         4.694_091_132_974_175,
         7.854_757_438_237_613,
+        10.995_540_734_875_467,
+        14.137_168_391_046_47,
     ];
+
+    /// Roots β_n L of the free–free Euler–Bernoulli beam, cos βL cosh βL = 1 (elastic modes).
+    pub const FREE_FREE_ROOTS: [f64; 6] = [
+        4.730_040_744_862_704,
+        7.853_204_624_095_838,
+        10.995_607_838_001_671,
+        14.137_165_491_257_464,
+        17.278_759_657_399_48,
+        20.420_352_245_626_06,
+    ];
+
+    /// Bending frequency (Hz) (β L)² / (2π L²) √(EI/(ρA)) of a circular tube (radii in m).
+    pub fn tube_bending_frequency(
+        beta_l: f64,
+        e: f64,
+        rho: f64,
+        length: f64,
+        outer_radius: f64,
+        inner_radius: f64,
+    ) -> f64 {
+        let (ro2, ri2) = (outer_radius * outer_radius, inner_radius * inner_radius);
+        let area = std::f64::consts::PI * (ro2 - ri2);
+        let i = std::f64::consts::PI / 4.0 * (ro2 * ro2 - ri2 * ri2);
+        beta_l * beta_l / (2.0 * std::f64::consts::PI * length * length)
+            * (e * i / (rho * area)).sqrt()
+    }
 
     /// Natural frequency (Hz) of cantilever bending mode n (1-based) for a rectangular
     /// section height × width bending about the width axis.
@@ -650,6 +681,53 @@ pub mod rigid_theory {
             (t * 1e5) as usize,
         )
     }
+}
+
+/// ffr-beam-modes: the first of each bending pair (v, w equal for the tube), free–free
+/// (mean-axis, modes 1, 3, …, 11) and cantilevered (modes 1, 3, …, 9).
+fn ffr_beam_mode_runs() -> Vec<Run> {
+    let bend =
+        |beta_l: f64| beam_theory::tube_bending_frequency(beta_l, 2.1e11, 7850.0, 4.0, 0.02, 0.016);
+    const FREE: [&str; 6] = [
+        "free-free bending 1",
+        "free-free bending 2",
+        "free-free bending 3",
+        "free-free bending 4",
+        "free-free bending 5",
+        "free-free bending 6",
+    ];
+    const CLAMPED: [&str; 5] = [
+        "cantilever bending 1",
+        "cantilever bending 2",
+        "cantilever bending 3",
+        "cantilever bending 4",
+        "cantilever bending 5",
+    ];
+    let free = beam_theory::FREE_FREE_ROOTS.iter().zip(FREE).enumerate().map(|(n, (&bl, q))| {
+        Run {
+            tolerance: Some(5e-3),
+            ..rigid_run(
+                "ffr_tube_free_free.toml",
+                Measure::FfrFrequency { index: 2 * n + 1 },
+                Some(bend(bl)),
+                "Euler–Bernoulli free–free beam: f = (β L)² / (2π L²) √(EI/(ρA)); issue tolerance 0.5 %",
+                Some(q),
+            )
+        }
+    });
+    let clamped = beam_theory::CANTILEVER_ROOTS.iter().zip(CLAMPED).enumerate().map(|(n, (&bl, q))| {
+        Run {
+            tolerance: Some(5e-3),
+            ..rigid_run(
+                "ffr_tube_cantilever.toml",
+                Measure::FfrFrequency { index: 2 * n + 1 },
+                Some(bend(bl)),
+                "Euler–Bernoulli cantilever: f = (β L)² / (2π L²) √(EI/(ρA)); issue tolerance 0.5 %",
+                Some(q),
+            )
+        }
+    });
+    free.chain(clamped).collect()
 }
 
 fn rigid_run(
@@ -1174,6 +1252,14 @@ pub fn cases() -> Vec<Case> {
                     )
                 })
                 .collect(),
+        },
+        Case {
+            name: "ffr-beam-modes",
+            sample: "ffr_tube_free_free.toml",
+            quantity: "bending frequencies of a steel tube (4 m, 40 × 4 mm) as a reduced FFR body (40 App. C.1 beams)",
+            unit: "Hz",
+            probe: "",
+            runs: ffr_beam_mode_runs(),
         },
         Case {
             name: "fsae-frame",
