@@ -186,10 +186,11 @@ fn run(cli: Cli) -> anyhow::Result<()> {
                         .reading
                         .axial_stress
                         .iter()
-                        .map(|(e, s)| format!("{e} {s:.4e}"))
+                        .zip(&p.reading.max_normal_stress)
+                        .map(|((e, s), (_, m))| format!("{e} {s:.4e} (max {m:.4e})"))
                         .collect();
                     println!(
-                        "  ffr probe {}/{} deformation {:?} m  axial stress (Pa) {}",
+                        "  ffr probe {}/{} deformation {:?} m  axial stress (max normal) (Pa) {}",
                         p.body,
                         p.probe,
                         fmt(&p.reading.deformation),

@@ -90,6 +90,9 @@ pub struct FfrProbeSeries {
     /// The same, low-passed (empty without a cut-off).
     pub axial_stress_filtered: Vec<Vec<f64>>,
     pub deformation_filtered: Vec<[f64; 3]>,
+    /// Per element, its extreme-fiber bending stress at the node over time (Pa): a magnitude,
+    /// so it is not low-passed.
+    pub bending_stress: Vec<Vec<f64>>,
 }
 
 /// Zero-phase low-pass of a uniformly sampled series: a second-order Butterworth section
@@ -166,6 +169,9 @@ pub fn ffr_probe_series(
             let axial_stress: Vec<Vec<f64>> = (0..elements.len())
                 .map(|e| readings.iter().map(|r| r.axial_stress[e].1).collect())
                 .collect();
+            let bending_stress: Vec<Vec<f64>> = (0..elements.len())
+                .map(|e| readings.iter().map(|r| r.bending_stress[e].1).collect())
+                .collect();
             let deformation: Vec<[f64; 3]> = readings.iter().map(|r| r.deformation).collect();
             let (mut axial_stress_filtered, mut deformation_filtered) = (Vec::new(), Vec::new());
             if let Some(fc) = cutoff {
@@ -195,6 +201,7 @@ pub fn ffr_probe_series(
                 axial_stress,
                 axial_stress_filtered,
                 deformation_filtered,
+                bending_stress,
             });
         }
     }
@@ -412,6 +419,9 @@ pub fn csv(built: &BuiltSystem, sol: &DynamicSolution, ffr: &[FfrProbeSeries]) -
         for e in &p.elements {
             out.push_str(&format!(",{tag}_sigma[{e}]"));
         }
+        for e in &p.elements {
+            out.push_str(&format!(",{tag}_sigma_bending[{e}]"));
+        }
         if !p.axial_stress_filtered.is_empty() {
             for c in ["ux", "uy", "uz"] {
                 out.push_str(&format!(",{tag}_{c}_filtered"));
@@ -441,6 +451,7 @@ pub fn csv(built: &BuiltSystem, sol: &DynamicSolution, ffr: &[FfrProbeSeries]) -
         for p in ffr {
             let mut values: Vec<f64> = p.deformation[i].to_vec();
             values.extend(p.axial_stress.iter().map(|e| e[i]));
+            values.extend(p.bending_stress.iter().map(|e| e[i]));
             if !p.axial_stress_filtered.is_empty() {
                 values.extend(p.deformation_filtered[i]);
                 values.extend(p.axial_stress_filtered.iter().map(|e| e[i]));
@@ -520,31 +531,25 @@ pub fn write_mcap(
         w.json("/constraints", s.t, &serde_json::json!({ "t": s.t, "position": s.position_violation, "velocity": s.velocity_violation }))?;
         w.json("/solver", s.t, &serde_json::json!({ "t": s.t, "newton_iterations": s.iterations, "jacobian_evaluations": s.jacobians }))?;
         for p in ffr {
-            let stress: serde_json::Map<String, serde_json::Value> = p
-                .elements
-                .iter()
-                .enumerate()
-                .map(|(e, name)| (name.clone(), serde_json::json!(p.axial_stress[e][i])))
-                .collect();
+            // {element: value at sample i} of a per-element series.
+            let by_element = |series: &[Vec<f64>]| -> serde_json::Value {
+                serde_json::Value::Object(
+                    p.elements
+                        .iter()
+                        .zip(series)
+                        .map(|(name, v)| (name.clone(), serde_json::json!(v[i])))
+                        .collect(),
+                )
+            };
             let mut record = serde_json::json!({
                 "t": s.t,
                 "position": p.position[i],
                 "deformation": p.deformation[i],
-                "axial_stress": stress,
+                "axial_stress": by_element(&p.axial_stress),
+                "bending_stress": by_element(&p.bending_stress),
             });
             if !p.axial_stress_filtered.is_empty() {
-                let filtered: serde_json::Map<String, serde_json::Value> = p
-                    .elements
-                    .iter()
-                    .enumerate()
-                    .map(|(e, name)| {
-                        (
-                            name.clone(),
-                            serde_json::json!(p.axial_stress_filtered[e][i]),
-                        )
-                    })
-                    .collect();
-                record["axial_stress_filtered"] = serde_json::Value::Object(filtered);
+                record["axial_stress_filtered"] = by_element(&p.axial_stress_filtered);
                 record["deformation_filtered"] = serde_json::json!(p.deformation_filtered[i]);
             }
             w.json(&format!("/ffr/{}/{}", p.body, p.probe), s.t, &record)?;

@@ -1026,6 +1026,7 @@ fn fsae_frame_ffr_run_probes_modes_and_inspect() {
     let csv = std::fs::read_to_string(&csv_path).unwrap();
     let header = csv.lines().next().unwrap();
     assert!(header.contains("chassis_q15") && header.contains("chassis.hoop-top_sigma["));
+    assert!(header.contains("chassis.hoop-top_sigma_bending["));
     assert!(header.contains("_filtered"));
     assert_eq!(csv.lines().count(), 12);
     // Above the Nyquist rate of the 0.01 s output.
@@ -1087,6 +1088,21 @@ fn static_solves_multibody_assemblies() {
     assert_eq!(probes[0]["probe"], "hoop-top");
     assert!(probes[0]["deformation"][2].as_f64().unwrap().is_finite());
     assert!(!probes[0]["axial_stress"].as_array().unwrap().is_empty());
+    // Extreme-fiber stress = |axial| + bending, element by element.
+    for ((a, b), m) in probes[0]["axial_stress"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .zip(probes[0]["bending_stress"].as_array().unwrap())
+        .zip(probes[0]["max_normal_stress"].as_array().unwrap())
+    {
+        let (a, b, m) = (
+            a[1].as_f64().unwrap(),
+            b[1].as_f64().unwrap(),
+            m[1].as_f64().unwrap(),
+        );
+        assert!(b >= 0.0 && (m - (a.abs() + b)).abs() <= 1e-9 * m.abs().max(1.0));
+    }
     let jackal = sample("jackal_flexible_tires.toml");
     let (code, _, err) = icada(&["static", jackal.to_str().unwrap()]);
     assert_ne!(code, 0);

@@ -126,8 +126,9 @@ stiffness = 30.0
 /// A 2 m steel cantilever (20 × 20 mm) as an FFR body (cantilever modes, clamped node 0)
 /// welded to the ground, under gravity: its tip sags by w L⁴/(8 E I) (Euler–Bernoulli).
 /// The cubic beam elements are exact at the nodes for this load only with every mode, so
-/// the error is the modal truncation: measured −9.1e-4 with 4 modes, −6.1e-6 with 12 (the
-/// load is linear, so Newton takes one step).
+/// the error is the modal truncation: measured −9.1e-4 with 4 modes, −6.1e-6 with 12,
+/// −1.8e-7 with 24 (the load is linear, so Newton takes one step). The root's bending stress
+/// against w L²/2 · c/I: −3.0e-2, −3.6e-3, −1.2e-3.
 #[test]
 fn ffr_cantilever_sags_as_euler_bernoulli() {
     let text = |modes: usize| {
@@ -156,6 +157,10 @@ elements = 16
 node = 0
 components = ["all"]
 
+[[ffr_body.probe]]
+name = "root"
+node = 0
+
 [[joint]]
 name = "weld"
 kind = "fixed"
@@ -168,7 +173,8 @@ child = {{ body = "beam", node = 0 }}
     let w = 7850.0 * a * a * 9.81;
     let sag = w * l.powi(4) / (8.0 * e * a.powi(4) / 12.0);
     let mut errors = Vec::new();
-    for modes in [4, 12] {
+    let mut stress_errors = Vec::new();
+    for modes in [4, 12, 24] {
         let b = build(&format!("ffr-{modes}"), &text(modes));
         let sol = solve_static_system(&b.system, &StaticSettings::default()).unwrap();
         let body = &b.system.bodies[0];
@@ -183,8 +189,27 @@ child = {{ body = "beam", node = 0 }}
             -p.y, sol.iterations
         );
         errors.push(rel.abs());
+        // Root bending stress σ = M c / I, M = w L²/2, c = a/2.
+        let reading = flex.read_probe(0, &sol.q[..n]);
+        let sigma = reading.bending_stress[0].1;
+        let exact = w * l * l / 2.0 * (a / 2.0) / (a.powi(4) / 12.0);
+        let rel_sigma = (sigma - exact) / exact;
+        eprintln!(
+            "  root bending stress {sigma:.6e} Pa vs {exact:.6e} (rel {rel_sigma:.2e}), axial {:.3e} Pa",
+            reading.axial_stress[0].1
+        );
+        stress_errors.push(rel_sigma);
     }
     assert!(errors[0] < 2e-3 && errors[1] < 1e-5, "{errors:?}");
+    // Moments converge more slowly in the modes than deflections, towards the limit of the
+    // element end forces K_e u, which leave out the fixed-end moment w L_e²/12 of the load on
+    // the root element: −(1/6)(L_e/L)² = −6.5e-4.
+    assert!(
+        stress_errors[2].abs() < 2e-3
+            && stress_errors[2].abs() < stress_errors[1].abs()
+            && stress_errors[1].abs() < stress_errors[0].abs(),
+        "{stress_errors:?}"
+    );
 }
 
 /// Statics refuses, in one line naming them, bodies that nothing ties to the ground.

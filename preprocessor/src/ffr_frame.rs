@@ -473,7 +473,14 @@ pub fn read_frame_tables(
                     });
                 }
                 let i = (s.powi(4) - inner.powi(4)) / 12.0;
-                Section::from_properties(s * s - inner * inner, i, i, wall * (s - wall).powi(3))
+                Section::from_properties(
+                    s * s - inner * inner,
+                    i,
+                    i,
+                    wall * (s - wall).powi(3),
+                    [0.5 * s, 0.5 * s],
+                    false,
+                )
             }
             other => {
                 return Err(FrameTableError::Row {
@@ -994,6 +1001,18 @@ impl Frame {
                 per_member[e.member] += 1;
                 let x = e.axes.column(0);
                 let [a, b] = e.nodes;
+                // End forces K_e C̄ u of the element under each mode (ECS): rows 4, 5 and
+                // 10, 11 are the moments about y and z at its two ends.
+                let section = &self.members[e.member].section;
+                let end_forces =
+                    stiffness_matrix(e.length, section, &self.material) * transformation(&e.axes);
+                let moment = |row: usize| {
+                    DVector::from_fn(nm, |m, _| {
+                        (0..12)
+                            .map(|d| end_forces[(row, d)] * shape(6 * e.nodes[d / 6] + d % 6, m))
+                            .sum::<f64>()
+                    })
+                };
                 ElementStress {
                     name: format!("{}.{k}", self.members[e.member].name),
                     nodes: e.nodes,
@@ -1004,6 +1023,8 @@ impl Frame {
                             * self.material.youngs_modulus
                             / e.length
                     }),
+                    moments: [[moment(4), moment(5)], [moment(10), moment(11)]],
+                    section: *section,
                 }
             })
             .collect();

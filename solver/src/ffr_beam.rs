@@ -33,6 +33,12 @@ pub struct Section {
     pub iz: f64,
     /// Saint-Venant torsion constant (m⁴).
     pub j: f64,
+    /// Elastic section moduli (m³) for bending about y and z: I_y/c_z and I_z/c_y, with c the
+    /// extreme-fiber distances.
+    pub moduli: [f64; 2],
+    /// Round section: the bending stresses of the two planes combine as √(M_y² + M_z²)/W
+    /// (one extreme fiber); otherwise |M_y|/W_y + |M_z|/W_z (a corner).
+    pub round: bool,
 }
 
 /// Why a section is refused.
@@ -64,11 +70,14 @@ impl Section {
             sum += (n * std::f64::consts::PI * a / (2.0 * c)).tanh() / n.powi(5);
         }
         let j = a * c.powi(3) / 3.0 * (1.0 - 192.0 / std::f64::consts::PI.powi(5) * c / a * sum);
+        let (iy, iz) = (b * h.powi(3) / 12.0, h * b.powi(3) / 12.0);
         Ok(Section {
             area: b * h,
-            iy: b * h.powi(3) / 12.0,
-            iz: h * b.powi(3) / 12.0,
+            iy,
+            iz,
             j,
+            moduli: [iy / (0.5 * h), iz / (0.5 * b)],
+            round: false,
         })
     }
 
@@ -84,17 +93,40 @@ impl Section {
             iy: i,
             iz: i,
             j: 2.0 * i,
+            moduli: [i / ro, i / ro],
+            round: true,
         })
     }
 
-    /// A section from its properties, each checked.
-    pub fn from_properties(area: f64, iy: f64, iz: f64, j: f64) -> Result<Self, SectionError> {
+    /// A section from its properties, each checked; `fiber` = (c_y, c_z), the extreme-fiber
+    /// distances from the centroid along y and z.
+    pub fn from_properties(
+        area: f64,
+        iy: f64,
+        iz: f64,
+        j: f64,
+        fiber: [f64; 2],
+        round: bool,
+    ) -> Result<Self, SectionError> {
+        let (iy, iz) = (positive("iy", iy)?, positive("iz", iz)?);
+        let (cy, cz) = (positive("c_y", fiber[0])?, positive("c_z", fiber[1])?);
         Ok(Section {
             area: positive("area", area)?,
-            iy: positive("iy", iy)?,
-            iz: positive("iz", iz)?,
+            iy,
+            iz,
             j: positive("j", j)?,
+            moduli: [iy / cz, iz / cy],
+            round,
         })
+    }
+
+    /// The extreme-fiber bending stress (Pa) of moments M_y, M_z (N m) about the ECS axes.
+    pub fn bending_stress(&self, my: f64, mz: f64) -> f64 {
+        if self.round {
+            my.hypot(mz) / self.moduli[0]
+        } else {
+            my.abs() / self.moduli[0] + mz.abs() / self.moduli[1]
+        }
     }
 }
 

@@ -18,7 +18,10 @@
 //! and on θ every ω̄ row maps through 2Ḡᵀ (M_Rθ = 2 m_Rω Ḡ, M_θθ = 4ḠᵀI_θθḠ, M_θf = 2Ḡᵀm_ωf).
 //! The elastic and damping forces are −K_ff q_f − D_ff q̇_f; gravity is ∫ρ (∂r/∂q)ᵀ g dV.
 //! A mesh node moves with ū = ū₀ + Φ_t q_f and turns by the small rotation Φ_r q_f, so a
-//! joint frame axis there is A(ā + (Φ_r q_f) × ā). Written here by hand.
+//! joint frame axis there is A(ā + (Φ_r q_f) × ā). Stresses at a node: the axial stress
+//! E(u_b − u_a)·x/L of each element meeting it, and its extreme-fiber bending stress from
+//! the end moments K_e C̄ Φ_e q_f over the section modulus (√(M_y² + M_z²)/W for round
+//! sections, |M_y|/W_y + |M_z|/W_z otherwise). Written here by hand.
 
 use super::rigid::{g_bar, rotation, skew};
 use nalgebra::{DMatrix, DVector, Matrix3, Vector3, Vector4};
@@ -49,9 +52,17 @@ pub struct ElementStress {
     pub nodes: [usize; 2],
     /// s (Pa per unit modal coordinate), length N.
     pub axial: DVector<f64>,
+    /// Bending moments (N m per unit modal coordinate) about the element's y and z axes at
+    /// its first and second node, [[M_y, M_z] at nodes[0], [M_y, M_z] at nodes[1]]: the
+    /// end forces K_e C̄ Φ_e of the App. C.1 stiffness (without the fixed-end moments of loads
+    /// between the nodes).
+    pub moments: [[DVector<f64>; 2]; 2],
+    /// The section, for the extreme-fiber stress.
+    pub section: crate::ffr_beam::Section,
 }
 
-/// A probe at a mesh node: its deformation and the axial stress of the elements meeting it.
+/// A probe at a mesh node: its deformation and the axial and bending stresses of the elements
+/// meeting it.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct ModalProbe {
     pub name: String,
@@ -69,6 +80,11 @@ pub struct ProbeReading {
     pub deformation: [f64; 3],
     /// (element, axial stress (Pa)) of each element meeting the node.
     pub axial_stress: Vec<(String, f64)>,
+    /// (element, extreme-fiber bending stress (Pa)) of each element meeting the node, at the
+    /// node.
+    pub bending_stress: Vec<(String, f64)>,
+    /// (element, |axial| + bending stress (Pa)): the largest normal stress in the section.
+    pub max_normal_stress: Vec<(String, f64)>,
 }
 
 /// The reduced (modal) description of a flexible body: the inertia invariants, modal
@@ -357,6 +373,24 @@ impl ModalBody {
                 .iter()
                 .map(|&e| (self.stresses[e].name.clone(), self.axial_stress(e, q)))
                 .collect(),
+            bending_stress: p
+                .elements
+                .iter()
+                .map(|&e| {
+                    (
+                        self.stresses[e].name.clone(),
+                        self.bending_stress(e, p.node, q),
+                    )
+                })
+                .collect(),
+            max_normal_stress: p
+                .elements
+                .iter()
+                .map(|&e| {
+                    let sigma = self.axial_stress(e, q).abs() + self.bending_stress(e, p.node, q);
+                    (self.stresses[e].name.clone(), sigma)
+                })
+                .collect(),
         }
     }
 
@@ -364,6 +398,15 @@ impl ModalBody {
     pub fn axial_stress(&self, e: usize, q: &[f64]) -> f64 {
         let qf = DVector::from_column_slice(&q[7..7 + self.modes()]);
         self.stresses[e].axial.dot(&qf)
+    }
+
+    /// Extreme-fiber bending stress (Pa) of element `e` at its end on node `node`.
+    pub fn bending_stress(&self, e: usize, node: usize, q: &[f64]) -> f64 {
+        let qf = DVector::from_column_slice(&q[7..7 + self.modes()]);
+        let st = &self.stresses[e];
+        let end = usize::from(st.nodes[1] == node);
+        let [my, mz] = &st.moments[end];
+        st.section.bending_stress(my.dot(&qf), mz.dot(&qf))
     }
 }
 
