@@ -244,6 +244,22 @@ pub fn transformation(c: &Matrix3<f64>) -> Matrix12 {
 mod tests {
     use super::*;
 
+    /// Extreme-fiber stresses: a 40 × 20 mm rectangle (width along y) under M_y, M_z adds
+    /// σ = M c / I of each plane at the corner; a round tube combines them as a vector.
+    #[test]
+    fn bending_stress_uses_the_section_moduli() {
+        let r = Section::rectangle(0.04, 0.02).unwrap();
+        let (my, mz): (f64, f64) = (30.0, -50.0);
+        let expected = my * 0.01 / (0.04 * 0.02f64.powi(3) / 12.0)
+            + mz.abs() * 0.02 / (0.02 * 0.04f64.powi(3) / 12.0);
+        assert!((r.bending_stress(my, mz) - expected).abs() < 1e-9 * expected);
+        let t = Section::tube(0.02, 0.016).unwrap();
+        let i = std::f64::consts::FRAC_PI_4 * (0.02f64.powi(4) - 0.016f64.powi(4));
+        let expected = (my * my + mz * mz).sqrt() * 0.02 / i;
+        assert!((t.bending_stress(my, mz) - expected).abs() < 1e-9 * expected);
+        assert!(Section::from_properties(1e-4, 1e-8, 1e-8, 2e-8, [0.0, 0.01], false).is_err());
+    }
+
     fn steel() -> BeamMaterial {
         BeamMaterial {
             youngs_modulus: 2.1e11,
