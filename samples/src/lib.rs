@@ -703,31 +703,37 @@ fn ffr_beam_mode_runs() -> Vec<Run> {
         "cantilever bending 4",
         "cantilever bending 5",
     ];
-    let free = beam_theory::FREE_FREE_ROOTS.iter().zip(FREE).enumerate().map(|(n, (&bl, q))| {
-        Run {
-            tolerance: Some(5e-3),
-            ..rigid_run(
-                "ffr_tube_free_free.toml",
-                Measure::FfrFrequency { index: 2 * n + 1 },
-                Some(bend(bl)),
-                "Euler–Bernoulli free–free beam: f = (β L)² / (2π L²) √(EI/(ρA)); issue tolerance 0.5 %",
-                Some(q),
-            )
-        }
-    });
-    let clamped = beam_theory::CANTILEVER_ROOTS.iter().zip(CLAMPED).enumerate().map(|(n, (&bl, q))| {
-        Run {
-            tolerance: Some(5e-3),
-            ..rigid_run(
-                "ffr_tube_cantilever.toml",
-                Measure::FfrFrequency { index: 2 * n + 1 },
-                Some(bend(bl)),
-                "Euler–Bernoulli cantilever: f = (β L)² / (2π L²) √(EI/(ρA)); issue tolerance 0.5 %",
-                Some(q),
-            )
-        }
-    });
-    free.chain(clamped).collect()
+    // The first of each pair: modes 1, 3, 5, ….
+    let runs = |sample: &'static str, roots: &[f64], labels: &[&'static str], source| {
+        roots
+            .iter()
+            .zip(labels)
+            .enumerate()
+            .map(|(n, (&bl, &q))| Run {
+                tolerance: Some(5e-3),
+                ..rigid_run(
+                    sample,
+                    Measure::FfrFrequency { index: 2 * n + 1 },
+                    Some(bend(bl)),
+                    source,
+                    Some(q),
+                )
+            })
+            .collect::<Vec<Run>>()
+    };
+    let mut out = runs(
+        "ffr_tube_free_free.toml",
+        &beam_theory::FREE_FREE_ROOTS,
+        &FREE,
+        "Euler–Bernoulli free–free beam: f = (β L)² / (2π L²) √(EI/(ρA)); issue tolerance 0.5 %",
+    );
+    out.extend(runs(
+        "ffr_tube_cantilever.toml",
+        &beam_theory::CANTILEVER_ROOTS,
+        &CLAMPED,
+        "Euler–Bernoulli cantilever: f = (β L)² / (2π L²) √(EI/(ρA)); issue tolerance 0.5 %",
+    ));
+    out
 }
 
 fn rigid_run(
