@@ -517,6 +517,12 @@ fn print_inspection(s: &package_io::Inspection) {
             j.name, j.kind, j.parent, j.child
         );
     }
+    for sp in &s.springs {
+        println!(
+            "  spring {:<18} {:<12} {} -> {}  k {:.4e}, c {:.4e}",
+            sp.name, sp.kind, sp.parent, sp.child, sp.stiffness, sp.damping
+        );
+    }
     for (k, n) in &s.elements {
         println!("  elements {k}: {n}");
     }

@@ -5,6 +5,7 @@ use icada_formats::package;
 use icada_preprocessor::multibody_build::{build_system, BuiltSystem};
 use icada_preprocessor::package::Package;
 use icada_preprocessor::structural::Overrides;
+use icada_solver::multibody::forces::ForceKind;
 use serde::Serialize;
 use std::collections::BTreeMap;
 use std::path::Path;
@@ -78,6 +79,20 @@ pub struct JointEntry {
     pub child: String,
 }
 
+/// A spring–damper and its ends.
+#[derive(Debug, Clone, Serialize)]
+pub struct SpringEntry {
+    pub name: String,
+    /// linear | torsional
+    pub kind: String,
+    pub parent: String,
+    pub child: String,
+    /// N/m or N m/rad.
+    pub stiffness: f64,
+    /// N s/m or N m s/rad.
+    pub damping: f64,
+}
+
 #[derive(Debug, Clone, Serialize)]
 pub struct Coordinates {
     /// All structural coordinates p plus 7 per rigid body.
@@ -125,6 +140,7 @@ pub struct Inspection {
     pub content_hash: String,
     pub bodies: Vec<BodyEntry>,
     pub joints: Vec<JointEntry>,
+    pub springs: Vec<SpringEntry>,
     pub elements: BTreeMap<String, usize>,
     pub reference_nodes: Vec<String>,
     pub coordinates: Coordinates,
@@ -178,6 +194,28 @@ pub fn inspect(pkg: &Package, hash: &str) -> Inspection {
             child: sys.endpoint_name(&j.j),
         })
         .collect();
+    let springs = sys
+        .force_elements
+        .iter()
+        .map(|f| {
+            let (kind, stiffness, damping) = match f.kind {
+                ForceKind::Linear {
+                    stiffness, damping, ..
+                } => ("linear", stiffness, damping),
+                ForceKind::Torsional {
+                    stiffness, damping, ..
+                } => ("torsional", stiffness, damping),
+            };
+            SpringEntry {
+                name: f.name.clone(),
+                kind: kind.to_string(),
+                parent: sys.endpoint_name(&f.i),
+                child: sys.endpoint_name(&f.j),
+                stiffness,
+                damping,
+            }
+        })
+        .collect();
     let mut elements = BTreeMap::new();
     for rec in &s.elements {
         *elements
@@ -207,6 +245,7 @@ pub fn inspect(pkg: &Package, hash: &str) -> Inspection {
         content_hash: hash.to_string(),
         bodies,
         joints,
+        springs,
         elements,
         reference_nodes,
         coordinates: Coordinates {

@@ -1103,6 +1103,17 @@ fn static_solves_multibody_assemblies() {
         );
         assert!(b >= 0.0 && (m - (a.abs() + b)).abs() <= 1e-9 * m.abs().max(1.0));
     }
+    // inspect lists the springs and their ends (FFR mesh nodes as body.node).
+    let springs_model = sample("fsae_frame_on_springs.toml");
+    let (code, out, err) = icada(&["inspect", springs_model.to_str().unwrap(), "--json"]);
+    assert_eq!(code, 0, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    let springs = v["springs"].as_array().unwrap();
+    assert_eq!(springs.len(), 12);
+    assert_eq!(springs[0]["name"], "front-left-spring");
+    assert_eq!(springs[0]["parent"], "ground");
+    assert_eq!(springs[0]["child"], "chassis.0");
+    assert_eq!(springs[0]["stiffness"], 2.0e4);
     let jackal = sample("jackal_flexible_tires.toml");
     let (code, _, err) = icada(&["static", jackal.to_str().unwrap()]);
     assert_ne!(code, 0);
