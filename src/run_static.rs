@@ -43,7 +43,7 @@ pub struct StaticReport {
     /// Multibody statics: each spring's tension (N) or moment (N m).
     #[serde(skip_serializing_if = "Vec::is_empty")]
     pub springs: Vec<SpringLoad>,
-    /// Multibody statics: the FFR probes' position, deformation and axial stresses.
+    /// Multibody statics: the FFR probes' position, deformation, axial and bending stresses.
     #[serde(skip_serializing_if = "Vec::is_empty")]
     pub ffr_probes: Vec<FfrProbeReport>,
 }
