@@ -217,7 +217,7 @@ fn run(cli: Cli) -> anyhow::Result<()> {
                     ..Default::default()
                 },
             )?;
-            let ffr = run_dynamic::ffr_probe_series(&built, &solution, lowpass)?;
+            let ffr = run_dynamic::ffr_probe_series(&built.model.system, &solution, lowpass)?;
             if let Some(path) = csv {
                 std::fs::write(&path, run_dynamic::csv(&built, &solution, &ffr))
                     .with_context(|| format!("writing {}", path.display()))?;
@@ -273,7 +273,8 @@ fn run(cli: Cli) -> anyhow::Result<()> {
             }
         }
         Command::Inspect { model, json } => {
-            let (pkg, hash) = package_io::load_package(&model)?;
+            let pkg = package_io::open(&model, &Overrides::default())?;
+            let (_, hash) = icada_formats::package::encode(&pkg)?;
             let summary = package_io::inspect(&pkg, &hash);
             if json {
                 print_json(&summary)?;
@@ -292,7 +293,7 @@ fn run(cli: Cli) -> anyhow::Result<()> {
                 "give --mesh OUT.vtu|OUT.glb and/or --surface OUT.glb|OUT.vtu"
             );
             anyhow::ensure!((1..=64).contains(&divisions), "--divisions must be 1 to 64");
-            let (pkg, _) = package_io::load_package(&model)?;
+            let pkg = package_io::open(&model, &Overrides::default())?;
             let ext = |p: &PathBuf| {
                 p.extension()
                     .and_then(|e| e.to_str())
@@ -379,14 +380,14 @@ fn run(cli: Cli) -> anyhow::Result<()> {
             vtk,
             ..
         } => {
-            let built = package_io::load(&model, &Overrides::default())?;
-            let flexible: Vec<_> = built
-                .system
+            let pkg = package_io::open(&model, &Overrides::default())?;
+            let system = &pkg.model.system;
+            let flexible: Vec<_> = system
                 .bodies
                 .iter()
                 .filter_map(|b| b.flexible.as_ref().map(|f| (b.name.clone(), f)))
                 .collect();
-            if !flexible.is_empty() && built.system.structural.elements.is_empty() {
+            if !flexible.is_empty() && system.structural.elements.is_empty() {
                 // The FFR bodies' kept modes (under their reference conditions).
                 let mut bodies = Vec::new();
                 for (k, (name, f)) in flexible.iter().enumerate() {
@@ -402,7 +403,7 @@ fn run(cli: Cli) -> anyhow::Result<()> {
                         package_io::write_modal_body_vtu(f, &path)?;
                         eprintln!("wrote {}", path.display());
                     }
-                    let report = built.ffr.get(k);
+                    let report = pkg.record.ffr.get(k);
                     bodies.push(serde_json::json!({
                         "body": name,
                         "modes": f.frequencies.iter().enumerate().map(|(i, h)| serde_json::json!({"mode": i + 1, "frequency_hz": h, "damping_ratio": report.and_then(|r| r.damping.get(i))})).collect::<Vec<_>>(),
@@ -410,7 +411,7 @@ fn run(cli: Cli) -> anyhow::Result<()> {
                     if !json {
                         println!(
                             "{}: FFR body {name}, {} kept modes under its reference conditions",
-                            built.system.structural.name,
+                            system.structural.name,
                             f.modes()
                         );
                         for (i, h) in f.frequencies.iter().enumerate() {
@@ -420,7 +421,7 @@ fn run(cli: Cli) -> anyhow::Result<()> {
                 }
                 if json {
                     print_json(&serde_json::json!({
-                        "model": built.system.structural.name,
+                        "model": system.structural.name,
                         "kind": "ffr-bodies",
                         "bodies": bodies,
                     }))?;
@@ -428,12 +429,12 @@ fn run(cli: Cli) -> anyhow::Result<()> {
                 return Ok(());
             }
             anyhow::ensure!(
-                built.system.bodies.is_empty() && built.system.joints.is_empty(),
+                system.bodies.is_empty() && system.joints.is_empty(),
                 "{}: modes of systems with rigid bodies or joints are not supported yet",
                 model.display()
             );
             anyhow::ensure!(count > 0, "--count must be at least 1");
-            let modes = icada_solver::modes::modes(&built.system.structural, count)
+            let modes = icada_solver::modes::modes(&system.structural, count)
                 .map_err(|e| anyhow::anyhow!("{}: {e}", model.display()))?;
             let list: Vec<serde_json::Value> = modes
                 .iter()
@@ -442,11 +443,11 @@ fn run(cli: Cli) -> anyhow::Result<()> {
                 .collect();
             if json {
                 print_json(&serde_json::json!({
-                    "model": built.system.structural.name,
+                    "model": system.structural.name,
                     "modes": list,
                 }))?;
             } else {
-                println!("{}: {} modes", built.system.structural.name, modes.len());
+                println!("{}: {} modes", system.structural.name, modes.len());
                 for (i, m) in modes.iter().enumerate() {
                     println!(
                         "  mode {:>3}  {:>14.6} Hz  ω = {:.6} rad/s",

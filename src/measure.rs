@@ -4,8 +4,7 @@
 
 use crate::run_dynamic::RunOptions;
 use crate::run_static::solve_file;
-use icada_formats::model_file::read_model;
-use icada_preprocessor::structural::{build_structural, Overrides};
+use icada_preprocessor::structural::Overrides;
 use icada_samples::{EnergyStatistic, Measure};
 use std::path::Path;
 
@@ -23,7 +22,7 @@ fn run_recording(
     path: &Path,
     overrides: &Overrides,
 ) -> anyhow::Result<(
-    icada_preprocessor::multibody_build::BuiltSystem,
+    icada_preprocessor::package::Package,
     icada_solver::dynamics::DynamicSolution,
 )> {
     let (built, _, sol, _) = crate::run_dynamic::run_file(
@@ -92,7 +91,7 @@ pub fn measure(
             Ok(Measured {
                 value: p.displacement[component],
                 iterations: Some(solution.iterations),
-                element: first_kind(&built.model),
+                element: first_kind(built.structure()),
             })
         }
         Measure::FinalPosition { component, step } => {
@@ -105,6 +104,7 @@ pub fn measure(
                 },
             )?;
             let index = built
+                .model
                 .system
                 .structural
                 .probes
@@ -115,7 +115,7 @@ pub fn measure(
             Ok(Measured {
                 value: last.probes[index][component],
                 iterations: Some(sol.newton_iterations),
-                element: first_kind(&built.system.structural),
+                element: first_kind(&built.model.system.structural),
             })
         }
         Measure::BodyRotation { t, axis } => {
@@ -200,7 +200,7 @@ pub fn measure(
                     ..Default::default()
                 },
             )?;
-            let model = &built.system.structural;
+            let model = &built.model.system.structural;
             let index = model
                 .probes
                 .iter()
@@ -237,7 +237,7 @@ pub fn measure(
             let rigid_path = path.with_file_name(rigid);
             let (_, _, rsol, _) =
                 crate::run_dynamic::run_file(&rigid_path, overrides, &RunOptions::default())?;
-            let model = &built.system.structural;
+            let model = &built.model.system.structural;
             let index = model
                 .probes
                 .iter()
@@ -260,7 +260,7 @@ pub fn measure(
                 let q = &b.bodies[0];
                 let th = nalgebra::Vector4::new(q[3], q[4], q[5], q[6]);
                 let tip = nalgebra::Vector3::new(q[0], q[1], q[2])
-                    + icada_solver::multibody::rigid::rotation(&th) * s_bar;
+                    + icada_solver::multibody::rotation::rotation(&th) * s_bar;
                 let p = nalgebra::Vector3::from_column_slice(&a.probes[index]);
                 worst = worst.max((p - tip).norm());
             }
@@ -268,7 +268,7 @@ pub fn measure(
         }
         Measure::NodalDots { a, b, c, d } => {
             let (built, sol) = run_recording(path, overrides)?;
-            let model = &built.system.structural;
+            let model = &built.model.system.structural;
             let locate = |(node, vector): (&str, &str)| -> anyhow::Result<usize> {
                 let n =
                     model.nodes.iter().find(|n| n.name == node).ok_or_else(|| {
@@ -303,7 +303,7 @@ pub fn measure(
         }
         Measure::RadialDeviation { prefix } => {
             let (built, sol) = run_recording(path, overrides)?;
-            let model = &built.system.structural;
+            let model = &built.model.system.structural;
             let firsts: Vec<usize> = model
                 .nodes
                 .iter()
@@ -330,8 +330,8 @@ pub fn measure(
             Ok(from_run(worst, &sol, model))
         }
         Measure::ModeFrequency { index } => {
-            let built = crate::package_io::load(path, overrides)?;
-            let modes = icada_solver::modes::modes(&built.system.structural, index)
+            let built = crate::package_io::open(path, overrides)?;
+            let modes = icada_solver::modes::modes(&built.model.system.structural, index)
                 .map_err(|e| anyhow::anyhow!("{}: {e}", path.display()))?;
             let mode = modes
                 .get(index - 1)
@@ -339,7 +339,7 @@ pub fn measure(
             Ok(Measured {
                 value: mode.frequency,
                 iterations: None,
-                element: first_kind(&built.system.structural),
+                element: first_kind(&built.model.system.structural),
             })
         }
         Measure::FrameFrequency { index, per_member } => {
@@ -354,8 +354,9 @@ pub fn measure(
             })
         }
         Measure::FfrFrequency { index } => {
-            let built = crate::package_io::load(path, overrides)?;
+            let built = crate::package_io::open(path, overrides)?;
             let body = built
+                .record
                 .ffr
                 .first()
                 .ok_or_else(|| anyhow::anyhow!("{}: no [[ffr_body]]", path.display()))?;
@@ -375,10 +376,10 @@ pub fn measure(
         }
         Measure::VolumeRatioDeviation => {
             let (built, solution) = solve_file(path, overrides)?;
-            let m = &built.model;
+            let m = built.structure();
             let mut worst: f64 = 0.0;
             for rec in &m.elements {
-                let e: Vec<f64> = rec.coordinates.iter().map(|&i| solution.p[i]).collect();
+                let e: Vec<f64> = rec.coordinates.iter().map(|&i| solution.q[i]).collect();
                 for j in rec.element.volume_ratios(&e) {
                     worst = worst.max((j - 1.0).abs());
                 }
@@ -393,8 +394,8 @@ pub fn measure(
             exact_volume,
             density,
         } => {
-            let built = build_structural(&read_model(path)?, overrides)?;
-            let m = &built.model;
+            let built = crate::package_io::open(path, overrides)?;
+            let m = built.structure();
             Ok(Measured {
                 value: m.mass() / (density * exact_volume) - 1.0,
                 iterations: None,
@@ -402,8 +403,8 @@ pub fn measure(
             })
         }
         Measure::RigidMotionForce { unit_force } => {
-            let built = build_structural(&read_model(path)?, overrides)?;
-            let m = &built.model;
+            let built = crate::package_io::open(path, overrides)?;
+            let m = built.structure();
             let d = m.dimension;
             let rotation = nalgebra::Rotation3::from_axis_angle(
                 &nalgebra::Unit::new_normalize(nalgebra::Vector3::new(0.3, -0.5, 0.8)),

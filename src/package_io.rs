@@ -1,8 +1,6 @@
 //! Models from either an assembly file or a package, `icada build`, and `icada inspect`.
 
-use icada_formats::model_file::read_model;
 use icada_formats::package;
-use icada_preprocessor::multibody_build::{build_system, BuiltSystem};
 use icada_preprocessor::package::Package;
 use icada_preprocessor::structural::Overrides;
 use icada_solver::multibody::forces::ForceKind;
@@ -10,42 +8,14 @@ use serde::Serialize;
 use std::collections::BTreeMap;
 use std::path::Path;
 
-/// Reads an assembly (TOML) or a URDF (by extension) into a model file; URDF import
-/// warnings go to stderr.
-pub fn read_input(path: &Path) -> anyhow::Result<icada_formats::model_file::LoadedModel> {
-    if path.extension().and_then(|e| e.to_str()) == Some("urdf") {
-        let (loaded, report) = icada_preprocessor::urdf::read_urdf(path)?;
-        for w in &report.warnings {
-            eprintln!("warning: {w}");
-        }
-        return Ok(loaded);
+/// Opens a model (a package file, or an assembly or URDF compiled in memory, with
+/// `overrides`); import warnings go to stderr.
+pub fn open(path: &Path, overrides: &Overrides) -> anyhow::Result<Package> {
+    let pkg = icada_preprocessor::package::open(path, overrides)?;
+    for w in &pkg.record.warnings {
+        eprintln!("warning: {w}");
     }
-    Ok(read_model(path)?)
-}
-
-/// Reads a package, or reads and preprocesses an assembly (with `overrides`).
-pub fn load(path: &Path, overrides: &Overrides) -> anyhow::Result<BuiltSystem> {
-    if package::is_package(path) {
-        anyhow::ensure!(
-            *overrides == Overrides::default(),
-            "{}: a package is already built; element or mesh overrides need the assembly",
-            path.display()
-        );
-        let (pkg, _): (Package, String) = package::read(path)?;
-        return Ok(pkg.into_built());
-    }
-    let loaded = read_input(path)?;
-    Ok(build_system(&loaded, overrides)?)
-}
-
-/// Reads a package or builds one from an assembly; with its content hash.
-pub fn load_package(path: &Path) -> anyhow::Result<(Package, String)> {
-    if package::is_package(path) {
-        return Ok(package::read(path)?);
-    }
-    let pkg = Package::build(&read_input(path)?)?;
-    let (_, hash) = package::encode(&pkg)?;
-    Ok((pkg, hash))
+    Ok(pkg)
 }
 
 /// `icada build`: preprocesses `assembly` and writes the package (and its JSON view).
@@ -54,7 +24,12 @@ pub fn build(
     output: &Path,
     json_view: Option<&Path>,
 ) -> anyhow::Result<Inspection> {
-    let pkg = Package::build(&read_input(assembly)?)?;
+    anyhow::ensure!(
+        !package::is_package(assembly),
+        "{}: is a package already; `icada build` takes an assembly or a URDF",
+        assembly.display()
+    );
+    let pkg = open(assembly, &Overrides::default())?;
     let hash = package::write(output, &pkg)?;
     if let Some(view) = json_view {
         let text = serde_json::to_string_pretty(&package::json_view(&pkg, &hash))?;
@@ -165,9 +140,10 @@ pub struct PressureEntry {
 
 /// The inspection summary of a package.
 pub fn inspect(pkg: &Package, hash: &str) -> Inspection {
-    let sys = &pkg.system;
+    let sys = &pkg.model.system;
     let s = &sys.structural;
     let mut bodies: Vec<BodyEntry> = pkg
+        .record
         .meshes
         .iter()
         .map(|m| BodyEntry {
@@ -231,16 +207,16 @@ pub fn inspect(pkg: &Package, hash: &str) -> Inspection {
     let asm = icada_solver::assembly::Assembler::new(s);
     let fixed = s.fixed.iter().filter(|f| **f).count();
     let mut by_kind = BTreeMap::new();
-    for c in &pkg.constraints {
+    for c in &pkg.record.constraints {
         *by_kind.entry(c.kind.clone()).or_insert(0) += c.rows.len();
     }
     let mut nonlinear = BTreeMap::new();
     for (_, kind, rows) in sys.constraint_owners() {
         *nonlinear.entry(kind.to_string()).or_insert(0) += rows.len();
     }
-    let e = &pkg.elimination;
+    let e = &pkg.record.elimination;
     Inspection {
-        model: pkg.name.clone(),
+        model: pkg.record.name.clone(),
         format_version: package::FORMAT_VERSION,
         content_hash: hash.to_string(),
         bodies,
@@ -267,6 +243,7 @@ pub fn inspect(pkg: &Package, hash: &str) -> Inspection {
             by_kind: nonlinear,
         },
         discontinuities: pkg
+            .record
             .discontinuities
             .iter()
             .map(|d| DiscontinuityEntry {
@@ -277,8 +254,8 @@ pub fn inspect(pkg: &Package, hash: &str) -> Inspection {
                 interior: d.interior,
             })
             .collect(),
-        tires: pkg.tires.clone(),
-        ffr_bodies: pkg.ffr.clone(),
+        tires: pkg.record.tires.clone(),
+        ffr_bodies: pkg.record.ffr.clone(),
         pressures: s
             .pressures
             .iter()
@@ -296,10 +273,10 @@ pub fn inspect(pkg: &Package, hash: &str) -> Inspection {
 /// as lines, plates as quads, reference nodes as vertices), with node and element ids,
 /// a discontinuity flag per node and the element kind per cell.
 pub fn export_vtu(pkg: &Package, out: &Path) -> anyhow::Result<()> {
-    let s = &pkg.system.structural;
+    let s = &pkg.model.system.structural;
     let d = s.dimension;
     let mut discontinuity = vec![0u8; s.nodes.len()];
-    for disc in &pkg.discontinuities {
+    for disc in &pkg.record.discontinuities {
         for name in &disc.nodes {
             if let Some(k) = s.nodes.iter().position(|n| &n.name == name) {
                 discontinuity[k] = 1;
@@ -373,7 +350,7 @@ pub fn export_vtu(pkg: &Package, out: &Path) -> anyhow::Result<()> {
   </UnstructuredGrid>
 </VTKFile>
 "#,
-        name = pkg.name,
+        name = pkg.record.name,
         codes = kind_ids
             .iter()
             .enumerate()
@@ -406,8 +383,9 @@ pub fn export_vtu(pkg: &Package, out: &Path) -> anyhow::Result<()> {
 /// `icada export --surface OUT.glb|OUT.vtu`: the outer surfaces of the plate and tire
 /// meshes tessellated from the ANCF reference geometry, tread grooves included.
 pub fn export_surfaces(pkg: &Package, out: &Path, divisions: usize) -> anyhow::Result<()> {
-    let s = &pkg.system.structural;
+    let s = &pkg.model.system.structural;
     let grooves: Vec<_> = pkg
+        .record
         .tires
         .iter()
         .flat_map(|t| t.grooved_surfaces.iter().cloned())
@@ -417,7 +395,7 @@ pub fn export_surfaces(pkg: &Package, out: &Path, divisions: usize) -> anyhow::R
     anyhow::ensure!(
         !meshes.is_empty(),
         "{}: the model has no plate or tire surfaces to export",
-        pkg.name
+        pkg.record.name
     );
     if out.extension().and_then(|e| e.to_str()) == Some("glb") {
         let stats = icada_formats::mesh_export::write_glb(out, &meshes)?;

@@ -1,7 +1,7 @@
 //! `icada run`: implicit dynamics of a model file, with a JSON summary and a CSV history.
 
 use icada_formats::results::ResultsWriter;
-use icada_preprocessor::multibody_build::BuiltSystem;
+use icada_preprocessor::package::Package;
 use icada_preprocessor::structural::Overrides;
 use icada_solver::dynamics::{DynamicSettings, DynamicSolution};
 use icada_solver::multibody::integrator::solve_system_with_progress;
@@ -75,195 +75,9 @@ pub fn final_bodies(
         .collect()
 }
 
-/// The history of one FFR probe: deformation (body frame) and the axial stress of each
-/// element meeting its node, raw and (with a cut-off) low-passed.
-#[derive(Debug, Clone, Serialize)]
-pub struct FfrProbeSeries {
-    pub body: String,
-    pub probe: String,
-    pub elements: Vec<String>,
-    pub t: Vec<f64>,
-    pub position: Vec<[f64; 3]>,
-    pub deformation: Vec<[f64; 3]>,
-    /// Per element, its axial stress over time (Pa).
-    pub axial_stress: Vec<Vec<f64>>,
-    /// The same, low-passed (empty without a cut-off).
-    pub axial_stress_filtered: Vec<Vec<f64>>,
-    pub deformation_filtered: Vec<[f64; 3]>,
-    /// Per element, its extreme-fiber bending stress at the node over time (Pa): a magnitude,
-    /// so it is not low-passed.
-    pub bending_stress: Vec<Vec<f64>>,
-}
-
-/// Zero-phase low-pass of a uniformly sampled series: a second-order Butterworth section
-/// (the `biquad` crate) run forward, then backward (fourth-order magnitude, no phase lag),
-/// each pass started from rest at the end value so the ends show no start-up transient.
-pub fn low_pass(series: &[f64], sample_rate: f64, cutoff: f64) -> anyhow::Result<Vec<f64>> {
-    use biquad::{Biquad, Coefficients, DirectForm2Transposed, ToHertz, Type, Q_BUTTERWORTH_F64};
-    anyhow::ensure!(
-        cutoff > 0.0 && cutoff < 0.5 * sample_rate,
-        "low-pass cut-off {cutoff} Hz must be positive and below half the output rate ({:.6} Hz)",
-        0.5 * sample_rate
-    );
-    let coefficients = Coefficients::<f64>::from_params(
-        Type::LowPass,
-        sample_rate.hz(),
-        cutoff.hz(),
-        Q_BUTTERWORTH_F64,
-    )
-    .map_err(|e| anyhow::anyhow!("low-pass coefficients: {e:?}"))?;
-    let settle = (4.0 * sample_rate / cutoff).ceil() as usize;
-    let pass = |x: &[f64]| -> Vec<f64> {
-        let mut f = DirectForm2Transposed::<f64>::new(coefficients);
-        let Some(&first) = x.first() else {
-            return Vec::new();
-        };
-        for _ in 0..settle {
-            f.run(first);
-        }
-        x.iter().map(|&v| f.run(v)).collect()
-    };
-    let mut forward = pass(series);
-    forward.reverse();
-    let mut both = pass(&forward);
-    both.reverse();
-    Ok(both)
-}
-
-/// The FFR probes' histories over the samples, low-passed at `cutoff` (Hz) when given
-/// (the samples must be uniform in time: set an output interval).
-pub fn ffr_probe_series(
-    built: &BuiltSystem,
-    sol: &DynamicSolution,
-    cutoff: Option<f64>,
-) -> anyhow::Result<Vec<FfrProbeSeries>> {
-    let mut out = Vec::new();
-    let t: Vec<f64> = sol.samples.iter().map(|s| s.t).collect();
-    let rate = match (cutoff, t.len()) {
-        (Some(_), n) if n >= 3 => {
-            let dt = (t[n - 1] - t[0]) / (n - 1) as f64;
-            let uneven = t.windows(2).any(|w| ((w[1] - w[0]) - dt).abs() > 1e-6 * dt);
-            anyhow::ensure!(
-                !uneven,
-                "--lowpass needs uniformly spaced samples; set [dynamics] output_interval"
-            );
-            1.0 / dt
-        }
-        (Some(_), _) => anyhow::bail!("--lowpass needs at least three samples"),
-        (None, _) => 0.0,
-    };
-    for (b, body) in built.system.bodies.iter().enumerate() {
-        let Some(flex) = &body.flexible else {
-            continue;
-        };
-        for (k, p) in flex.probes.iter().enumerate() {
-            let readings: Vec<_> = sol
-                .samples
-                .iter()
-                .map(|s| flex.read_probe(k, &s.bodies[b]))
-                .collect();
-            let elements: Vec<String> = readings
-                .first()
-                .map(|r| r.axial_stress.iter().map(|(n, _)| n.clone()).collect())
-                .unwrap_or_default();
-            let axial_stress: Vec<Vec<f64>> = (0..elements.len())
-                .map(|e| readings.iter().map(|r| r.axial_stress[e].1).collect())
-                .collect();
-            let bending_stress: Vec<Vec<f64>> = (0..elements.len())
-                .map(|e| readings.iter().map(|r| r.bending_stress[e].1).collect())
-                .collect();
-            let deformation: Vec<[f64; 3]> = readings.iter().map(|r| r.deformation).collect();
-            let (mut axial_stress_filtered, mut deformation_filtered) = (Vec::new(), Vec::new());
-            if let Some(fc) = cutoff {
-                for series in &axial_stress {
-                    axial_stress_filtered.push(low_pass(series, rate, fc)?);
-                }
-                let comps: Vec<Vec<f64>> = (0..3)
-                    .map(|c| {
-                        low_pass(
-                            &deformation.iter().map(|d| d[c]).collect::<Vec<_>>(),
-                            rate,
-                            fc,
-                        )
-                    })
-                    .collect::<anyhow::Result<_>>()?;
-                deformation_filtered = (0..t.len())
-                    .map(|i| [comps[0][i], comps[1][i], comps[2][i]])
-                    .collect();
-            }
-            out.push(FfrProbeSeries {
-                body: body.name.clone(),
-                probe: p.name.clone(),
-                elements,
-                t: t.clone(),
-                position: readings.iter().map(|r| r.position).collect(),
-                deformation,
-                axial_stress,
-                axial_stress_filtered,
-                deformation_filtered,
-                bending_stress,
-            });
-        }
-    }
-    Ok(out)
-}
-
-/// Conservation of the mechanical energy E = T + U + V − W over a run's samples.
-///
-/// With e(t) = (E(t) − E(0)) / s, s = max(|E(0)|, max T):
-/// - `max_deviation` = max |e| (the amplitude of the bounded O(h²) oscillation a
-///   conservative scheme such as the trapezoidal rule leaves),
-/// - `drift` = 2 |max_{t ≥ T/2} |e| − max_{t < T/2} |e||, the secular part: growth of the
-///   error envelope from the first half of the run to the second, scaled so that a linear
-///   drift e = c t gives c T. It needs samples dense enough to resolve the oscillation.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct EnergyStatistics {
-    pub max_deviation: f64,
-    pub drift: f64,
-}
-
-pub fn energy_statistics(sol: &DynamicSolution) -> Option<EnergyStatistics> {
-    let energies: Option<Vec<(f64, f64)>> = sol
-        .samples
-        .iter()
-        .map(|s| {
-            s.strain_energy.map(|u| {
-                (
-                    s.t,
-                    s.kinetic_energy + u + s.potential_energy - s.external_work,
-                )
-            })
-        })
-        .collect();
-    let energies = energies?;
-    let (t0, e0) = *energies.first()?;
-    let t_mid = 0.5 * (t0 + energies.last()?.0);
-    let scale = sol
-        .samples
-        .iter()
-        .map(|s| s.kinetic_energy)
-        .fold(e0.abs(), f64::max)
-        .max(f64::MIN_POSITIVE);
-    let envelope = |second_half: bool| {
-        energies
-            .iter()
-            .filter(|(t, _)| (*t >= t_mid) == second_half)
-            .map(|(_, e)| (e - e0).abs() / scale)
-            .fold(0.0, f64::max)
-    };
-    if scale <= 1e-20 {
-        // No energy to conserve (a model at rest).
-        return Some(EnergyStatistics {
-            max_deviation: 0.0,
-            drift: 0.0,
-        });
-    }
-    let (first, second) = (envelope(false), envelope(true));
-    Some(EnergyStatistics {
-        max_deviation: first.max(second),
-        drift: 2.0 * (second - first).abs(),
-    })
-}
+pub use icada_solver::postprocess::{
+    energy_statistics, ffr_probe_series, low_pass, EnergyStatistics, FfrProbeSeries,
+};
 
 #[derive(Debug, Clone, Serialize)]
 pub struct FinalProbe {
@@ -289,11 +103,11 @@ pub fn run_file(
     path: &Path,
     overrides: &Overrides,
     options: &RunOptions,
-) -> anyhow::Result<(BuiltSystem, DynamicSettings, DynamicSolution, f64)> {
+) -> anyhow::Result<(Package, DynamicSettings, DynamicSolution, f64)> {
     let (t_end, dt, every_step) = (options.t_end, options.dt, options.every_step);
-    let built = crate::package_io::load(path, overrides)?;
-    let mut settings = built.dynamics.clone().unwrap_or_default();
-    if built.dynamics.is_none() && (t_end.is_none() || dt.is_none()) {
+    let built = crate::package_io::open(path, overrides)?;
+    let mut settings = built.model.dynamics.clone().unwrap_or_default();
+    if built.model.dynamics.is_none() && (t_end.is_none() || dt.is_none()) {
         anyhow::bail!(
             "{}: no [dynamics] table; give --t-end and --dt",
             path.display()
@@ -335,7 +149,7 @@ pub fn run_file(
             b.set_position((fraction * 1000.0) as u64);
         }
     };
-    let solution = solve_system_with_progress(&built.system, &settings, Some(&mut progress))
+    let solution = solve_system_with_progress(&built.model.system, &settings, Some(&mut progress))
         .map_err(|e| anyhow::anyhow!("{}: {e}", path.display()))?;
     if let Some(b) = bar {
         b.finish_and_clear();
@@ -344,13 +158,13 @@ pub fn run_file(
 }
 
 pub fn report(
-    built: &BuiltSystem,
+    built: &Package,
     settings: &DynamicSettings,
     sol: &DynamicSolution,
     wall: f64,
 ) -> RunReport {
     let last = sol.samples.last().expect("at least the initial sample");
-    let model = &built.system.structural;
+    let model = &built.model.system.structural;
     let energy = energy_statistics(sol);
     RunReport {
         model: model.name.clone(),
@@ -373,6 +187,7 @@ pub fn report(
             })
             .collect(),
         final_bodies: built
+            .model
             .system
             .bodies
             .iter()
@@ -394,8 +209,8 @@ pub fn report(
 /// CSV history: t, kinetic and strain energy, external work, then x/y/z of every probe, the
 /// coordinates of every body (FFR bodies with their modal coordinates), and each FFR probe's
 /// deformation and element axial stresses (raw, then low-passed when filtered).
-pub fn csv(built: &BuiltSystem, sol: &DynamicSolution, ffr: &[FfrProbeSeries]) -> String {
-    let model = &built.system.structural;
+pub fn csv(built: &Package, sol: &DynamicSolution, ffr: &[FfrProbeSeries]) -> String {
+    let model = &built.model.system.structural;
     let d = model.dimension;
     let mut out = String::from("t,kinetic_energy,strain_energy,potential_energy,external_work,position_violation,velocity_violation");
     for p in &model.probes {
@@ -403,7 +218,7 @@ pub fn csv(built: &BuiltSystem, sol: &DynamicSolution, ffr: &[FfrProbeSeries]) -
             out.push_str(&format!(",{}_{c}", p.name));
         }
     }
-    for b in &built.system.bodies {
+    for b in &built.model.system.bodies {
         for c in ["x", "y", "z", "e0", "e1", "e2", "e3"] {
             out.push_str(&format!(",{}_{c}", b.name));
         }
@@ -469,22 +284,23 @@ pub fn csv(built: &BuiltSystem, sol: &DynamicSolution, ffr: &[FfrProbeSeries]) -
 /// (JSON) and `/tf` (foxglove.FrameTransform of every rigid body), plus model metadata.
 pub fn write_mcap(
     path: &Path,
-    built: &BuiltSystem,
+    built: &Package,
     settings: &DynamicSettings,
     sol: &DynamicSolution,
     ffr: &[FfrProbeSeries],
 ) -> anyhow::Result<()> {
-    let model = &built.system.structural;
+    let model = &built.model.system.structural;
     let mut meta = BTreeMap::new();
     meta.insert("name".to_string(), model.name.clone());
     meta.insert(
         "coordinates".to_string(),
-        (model.coordinate_count() + built.system.body_coordinate_count()).to_string(),
+        (model.coordinate_count() + built.model.system.body_coordinate_count()).to_string(),
     );
     meta.insert("elements".to_string(), model.elements.len().to_string());
     meta.insert(
         "bodies".to_string(),
         built
+            .model
             .system
             .bodies
             .iter()
@@ -495,6 +311,7 @@ pub fn write_mcap(
     meta.insert(
         "joints".to_string(),
         built
+            .model
             .system
             .joints
             .iter()
@@ -554,7 +371,7 @@ pub fn write_mcap(
             }
             w.json(&format!("/ffr/{}/{}", p.body, p.probe), s.t, &record)?;
         }
-        for (b, q) in built.system.bodies.iter().zip(&s.bodies) {
+        for (b, q) in built.model.system.bodies.iter().zip(&s.bodies) {
             w.frame_transform(
                 s.t,
                 "world",

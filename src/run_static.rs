@@ -1,13 +1,10 @@
-//! `icada static`: build a model file, solve its static equilibrium, report the probes.
-//! Structural models go to the ANCF statics (eliminated constraints only); models with
-//! bodies, joints, springs or nonlinear (rigidity) constraints go to the multibody statics
-//! with multipliers.
+//! `icada static`: build a model file, solve its static equilibrium (one statics for
+//! structures and multibody systems, [`icada_solver::statics`]), report probes, body poses,
+//! joint reactions, spring loads and FFR probes.
 
-use icada_formats::model_file::read_model;
-use icada_preprocessor::multibody_build::BuiltSystem;
-use icada_preprocessor::structural::{build_structural, BuiltModel, Overrides};
-use icada_solver::multibody::statics::{joint_reactions, solve_static_system};
-use icada_solver::statics::{solve_static, StaticSolution};
+use icada_preprocessor::package::Package;
+use icada_preprocessor::structural::Overrides;
+use icada_solver::statics::{joint_reactions, solve_static, StaticSolution};
 use serde::Serialize;
 use std::path::Path;
 
@@ -73,28 +70,21 @@ pub struct JointReaction {
     pub force: [f64; 3],
 }
 
-/// Reads, builds and solves a model file.
-pub fn solve_file(
-    path: &Path,
-    overrides: &Overrides,
-) -> anyhow::Result<(BuiltModel, StaticSolution)> {
-    let built = if icada_formats::package::is_package(path) {
-        crate::package_io::load(path, overrides)?.structural
-    } else {
-        build_structural(&read_model(path)?, overrides)?
-    };
-    let solution = solve_static(&built.model, &built.settings)
+/// Reads, builds and solves a model file's structure.
+pub fn solve_file(path: &Path, overrides: &Overrides) -> anyhow::Result<(Package, StaticSolution)> {
+    let built = crate::package_io::open(path, overrides)?;
+    let solution = solve_static(&built.model.system, &built.model.statics)
         .map_err(|e| anyhow::anyhow!("{}: {e}", path.display()))?;
     Ok((built, solution))
 }
 
 /// Probe reports of a solution.
-pub fn probes(built: &BuiltModel, solution: &StaticSolution) -> Vec<ProbeReport> {
-    let m = &built.model;
+pub fn probes(built: &Package, solution: &StaticSolution) -> Vec<ProbeReport> {
+    let m = built.structure();
     m.probes
         .iter()
         .map(|p| {
-            let position = m.probe_position(p, &solution.p);
+            let position = m.probe_position(p, &solution.q[..m.coordinate_count()]);
             let reference = m.probe_position(p, &m.reference);
             let displacement = position
                 .iter()
@@ -112,8 +102,8 @@ pub fn probes(built: &BuiltModel, solution: &StaticSolution) -> Vec<ProbeReport>
 }
 
 /// The full report of one solve.
-pub fn report(built: &BuiltModel, solution: &StaticSolution) -> StaticReport {
-    let m = &built.model;
+pub fn report(built: &Package, solution: &StaticSolution) -> StaticReport {
+    let m = built.structure();
     StaticReport {
         model: m.name.clone(),
         converged: true,
@@ -130,45 +120,24 @@ pub fn report(built: &BuiltModel, solution: &StaticSolution) -> StaticReport {
     }
 }
 
-/// Whether statics needs multipliers and bodies: anything beyond an ANCF structure with
-/// eliminated constraints.
-pub fn is_multibody(built: &BuiltSystem) -> bool {
-    let s = &built.system;
-    !(s.bodies.is_empty()
-        && s.joints.is_empty()
-        && s.force_elements.is_empty()
-        && s.structural.rigidity.is_empty())
-}
-
-/// Solves a package or assembly file's static equilibrium (structural or multibody) and
-/// reports it.
+/// Solves a package or assembly file's static equilibrium and reports it.
 pub fn solve_and_report(path: &Path) -> anyhow::Result<StaticReport> {
-    let built = crate::package_io::load(path, &Overrides::default())?;
-    if !is_multibody(&built) {
-        let solution = solve_static(&built.structural.model, &built.structural.settings)
-            .map_err(|e| anyhow::anyhow!("{}: {e}", path.display()))?;
-        return Ok(report(&built.structural, &solution));
-    }
-    let solution = solve_static_system(&built.system, &built.structural.settings)
+    let built = crate::package_io::open(path, &Overrides::default())?;
+    let solution = solve_static(&built.model.system, &built.model.statics)
         .map_err(|e| anyhow::anyhow!("{}: {e}", path.display()))?;
-    let m = &built.structural.model;
-    let ns = built.system.structural_count();
-    let structural = StaticSolution {
-        p: solution.q[..ns].to_vec(),
-        steps: solution.steps.clone(),
-        iterations: solution.iterations,
-    };
-    let mut out = report(&built.structural, &structural);
+    let m = built.structure();
+    let mut out = report(&built, &solution);
     out.coordinates = solution.q.len();
     out.free_coordinates =
-        m.fixed.iter().filter(|f| !**f).count() + built.system.body_coordinate_count();
-    out.bodies = crate::run_dynamic::final_bodies(&built.system, &solution.q);
+        m.fixed.iter().filter(|f| !**f).count() + built.model.system.body_coordinate_count();
+    out.bodies = crate::run_dynamic::final_bodies(&built.model.system, &solution.q);
     out.joints = built
+        .model
         .system
         .joints
         .iter()
         .zip(joint_reactions(
-            &built.system,
+            &built.model.system,
             &solution.q,
             &solution.lambda,
         ))
@@ -179,6 +148,7 @@ pub fn solve_and_report(path: &Path) -> anyhow::Result<StaticReport> {
         .collect();
     let at_rest = vec![0.0; solution.q.len()];
     out.springs = built
+        .model
         .system
         .force_elements
         .iter()
@@ -187,11 +157,11 @@ pub fn solve_and_report(path: &Path) -> anyhow::Result<StaticReport> {
             load: f.load(&solution.q, &at_rest),
         })
         .collect();
-    for (b, body) in built.system.bodies.iter().enumerate() {
+    for (b, body) in built.model.system.bodies.iter().enumerate() {
         let Some(flex) = &body.flexible else {
             continue;
         };
-        let first = built.system.body_first(b);
+        let first = built.model.system.body_first(b);
         let q = &solution.q[first..first + body.coordinate_count()];
         for (k, p) in flex.probes.iter().enumerate() {
             out.ffr_probes.push(FfrProbeReport {

@@ -1,5 +1,7 @@
 //! End-to-end tests of the `icada` binary: JSON shapes and one-line errors on bad input.
 
+mod common;
+
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
@@ -80,8 +82,8 @@ fn unknown_validation_case_is_an_error() {
 /// Writes a variant of the slender sample with `edit` applied and runs `icada static` on it.
 fn bad_input(tag: &str, edit: impl Fn(String) -> String) -> String {
     let text = std::fs::read_to_string(sample("slender_cantilever.toml")).unwrap();
-    let dir = std::env::temp_dir().join(format!("icada-bad-{}-{tag}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    let tmp = common::temp_dir();
+    let dir = tmp.path();
     let path = dir.join("model.toml");
     std::fs::write(&path, edit(text)).unwrap();
     let (code, out, err) = icada(&["static", path.to_str().unwrap()]);
@@ -240,8 +242,8 @@ coordinates = ["all"]
 "#;
 
 fn bad_plate(tag: &str, edit: impl Fn(&str) -> String) -> String {
-    let dir = std::env::temp_dir().join(format!("icada-badplate-{}-{tag}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    let tmp = common::temp_dir();
+    let dir = tmp.path();
     let path = dir.join("model.toml");
     std::fs::write(&path, edit(PLATE)).unwrap();
     let (code, out, err) = icada(&["static", path.to_str().unwrap()]);
@@ -260,8 +262,8 @@ fn bad_plate(tag: &str, edit: impl Fn(&str) -> String) -> String {
 
 #[test]
 fn plate_sample_without_errors_solves() {
-    let dir = std::env::temp_dir().join(format!("icada-okplate-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    let tmp = common::temp_dir();
+    let dir = tmp.path();
     let path = dir.join("model.toml");
     std::fs::write(&path, PLATE).unwrap();
     let (code, _, err) = icada(&["static", path.to_str().unwrap()]);
@@ -321,12 +323,8 @@ fn non_positive_mooney_rivlin_coefficients_are_rejected() {
     }
 }
 
-fn write_temp(tag: &str, text: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("icada-{tag}-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    let path = dir.join("model.toml");
-    std::fs::write(&path, text).unwrap();
-    path
+fn write_temp(_tag: &str, text: &str) -> common::TempFile {
+    common::temp_file("model.toml", text)
 }
 
 fn payloads(path: &Path) -> Vec<(String, Vec<u8>)> {
@@ -343,8 +341,8 @@ fn payloads(path: &Path) -> Vec<(String, Vec<u8>)> {
 #[test]
 fn run_writes_mcap_readable_by_the_python_reader_and_deterministic() {
     let model = sample("double_pendulum.toml");
-    let dir = std::env::temp_dir().join(format!("icada-mcap-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    let tmp = common::temp_dir();
+    let dir = tmp.path();
     let (a, b) = (dir.join("a.mcap"), dir.join("b.mcap"));
     for out in [&a, &b] {
         let (code, stdout, err) = icada(&[
@@ -564,8 +562,8 @@ step = 1e-3
 /// reduced body with its invariants is stored in the package).
 #[test]
 fn package_runs_bit_identically_to_its_assembly() {
-    let dir = std::env::temp_dir().join(format!("icada-pkg-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    let tmp = common::temp_dir();
+    let dir = tmp.path();
     for name in [
         "l_pendulum_soft.toml",
         "double_pendulum.toml",
@@ -589,7 +587,7 @@ fn package_runs_bit_identically_to_its_assembly() {
         let v: serde_json::Value =
             serde_json::from_str(&std::fs::read_to_string(&view).unwrap()).unwrap();
         assert_eq!(v["format_version"], icada_formats::package::FORMAT_VERSION);
-        assert!(v["content"]["system"]["structural"]["reference"].is_array());
+        assert!(v["content"]["model"]["system"]["structural"]["reference"].is_array());
         let (a, b) = (
             dir.join(format!("{name}-a.mcap")),
             dir.join(format!("{name}-b.mcap")),
@@ -614,8 +612,8 @@ fn package_runs_bit_identically_to_its_assembly() {
 /// A damaged package is refused with one line naming the file; a newer format too.
 #[test]
 fn damaged_packages_are_refused() {
-    let dir = std::env::temp_dir().join(format!("icada-badpkg-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    let tmp = common::temp_dir();
+    let dir = tmp.path();
     let pkg = dir.join("y.icpkg");
     let model = sample("y_pendulum.toml");
     let (code, _, err) = icada(&[
@@ -697,8 +695,8 @@ fn inspect_json_reports_constraints_and_discontinuities() {
         );
     }
     assert!((v["total_mass"].as_f64().unwrap() - 300.0).abs() < 1e-9);
-    let dir = std::env::temp_dir().join(format!("icada-vtu-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    let tmp = common::temp_dir();
+    let dir = tmp.path();
     let vtu = dir.join("y.vtu");
     let (code, _, err) = icada(&[
         "export",
@@ -818,8 +816,8 @@ fn real_urdfs_build_with_their_total_mass() {
         "audibot/audibot.urdf",
         "mit_racecar_bullet3/racecar_fixed.urdf",
     ];
-    let dir = std::env::temp_dir().join(format!("icada-urdf-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    let tmp = common::temp_dir();
+    let dir = tmp.path();
     for rel in files {
         let path = shared_data(rel);
         if !path.exists() {
@@ -928,8 +926,8 @@ fn urdf_vehicle_runs() {
 /// included); `--mesh OUT.glb` is the same, unknown formats are refused.
 #[test]
 fn export_writes_gltf_surfaces() {
-    let dir = std::env::temp_dir().join(format!("icada-glb-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    let tmp = common::temp_dir();
+    let dir = tmp.path();
     let out = dir.join("tire.glb");
     let model = sample("tire_tread_grooves.toml");
     let (code, _, err) = icada(&[
@@ -953,7 +951,6 @@ fn export_writes_gltf_surfaces() {
     ]);
     assert_ne!(code, 0);
     assert!(err.contains("unsupported mesh format"), "{err}");
-    std::fs::remove_dir_all(&dir).ok();
 }
 
 /// `icada modes DIR` on the FSAE frame tables: 15 elastic free–free modes in JSON (the
@@ -961,7 +958,8 @@ fn export_writes_gltf_surfaces() {
 #[test]
 fn modes_of_a_frame_table_directory() {
     let dir = shared_data("fe_chassis_frame_xangoer");
-    let vtk = std::env::temp_dir().join(format!("icada-fsae-{}.vtu", std::process::id()));
+    let tmp = common::temp_dir();
+    let vtk = tmp.path().join("fsae.vtu");
     let (code, out, err) = icada(&[
         "modes",
         dir.to_str().unwrap(),
@@ -980,7 +978,6 @@ fn modes_of_a_frame_table_directory() {
     assert!((f1 - 35.409).abs() < 1e-3, "{f1}");
     let text = std::fs::read_to_string(&vtk).unwrap();
     assert!(text.contains("Name=\"mode 15 ("));
-    std::fs::remove_file(&vtk).ok();
 }
 
 /// The FSAE frame as a 15-mode FFR body: `icada run` writes each FFR probe's deformation and
@@ -990,8 +987,8 @@ fn modes_of_a_frame_table_directory() {
 fn fsae_frame_ffr_run_probes_modes_and_inspect() {
     let model = sample("fsae_frame.toml");
     let m = model.to_str().unwrap();
-    let dir = std::env::temp_dir().join(format!("icada-fsae-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    let tmp = common::temp_dir();
+    let dir = tmp.path();
     let (mcap_path, csv_path) = (dir.join("fsae.mcap"), dir.join("fsae.csv"));
     let (code, _, err) = icada(&[
         "run",
@@ -1056,7 +1053,6 @@ fn fsae_frame_ffr_run_probes_modes_and_inspect() {
         out.contains("reference conditions: 0.x 0.y 0.z 1.x 1.z 2.x"),
         "{out}"
     );
-    let _ = std::fs::remove_dir_all(&dir);
 }
 
 /// `icada static` on an assembly with bodies and joints solves the multibody equilibrium:

@@ -1,6 +1,8 @@
 //! FFR beam frames (thesis §5.1.1, App. C.1): modes of straight steel beams against
 //! Euler–Bernoulli, torsion and bar theory (`ffr-beam-modes`), and frame input errors.
 
+mod common;
+
 use icada_preprocessor::ffr_frame::{mesh_frame, FrameError, FrameMode, Member};
 use icada_solver::ffr_beam::{BeamMaterial, Section};
 use nalgebra::Vector3;
@@ -222,8 +224,8 @@ fn fsae_frame_free_free_frequencies_converge() {
 /// Frame tables with a missing node or an unknown section are refused at their line.
 #[test]
 fn frame_table_errors_name_file_and_line() {
-    let dir = std::env::temp_dir().join(format!("icada-frame-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    let tmp = common::temp_dir();
+    let dir = tmp.path();
     std::fs::write(dir.join("nodes.csv"), "node_id,x,y,z\n0,0,0,0\n1,1,0,0\n").unwrap();
     std::fs::write(
         dir.join("sections.csv"),
@@ -248,7 +250,6 @@ fn frame_table_errors_name_file_and_line() {
     );
     let err = read("id,i,j,section\n0,0,1,B\n").unwrap_err().to_string();
     assert!(err.ends_with("elements.csv:2: no section `B`"), "{err}");
-    std::fs::remove_dir_all(&dir).ok();
 }
 
 /// The FSAE frame reduced to 15 modes with nodal displacement reference conditions

@@ -2,12 +2,15 @@
 //! beam pendulum against the rigid pendulum; energy conservation with α = 0) and
 //! `ffr-spinning-beam` (a hub-driven beam against a fine ANCF beam of the same problem).
 
+mod common;
+
 use icada_preprocessor::ffr_frame::{mesh_frame, Frame, Member, ReferenceCondition};
 use icada_solver::dynamics::DynamicSettings;
 use icada_solver::ffr_beam::{BeamMaterial, Section};
 use icada_solver::multibody::integrator::solve_system;
 use icada_solver::multibody::joints::{Endpoint, Joint, JointKind, ModalAttachment};
-use icada_solver::multibody::rigid::{rotation, RigidBody};
+use icada_solver::multibody::rigid::RigidBody;
+use icada_solver::multibody::rotation::rotation;
 use icada_solver::multibody::system::MultibodySystem;
 use nalgebra::{Matrix3, Vector3, Vector4};
 
@@ -224,12 +227,12 @@ fn ffr_pendulum_conserves_energy() {
     assert!(drift < 1e-6, "{drift}");
 }
 
-type Built = icada_preprocessor::multibody_build::BuiltSystem;
+type Built = icada_preprocessor::package::Package;
 
 /// Builds an assembly from its text (as if read from `path`).
 fn build_text(path: &std::path::Path, text: String) -> Result<Built, String> {
     let loaded = icada_formats::model_file::parse_model(path, text).map_err(|e| e.to_string())?;
-    icada_preprocessor::multibody_build::build_system(
+    icada_preprocessor::package::Package::compile(
         &loaded,
         &icada_preprocessor::structural::Overrides::default(),
     )
@@ -249,7 +252,7 @@ fn built(sample: &str) -> Built {
 
 /// The spinning beam's FFR tip deflection across the beam in its body (hub) frame.
 fn ffr_tip_deflection(b: &Built, sol: &icada_solver::dynamics::DynamicSolution) -> Vec<f64> {
-    let modal = b.system.bodies[0].flexible.as_ref().unwrap();
+    let modal = b.model.system.bodies[0].flexible.as_ref().unwrap();
     let tip = modal
         .nodes
         .iter()
@@ -266,7 +269,7 @@ fn ffr_tip_deflection(b: &Built, sol: &icada_solver::dynamics::DynamicSolution) 
 /// prescribed angle), for a spin-up to `rate`.
 fn spinning_beam_histories(rate: f64) -> (Vec<f64>, Vec<f64>, Vec<f64>) {
     let set_rate = |b: &mut Built| {
-        for j in &mut b.system.joints {
+        for j in &mut b.model.system.joints {
             if let Some(m) = &mut j.motor {
                 m.rate = rate;
             }
@@ -276,9 +279,9 @@ fn spinning_beam_histories(rate: f64) -> (Vec<f64>, Vec<f64>, Vec<f64>) {
     let mut ancf = built("ffr_spinning_beam_ancf.toml");
     set_rate(&mut ffr);
     set_rate(&mut ancf);
-    let profile = ancf.system.joints[0].motor.unwrap();
-    let fa = solve_system(&ffr.system, ffr.dynamics.as_ref().unwrap()).unwrap();
-    let fb = solve_system(&ancf.system, ancf.dynamics.as_ref().unwrap()).unwrap();
+    let profile = ancf.model.system.joints[0].motor.unwrap();
+    let fa = solve_system(&ffr.model.system, ffr.model.dynamics.as_ref().unwrap()).unwrap();
+    let fb = solve_system(&ancf.model.system, ancf.model.dynamics.as_ref().unwrap()).unwrap();
     let v_ffr = ffr_tip_deflection(&ffr, &fa);
     let t = fb.samples.iter().map(|s| s.t).collect();
     let v_ancf = fb
@@ -334,10 +337,10 @@ fn ffr_spinning_beam_against_ancf() {
 fn tight_tolerance_stops_at_the_round_off_floor() {
     let tip_at = |tolerance: f64| {
         let mut b = built("ffr_spinning_beam_ancf.toml");
-        let settings = b.dynamics.as_mut().unwrap();
+        let settings = b.model.dynamics.as_mut().unwrap();
         settings.t_end = 0.2;
         settings.tolerance = tolerance;
-        let sol = solve_system(&b.system, settings).unwrap();
+        let sol = solve_system(&b.model.system, settings).unwrap();
         assert_eq!(
             (sol.steps, sol.step_halvings),
             (100, 0),
@@ -382,11 +385,8 @@ points = [[0.0, 0.0, 0.0], [1.0, 0.0, 0.0]]
 elements = 1"#;
     let clamp = "\n[[ffr_body.reference]]\nnode = 0\ncomponents = [\"all\"]\n";
     let build = |text: String| -> String {
-        let path = std::env::temp_dir().join(format!("icada-ffr-errors-{}.toml", text.len()));
-        std::fs::write(&path, &text).unwrap();
-        let msg = build_text(&path, text).map_or_else(|e| e, |_| "built".to_string());
-        let _ = std::fs::remove_file(&path);
-        msg
+        let path = common::temp_file("icada-ffr-errors.toml", &text);
+        build_text(&path, text).map_or_else(|e| e, |_| "built".to_string())
     };
     let cases = [
         (
@@ -484,15 +484,15 @@ fn ffr_spinning_beam_craig_bampton_matches_normal_modes() {
             "damping = [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0]\n",
         );
     let cb = build_text(&path, text).unwrap();
-    let tip_node = &cb.system.bodies[0].flexible.as_ref().unwrap().nodes[8];
+    let tip_node = &cb.model.system.bodies[0].flexible.as_ref().unwrap().nodes[8];
     assert!(
         (tip_node.position - Vector3::new(2.0, 0.0, 0.0)).norm() < 1e-9,
         "interface is the tip"
     );
     let normal = built("ffr_spinning_beam.toml");
     let tip_history = |b: &Built| {
-        let sol = solve_system(&b.system, b.dynamics.as_ref().unwrap()).unwrap();
-        let modes = b.system.bodies[0].flexible.as_ref().unwrap().modes();
+        let sol = solve_system(&b.model.system, b.model.dynamics.as_ref().unwrap()).unwrap();
+        let modes = b.model.system.bodies[0].flexible.as_ref().unwrap().modes();
         (modes, ffr_tip_deflection(b, &sol))
     };
     let (n_cb, a) = tip_history(&cb);
@@ -516,9 +516,9 @@ fn ffr_spinning_beam_craig_bampton_matches_normal_modes() {
 #[test]
 fn ffr_and_ancf_double_pendulum_conserves_energy() {
     let b = built("ffr_ancf_double_pendulum.toml");
-    assert_eq!(b.system.bodies.len(), 1);
-    assert!(!b.system.structural.elements.is_empty());
-    let sol = solve_system(&b.system, b.dynamics.as_ref().unwrap()).unwrap();
+    assert_eq!(b.model.system.bodies.len(), 1);
+    assert!(!b.model.system.structural.elements.is_empty());
+    let sol = solve_system(&b.model.system, b.model.dynamics.as_ref().unwrap()).unwrap();
     let e = icada::run_dynamic::energy_statistics(&sol).unwrap();
     let swing = sol
         .samples
@@ -585,15 +585,16 @@ tolerance = 1e-10
 "#
     );
     let b = build_text(&path, text).unwrap();
-    assert_eq!(b.system.force_elements.len(), 2);
-    let sol = solve_system(&b.system, b.dynamics.as_ref().unwrap()).unwrap();
+    assert_eq!(b.model.system.force_elements.len(), 2);
+    let sol = solve_system(&b.model.system, b.model.dynamics.as_ref().unwrap()).unwrap();
     let e = icada::run_dynamic::energy_statistics(&sol).unwrap();
-    let zeros = vec![0.0; b.system.bodies[0].coordinate_count()];
+    let zeros = vec![0.0; b.model.system.bodies[0].coordinate_count()];
     let spring_energy = sol
         .samples
         .iter()
         .map(|s| {
-            b.system
+            b.model
+                .system
                 .force_elements
                 .iter()
                 .map(|f| f.potential(&s.bodies[0], &zeros))

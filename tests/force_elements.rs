@@ -17,13 +17,13 @@ fn stiff_bushing_takes_the_nominal_step_and_matches_the_discrete_solution() {
     let path = icada_samples::cases_dir().join("bushing.toml");
     let text = std::fs::read_to_string(&path).unwrap();
     let loaded = icada_formats::model_file::parse_model(&path, text).unwrap();
-    let b = icada_preprocessor::multibody_build::build_system(
+    let b = icada_preprocessor::package::Package::compile(
         &loaded,
         &icada_preprocessor::structural::Overrides::default(),
     )
     .unwrap();
-    let settings = b.dynamics.as_ref().unwrap();
-    let sol = solve_system(&b.system, settings).unwrap();
+    let settings = b.model.dynamics.as_ref().unwrap();
+    let sol = solve_system(&b.model.system, settings).unwrap();
     let h = settings.step;
     assert_eq!((sol.steps, sol.step_halvings), (200, 0));
     assert!(

@@ -1,23 +1,15 @@
 //! Static equilibrium of multibody systems (rigid and FFR bodies, joints, springs) against
 //! closed-form solutions.
 
-use icada_solver::multibody::statics::solve_static_system;
+mod common;
+
+use icada_solver::statics::solve_static as solve_static_system;
 use icada_solver::statics::StaticSettings;
 
-type Built = icada_preprocessor::multibody_build::BuiltSystem;
-
-/// Builds an assembly from its text, as if read from `path` (relative paths resolve there).
-fn build_at(path: &std::path::Path, text: &str) -> Built {
-    let loaded = icada_formats::model_file::parse_model(path, text.to_string()).unwrap();
-    icada_preprocessor::multibody_build::build_system(
-        &loaded,
-        &icada_preprocessor::structural::Overrides::default(),
-    )
-    .unwrap()
-}
+type Built = icada_preprocessor::package::Package;
 
 fn build(name: &str, text: &str) -> Built {
-    build_at(
+    common::build_text(
         &std::env::temp_dir().join(format!("icada-statics-{name}.toml")),
         text,
     )
@@ -55,7 +47,7 @@ free_length = 1.0
 #[test]
 fn hanging_block_settles_by_mg_over_k() {
     let b = build("block", BLOCK);
-    let sol = solve_static_system(&b.system, &StaticSettings::default()).unwrap();
+    let sol = solve_static_system(&b.model.system, &StaticSettings::default()).unwrap();
     let y = sol.q[1];
     let expected = 1.0 - 3.0 * 9.81 / 500.0;
     eprintln!(
@@ -97,7 +89,7 @@ stiffness = 30.0
 "#;
     // Without the spring the horizontal rod has no stiffness against gravity: refused.
     let loose = build("loose-rod", &text[..text.find("[[spring]]").unwrap()]);
-    let err = solve_static_system(&loose.system, &StaticSettings::default())
+    let err = solve_static_system(&loose.model.system, &StaticSettings::default())
         .unwrap_err()
         .to_string();
     assert!(
@@ -105,7 +97,7 @@ stiffness = 30.0
         "{err}"
     );
     let b = build("rod", text);
-    let sol = solve_static_system(&b.system, &StaticSettings::default()).unwrap();
+    let sol = solve_static_system(&b.model.system, &StaticSettings::default()).unwrap();
     let phi = 2.0 * sol.q[6].atan2(sol.q[3]);
     // The moment balance, solved by Newton in φ.
     let (k, mgl) = (30.0, 2.0 * 9.81 * 0.5);
@@ -176,8 +168,8 @@ child = {{ body = "beam", node = 0 }}
     let mut stress_errors = Vec::new();
     for modes in [4, 12, 24] {
         let b = build(&format!("ffr-{modes}"), &text(modes));
-        let sol = solve_static_system(&b.system, &StaticSettings::default()).unwrap();
-        let body = &b.system.bodies[0];
+        let sol = solve_static_system(&b.model.system, &StaticSettings::default()).unwrap();
+        let body = &b.model.system.bodies[0];
         let flex = body.flexible.as_ref().unwrap();
         let tip = flex.nodes.len() - 1;
         assert!((flex.nodes[tip].position.x - 2.0).abs() < 1e-12);
@@ -230,7 +222,7 @@ position = [0.0, 0.5, 0.0]
         "parent = \"other\"\nchild = \"block\"\nparent_point",
     );
     let b = build("floating", &text);
-    let err = solve_static_system(&b.system, &StaticSettings::default())
+    let err = solve_static_system(&b.model.system, &StaticSettings::default())
         .unwrap_err()
         .to_string();
     assert!(
@@ -290,10 +282,10 @@ fn fsae_frame_support_reactions_match_the_full_beam_model() {
             text.replace("modes = 15\n", "modes = 15\ninterface = [0, 1, 26, 27]\n"),
         ),
     ] {
-        let b = build_at(&path, &edit);
-        let sol = solve_static_system(&b.system, &StaticSettings::default()).unwrap();
+        let b = common::build_text(&path, &edit);
+        let sol = solve_static_system(&b.model.system, &StaticSettings::default()).unwrap();
         let reactions =
-            icada_solver::multibody::statics::joint_reactions(&b.system, &sol.q, &sol.lambda);
+            icada_solver::statics::joint_reactions(&b.model.system, &sol.q, &sol.lambda);
         let total: f64 = reactions.iter().map(|r| r[2]).sum();
         assert!(
             (total - weight).abs() < 1e-9 * weight,
@@ -328,11 +320,12 @@ fn fsae_frame_support_reactions_match_the_full_beam_model() {
 #[test]
 fn frame_on_springs_settles_onto_its_static_equilibrium() {
     let path = icada_samples::cases_dir().join("fsae_frame_on_springs.toml");
-    let b = build_at(&path, &std::fs::read_to_string(&path).unwrap());
-    let statics = solve_static_system(&b.system, &StaticSettings::default()).unwrap();
-    let mut settings = b.dynamics.clone().unwrap();
+    let b = common::build_text(&path, &std::fs::read_to_string(&path).unwrap());
+    let statics = solve_static_system(&b.model.system, &StaticSettings::default()).unwrap();
+    let mut settings = b.model.dynamics.clone().unwrap();
     settings.t_end = 0.6;
-    let sol = icada_solver::multibody::integrator::solve_system(&b.system, &settings).unwrap();
+    let sol =
+        icada_solver::multibody::integrator::solve_system(&b.model.system, &settings).unwrap();
     let last = &sol.samples.last().unwrap().bodies[0];
     let n = last.len();
     let fixed = &statics.q[..n];
@@ -350,9 +343,10 @@ fn frame_on_springs_settles_onto_its_static_equilibrium() {
     );
     assert!(sag > 5e-3 && sag < 7e-3, "{sag}");
     assert!(pose < 1e-8 && modal < 1e-3, "{pose} {modal}");
-    let weight = b.system.total_mass() * 9.81;
+    let weight = b.model.system.total_mass() * 9.81;
     let zeros = vec![0.0; statics.q.len()];
     let carried: f64 = b
+        .model
         .system
         .force_elements
         .iter()

@@ -3,14 +3,17 @@
 //! (Nanson follower load, §2.2.1), an analytic pressurized cylinder and the airless tire
 //! (§5.4.2.2).
 
+mod common;
+
 use icada_formats::model_file::{parse_model, read_model};
 use icada_preprocessor::nurbs::Curve;
-use icada_preprocessor::structural::{build_structural, Overrides};
+use icada_preprocessor::package::Package;
+use icada_preprocessor::structural::Overrides;
 use icada_preprocessor::tread::{element_rule, Feature, Integration, Method, Shape, Side};
 use icada_solver::elements::{Element, Formulation, PlateMaterial, PlateQuadrature, PlateSpec};
 use icada_solver::material::LinearElastic;
 use icada_solver::pressure::add_plate_pressure;
-use icada_solver::statics::solve_static;
+use icada_solver::statics::solve_structure;
 use std::path::{Path, PathBuf};
 
 fn sample(name: &str) -> PathBuf {
@@ -132,8 +135,8 @@ fn hmmwv_tire_geometry_errors_fall_with_refinement() {
             .replace("mesh = [90, 24]", &format!("mesh = [{n}, {m}]"))
             .replace("node = [0, 12]", &format!("node = [0, {}]", m / 2));
         let loaded = parse_model(&sample("hmmwv_tire.toml"), t).unwrap();
-        let built = build_structural(&loaded, &Overrides::default()).unwrap();
-        let r = &built.tires[0];
+        let built = Package::compile(&loaded, &Overrides::default()).unwrap();
+        let r = &built.record.tires[0];
         eprintln!(
             "{n:>4} x {m:<3} | {:.3e} | {:.3e} | {:.3e} | {:+.3e}",
             r.fit_max_error.unwrap(),
@@ -157,11 +160,13 @@ fn table4_growth(n: usize) -> f64 {
         .replace("mesh = [6, 6]", &format!("mesh = [{n}, {n}]"))
         .replace("node = [0, 3]", &format!("node = [0, {}]", n / 2));
     let loaded = parse_model(&sample("pneumatic_tire_table4.toml"), text).unwrap();
-    let built = build_structural(&loaded, &Overrides::default()).unwrap();
-    let sol = solve_static(&built.model, &built.settings).unwrap();
-    let probe = &built.model.probes[0];
-    let p = built.model.probe_position(probe, &sol.p);
-    let p0 = built.model.probe_position(probe, &built.model.reference);
+    let built = Package::compile(&loaded, &Overrides::default()).unwrap();
+    let sol = solve_structure(built.structure(), &built.model.statics).unwrap();
+    let probe = &built.structure().probes[0];
+    let p = built.structure().probe_position(probe, &sol.q);
+    let p0 = built
+        .structure()
+        .probe_position(probe, &built.structure().reference);
     p[2] - p0[2]
 }
 
@@ -189,8 +194,8 @@ fn pressure_force_on_half_tire_equals_p_times_projected_area() {
             .unwrap()
             .replace("mesh = [6, 6]", &format!("mesh = [{n}, {n}]"));
         let loaded = parse_model(&sample("pneumatic_tire_table4.toml"), text).unwrap();
-        let built = build_structural(&loaded, &Overrides::default()).unwrap();
-        let model = &built.model;
+        let built = Package::compile(&loaded, &Overrides::default()).unwrap();
+        let model = &built.structure();
         let load = &model.pressures[0];
         let mut force = [0.0; 3];
         for &e in &load.elements {
@@ -295,11 +300,13 @@ node = [3, 1]
         h = around / 2
     );
     let loaded = parse_model(Path::new("cylinder.toml"), text).unwrap();
-    let built = build_structural(&loaded, &Overrides::default()).unwrap();
-    let sol = solve_static(&built.model, &built.settings).unwrap();
-    let probe = &built.model.probes[0];
-    let q = built.model.probe_position(probe, &sol.p);
-    let q0 = built.model.probe_position(probe, &built.model.reference);
+    let built = Package::compile(&loaded, &Overrides::default()).unwrap();
+    let sol = solve_structure(built.structure(), &built.model.statics).unwrap();
+    let probe = &built.structure().probes[0];
+    let q = built.structure().probe_position(probe, &sol.q);
+    let q0 = built
+        .structure()
+        .probe_position(probe, &built.structure().reference);
     let radial = (q[0] * q[0] + q[1] * q[1]).sqrt() - (q0[0] * q0[0] + q0[1] * q0[1]).sqrt();
     let expected = p * r * r / (e * t);
     let rel = (radial - expected) / expected;
@@ -328,21 +335,22 @@ fn pressurized_cylinder_matches_membrane_theory() {
 #[test]
 fn airless_tire_lists_its_discontinuities() {
     let loaded = read_model(&sample("airless_tire.toml")).unwrap();
-    let built = build_structural(&loaded, &Overrides::default()).unwrap();
-    assert_eq!(built.model.elements.len(), 25 + 1);
-    assert_eq!(built.tires[0].elements, 25);
+    let built = Package::compile(&loaded, &Overrides::default()).unwrap();
+    assert_eq!(built.structure().elements.len(), 25 + 1);
+    assert_eq!(built.record.tires[0].elements, 25);
     let junctions: Vec<_> = built
+        .record
         .discontinuities
         .iter()
         .filter(|d| (d.angle - std::f64::consts::FRAC_PI_2).abs() < 1e-9)
         .collect();
-    assert_eq!(junctions.len(), 20, "{:?}", built.discontinuities);
-    assert!(built.elimination.eliminated && built.elimination.redundant.is_empty());
+    assert_eq!(junctions.len(), 20, "{:?}", built.record.discontinuities);
+    assert!(built.record.elimination.eliminated && built.record.elimination.redundant.is_empty());
     eprintln!(
         "airless tire: {} discontinuities, {} rows eliminated, volume error {:+.3e}",
-        built.discontinuities.len(),
-        built.elimination.rank,
-        built.tires[0].volume_error
+        built.record.discontinuities.len(),
+        built.record.elimination.rank,
+        built.record.tires[0].volume_error
     );
 }
 
@@ -353,28 +361,34 @@ fn airless_tire_lists_its_discontinuities() {
 fn jackal_urdf_with_flexible_tires_builds() {
     let loaded = read_model(&sample("jackal_flexible_tires.toml")).unwrap();
     let built =
-        icada_preprocessor::multibody_build::build_system(&loaded, &Overrides::default()).unwrap();
-    let s = &built.structural;
-    assert_eq!(s.tires.len(), 4);
-    let tire_mass: f64 = s.tires.iter().map(|t| t.mass).sum();
+        icada_preprocessor::package::Package::compile(&loaded, &Overrides::default()).unwrap();
+    let (s, record) = (built.structure(), &built.record);
+    assert_eq!(record.tires.len(), 4);
+    let tire_mass: f64 = record.tires.iter().map(|t| t.mass).sum();
     let urdf_mass = 16.524 + 4.0 * 0.477; // jackal.urdf <mass> values
-    let total = s.model.mass() + built.system.bodies.iter().map(|b| b.mass).sum::<f64>();
+    let total = s.mass()
+        + built
+            .model
+            .system
+            .bodies
+            .iter()
+            .map(|b| b.mass)
+            .sum::<f64>();
     assert!(
         (total - urdf_mass - tire_mass).abs() < 1e-9,
         "{total} vs {urdf_mass} + {tire_mass}"
     );
-    assert_eq!(s.model.rigidity.len(), 4);
-    assert_eq!(built.system.joints.len(), 4);
-    assert_eq!(s.elimination.rank, 4 * 2 * 24 * 12);
-    assert!(s.elimination.max_cb < 1e-12);
+    assert_eq!(s.rigidity.len(), 4);
+    assert_eq!(built.model.system.joints.len(), 4);
+    assert_eq!(record.elimination.rank, 4 * 2 * 24 * 12);
+    assert!(record.elimination.max_cb < 1e-12);
     // Each tire is centred on its wheel link about the joint axis (+Y).
     let node = s
-        .model
         .nodes
         .iter()
         .find(|n| n.name == "front_left_wheel_link")
         .expect("the wheel link is a node");
-    let r = &s.model.reference[node.first_coordinate..node.first_coordinate + 3];
+    let r = &s.reference[node.first_coordinate..node.first_coordinate + 3];
     let expected = [0.131, 0.187795, 0.0345];
     assert!(
         r.iter().zip(expected).all(|(a, b)| (a - b).abs() < 1e-9),
@@ -389,7 +403,7 @@ fn tire_on_a_missing_wheel_link_names_the_line() {
         .unwrap()
         .replacen("front_left_wheel_link", "front_left_wheel", 1);
     let loaded = parse_model(&sample("jackal_flexible_tires.toml"), text).unwrap();
-    let err = icada_preprocessor::multibody_build::build_system(&loaded, &Overrides::default())
+    let err = icada_preprocessor::package::Package::compile(&loaded, &Overrides::default())
         .unwrap_err()
         .to_string();
     assert!(
@@ -405,11 +419,10 @@ fn reference_node_pendulum_follows_the_rigid_body_pendulum() {
     let run = |name: &str| {
         let loaded = read_model(&sample(name)).unwrap();
         let built =
-            icada_preprocessor::multibody_build::build_system(&loaded, &Overrides::default())
-                .unwrap();
-        let settings = built.dynamics.clone().unwrap();
-        let sol =
-            icada_solver::multibody::integrator::solve_system(&built.system, &settings).unwrap();
+            icada_preprocessor::package::Package::compile(&loaded, &Overrides::default()).unwrap();
+        let settings = built.model.dynamics.clone().unwrap();
+        let sol = icada_solver::multibody::integrator::solve_system(&built.model.system, &settings)
+            .unwrap();
         let last = sol.samples.last().unwrap();
         (built, last.clone())
     };
@@ -429,7 +442,7 @@ fn reference_node_pendulum_follows_the_rigid_body_pendulum() {
 #[test]
 fn tread_grooves_remove_their_volume() {
     let with = read_model(&sample("tire_tread_grooves.toml")).unwrap();
-    let grooved = build_structural(&with, &Overrides::default()).unwrap();
+    let grooved = Package::compile(&with, &Overrides::default()).unwrap();
     let text = std::fs::read_to_string(sample("tire_tread_grooves.toml")).unwrap();
     let plain_text: String = text
         .split("[[tire.groove]]")
@@ -443,14 +456,14 @@ fn tread_grooves_remove_their_volume() {
             }
         })
         .collect();
-    let plain = build_structural(
+    let plain = Package::compile(
         &parse_model(&sample("tire_tread_grooves.toml"), plain_text).unwrap(),
         &Overrides::default(),
     )
     .unwrap();
-    assert_eq!(plain.tires[0].grooved_elements, 0);
-    assert!(grooved.tires[0].grooved_elements > 0);
-    let removed = plain.model.mass() - grooved.model.mass();
+    assert_eq!(plain.record.tires[0].grooved_elements, 0);
+    assert!(grooved.record.tires[0].grooved_elements > 0);
+    let removed = plain.structure().mass() - grooved.structure().mass();
     // ∫₀¹ d(g) dg of the default shape, by dense sampling of its mapping.
     let shape = icada_preprocessor::tire_input::default_groove_shape();
     let n = 4000;
@@ -491,8 +504,8 @@ fn tread_grooves_remove_their_volume() {
 /// in the element angle, from the bilinear r_z of the 3443 element).
 #[test]
 fn nurbs_surface_plate_matches_the_analytic_cylinder() {
-    let dir = std::env::temp_dir().join(format!("icada-nurbs-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    let tmp = common::temp_dir();
+    let dir = tmp.path();
     let w = std::f64::consts::FRAC_1_SQRT_2;
     let json = format!(
         r#"{{"type": "surface", "degree": [2, 1],
@@ -522,8 +535,8 @@ mesh = [{n}, 2]
 "#
         );
         let loaded = parse_model(&dir.join("panel.toml"), text).unwrap();
-        let built = build_structural(&loaded, &Overrides::default()).unwrap();
-        (built.model.mass() - exact) / exact
+        let built = Package::compile(&loaded, &Overrides::default()).unwrap();
+        (built.structure().mass() - exact) / exact
     };
     let analytic = "cylinder = { radius = 1.0, length = 0.5, sweep_deg = 90.0 }";
     let nurbs = r#"nurbs = "panel.json""#;
@@ -533,5 +546,4 @@ mesh = [{n}, 2]
     );
     assert!(n8.abs() < 2.0 * a8.abs(), "{n8:.3e} vs {a8:.3e}");
     assert!((n8 / n16 - 4.0).abs() < 0.5, "order: {n8:.3e} / {n16:.3e}");
-    std::fs::remove_dir_all(&dir).ok();
 }

@@ -1,6 +1,8 @@
 //! Validation against the thesis tables (chapter 4) and beam theory, through the same
 //! runner as `icada validate`.
 
+mod common;
+
 use icada::validate::run_one;
 use icada_samples::{cases, Case};
 
@@ -259,12 +261,17 @@ fn dynamics_energy_balance_of_step_loaded_cantilever() {
     let (_, _, damped, _) = {
         let loaded = icada_formats::model_file::read_model(&path).unwrap();
         let built =
-            icada_preprocessor::structural::build_structural(&loaded, &Overrides::default())
-                .unwrap();
-        let mut settings = built.dynamics.clone().unwrap();
+            icada_preprocessor::package::Package::compile(&loaded, &Overrides::default()).unwrap();
+        let mut settings = built.model.dynamics.clone().unwrap();
         settings.alpha = -0.3;
         settings.step = 1e-3;
-        let sol = icada_solver::dynamics::solve_dynamic(&built.model, &settings).unwrap();
+        let sol = icada_solver::multibody::integrator::solve_system(
+            &icada_solver::multibody::system::MultibodySystem::structural_only(
+                built.structure().clone(),
+            ),
+            &settings,
+        )
+        .unwrap();
         (built, settings, sol, 0.0)
     };
     let last = damped.samples.last().unwrap();
@@ -481,7 +488,7 @@ fn ffr_beam_modes_match_euler_bernoulli() {
 }
 
 /// A copy of sample `name` with extra TOML appended and `[dynamics]` keys replaced.
-fn variant(name: &str, edits: &[(&str, &str)], extra: &str) -> std::path::PathBuf {
+fn variant(name: &str, edits: &[(&str, &str)], extra: &str) -> common::TempFile {
     let src = icada_samples::cases_dir().join(name);
     let mut text = std::fs::read_to_string(&src).unwrap();
     for (from, to) in edits {
@@ -489,13 +496,7 @@ fn variant(name: &str, edits: &[(&str, &str)], extra: &str) -> std::path::PathBu
         text = text.replace(from, to);
     }
     text.push_str(extra);
-    let dir = std::env::temp_dir().join(format!("icada-variant-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    static COUNTER: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(0);
-    let tag = COUNTER.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
-    let path = dir.join(format!("{tag}-{name}"));
-    std::fs::write(&path, text).unwrap();
-    path
+    common::temp_file(name, &text)
 }
 
 /// The velocity transformation (eq. 47–54, §2.3.1): C_p B = 0 to round-off, rank(C_p) +
@@ -503,7 +504,8 @@ fn variant(name: &str, edits: &[(&str, &str)], extra: &str) -> std::path::PathBu
 #[test]
 fn elimination_is_exact_and_counts_add_up() {
     use icada_formats::model_file::read_model;
-    use icada_preprocessor::structural::{build_structural, Overrides};
+    use icada_preprocessor::package::Package;
+    use icada_preprocessor::structural::Overrides;
     // (sample, coordinates, linear equations, rank, redundant, rigidity equations)
     let expected = [
         ("l_pendulum.toml", 48, 12, 12, 0, 0),
@@ -512,9 +514,9 @@ fn elimination_is_exact_and_counts_add_up() {
     ];
     for (name, n, eq, rank, redundant, rigidity) in expected {
         let path = icada_samples::cases_dir().join(name);
-        let built = build_structural(&read_model(&path).unwrap(), &Overrides::default()).unwrap();
-        let m = &built.model;
-        let e = &built.elimination;
+        let built = Package::compile(&read_model(&path).unwrap(), &Overrides::default()).unwrap();
+        let m = &built.structure();
+        let e = &built.record.elimination;
         assert_eq!(m.coordinate_count(), n, "{name} coordinates");
         assert_eq!(e.equations, eq, "{name} equations");
         assert_eq!(e.rank, rank, "{name} rank");
@@ -605,10 +607,11 @@ fn cantilever_frequencies_match_euler_bernoulli() {
 #[test]
 fn free_tire_rim_assembly_has_six_rigid_modes() {
     use icada_formats::model_file::read_model;
-    use icada_preprocessor::structural::{build_structural, Overrides};
+    use icada_preprocessor::package::Package;
+    use icada_preprocessor::structural::Overrides;
     let path = icada_samples::cases_dir().join("tire_rim_ring.toml");
-    let built = build_structural(&read_model(&path).unwrap(), &Overrides::default()).unwrap();
-    let modes = icada_solver::modes::modes(&built.model, 8).unwrap();
+    let built = Package::compile(&read_model(&path).unwrap(), &Overrides::default()).unwrap();
+    let modes = icada_solver::modes::modes(built.structure(), 8).unwrap();
     for m in &modes[..6] {
         assert!(m.omega.abs() < 1e-2, "rigid mode ω = {}", m.omega);
     }
@@ -690,8 +693,8 @@ step = 1.0e-3
 alpha = -0.05
 output_interval = 0.05
 "#;
-    let dir = std::env::temp_dir().join(format!("icada-axle-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    let tmp = common::temp_dir();
+    let dir = tmp.path();
     let path = dir.join("axle.toml");
     std::fs::write(&path, text).unwrap();
     let (built, _, sol, _) = run_file(
@@ -703,7 +706,7 @@ output_interval = 0.05
         },
     )
     .unwrap();
-    let s = &built.system.structural;
+    let s = &built.model.system.structural;
     let counts: Vec<(String, usize)> = s
         .rigidity
         .iter()
@@ -746,7 +749,7 @@ fn package_round_trip_and_first_difference() {
     use icada_formats::package;
     use icada_preprocessor::package::Package;
     let path = icada_samples::cases_dir().join("y_pendulum.toml");
-    let pkg = Package::build(&read_model(&path).unwrap()).unwrap();
+    let pkg = Package::compile(&read_model(&path).unwrap(), &Default::default()).unwrap();
     let (bytes, hash) = package::encode(&pkg).unwrap();
     let (back, hash2): (Package, String) = package::decode(&path, &bytes).unwrap();
     assert_eq!(hash, hash2);
@@ -758,20 +761,22 @@ fn package_round_trip_and_first_difference() {
     let text = std::fs::read_to_string(&path)
         .unwrap()
         .replace("2.0e12", "2.1e12");
-    let dir = std::env::temp_dir().join(format!("icada-golden-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    let tmp = common::temp_dir();
+    let dir = tmp.path();
     let other = dir.join("y.toml");
     std::fs::write(&other, text).unwrap();
-    let mut changed = Package::build(&read_model(&other).unwrap()).unwrap();
-    assert!(
-        package::first_difference(&package::json_view(&changed, &hash), &a)
-            .unwrap()
-            .starts_with("content.source")
-    );
-    changed.source = pkg.source.clone();
+    let mut changed = Package::compile(&read_model(&other).unwrap(), &Default::default()).unwrap();
+    // The content is { model, record }: the modulus (in the model) is met before the source
+    // (in the record); with the models equal, the source is the first difference.
     let c = package::json_view(&changed, &hash);
     let diff = package::first_difference(&a, &c).unwrap();
     assert!(diff.contains("youngs_modulus"), "{diff}");
+    changed.model = pkg.model.clone();
+    assert!(
+        package::first_difference(&package::json_view(&changed, &hash), &a)
+            .unwrap()
+            .starts_with("content.record.source")
+    );
 }
 
 /// T pendulum: beam 2 stands on an interior material point of beam 1 (eq. 53 with S(P));

@@ -242,7 +242,7 @@ pub fn build_ffr_body(
         let probe = modal.probe_at(&p.name, p.node);
         modal.probes.push(probe);
     }
-    let orientation = crate::multibody_build::orientation_of(b.orientation).ok_or_else(|| {
+    let orientation = crate::frames::orientation_of(b.orientation).ok_or_else(|| {
         err(
             at("orientation").key("axis"),
             "must be a non-zero vector".into(),

@@ -6,6 +6,7 @@ pub mod connectivity;
 pub mod elimination;
 pub mod ffr_frame;
 pub mod ffr_input;
+pub mod frames;
 pub mod multibody_build;
 pub mod nurbs;
 pub mod package;

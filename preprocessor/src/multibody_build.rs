@@ -1,64 +1,23 @@
-//! Model file → [`MultibodySystem`]: the structural part (`structural`), rigid bodies and
+//! Model file → [`MultibodySystem`] (packaged by [`crate::package`]): the structural part (`structural`), rigid bodies and
 //! joints, with checks that name the file, line and entity: a joint naming a missing body,
 //! a non-positive mass, an inertia that is not positive definite (or violates the triangle
 //! inequality), a joint set that is redundant (rank-deficient Φ_q, the joints named) or
 //! inconsistent (|Φ(q₀)| too large) at the initial configuration.
 
-use crate::structural::{build_structural, mesh_nodes, BuiltModel, Overrides};
+use crate::frames::{frame_with_axis, orientation_of};
+use crate::structural::{build_structural, mesh_nodes, Overrides, StructuralBuild};
 use icada_formats::model_file::{JointEnd, LoadedModel};
 use icada_formats::{InputError, KeyPath};
-use icada_solver::dynamics::DynamicSettings;
 use icada_solver::multibody::forces::{ForceElement, ForceKind};
 use icada_solver::multibody::joints::{
     Endpoint, Joint, JointKind, ModalAttachment, NodeFrame, SpinProfile,
 };
 use icada_solver::multibody::rigid::RigidBody;
-use icada_solver::multibody::system::{BodyLoad, MultibodySystem, SystemPattern};
-use nalgebra::{DMatrix, Matrix3, Rotation3, SymmetricEigen, Unit, Vector3};
-
-/// A system with the settings of its file.
-#[derive(Debug)]
-pub struct BuiltSystem {
-    pub system: MultibodySystem,
-    pub structural: BuiltModel,
-    pub dynamics: Option<DynamicSettings>,
-    /// The FFR bodies' frames and kept modes, in `[[ffr_body]]` order.
-    pub ffr: Vec<crate::ffr_input::FfrBodyReport>,
-}
+use icada_solver::multibody::system::{BodyLoad, MultibodySystem};
+use nalgebra::{DMatrix, Matrix3, SymmetricEigen, Vector3};
 
 fn root(key: &str) -> KeyPath {
     KeyPath::default().key(key)
-}
-
-/// Orthonormal frame with z along `axis`.
-fn frame_with_z(axis: &Vector3<f64>) -> Matrix3<f64> {
-    let z = axis.normalize();
-    let helper = if z[0].abs() < 0.9 {
-        Vector3::x()
-    } else {
-        Vector3::y()
-    };
-    let x = (helper - z * z.dot(&helper)).normalize();
-    let y = z.cross(&x);
-    Matrix3::from_columns(&[x, y, z])
-}
-
-/// The rotation of an `orientation = { axis, angle_deg }` (identity when absent); None for
-/// a zero or non-finite axis.
-pub(crate) fn orientation_of(
-    o: Option<icada_formats::model_file::AxisAngleInput>,
-) -> Option<Matrix3<f64>> {
-    let Some(o) = o else {
-        return Some(Matrix3::identity());
-    };
-    let axis = Vector3::from(o.axis);
-    if axis.norm() == 0.0 || !axis.norm().is_finite() {
-        return None;
-    }
-    Some(
-        Rotation3::from_axis_angle(&Unit::new_normalize(axis), o.angle_deg.to_radians())
-            .into_inner(),
-    )
 }
 
 /// Builds the multibody system of a parsed model file.
@@ -126,10 +85,18 @@ fn flexible_endpoint(
     }
 }
 
-pub fn build_system(
-    loaded: &LoadedModel,
-    overrides: &Overrides,
-) -> Result<BuiltSystem, InputError> {
+/// What compiling an assembly produces: the system, the structural build (settings and
+/// preprocessing record), the mesh summaries and the FFR reports.
+#[derive(Debug)]
+pub(crate) struct Compiled {
+    pub system: MultibodySystem,
+    pub structural: StructuralBuild,
+    pub meshes: Vec<crate::structural::MeshSummary>,
+    pub ffr: Vec<crate::ffr_input::FfrBodyReport>,
+}
+
+/// Compiles a parsed assembly (merged with its URDF, if it names one).
+pub(crate) fn compile(loaded: &LoadedModel, overrides: &Overrides) -> Result<Compiled, InputError> {
     if loaded.model.urdf.is_some() {
         let (merged, _) = crate::urdf::merge_urdf(loaded.clone())?;
         return build_merged(&merged, overrides);
@@ -137,11 +104,15 @@ pub fn build_system(
     build_merged(loaded, overrides)
 }
 
-fn build_merged(loaded: &LoadedModel, overrides: &Overrides) -> Result<BuiltSystem, InputError> {
+fn build_merged(loaded: &LoadedModel, overrides: &Overrides) -> Result<Compiled, InputError> {
     let m = &loaded.model;
     let err = |path: KeyPath, msg: String| loaded.error(&path, msg);
-    let structural = build_structural(loaded, overrides)?;
-    let mut system = MultibodySystem::structural_only(structural.model.clone());
+    let mut structural = build_structural(loaded, overrides)?;
+    let meshes = structural.mesh_summaries();
+    // The structure moves into the system; the build keeps its meshes for the joints.
+    let placeholder = crate::beam_mesh::empty_model(&structural.model.name, 3);
+    let mut system =
+        MultibodySystem::structural_only(std::mem::replace(&mut structural.model, placeholder));
     if !(m.bodies.is_empty() && m.ffr_bodies.is_empty()) && system.structural.dimension != 3 {
         return Err(err(
             root("body"),
@@ -327,7 +298,8 @@ fn build_merged(loaded: &LoadedModel, overrides: &Overrides) -> Result<BuiltSyst
             }
             None => Vector3::z(),
         };
-        let frame = frame_with_z(&axis);
+        let frame = frame_with_axis(&axis, 2)
+            .ok_or_else(|| err(at("axis"), "must be a non-zero vector".to_string()))?;
         let endpoint = |e: &End| -> Endpoint {
             match e {
                 End::Ground => Endpoint::Ground {
@@ -513,7 +485,8 @@ fn build_merged(loaded: &LoadedModel, overrides: &Overrides) -> Result<BuiltSyst
                 let axis = sp.axis.map(Vector3::from).ok_or_else(|| {
                     err(at("axis"), "a torsional spring needs an axis".to_string())
                 })?;
-                let frame = frame_with_z(&axis);
+                let frame = frame_with_axis(&axis, 2)
+                    .ok_or_else(|| err(at("axis"), "must be a non-zero vector".to_string()))?;
                 let position = sp.position.ok_or_else(|| {
                     err(
                         at("position"),
@@ -580,11 +553,10 @@ fn build_merged(loaded: &LoadedModel, overrides: &Overrides) -> Result<BuiltSyst
         });
     }
     check_joint_set(&system).map_err(|msg| err(root("joint"), msg))?;
-    let dynamics = structural.dynamics.clone();
-    Ok(BuiltSystem {
+    Ok(Compiled {
         system,
         structural,
-        dynamics,
+        meshes,
         ffr,
     })
 }
@@ -614,7 +586,7 @@ fn check_joint_set(system: &MultibodySystem) -> Result<(), String> {
             ));
         }
     }
-    let pat = SystemPattern::new(system);
+    let pat = icada_solver::terms::compile_pattern(system);
     let mut jt = DMatrix::<f64>::zeros(pat.n_q, rows.len());
     for (r, row) in rows.iter().enumerate() {
         for &(c, x) in &row.jacobian {

@@ -1,31 +1,38 @@
-//! The package content (ARCHITECTURE "The Package"): the compiled, reduced model the solver
-//! runs, with the preprocessing record (constraints and their elimination, discontinuities,
-//! meshes). Written and read through the versioned, hashed container of
-//! `icada_formats::package`; elements serialize as their spec and e₀ and are rebuilt by the
-//! same constructors, so a package runs bit-identically to its assembly.
+//! The package (ARCHITECTURE "The Package"): the compiled model, MuJoCo's spec → compile →
+//! model. An assembly (TOML, with an optional URDF) or a URDF alone is compiled into
+//! `Package { model, record }`: the immutable solver [`Model`] the solver runs, and the
+//! preprocessing [`Record`] (constraints and their elimination, discontinuities, meshes,
+//! tires, FFR reports, warnings) that `icada inspect` shows and the solver never reads.
+//! Written and read through the versioned, hashed container of `icada_formats::package`;
+//! elements serialize as their spec and e₀ and are rebuilt by the same constructors, so a
+//! package runs bit-identically to its assembly. [`open`] is the one way in: a package file
+//! is read, anything else is compiled in memory, and both take the same path afterwards.
 
 use crate::connectivity::{ConstraintRecord, Discontinuity, EliminationSummary};
-use crate::multibody_build::{build_system, BuiltSystem};
-use crate::structural::{BuiltModel, MeshSummary, Overrides};
+use crate::structural::{MeshSummary, Overrides};
 use icada_formats::model_file::LoadedModel;
 use icada_formats::InputError;
-use icada_solver::dynamics::DynamicSettings;
-use icada_solver::multibody::system::MultibodySystem;
-use icada_solver::statics::StaticSettings;
+use icada_solver::compiled::Model;
 use serde::{Deserialize, Serialize};
+use std::path::Path;
 
-/// A compiled model.
+/// A compiled model: what the solver runs and what preprocessing recorded.
 #[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct Package {
+    pub record: Record,
+    pub model: Model,
+}
+
+/// What preprocessing found and did, for reports; the solver never reads it.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub struct Record {
     pub name: String,
     pub description: String,
     /// The assembly file it was built from.
     pub source: String,
     /// icada version that built it.
     pub producer: String,
-    pub system: MultibodySystem,
-    pub statics: StaticSettings,
-    pub dynamics: Option<DynamicSettings>,
+    /// Sources of the constant linear rows (connections, connectivity, discontinuities).
     pub constraints: Vec<ConstraintRecord>,
     pub discontinuities: Vec<Discontinuity>,
     pub elimination: EliminationSummary,
@@ -33,56 +40,83 @@ pub struct Package {
     /// Meshed tires with their geometric error reports.
     pub tires: Vec<crate::tire_input::TireReport>,
     /// FFR bodies: frame size, reference conditions and kept modes (the reduced bodies
-    /// themselves are in `system`).
+    /// themselves are in the model).
     pub ffr: Vec<crate::ffr_input::FfrBodyReport>,
+    /// Import warnings (URDF meaning icada does not model), one line each.
+    pub warnings: Vec<String>,
+}
+
+/// Why a model could not be opened.
+#[derive(Debug, thiserror::Error)]
+pub enum OpenError {
+    #[error(transparent)]
+    Input(#[from] InputError),
+    #[error(transparent)]
+    Package(#[from] icada_formats::package::PackageError),
 }
 
 impl Package {
-    /// Preprocesses an assembly into a package.
-    pub fn build(loaded: &LoadedModel) -> Result<Package, InputError> {
-        let built = build_system(loaded, &Overrides::default())?;
-        Ok(Package::from_built(
-            &built,
-            &loaded.path.display().to_string(),
-            &loaded.model.description,
-        ))
+    /// Compiles a parsed assembly into a package.
+    pub fn compile(loaded: &LoadedModel, overrides: &Overrides) -> Result<Package, InputError> {
+        let c = crate::multibody_build::compile(loaded, overrides)?;
+        let s = c.structural;
+        Ok(Package {
+            record: Record {
+                name: c.system.structural.name.clone(),
+                description: loaded.model.description.clone(),
+                source: loaded.path.display().to_string(),
+                producer: format!("icada {}", env!("CARGO_PKG_VERSION")),
+                constraints: s.constraints,
+                discontinuities: s.discontinuities,
+                elimination: s.elimination,
+                meshes: c.meshes,
+                tires: s.tires,
+                ffr: c.ffr,
+                warnings: Vec::new(),
+            },
+            model: Model {
+                system: c.system,
+                statics: s.settings,
+                dynamics: s.dynamics,
+            },
+        })
     }
 
-    pub fn from_built(built: &BuiltSystem, source: &str, description: &str) -> Package {
-        let s = &built.structural;
-        Package {
-            name: built.system.structural.name.clone(),
-            description: description.to_string(),
-            source: source.to_string(),
-            producer: format!("icada {}", env!("CARGO_PKG_VERSION")),
-            system: built.system.clone(),
-            statics: s.settings.clone(),
-            dynamics: built.dynamics.clone(),
-            constraints: s.constraints.clone(),
-            discontinuities: s.discontinuities.clone(),
-            elimination: s.elimination.clone(),
-            meshes: s.mesh_summaries(),
-            tires: s.tires.clone(),
-            ffr: built.ffr.clone(),
-        }
+    /// The ANCF structure of the model.
+    pub fn structure(&self) -> &icada_solver::model::StructuralModel {
+        &self.model.system.structural
     }
+}
 
-    /// The built system this package describes.
-    pub fn into_built(self) -> BuiltSystem {
-        let structural = BuiltModel::from_parts(
-            self.system.structural.clone(),
-            self.statics,
-            self.dynamics.clone(),
-            self.constraints,
-            self.discontinuities,
-            self.elimination,
-            self.tires,
-        );
-        BuiltSystem {
-            system: self.system,
-            structural,
-            dynamics: self.dynamics,
-            ffr: self.ffr,
-        }
+/// Reads an assembly (TOML) or a URDF (by extension) into its description; the URDF
+/// import's warnings are returned beside it.
+pub fn read_input(path: &Path) -> Result<(LoadedModel, Vec<String>), InputError> {
+    if path.extension().and_then(|e| e.to_str()) == Some("urdf") {
+        let (loaded, report) = crate::urdf::read_urdf(path)?;
+        return Ok((loaded, report.warnings));
     }
+    Ok((icada_formats::model_file::read_model(path)?, Vec::new()))
+}
+
+/// Opens a model: reads a package file, or reads and compiles an assembly or URDF (with
+/// `overrides`, which a package cannot take: it is compiled already).
+pub fn open(path: &Path, overrides: &Overrides) -> Result<Package, OpenError> {
+    if icada_formats::package::is_package(path) {
+        if *overrides != Overrides::default() {
+            return Err(InputError {
+                file: path.to_path_buf(),
+                position: None,
+                key: String::new(),
+                message: "a package is already built; element or mesh overrides need the assembly"
+                    .to_string(),
+            }
+            .into());
+        }
+        let (package, _hash) = icada_formats::package::read(path)?;
+        return Ok(package);
+    }
+    let (loaded, warnings) = read_input(path)?;
+    let mut package = Package::compile(&loaded, overrides)?;
+    package.record.warnings.extend(warnings);
+    Ok(package)
 }

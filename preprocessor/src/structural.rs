@@ -33,9 +33,11 @@ pub struct Overrides {
     pub plane: Option<Plane>,
 }
 
-/// A solver model with the static (and, if given, dynamic) settings of its file.
+/// The structural part of a compilation: the solver model with the static (and, if given,
+/// dynamic) settings of its file, its preprocessing record and its meshes by name (for the
+/// joints that name mesh nodes).
 #[derive(Debug)]
-pub struct BuiltModel {
+pub(crate) struct StructuralBuild {
     pub model: StructuralModel,
     pub settings: StaticSettings,
     pub dynamics: Option<DynamicSettings>,
@@ -69,7 +71,7 @@ pub struct MeshSummary {
     pub mass: f64,
 }
 
-impl BuiltModel {
+impl StructuralBuild {
     /// The meshes and reference nodes, sorted by name.
     pub fn mesh_summaries(&self) -> Vec<MeshSummary> {
         let mut names: Vec<&String> = self.meshes.keys().collect();
@@ -97,28 +99,6 @@ impl BuiltModel {
                 }
             })
             .collect()
-    }
-
-    /// A model rebuilt from a package's parts (no mesh lookup for joints).
-    pub fn from_parts(
-        model: StructuralModel,
-        settings: StaticSettings,
-        dynamics: Option<DynamicSettings>,
-        constraints: Vec<ConstraintRecord>,
-        discontinuities: Vec<Discontinuity>,
-        elimination: EliminationSummary,
-        tires: Vec<crate::tire_input::TireReport>,
-    ) -> Self {
-        BuiltModel {
-            model,
-            settings,
-            dynamics,
-            constraints,
-            discontinuities,
-            elimination,
-            tires,
-            meshes: HashMap::new(),
-        }
     }
 }
 
@@ -172,10 +152,10 @@ pub fn parse_kind(s: &str) -> Option<ElementKind> {
 }
 
 /// Builds the structural model of a parsed model file.
-pub fn build_structural(
+pub(crate) fn build_structural(
     loaded: &LoadedModel,
     overrides: &Overrides,
-) -> Result<BuiltModel, InputError> {
+) -> Result<StructuralBuild, InputError> {
     let m = &loaded.model;
     let err = |path: KeyPath, msg: String| loaded.error(&path, msg);
 
@@ -1210,7 +1190,7 @@ pub fn build_structural(
             Some(dynamic_settings(d).map_err(|(key, msg)| err(root("dynamics").key(key), msg))?)
         }
     };
-    Ok(BuiltModel {
+    Ok(StructuralBuild {
         model,
         settings,
         dynamics,
@@ -1245,7 +1225,11 @@ fn select_coordinates(spec: &str, names: &[&str], dim: usize) -> Option<Vec<usiz
 }
 
 /// Model node indices selected by a node reference of mesh `mesh` (for joints).
-pub fn mesh_nodes(built: &BuiltModel, mesh: &str, node: &NodeRef) -> Result<Vec<usize>, String> {
+pub(crate) fn mesh_nodes(
+    built: &StructuralBuild,
+    mesh: &str,
+    node: &NodeRef,
+) -> Result<Vec<usize>, String> {
     let info = built
         .meshes
         .get(mesh)

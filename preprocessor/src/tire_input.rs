@@ -19,7 +19,7 @@ use icada_solver::elements::{
 use icada_solver::material::LinearElastic;
 use icada_solver::model::StructuralModel;
 use icada_solver::pressure::{PressureLoad, PressureSurface};
-use nalgebra::{Matrix3, Vector3};
+use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
 use std::collections::HashMap;
 use std::f64::consts::PI;
@@ -147,19 +147,6 @@ pub fn relative_to(model_file: &Path, rel: &str) -> PathBuf {
         .unwrap_or_else(|| Path::new("."))
         .join(rel);
     std::fs::canonicalize(&joined).unwrap_or(joined)
-}
-
-/// Wheel frame with the spin axis as its y column.
-pub fn wheel_frame(axis: Vector3<f64>) -> Option<Matrix3<f64>> {
-    let y = axis.try_normalize(1e-300)?;
-    let seed = if y.z.abs() < 0.9 {
-        Vector3::z()
-    } else {
-        Vector3::x()
-    };
-    let z = (seed - y * y.dot(&seed)).normalize();
-    let x = y.cross(&z);
-    Some(Matrix3::from_columns(&[x, y, z]))
 }
 
 /// A Chrono `ANCFTire` JSON file's geometry and layup.
@@ -528,8 +515,9 @@ fn pneumatic_input(
             format!("needs 3 to 10000 around and 1 to 10000 across, got [{n}, {m}]"),
         ));
     }
-    let rotation = wheel_frame(Vector3::from(tin.axis.unwrap_or([0.0, 1.0, 0.0])))
-        .ok_or_else(|| err(at("axis"), "must be a non-zero vector".into()))?;
+    let rotation =
+        crate::frames::frame_with_axis(&Vector3::from(tin.axis.unwrap_or([0.0, 1.0, 0.0])), 1)
+            .ok_or_else(|| err(at("axis"), "must be a non-zero vector".into()))?;
     let mut tire = PneumaticTire {
         geometry: RevolvedProfile {
             profile,
@@ -833,7 +821,7 @@ fn airless_meshes(
         }
         counts[slot] = v as usize;
     }
-    let rotation = wheel_frame(Vector3::from(a.axis))
+    let rotation = crate::frames::frame_with_axis(&Vector3::from(a.axis), 1)
         .ok_or_else(|| err(at("axis"), "must be a non-zero vector".into()))?;
     let origin = Vector3::from(a.center);
     let spec = |l: f64, w: f64, t: f64| PlateSpec {

@@ -5,7 +5,6 @@
 //! K_q = B_eᵀ K_e B_e, M_q = B_eᵀ M_e B_e; without them B_e is a selection.
 
 use crate::model::StructuralModel;
-use faer::sparse::{Argsort, Pair, SparseColMat, SymbolicSparseColMat};
 use rayon::prelude::*;
 
 /// Element count from which element loops run on the rayon pool.
@@ -33,8 +32,6 @@ pub struct Assembler {
     pub free: Vec<usize>,
     /// Per global coordinate: its row of B as (q index, coefficient); empty when fixed.
     pub expansion: Vec<Vec<(usize, f64)>>,
-    symbolic: SymbolicSparseColMat<usize>,
-    argsort: Argsort<usize>,
     layout: Vec<BlockMap>,
     /// (row, column) of every value slot, in pattern order.
     slots: Vec<(usize, usize)>,
@@ -67,7 +64,7 @@ impl Assembler {
                 .filter_map(|&(i, c)| free_index[i].map(|j| (j, c)))
                 .collect();
         }
-        let mut pairs = Vec::new();
+        let mut slots = Vec::new();
         let mut layout = Vec::with_capacity(model.elements.len());
         for rec in &model.elements {
             let mut columns: Vec<usize> = Vec::new();
@@ -87,10 +84,10 @@ impl Assembler {
                         .collect()
                 })
                 .collect();
-            let offset = pairs.len();
+            let offset = slots.len();
             for &r in &columns {
                 for &c in &columns {
-                    pairs.push(Pair { row: r, col: c });
+                    slots.push((r, c));
                 }
             }
             layout.push(BlockMap {
@@ -99,17 +96,11 @@ impl Assembler {
                 rows,
             });
         }
-        let nfree = free.len();
-        let (symbolic, argsort) = SymbolicSparseColMat::try_new_from_indices(nfree, nfree, &pairs)
-            .expect("pattern indices are within the free coordinates");
-        let value_count = pairs.len();
-        let slots = pairs.iter().map(|p| (p.row, p.col)).collect();
+        let value_count = slots.len();
         Assembler {
             free_index,
             free,
             expansion,
-            symbolic,
-            argsort,
             layout,
             slots,
             value_count,
@@ -161,17 +152,18 @@ impl Assembler {
         self.free.len()
     }
 
-    pub fn symbolic(&self) -> &SymbolicSparseColMat<usize> {
-        &self.symbolic
+    /// Number of element-block value slots.
+    pub fn value_count(&self) -> usize {
+        self.value_count
     }
 
     /// Internal elastic force at `p` (full length) and, when `values` is given, the tangent
-    /// values in pattern order. Returns the free-coordinate internal force.
+    /// added onto the values in pattern order. Returns the free-coordinate internal force.
     pub fn internal(
         &self,
         model: &StructuralModel,
         p: &[f64],
-        values: Option<&mut Vec<f64>>,
+        values: Option<&mut [f64]>,
     ) -> Vec<f64> {
         let want_k = values.is_some();
         let local = |rec: &crate::model::ElementRecord| {
@@ -204,8 +196,6 @@ impl Assembler {
             }
         }
         if let Some(values) = values {
-            values.clear();
-            values.resize(self.value_count, 0.0);
             for (e, (_, k)) in locals.iter().enumerate() {
                 self.scatter_block(e, k, values);
             }
@@ -295,40 +285,4 @@ impl Assembler {
         }
         y
     }
-
-    /// Symmetric diagonal equilibration of the tangent values, see [`equilibrate`].
-    pub fn equilibrate(&self, values: &mut [f64]) -> Vec<f64> {
-        equilibrate(&self.slots, self.free.len(), values)
-    }
-
-    /// Sparse matrix from values in pattern order (duplicates summed).
-    pub fn matrix(&self, values: &[f64]) -> SparseColMat<usize, f64> {
-        SparseColMat::new_from_argsort(self.symbolic.clone(), &self.argsort, values)
-            .expect("values match the pattern")
-    }
-}
-
-/// Symmetric diagonal equilibration d_i = 1/√|A_ii| (1 where A_ii = 0) of a matrix given by
-/// values on `(row, column)` slots (duplicates summed), in place: Ã = D A D. Returns d.
-pub fn equilibrate(slots: &[(usize, usize)], n: usize, values: &mut [f64]) -> Vec<f64> {
-    let mut diag = vec![0.0; n];
-    for (&(r, c), v) in slots.iter().zip(values.iter()) {
-        if r == c {
-            diag[r] += v;
-        }
-    }
-    let d: Vec<f64> = diag
-        .iter()
-        .map(|&k| {
-            if k.abs() > 0.0 && k.is_finite() {
-                1.0 / k.abs().sqrt()
-            } else {
-                1.0
-            }
-        })
-        .collect();
-    for (&(r, c), v) in slots.iter().zip(values.iter_mut()) {
-        *v *= d[r] * d[c];
-    }
-    d
 }

@@ -1,11 +1,10 @@
-//! Implicit dynamics settings and results, and the entry point for structural models. The
+//! Implicit dynamics settings and results. The
 //! integrator itself (index-3 generalized-α in the Arnold–Brüls form, HHT-α when α_m = 0,
 //! with rigid bodies and joints) is [`crate::multibody::integrator`], whose module doc
 //! states the method; a structural model is a system without bodies. Settings: HHT
 //! α ∈ [−⅓, 0] (the force weight α_f = −α; α = 0 is the trapezoidal rule) and the inertia
 //! weight α_m (0 for HHT; from ρ∞ for generalized-α).
 
-use crate::model::StructuralModel;
 use serde::{Deserialize, Serialize};
 
 /// Integrator settings.
@@ -112,16 +111,4 @@ pub enum DynamicError {
         min_step: f64,
         history: Vec<f64>,
     },
-}
-
-/// Integrates a structural model from rest at its reference configuration (a multibody
-/// system without bodies or joints).
-pub fn solve_dynamic(
-    model: &StructuralModel,
-    settings: &DynamicSettings,
-) -> Result<DynamicSolution, DynamicError> {
-    crate::multibody::integrator::solve_system(
-        &crate::multibody::system::MultibodySystem::structural_only(model.clone()),
-        settings,
-    )
 }

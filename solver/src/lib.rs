@@ -1,18 +1,23 @@
-//! icada solver: element kernels, materials, assembly into sparse matrices and the
-//! nonlinear static solver. It never reads input files: it receives a [`model::StructuralModel`].
+//! icada solver: element kernels, materials, force terms, assembly into sparse matrices,
+//! statics, dynamics and modes of a [`multibody::system::MultibodySystem`] (a structure is a
+//! system without bodies). It never reads input files.
 
 pub mod assembly;
+pub mod compiled;
 pub mod dynamics;
 pub mod elements;
 pub mod ffr_beam;
 pub mod hyperelastic;
 pub mod lanczos;
+pub mod linear;
 pub mod material;
 pub mod model;
 pub mod modes;
 pub mod multibody;
+pub mod postprocess;
 pub mod pressure;
 pub mod quadrature;
 pub mod reduction;
 pub mod statics;
+pub mod terms;
 pub mod time_function;

@@ -58,7 +58,7 @@ pub fn modes(model: &StructuralModel, count: usize) -> Result<Vec<Mode>, ModesEr
             limit: DENSE_LIMIT,
         });
     }
-    let mut k_values = Vec::new();
+    let mut k_values = vec![0.0; asm.value_count()];
     let mut p = model.reference.clone();
     model.fill_dependents(&mut p);
     asm.internal(model, &p, Some(&mut k_values));

@@ -1,20 +1,39 @@
-//! Nonlinear static equilibrium Q(p) = λ F by Newton–Raphson with load stepping.
+//! Static equilibrium of any system (ANCF structures, rigid and FFR bodies, joints,
+//! springs, reference-node rigidity):
+//!   F(q) − Q(q) − Φ_qᵀλ = 0,   Φ(q) = 0,
+//! by Newton–Raphson on [q; λ] with load stepping. A structure is a system without bodies:
+//! its unknowns are the free ANCF coordinates and no multipliers. The residual is the sum of
+//! the force terms ([`crate::terms`]) with every load at its full magnitude times the load
+//! factor (time histories are for dynamics) and prescribed displacements scaled by it; motors
+//! hold their angle at t = 0. The Newton matrix is the integrator's without inertia,
+//! [[K, Φ_qᵀ], [Φ_q, 0]] ([`crate::multibody::tangent`]), factored where every Newton matrix
+//! is ([`crate::linear`]).
 //!
-//! Each load step solves R(p) = Q(p) − λF = 0 on the free coordinates with the assembled
-//! sparse tangent K = ∂Q/∂p (faer sparse LU on the diagonally equilibrated D K D; symbolic
-//! analysis once per model, numeric factorization per iteration). A step converges when ‖R‖ ≤ tol_R·‖λF‖ and
-//! ‖Δp‖∞ ≤ tol_Δ·(1 m); a failed step (iteration limit, growth, non-finite values, singular
-//! tangent) is retried with half the load increment down to a minimum, then reported with
-//! the load factor, iteration and residual history. Before solving, rigid-body motions
-//! left free by the fixed coordinates are detected and reported.
+//! The residual is measured relative to the largest of the applied loads, |F − Q| and
+//! |Φ_qᵀλ| (the reactions on the clamped coordinates when a step is driven by prescribed
+//! displacements alone, 1e-6 N per kg of the system when all are smaller). A step converges,
+//! with |Φ| ≤ 1e-10, when the residual is below the tolerance and the last position
+//! increment max |Δq_i|·ℓ_i below the increment tolerance, when the increment is a thousandth
+//! of that with the residual below √tol, or when the increment is below the coordinates'
+//! resolution while the residual no longer falls (round-off of stiff directions). A failed
+//! step (iteration limit, growth, non-finite values, a singular matrix after the first
+//! iteration) is retried with half the load increment down to a minimum, then reported with
+//! the load factor, iteration and residual history. Before solving, a structure's free
+//! rigid-body motions and bodies that nothing ties to the ground are reported; a Newton
+//! matrix singular where a step starts is a free motion or an unrestrained mechanism.
 
-use crate::assembly::Assembler;
 use crate::model::StructuralModel;
-use faer::linalg::solvers::SolveCore;
-use faer::sparse::linalg::solvers::{Lu, SymbolicLu};
-use faer::{Conj, MatMut};
+use crate::multibody::system::{Loading, MultibodySystem};
+use crate::multibody::tangent::{newton_values, Coefficients};
+use crate::terms::{self, Context, State};
 use nalgebra::{DMatrix, SymmetricEigen};
 use serde::{Deserialize, Serialize};
+
+/// Largest constraint violation |Φ| accepted at convergence.
+const CONSTRAINT_TOLERANCE: f64 = 1e-10;
+
+/// Position increments below which Newton cannot move the coordinates any more (m).
+const ROUND_OFF_INCREMENT: f64 = 1e-14;
 
 /// Newton and load-stepping settings.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -50,11 +69,13 @@ pub struct StepRecord {
     pub residual: f64,
 }
 
-/// Converged static solution.
+/// A converged static equilibrium.
 #[derive(Debug, Clone)]
 pub struct StaticSolution {
-    /// Global coordinates p at load factor 1.
-    pub p: Vec<f64>,
+    /// System coordinates q at load factor 1 (for a structure, its coordinates p).
+    pub q: Vec<f64>,
+    /// Constraint multipliers λ, in [`MultibodySystem::constraint_rows`] order.
+    pub lambda: Vec<f64>,
     pub steps: Vec<StepRecord>,
     /// Newton iterations over all steps (including failed attempts).
     pub iterations: usize,
@@ -69,22 +90,290 @@ pub enum StaticError {
         count: usize,
         modes: String,
     },
-    #[error("model `{model}` has no free coordinates")]
+    #[error("model `{model}` has nothing to solve")]
     NothingToSolve { model: String },
-    #[error("model `{model}` has {count} nonlinear constraint(s) ({what}); statics has no multipliers: clamp those nodes or use `icada run`")]
-    NonlinearConstraints {
-        model: String,
-        count: usize,
-        what: String,
-    },
-    #[error("no convergence at load factor {load_factor:.6} (increment {increment:.3e}), iteration {iteration}: residual {residual:.3e}; residual history {history:?}")]
+    #[error("model `{model}`: {bodies}: no chain of joints, springs or clamps reaches the ground, so statics cannot place them (ground contact is not modelled)")]
+    Floating { model: String, bodies: String },
+    #[error("model `{model}`: the Newton matrix is singular at load factor {load_factor:.6}: a free rigid-body motion, or a mechanism with no stiffness against its load where it starts (a pendulum released sideways): add joints, springs or clamps, or start it near its rest position")]
+    Singular { model: String, load_factor: f64 },
+    #[error("model `{model}`: no convergence at load factor {load_factor:.6} (increment {increment:.3e}), iteration {iteration}: residual {residual:.3e}; residual history {history:?}")]
     NoConvergence {
+        model: String,
         load_factor: f64,
         increment: f64,
         iteration: usize,
         residual: f64,
         history: Vec<f64>,
     },
+}
+
+/// Whether a system is a structure alone: ANCF meshes with eliminated constraints and
+/// nothing that needs multipliers or ties it to the ground but its clamps.
+fn is_structure(system: &MultibodySystem) -> bool {
+    let s = &system.structural;
+    system.bodies.is_empty()
+        && system.joints.is_empty()
+        && system.force_elements.is_empty()
+        && system.nodal_dampers.is_empty()
+        && s.rigidity.is_empty()
+        && (s.eliminated || s.linear_rows.is_empty())
+}
+
+/// Solves the static equilibrium of a structural model (a system without bodies).
+pub fn solve_structure(
+    model: &StructuralModel,
+    settings: &StaticSettings,
+) -> Result<StaticSolution, StaticError> {
+    solve_static(&MultibodySystem::structural_only(model.clone()), settings)
+}
+
+/// Solves the static equilibrium of `system` from its initial configuration.
+pub fn solve_static(
+    system: &MultibodySystem,
+    settings: &StaticSettings,
+) -> Result<StaticSolution, StaticError> {
+    let model = system.structural.name.clone();
+    if is_structure(system) {
+        let rigid = unconstrained_rigid_modes(&system.structural);
+        if !rigid.is_empty() {
+            return Err(StaticError::RigidBodyModes {
+                model,
+                count: rigid.len(),
+                modes: rigid.join(", "),
+            });
+        }
+    } else if let Some(bodies) = floating_bodies(system) {
+        return Err(StaticError::Floating { model, bodies });
+    }
+    let pat = terms::compile_pattern(system);
+    if pat.n_q == 0 {
+        return Err(StaticError::NothingToSolve { model });
+    }
+    let cx = Context {
+        system,
+        pattern: &pat,
+    };
+    let (mut q, _) = system.initial_state();
+    let s = &system.structural;
+    for (i, fixed) in s.fixed.iter().enumerate() {
+        if *fixed {
+            q[i] = s.reference[i];
+        }
+    }
+    s.fill_dependents(&mut q);
+    let v = vec![0.0; q.len()];
+    let mut lambda = vec![0.0; pat.n_c];
+    let floor = (1e-6 * system.total_mass()).max(f64::MIN_POSITIVE);
+    let mut steps = Vec::new();
+    let mut iterations = 0;
+    let mut factor = 0.0;
+    let base_increment = 1.0 / settings.load_steps.max(1) as f64;
+    let mut increment = base_increment;
+    while factor < 1.0 - 1e-12 {
+        let target = (factor + increment).min(1.0);
+        let (q_start, lambda_start) = (q.clone(), lambda.clone());
+        let attempt = newton(&cx, settings, target, floor, &mut q, &v, &mut lambda);
+        match attempt {
+            Attempt::Converged {
+                iterations: its,
+                residual,
+            } => {
+                iterations += its;
+                factor = target;
+                steps.push(StepRecord {
+                    load_factor: target,
+                    iterations: its,
+                    residual,
+                });
+                if its <= 6 {
+                    increment = (increment * 1.5).min(base_increment);
+                }
+            }
+            Attempt::Singular => {
+                return Err(StaticError::Singular {
+                    model,
+                    load_factor: target,
+                })
+            }
+            Attempt::Failed {
+                iterations: its,
+                history,
+            } => {
+                iterations += its;
+                q = q_start;
+                lambda = lambda_start;
+                let actual = target - factor;
+                if 0.5 * actual < settings.min_increment {
+                    return Err(StaticError::NoConvergence {
+                        model,
+                        load_factor: target,
+                        increment: actual,
+                        iteration: its,
+                        residual: history.last().copied().unwrap_or(f64::NAN),
+                        history,
+                    });
+                }
+                increment = 0.5 * actual;
+            }
+        }
+    }
+    Ok(StaticSolution {
+        q,
+        lambda,
+        steps,
+        iterations,
+    })
+}
+
+/// The outcome of one load step's Newton iterations.
+enum Attempt {
+    Converged {
+        iterations: usize,
+        residual: f64,
+    },
+    Failed {
+        iterations: usize,
+        history: Vec<f64>,
+    },
+    Singular,
+}
+
+impl Attempt {
+    /// A Newton matrix that cannot be solved: singular where the step starts (a free motion
+    /// or a mechanism), a failed attempt later (retried with a smaller load increment).
+    fn broken_down(iteration: usize, history: Vec<f64>) -> Attempt {
+        if iteration == 0 {
+            Attempt::Singular
+        } else {
+            Attempt::Failed {
+                iterations: iteration + 1,
+                history,
+            }
+        }
+    }
+}
+
+fn norm2(v: &[f64]) -> f64 {
+    v.iter().map(|x| x * x).sum::<f64>().sqrt()
+}
+
+/// Full Newton at load factor `load` from (q, λ); updates them in place.
+fn newton(
+    cx: &Context,
+    settings: &StaticSettings,
+    load: f64,
+    floor: f64,
+    q: &mut [f64],
+    v: &[f64],
+    lambda: &mut [f64],
+) -> Attempt {
+    let (system, pat) = (cx.system, cx.pattern);
+    let s = &system.structural;
+    for (i, fixed) in s.fixed.iter().enumerate() {
+        if *fixed {
+            q[i] = s.reference[i] + load * s.prescribed[i];
+        }
+    }
+    s.fill_dependents(q);
+    let n_q = pat.n_q;
+    let zeros = vec![0.0; n_q];
+    let loading = Loading::Static(load);
+    // Force scale: the applied loads, or the reactions of a displacement-driven step.
+    let mut load_scale = norm2(&terms::working_loads(cx, &State { q, v, loading }));
+    if load_scale == 0.0 && s.prescribed.iter().any(|&x| x != 0.0) {
+        load_scale = reaction_scale(s, &q[..s.coordinate_count()]);
+    }
+    let mut stiffness = Vec::new();
+    let mut history: Vec<f64> = Vec::new();
+    let mut last_inc = f64::INFINITY;
+    for it in 0..settings.max_iterations {
+        let st = State { q, v, loading };
+        let f = terms::residual(cx, &st, Some(&mut stiffness));
+        let rows = system.constraint_rows(q, v, 0.0);
+        let cf = pat.constraint_force(&rows, lambda);
+        let mut r: Vec<f64> = (0..n_q).map(|j| cf[j] - f[j]).collect();
+        let scale = load_scale.max(norm2(&f)).max(norm2(&cf)).max(floor);
+        let rel = norm2(&r) / scale;
+        let phi = rows.iter().fold(0.0_f64, |m, row| m.max(row.value.abs()));
+        history.push(rel.max(phi));
+        if !rel.is_finite() || (it > 3 && rel > 1e3 * history[0].max(1.0)) {
+            return Attempt::Failed {
+                iterations: it + 1,
+                history,
+            };
+        }
+        let small_step =
+            rel <= settings.residual_tolerance && last_inc <= settings.increment_tolerance;
+        let tiny_step = last_inc <= 1e-3 * settings.increment_tolerance
+            && rel <= settings.residual_tolerance.sqrt();
+        let stalled =
+            it > 1 && last_inc <= ROUND_OFF_INCREMENT && rel > 0.5 * history[history.len() - 2];
+        if it > 0 && phi <= CONSTRAINT_TOLERANCE && (small_step || tiny_step || stalled) {
+            return Attempt::Converged {
+                iterations: it + 1,
+                residual: rel,
+            };
+        }
+        let mut values = newton_values(
+            cx,
+            &st,
+            0.0,
+            lambda,
+            &zeros,
+            None,
+            &stiffness,
+            &rows,
+            Coefficients {
+                c_m: 0.0,
+                c_k: 1.0,
+                c_d: 0.0,
+            },
+        );
+        let Some(factor) = pat.factor(&mut values) else {
+            return Attempt::broken_down(it, history);
+        };
+        r.extend(rows.iter().map(|row| row.value));
+        let d = factor.solve(r);
+        // A step far beyond the model's size is a null direction of the Newton matrix that
+        // round-off kept from being exactly singular.
+        let size = q.iter().fold(1.0_f64, |m, x| m.max(x.abs()));
+        if d.iter().any(|x| !x.is_finite()) || d[..n_q].iter().any(|x| x.abs() > 1e6 * size) {
+            return Attempt::broken_down(it, history);
+        }
+        let mut inc: f64 = 0.0;
+        for j in 0..n_q {
+            let c = pat.coordinate_of[j];
+            q[c] -= d[j];
+            let scale_c = s.coordinate_scale.get(c).copied().unwrap_or(1.0);
+            inc = inc.max((d[j] * scale_c).abs());
+        }
+        for (l, x) in lambda.iter_mut().zip(&d[n_q..]) {
+            *l -= x;
+        }
+        s.fill_dependents(q);
+        last_inc = inc;
+    }
+    Attempt::Failed {
+        iterations: settings.max_iterations,
+        history,
+    }
+}
+
+/// Force scale of a displacement-driven step: the norm of the internal forces on the fixed
+/// coordinates (the reactions) at the step's start, so residuals stay relative.
+fn reaction_scale(model: &StructuralModel, p: &[f64]) -> f64 {
+    let mut total = 0.0;
+    for rec in &model.elements {
+        let e: Vec<f64> = rec.coordinates.iter().map(|&i| p[i]).collect();
+        let mut q = vec![0.0; e.len()];
+        rec.element.add_elastic(&e, &mut q, None);
+        for (qi, &gi) in q.iter().zip(&rec.coordinates) {
+            if model.fixed[gi] {
+                total += qi * qi;
+            }
+        }
+    }
+    total.sqrt().max(f64::MIN_POSITIVE)
 }
 
 /// Rigid-body motions of the reference configuration that no fixed coordinate resists.
@@ -150,222 +439,85 @@ pub fn unconstrained_rigid_modes(model: &StructuralModel) -> Vec<String> {
     free
 }
 
-/// Solves the static equilibrium of `model` under its external load.
-pub fn solve_static(
-    model: &StructuralModel,
-    settings: &StaticSettings,
-) -> Result<StaticSolution, StaticError> {
-    let rigid = unconstrained_rigid_modes(model);
-    if !rigid.is_empty() {
-        return Err(StaticError::RigidBodyModes {
-            model: model.name.clone(),
-            count: rigid.len(),
-            modes: rigid.join(", "),
-        });
+/// The bodies (and "the ANCF meshes", as one part) that no chain of joints and springs ties
+/// to the ground or to a clamped ANCF coordinate, if any.
+fn floating_bodies(system: &MultibodySystem) -> Option<String> {
+    // Union–find over the bodies, the ANCF structure (one part) and the ground.
+    let nb = system.bodies.len();
+    let (structure, ground) = (nb, nb + 1);
+    let mut parent: Vec<usize> = (0..nb + 2).collect();
+    fn find(parent: &mut [usize], mut x: usize) -> usize {
+        while parent[x] != x {
+            parent[x] = parent[parent[x]];
+            x = parent[x];
+        }
+        x
     }
-    let kept_rows = if model.eliminated {
-        0
-    } else {
-        model.linear_rows.len() - model.redundant_rows.len()
+    let part = |e: &crate::multibody::joints::Endpoint| match e {
+        crate::multibody::joints::Endpoint::Ground { .. } => ground,
+        crate::multibody::joints::Endpoint::Node { .. } => structure,
+        other => other.body().expect("body endpoint"),
     };
-    let rigidity: usize = model.rigidity.iter().map(|r| r.pairs.len()).sum();
-    if kept_rows + rigidity > 0 {
-        return Err(StaticError::NonlinearConstraints {
-            model: model.name.clone(),
-            count: kept_rows + rigidity,
-            what: format!(
-                "{rigidity} reference-node rigidity, {kept_rows} linear rows not eliminated"
-            ),
-        });
-    }
-    let asm = Assembler::new(model);
-    if asm.free_count() == 0 {
-        return Err(StaticError::NothingToSolve {
-            model: model.name.clone(),
-        });
-    }
-    let symbolic_lu =
-        SymbolicLu::try_new(asm.symbolic().as_ref()).expect("symbolic LU of a valid pattern");
-    let f_full = model.external_load();
-    let f = asm.reduce(&f_full);
-    let f_norm = norm2(&f);
-    let mut p = model.reference.clone();
-    let mut values = Vec::new();
-    let mut lambda = 0.0;
-    let base_increment = 1.0 / settings.load_steps.max(1) as f64;
-    let mut increment = base_increment;
-    let mut steps = Vec::new();
-    let mut total_iterations = 0;
-    while lambda < 1.0 - 1e-14 {
-        let target = (lambda + increment).min(1.0);
-        let attempt = newton(
-            model,
-            &asm,
-            &symbolic_lu,
-            &f,
-            f_norm,
-            target,
-            &p,
-            &mut values,
-            settings,
-        );
-        total_iterations += attempt.iterations;
-        match attempt.outcome {
-            Ok((p_new, residual)) => {
-                p = p_new;
-                steps.push(StepRecord {
-                    load_factor: target,
-                    iterations: attempt.iterations,
-                    residual,
-                });
-                lambda = target;
-                if attempt.iterations <= 6 {
-                    increment = (increment * 1.5).min(base_increment);
-                }
-            }
-            Err(history) => {
-                let actual = target - lambda;
-                if actual * 0.5 < settings.min_increment {
-                    return Err(StaticError::NoConvergence {
-                        load_factor: target,
-                        increment: actual,
-                        iteration: attempt.iterations,
-                        residual: history.last().copied().unwrap_or(f64::NAN),
-                        history,
-                    });
-                }
-                increment = 0.5 * actual;
-            }
-        }
-    }
-    Ok(StaticSolution {
-        p,
-        steps,
-        iterations: total_iterations,
-    })
-}
-
-struct Attempt {
-    iterations: usize,
-    /// Converged coordinates and relative residual, or the residual history.
-    outcome: Result<(Vec<f64>, f64), Vec<f64>>,
-}
-
-fn newton(
-    model: &StructuralModel,
-    asm: &Assembler,
-    symbolic_lu: &SymbolicLu<usize>,
-    f: &[f64],
-    f_norm: f64,
-    lambda: f64,
-    p_start: &[f64],
-    values: &mut Vec<f64>,
-    settings: &StaticSettings,
-) -> Attempt {
-    let mut p = p_start.to_vec();
-    for (i, fixed) in model.fixed.iter().enumerate() {
-        if *fixed {
-            p[i] = model.reference[i] + lambda * model.prescribed[i];
-        }
-    }
-    model.fill_dependents(&mut p);
-    let mut history = Vec::new();
-    let follower_norm = if model.pressures.is_empty() {
-        0.0
-    } else {
-        norm2(&asm.follower(model, &p, |l| lambda * l.pressure, None))
-    };
-    let scale = if f_norm > 0.0 || follower_norm > 0.0 {
-        (lambda * f_norm).max(follower_norm)
-    } else {
-        reaction_scale(model, &p)
-    };
-    for it in 1..=settings.max_iterations {
-        let q = asm.internal(model, &p, Some(values));
-        let qp = asm.follower(model, &p, |l| lambda * l.pressure, Some(values));
-        let mut r: Vec<f64> = q
-            .iter()
-            .zip(f)
-            .zip(&qp)
-            .map(|((qi, fi), pi)| qi - lambda * fi - pi)
-            .collect();
-        let rel = norm2(&r) / scale;
-        history.push(rel);
-        if !rel.is_finite() || (it > 3 && rel > 1e3 * history[0].max(1.0)) {
-            return Attempt {
-                iterations: it,
-                outcome: Err(history),
-            };
-        }
-        let d = asm.equilibrate(values);
-        let k = asm.matrix(values);
-        let lu = match Lu::try_new_with_symbolic(symbolic_lu.clone(), k.as_ref()) {
-            Ok(lu) => lu,
-            Err(_) => {
-                return Attempt {
-                    iterations: it,
-                    outcome: Err(history),
-                }
-            }
-        };
-        r.iter_mut().zip(&d).for_each(|(ri, di)| *ri *= di);
-        let rhs = MatMut::from_column_major_slice_mut(&mut r, asm.free_count(), 1);
-        lu.solve_in_place_with_conj(Conj::No, rhs);
-        let mut du_max: f64 = 0.0;
-        for (j, &gi) in asm.free.iter().enumerate() {
-            let du = r[j] * d[j];
-            p[gi] -= du;
-            du_max = du_max.max((du * model.coordinate_scale[gi]).abs());
-        }
-        model.fill_dependents(&mut p);
-        if !du_max.is_finite() {
-            return Attempt {
-                iterations: it,
-                outcome: Err(history),
-            };
-        }
-        if du_max <= settings.increment_tolerance && rel <= settings.residual_tolerance.sqrt() {
-            let q = asm.internal(model, &p, None);
-            let qp = asm.follower(model, &p, |l| lambda * l.pressure, None);
-            let r: Vec<f64> = q
+    let mut links: Vec<(usize, usize)> = system
+        .joints
+        .iter()
+        .map(|j| (part(&j.i), part(&j.j)))
+        .chain(
+            system
+                .force_elements
                 .iter()
-                .zip(f)
-                .zip(&qp)
-                .map(|((qi, fi), pi)| qi - lambda * fi - pi)
-                .collect();
-            let rel = norm2(&r) / scale;
-            history.push(rel);
-            if rel <= settings.residual_tolerance || du_max <= 1e-3 * settings.increment_tolerance {
-                return Attempt {
-                    iterations: it,
-                    outcome: Ok((p, rel)),
-                };
-            }
-        }
+                .map(|f| (part(&f.i), part(&f.j))),
+        )
+        .collect();
+    if system.structural.fixed.iter().any(|&f| f) {
+        links.push((structure, ground));
     }
-    Attempt {
-        iterations: settings.max_iterations,
-        outcome: Err(history),
+    for (a, b) in links {
+        let (ra, rb) = (find(&mut parent, a), find(&mut parent, b));
+        parent[ra] = rb;
     }
+    let grounded = find(&mut parent, ground);
+    let mut loose: Vec<String> = (0..nb)
+        .filter(|&b| find(&mut parent, b) != grounded)
+        .map(|b| format!("body `{}`", system.bodies[b].name))
+        .collect();
+    if !system.structural.elements.is_empty() && find(&mut parent, structure) != grounded {
+        loose.push("the ANCF meshes".to_string());
+    }
+    (!loose.is_empty()).then(|| loose.join(", "))
 }
 
-/// Force scale of a displacement-driven step: the norm of the internal forces on the fixed
-/// coordinates (the reactions) at the step's start, so residuals stay relative.
-fn reaction_scale(model: &StructuralModel, p: &[f64]) -> f64 {
-    let mut total = 0.0;
-    for rec in &model.elements {
-        let e: Vec<f64> = rec.coordinates.iter().map(|&i| p[i]).collect();
-        let mut q = vec![0.0; e.len()];
-        rec.element.add_elastic(&e, &mut q, None);
-        for (qi, &gi) in q.iter().zip(&rec.coordinates) {
-            if model.fixed[gi] {
-                total += qi * qi;
+/// The force (world, N) each joint exerts at equilibrium on its child end (on its parent
+/// end when the child is the ground), from the multipliers: −Σ_r λ_r ∂Φ_r/∂r with r the
+/// end's position coordinates (a body's or FFR body's R, a node's r): the joint's share of
+/// the support of that end.
+pub fn joint_reactions(system: &MultibodySystem, q: &[f64], lambda: &[f64]) -> Vec<[f64; 3]> {
+    let v = vec![0.0; q.len()];
+    let position_of = |e: &crate::multibody::joints::Endpoint| match e {
+        crate::multibody::joints::Endpoint::Ground { .. } => None,
+        crate::multibody::joints::Endpoint::Body { first, .. }
+        | crate::multibody::joints::Endpoint::FlexibleNode { first, .. }
+        | crate::multibody::joints::Endpoint::Node { first, .. } => Some(*first),
+    };
+    let mut offset = 0;
+    system
+        .joints
+        .iter()
+        .map(|j| {
+            let rows = j.rows(q, &v, 0.0);
+            let first = position_of(&j.j).or(position_of(&j.i));
+            let mut force = [0.0; 3];
+            if let Some(first) = first {
+                for (row, l) in rows.iter().zip(&lambda[offset..]) {
+                    for &(c, x) in &row.jacobian {
+                        if (first..first + 3).contains(&c) {
+                            force[c - first] -= l * x;
+                        }
+                    }
+                }
             }
-        }
-    }
-    total.sqrt().max(f64::MIN_POSITIVE)
-}
-
-fn norm2(v: &[f64]) -> f64 {
-    v.iter().map(|x| x * x).sum::<f64>().sqrt()
+            offset += rows.len();
+            force
+        })
+        .collect()
 }

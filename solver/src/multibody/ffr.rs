@@ -23,7 +23,7 @@
 //! the end moments K_e C̄ Φ_e q_f over the section modulus (√(M_y² + M_z²)/W for round
 //! sections, |M_y|/W_y + |M_z|/W_z otherwise). Written here by hand.
 
-use super::rigid::{g_bar, rotation, skew};
+use super::rotation::{g_bar, rotation, skew};
 use nalgebra::{DMatrix, DVector, Matrix3, Vector3, Vector4};
 use serde::{Deserialize, Serialize};
 

@@ -37,6 +37,17 @@ pub struct ForceElement {
     pub j: Endpoint,
 }
 
+/// A linear viscous damper F = −c ṙ on the position of one ANCF node (the force term is
+/// [`crate::terms::nodal_dampers`]).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct NodalDamper {
+    pub name: String,
+    /// Structural node index.
+    pub node: usize,
+    /// c (N s/m).
+    pub damping: f64,
+}
+
 /// Relative rotation φ = atan2((x_i × x_j)·z_i, x_i·x_j) about z_i and its gradient ∂φ/∂q
 /// (sparse, system coordinates) from the axes' Jacobians:
 /// dφ = (c ds − s dc)/(s² + c²), ds = dx_i·(x_j × z_i) + dx_j·(z_i × x_i) + dz_i·(x_i × x_j),

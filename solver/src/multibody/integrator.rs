@@ -11,10 +11,10 @@
 //! At each step the unknowns are q̈₁ and λ₁ of
 //!   r = M(q₁) q̈₁ + Q₁ − F₁ + Φ_qᵀλ₁ = 0,   Φ(q₁)/(βh²) = 0
 //! (the constraint scaled so both blocks have comparable size). Newton uses the iteration
-//! matrix [[M + c βh² K + c γh D, Φ_qᵀ], [Φ_q, 0]], c = (1−α_f)/(1−α_m), on the fixed
-//! sparse pattern of [`SystemPattern`] with one symbolic LU (K and D include each body's
-//! own tangent and each spring–damper's, by central differences, so that bodies and nodes
-//! joined only by a spring are coupled); modified Newton keeps the
+//! matrix [[M + c βh² K + c γh D, Φ_qᵀ], [Φ_q, 0]], c = (1−α_f)/(1−α_m), assembled by
+//! [`super::tangent`] from the force terms ([`crate::terms`]), the body inertia and the
+//! constraints on the fixed pattern of [`SystemPattern`] and factored by [`crate::linear`]
+//! (one symbolic LU per run); modified Newton keeps the
 //! factorization while the increments contract by at least half and refreshes it otherwise.
 //! A step converges when the residual, relative to the largest of |F − Q|, |M q̈| and
 //! |Φ_qᵀλ|, is below the tolerance with |Φ| below the constraint tolerance, or when Newton
@@ -28,12 +28,11 @@
 //! not damp that drift); with `project_velocities` each step ends with the mass-orthogonal
 //! projection of q̇ onto Φ_q q̇ = 0.
 
-use super::system::{Loading, MultibodySystem, RigidTangent, SystemPattern};
-use crate::assembly::equilibrate;
+use super::system::{Loading, MultibodySystem};
+use super::tangent::{newton_values, Coefficients};
 use crate::dynamics::{DynamicError, DynamicSettings, DynamicSolution, Sample};
-use faer::linalg::solvers::SolveCore;
-use faer::sparse::linalg::solvers::{Lu, SymbolicLu};
-use faer::{Conj, MatMut};
+use crate::linear::Factor;
+use crate::terms::{self, Context, State};
 
 fn norm2(v: &[f64]) -> f64 {
     v.iter().map(|x| x * x).sum::<f64>().sqrt()
@@ -46,226 +45,24 @@ fn max_abs(v: impl IntoIterator<Item = f64>) -> f64 {
 /// Position increments (m, scaled coordinates) below which Newton has nothing left to do.
 const ROUND_OFF_INCREMENT: f64 = 1e-14;
 
-struct Factor {
-    lu: Lu<usize, f64>,
-    scale: Vec<f64>,
+/// A factorized Newton matrix and the step it was formed for.
+struct StepFactor {
+    factor: Factor,
     h: f64,
 }
 
-/// Solves (D A D) y = D b, returns D y.
-fn solve(f: &Factor, mut b: Vec<f64>) -> Vec<f64> {
-    let n = b.len();
-    b.iter_mut().zip(&f.scale).for_each(|(x, d)| *x *= d);
-    f.lu.solve_in_place_with_conj(Conj::No, MatMut::from_column_major_slice_mut(&mut b, n, 1));
-    b.iter_mut().zip(&f.scale).for_each(|(x, d)| *x *= d);
-    b
-}
-
-/// Forces on the coordinate unknowns: F − Q (applied minus elastic), at q, v under `loading`.
-pub(crate) fn applied_minus_internal(
-    system: &MultibodySystem,
-    pat: &SystemPattern,
-    q: &[f64],
-    v: &[f64],
-    loading: Loading,
-    k_values: Option<&mut Vec<f64>>,
-) -> Vec<f64> {
-    let s = &system.structural;
-    let nf = pat.asm.free_count();
-    let ns = system.structural_count();
-    let mut k_values = k_values;
-    let qint = pat.asm.internal(s, &q[..ns], k_values.as_deref_mut());
-    let mut fext = match loading {
-        Loading::At(t) => pat.asm.reduce(&s.external_load_at(t)),
-        Loading::Static(f) => pat
-            .asm
-            .reduce(&s.external_load())
-            .into_iter()
-            .map(|x| f * x)
-            .collect(),
-    };
-    if !s.pressures.is_empty() {
-        let qp = pat.asm.follower(
-            s,
-            &q[..ns],
-            |l| loading.factor(&l.function) * l.pressure,
-            k_values.map(|v| v.as_mut_slice()),
-        );
-        fext.iter_mut().zip(&qp).for_each(|(f, p)| *f += p);
-    }
-    let mut out = vec![0.0; pat.n_q];
-    for j in 0..nf {
-        out[j] = fext[j] - qint[j];
-    }
-    for (f, &(first, n)) in system.body_forces(q, v, loading).iter().zip(&pat.blocks) {
-        out[first..first + n].copy_from_slice(f);
-    }
-    if !system.force_elements.is_empty() {
-        for (c, f) in system.element_forces(q, v).iter().enumerate() {
-            if c < ns {
-                for &(u, coef) in &pat.asm.expansion[c] {
-                    out[u] += coef * f;
-                }
-            } else if let Some(u) = pat.unknown_of[c] {
-                out[u] += f;
-            }
-        }
-    }
-    out
-}
-
-/// Body tangent blocks of the step residual with respect to the accelerations q̈₁, by
-/// central differences over each body's coordinates (7, plus the modal ones of FFR bodies) (∂q₁/∂q̈₁ = c_q, ∂v₁/∂q̈₁ = c_v):
-/// ∂(M q̈)/∂q·c_q − ∂F/∂q·c_q − ∂F/∂v·c_v on each body, and the multiplier term
-/// ∂(Φ_qᵀλ)/∂q·c_q on each body and each jointed body pair. These make Newton converge
-/// quadratically despite the configuration-dependent Euler-parameter mass.
-pub(crate) fn rigid_tangent(
-    system: &MultibodySystem,
-    pat: &SystemPattern,
-    q: &[f64],
-    v: &[f64],
-    a: &[f64],
-    lambda: &[f64],
-    t: f64,
-    loading: Loading,
-    c_q: f64,
-    c_v: f64,
-) -> RigidTangent {
-    let nb = system.bodies.len();
-    let nf = pat.asm.free_count();
-    let blocks = &pat.blocks;
-    let mut out = RigidTangent {
-        diagonal: blocks.iter().map(|&(_, n)| vec![0.0; n * n]).collect(),
-        coupling: pat
-            .couplings
-            .iter()
-            .map(|&(a, b)| vec![0.0; blocks[a].1 * blocks[b].1])
-            .collect(),
-    };
-    if nb == 0 {
-        return out;
-    }
-    // Body residual part ρ_b(q, v) = M_b(q) q̈_b − F_b(q, v).
-    let body_residual = |qq: &[f64], vv: &[f64]| -> Vec<f64> {
-        let ma = pat.mass_times(system, qq, &[], a);
-        // Force elements have their own tangent ([`SystemPattern::add_force_tangents`]).
-        let f = system.body_forces(qq, vv, loading);
-        (0..nb)
-            .flat_map(|b| (0..blocks[b].1).map(move |i| (b, i)))
-            .map(|(b, i)| ma[blocks[b].0 + i] - f[b][i])
-            .collect()
-    };
-    // Multiplier force on the rigid coordinates, (Φ_qᵀλ) restricted to bodies.
-    let multiplier_force = |qq: &[f64]| -> Vec<f64> {
-        let rows = system.constraint_rows(qq, v, t);
-        let cf = pat.constraint_force(&rows, lambda);
-        cf[nf..].to_vec()
-    };
-    // Offset of each body in the stacked body residual.
-    let offset = |b: usize| blocks[b].0 - nf;
-    for b in 0..nb {
-        let first = system.body_first(b);
-        let size = blocks[b].1;
-        for k in 0..size {
-            let h = 1e-7 * (1.0 + q[first + k].abs());
-            let (mut qp, mut qm) = (q.to_vec(), q.to_vec());
-            qp[first + k] += h;
-            qm[first + k] -= h;
-            let dq: Vec<f64> = body_residual(&qp, v)
-                .iter()
-                .zip(body_residual(&qm, v))
-                .map(|(x, y)| (x - y) / (2.0 * h))
-                .collect();
-            let (mut vp, mut vm) = (v.to_vec(), v.to_vec());
-            let hv = 1e-7 * (1.0 + v[first + k].abs());
-            vp[first + k] += hv;
-            vm[first + k] -= hv;
-            let dv: Vec<f64> = body_residual(q, &vp)
-                .iter()
-                .zip(body_residual(q, &vm))
-                .map(|(x, y)| (x - y) / (2.0 * hv))
-                .collect();
-            let dl: Vec<f64> = multiplier_force(&qp)
-                .iter()
-                .zip(multiplier_force(&qm))
-                .map(|(x, y)| (x - y) / (2.0 * h))
-                .collect();
-            for i in 0..size {
-                let row = offset(b) + i;
-                // The mass term M(q)a and forces: only the own body depends on its coordinates.
-                out.diagonal[b][size * i + k] += c_q * (dq[row] + dl[row]) + c_v * dv[row];
-            }
-            for (c, &(bi, bj)) in pat.couplings.iter().enumerate() {
-                if bj == b {
-                    for i in 0..blocks[bi].1 {
-                        out.coupling[c][size * i + k] += c_q * dl[offset(bi) + i];
-                    }
-                }
-            }
-        }
-    }
-    out
-}
-
-/// Adds λ ∂²Φ/∂p² of the reference-node rigidity rows r_a·r_b − δ_ab (λ I on the (a, b)
-/// and (b, a) gradient blocks, 2λ I when a = b) to the structural tangent values.
-pub(crate) fn add_rigidity_hessian(
-    system: &MultibodySystem,
-    pat: &SystemPattern,
-    lambda: &[f64],
-    k: &mut [f64],
-) {
-    let s = &system.structural;
-    if s.rigidity.is_empty() {
-        return;
-    }
-    let mut row = system
-        .joints
-        .iter()
-        .map(|j| j.kind.equations())
-        .sum::<usize>()
-        + system.bodies.len();
-    for rig in &s.rigidity {
-        let first = s.nodes[rig.node].first_coordinate;
-        let Some(e) = s
-            .elements
-            .iter()
-            .position(|r| r.coordinates.first() == Some(&first))
-        else {
-            row += rig.pairs.len();
-            continue;
-        };
-        let n = s.elements[e].coordinates.len();
-        let mut local = vec![0.0; n * n];
-        for &(a, b) in &rig.pairs {
-            let l = lambda[row];
-            row += 1;
-            for c in 0..3 {
-                let (ia, ib) = (3 * a + c, 3 * b + c);
-                if a == b {
-                    local[ia * n + ia] += 2.0 * l;
-                } else {
-                    local[ia * n + ib] += l;
-                    local[ib * n + ia] += l;
-                }
-            }
-        }
-        pat.asm.add_element_block(e, &local, k);
-    }
-}
-
-/// The ANCF external load at time t on the free structural coordinates, with the
-/// pressures at the configuration q.
-fn free_external(system: &MultibodySystem, pat: &SystemPattern, t: f64, q: &[f64]) -> Vec<f64> {
-    let s = &system.structural;
-    let mut f = pat.asm.reduce(&s.external_load_at(t));
-    if !s.pressures.is_empty() {
-        let ns = system.structural_count();
-        let qp = pat
-            .asm
-            .follower(s, &q[..ns], |l| l.function.value(t) * l.pressure, None);
-        f.iter_mut().zip(&qp).for_each(|(a, b)| *a += b);
-    }
+/// The ANCF loads that do work, at time t and configuration q, on the free structural
+/// coordinates.
+fn free_external(cx: &Context, t: f64, q: &[f64], v: &[f64]) -> Vec<f64> {
+    let mut f = terms::working_loads(
+        cx,
+        &State {
+            q,
+            v,
+            loading: Loading::At(t),
+        },
+    );
+    f.truncate(cx.pattern.asm.free_count());
     f
 }
 
@@ -284,19 +81,29 @@ pub fn solve_system_with_progress(
     mut progress: Option<&mut dyn FnMut(f64)>,
 ) -> Result<DynamicSolution, DynamicError> {
     let name = system.structural.name.clone();
-    let pat = SystemPattern::new(system);
+    let pat = terms::compile_pattern(system);
     if pat.n_q == 0 {
         return Err(DynamicError::NothingToSolve { model: name });
     }
-    let pairs = pat.pairs.clone();
-    let symbolic =
-        SymbolicLu::try_new(pat.symbolic().as_ref()).expect("symbolic LU of a valid pattern");
-    let factor_of = |values: &mut Vec<f64>, h: f64| -> Option<Factor> {
-        let scale = equilibrate(&pairs, pat.size(), values);
-        Lu::try_new_with_symbolic(symbolic.clone(), pat.matrix(values).as_ref())
-            .ok()
-            .map(|lu| Factor { lu, scale, h })
+    let cx = Context {
+        system,
+        pattern: &pat,
     };
+    let factor_of = |values: &mut Vec<f64>, h: f64| -> Option<StepFactor> {
+        pat.factor(values).map(|factor| StepFactor { factor, h })
+    };
+    let applied_minus_internal =
+        |q: &[f64], v: &[f64], t: f64, stiffness: Option<&mut Vec<f64>>| {
+            terms::residual(
+                &cx,
+                &State {
+                    q,
+                    v,
+                    loading: Loading::At(t),
+                },
+                stiffness,
+            )
+        };
     let smass = pat.asm.mass_values(&system.structural);
     let h0 = settings.step;
     let (alpha_m, alpha_f) = (settings.alpha_m, -settings.alpha);
@@ -311,14 +118,14 @@ pub fn solve_system_with_progress(
 
     // Consistent initial accelerations and multipliers.
     let rows0 = system.constraint_rows(&q, &v_full, 0.0);
-    let mut f0 = applied_minus_internal(system, &pat, &q, &v_full, Loading::At(0.0), None);
+    let mut f0 = applied_minus_internal(&q, &v_full, 0.0, None);
     let mut kkt = pat.values(system, &q, &smass, None, &rows0, None, 1.0, 0.0, 1.0);
     let fct = factor_of(&mut kkt, 0.0).ok_or(DynamicError::SingularMass {
         model: name.clone(),
     })?;
     let mut rhs = f0.clone();
     rhs.extend(rows0.iter().map(|r| r.gamma));
-    let sol = solve(&fct, rhs);
+    let sol = fct.factor.solve(rhs);
     if sol.iter().any(|x| !x.is_finite()) {
         return Err(DynamicError::SingularMass { model: name });
     }
@@ -412,11 +219,11 @@ pub fn solve_system_with_progress(
     let mut next_output = settings.output_interval.unwrap_or(0.0);
     let mut t = 0.0;
     let mut h = h0;
-    let mut factor: Option<Factor> = None;
+    let mut factor: Option<StepFactor> = None;
     let mut k_values = Vec::new();
     let (mut steps, mut iterations, mut jacobians, mut halvings) = (0, 0, 0, 0);
     let mut work = 0.0;
-    let mut fe0 = free_external(system, &pat, 0.0, &q);
+    let mut fe0 = free_external(&cx, 0.0, &q, &v_full);
     let fixed_tol = settings.tolerance;
     // Residuals below 1e-6 N per kg of the system count as zero (a model at rest, unloaded).
     let total_mass = system.total_mass();
@@ -456,14 +263,7 @@ pub fn solve_system_with_progress(
             let need_k = factor
                 .as_ref()
                 .is_none_or(|f| (f.h - ht).abs() > 1e-14 * ht);
-            f1 = applied_minus_internal(
-                system,
-                &pat,
-                &q1,
-                &v1_full,
-                Loading::At(t1),
-                need_k.then_some(&mut k_values),
-            );
+            f1 = applied_minus_internal(&q1, &v1_full, t1, need_k.then_some(&mut k_values));
             rows1 = system.constraint_rows(&q1, &v1_full, t1);
             iterations += 1;
             let ma = pat.mass_times(system, &q1, &smass, &qdd1);
@@ -513,33 +313,26 @@ pub fn solve_system_with_progress(
                 break;
             }
             if need_k {
-                let c = c_acc * beta * ht * ht;
-                let rigid = rigid_tangent(
-                    system,
-                    &pat,
-                    &q1,
-                    &v1_full,
-                    &qdd1,
-                    &l1,
+                let state = State {
+                    q: &q1,
+                    v: &v1_full,
+                    loading: Loading::At(t1),
+                };
+                let mut vals = newton_values(
+                    &cx,
+                    &state,
                     t1,
-                    Loading::At(t1),
-                    c_acc * beta * ht * ht,
-                    c_acc * gamma * ht,
-                );
-                let mut k_total = k_values.clone();
-                add_rigidity_hessian(system, &pat, &l1, &mut k_total);
-                let mut vals = pat.values(
-                    system,
-                    &q1,
-                    &smass,
-                    Some(&k_total),
+                    &l1,
+                    &qdd1,
+                    Some(&smass),
+                    &k_values,
                     &rows1,
-                    Some(&rigid),
-                    1.0,
-                    c,
-                    1.0,
+                    Coefficients {
+                        c_m: 1.0,
+                        c_k: c_acc * beta * ht * ht,
+                        c_d: c_acc * gamma * ht,
+                    },
                 );
-                pat.add_force_tangents(system, &q1, &v1_full, c, c_acc * gamma * ht, &mut vals);
                 match factor_of(&mut vals, ht) {
                     Some(f) => factor = Some(f),
                     None => break,
@@ -549,7 +342,7 @@ pub fn solve_system_with_progress(
             }
             r.extend(rows1.iter().map(|row| row.value / (beta * ht * ht)));
             let fct = factor.as_ref().expect("formed above");
-            let d = solve(fct, r);
+            let d = fct.factor.solve(r);
             let mut inc: f64 = 0.0;
             for j in 0..n_q {
                 qdd1[j] -= d[j];
@@ -613,7 +406,7 @@ pub fn solve_system_with_progress(
                             - row.time_rate,
                     );
                 }
-                let dv = solve(&f, rhs);
+                let dv = f.factor.solve(rhs);
                 for j in 0..n_q {
                     v1[j] += dv[j];
                     v1_full[pat.coordinate_of[j]] = v1[j];
@@ -625,7 +418,7 @@ pub fn solve_system_with_progress(
             }
         }
         // Work of the ANCF applied loads (trapezoidal); gravity on bodies is a potential.
-        let fe1 = free_external(system, &pat, t1, &q1);
+        let fe1 = free_external(&cx, t1, &q1, &v1_full);
         for (j, &c) in pat.asm.free.iter().enumerate() {
             work += 0.5 * (fe0[j] + fe1[j]) * (q1[c] - q[c]);
         }

@@ -25,8 +25,8 @@
 //! 2B(θ̇, θ̇)w + 4B(θ, θ̇)Wq̇_f, and ∂(Aw)/∂q_f = AW.
 
 #[cfg(test)]
-use super::rigid::g_bar;
-use super::rigid::{bilinear, point_jacobian, rotation};
+use super::rotation::g_bar;
+use super::rotation::{bilinear, point_jacobian, rotation};
 use nalgebra::{Matrix3, Vector3, Vector4};
 use serde::{Deserialize, Serialize};
 
@@ -268,7 +268,7 @@ fn axis_modes(
     axis: &Vector3<f64>,
     rotation_modes: &nalgebra::DMatrix<f64>,
 ) -> nalgebra::DMatrix<f64> {
-    let s = super::rigid::skew(axis);
+    let s = super::rotation::skew(axis);
     let sk = nalgebra::DMatrix::from_fn(3, 3, |i, j| -s[(i, j)]);
     sk * rotation_modes
 }

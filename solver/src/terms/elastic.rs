@@ -1,0 +1,33 @@
+//! Elastic forces of the ANCF elements, Q_e = ∫ (∂ε/∂e)ᵀ σ dV₀, and their tangent
+//! K_e = ∂Q_e/∂e, from the element kernels ([`crate::elements`]) in one pass, assembled over
+//! the velocity transformation by [`crate::assembly::Assembler::internal`].
+
+use super::{Context, ForceTerm, State};
+
+/// The elastic elements.
+#[derive(Debug)]
+pub struct Elastic;
+
+impl ForceTerm for Elastic {
+    fn name(&self) -> &'static str {
+        "elastic"
+    }
+
+    fn add_residual(
+        &self,
+        cx: &Context,
+        s: &State,
+        out: &mut [f64],
+        stiffness: Option<&mut [f64]>,
+    ) {
+        let structural = &cx.system.structural;
+        if structural.elements.is_empty() {
+            return;
+        }
+        let ns = cx.system.structural_count();
+        let q = cx.pattern.asm.internal(structural, &s.q[..ns], stiffness);
+        for (o, x) in out.iter_mut().zip(q) {
+            *o -= x;
+        }
+    }
+}

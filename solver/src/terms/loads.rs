@@ -1,0 +1,42 @@
+//! Applied loads on the ANCF coordinates: nodal load sets F_i scaled by their time functions
+//! and gravity ∫ρSᵀg dV₀ ([`crate::model::StructuralModel::external_load_at`]); in statics
+//! every load at its full magnitude times the load factor. They do not depend on q.
+
+use super::{Context, ForceTerm, State};
+use crate::multibody::system::Loading;
+
+/// Nodal loads and gravity on the ANCF elements.
+#[derive(Debug)]
+pub struct AncfLoads;
+
+impl ForceTerm for AncfLoads {
+    fn name(&self) -> &'static str {
+        "ancf-loads"
+    }
+
+    fn does_work(&self) -> bool {
+        true
+    }
+
+    fn add_residual(
+        &self,
+        cx: &Context,
+        s: &State,
+        out: &mut [f64],
+        _stiffness: Option<&mut [f64]>,
+    ) {
+        let structural = &cx.system.structural;
+        let asm = &cx.pattern.asm;
+        let f = match s.loading {
+            Loading::At(t) => asm.reduce(&structural.external_load_at(t)),
+            Loading::Static(factor) => asm
+                .reduce(&structural.external_load())
+                .into_iter()
+                .map(|x| factor * x)
+                .collect(),
+        };
+        for (o, x) in out.iter_mut().zip(f) {
+            *o += x;
+        }
+    }
+}

@@ -1,0 +1,65 @@
+//! Helpers shared by the integration tests: one temporary-directory helper and sample
+//! building.
+#![allow(dead_code)]
+
+use icada_preprocessor::package::Package;
+use icada_preprocessor::structural::Overrides;
+use std::path::{Path, PathBuf};
+
+/// A temporary directory removed when dropped.
+pub fn temp_dir() -> tempfile::TempDir {
+    tempfile::Builder::new()
+        .prefix("icada-test-")
+        .tempdir()
+        .expect("a temporary directory")
+}
+
+/// A sample's path under `samples/cases/`.
+pub fn sample(name: &str) -> PathBuf {
+    icada_samples::cases_dir().join(name)
+}
+
+/// Builds a sample assembly with `overrides`.
+pub fn build_sample_with(name: &str, overrides: &Overrides) -> Package {
+    build_file(&sample(name), overrides)
+}
+
+/// Builds a sample assembly.
+pub fn build_sample(name: &str) -> Package {
+    build_sample_with(name, &Overrides::default())
+}
+
+/// Builds an assembly file.
+pub fn build_file(path: &Path, overrides: &Overrides) -> Package {
+    let loaded = icada_formats::model_file::read_model(path).expect("a valid assembly");
+    Package::compile(&loaded, overrides).expect("a buildable assembly")
+}
+
+/// Builds an assembly from its text as if read from `path` (relative paths resolve there).
+pub fn build_text(path: &Path, text: &str) -> Package {
+    let loaded =
+        icada_formats::model_file::parse_model(path, text.to_string()).expect("a valid assembly");
+    Package::compile(&loaded, &Overrides::default()).expect("a buildable assembly")
+}
+
+/// A file in its own temporary directory, removed with it when dropped; derefs to its path.
+#[derive(Debug)]
+pub struct TempFile {
+    _dir: tempfile::TempDir,
+    path: PathBuf,
+}
+
+impl std::ops::Deref for TempFile {
+    type Target = Path;
+    fn deref(&self) -> &Path {
+        &self.path
+    }
+}
+
+/// Writes `text` to `name` in a new temporary directory.
+pub fn temp_file(name: &str, text: &str) -> TempFile {
+    let dir = temp_dir();
+    let path = dir.path().join(name);
+    std::fs::write(&path, text).expect("a writable temporary file");
+    TempFile { _dir: dir, path }
+}

@@ -1,0 +1,148 @@
+//! Every force term's tangent (K = −∂(F − Q)/∂q through its blocks and the element-block
+//! stiffness, D = −∂(F − Q)/∂q̇) against central differences of its own residual, on the
+//! samples that exercise it, at a perturbed, moving state; and the nodal damper, the small
+//! force added through the force-term registry, against the energy it must dissipate.
+
+mod common;
+
+use icada_solver::multibody::system::{Loading, MultibodySystem};
+use icada_solver::terms::compile_pattern;
+use icada_solver::terms::nodal_dampers::NodalDamper;
+use icada_solver::terms::{check_tangent, Context, TERMS};
+
+/// A deterministic non-trivial state near the initial one: every unknown moved by up to
+/// `dq` (and its dependents refilled), rates of up to `dv`.
+fn moved_state(system: &MultibodySystem, dq: f64, dv: f64) -> (Vec<f64>, Vec<f64>) {
+    let pat = compile_pattern(system);
+    let (mut q, mut v) = system.initial_state();
+    for (j, &c) in pat.coordinate_of.iter().enumerate() {
+        q[c] += dq * (1.3 * j as f64 + 0.4).sin();
+        v[c] += dv * (0.7 * j as f64 + 1.1).cos();
+    }
+    system.structural.reduction.fill_dependents(&mut q);
+    system.structural.reduction.fill_dependent_rates(&mut v);
+    (q, v)
+}
+
+/// Checks every registered term with a force on `system`; returns the terms checked.
+fn check_all(system: &MultibodySystem, loading: Loading) -> Vec<&'static str> {
+    let pat = compile_pattern(system);
+    let cx = Context {
+        system,
+        pattern: &pat,
+    };
+    let (q, v) = moved_state(system, 1e-3, 0.2);
+    let mut checked = Vec::new();
+    for term in TERMS {
+        let mut f = vec![0.0; pat.n_q];
+        term.add_residual(
+            &cx,
+            &icada_solver::terms::State {
+                q: &q,
+                v: &v,
+                loading,
+            },
+            &mut f,
+            None,
+        );
+        if f.iter().all(|x| *x == 0.0) {
+            continue;
+        }
+        let deviation = check_tangent(&cx, *term, &q, &v, loading);
+        // Central differences with h = 1e-6 (1 + |x|) against exact tangents or central
+        // differences with h = 1e-7. Measured: ≤ 2.7e-9 of the largest entry (elastic
+        // cable), 2.6e-10 pressure, 4.9e-10 springs, 9.6e-11 bodies, 2.0e-12 the damper.
+        assert!(
+            deviation < 1e-7,
+            "{}: term `{}` deviates {deviation:.3e} from finite differences",
+            system.structural.name,
+            term.name()
+        );
+        eprintln!(
+            "{}: {} deviation {deviation:.2e}",
+            system.structural.name,
+            term.name()
+        );
+        checked.push(term.name());
+    }
+    checked
+}
+
+#[test]
+fn rigid_bodies_and_springs_tangents_match_finite_differences() {
+    let b = common::build_sample("spring_mass.toml");
+    let checked = check_all(&b.model.system, Loading::At(0.3));
+    assert_eq!(checked, ["body-forces", "springs"]);
+}
+
+#[test]
+fn ffr_bodies_and_springs_on_their_nodes_tangents_match_finite_differences() {
+    let b = common::build_sample("fsae_frame_on_springs.toml");
+    let checked = check_all(&b.model.system, Loading::Static(0.7));
+    assert_eq!(checked, ["body-forces", "springs"]);
+}
+
+#[test]
+fn elastic_pressure_and_load_tangents_match_finite_differences() {
+    let b = common::build_sample_with(
+        "pneumatic_tire_table4.toml",
+        &icada_preprocessor::structural::Overrides {
+            mesh: Some([6, 4]),
+            ..Default::default()
+        },
+    );
+    let checked = check_all(&b.model.system, Loading::Static(1.0));
+    assert_eq!(checked, ["pressure", "elastic"]);
+}
+
+/// The cable cantilever of `cable_cantilever.toml` falling under gravity with a viscous
+/// damper c on its tip node, integrated by the trapezoidal rule (α = 0, every step
+/// recorded). The rule's discrete energy balance is E_n − E_{n+1} = c |Δr|²/h per step for
+/// the damper (its mean rate (ṙ_n + ṙ_{n+1})/2 is Δr/h), plus the rule's own O(h²) error on
+/// the nonlinear elastic energy, E = T + U − W (W the work of gravity). Measured over
+/// 0.2 s with c = 2 N s/m: gravity does 2.227e-2 J, the system loses 7.525010e-3 J and the
+/// damper's discrete dissipation is 7.525010e-3 J (equal to the 7 digits printed).
+#[test]
+fn nodal_damper_dissipates_its_discrete_energy_and_has_an_exact_tangent() {
+    let mut b = common::build_sample("cable_cantilever.toml");
+    let tip = b.model.system.structural.nodes.len() - 1;
+    let damping = 2.0;
+    b.model.system.nodal_dampers.push(NodalDamper {
+        name: "tip".into(),
+        node: tip,
+        damping,
+    });
+    assert_eq!(
+        check_all(&b.model.system, Loading::At(0.0)),
+        ["ancf-loads", "elastic", "nodal-dampers"]
+    );
+    let mut settings = b.model.dynamics.clone().unwrap();
+    settings.alpha = 0.0;
+    settings.t_end = 0.2;
+    settings.output_interval = None;
+    settings.record_coordinates = true;
+    let sol =
+        icada_solver::multibody::integrator::solve_system(&b.model.system, &settings).unwrap();
+    let first = b.model.system.structural.nodes[tip].first_coordinate;
+    let energy = |s: &icada_solver::dynamics::Sample| {
+        s.kinetic_energy + s.strain_energy.unwrap() - s.external_work
+    };
+    let mut dissipated = 0.0;
+    for w in sol.samples.windows(2) {
+        let h = w[1].t - w[0].t;
+        let dr2: f64 = (0..2)
+            .map(|k| (w[1].coordinates[first + k] - w[0].coordinates[first + k]).powi(2))
+            .sum();
+        dissipated += damping * dr2 / h;
+    }
+    let lost = energy(&sol.samples[0]) - energy(sol.samples.last().unwrap());
+    let gained = sol.samples.last().unwrap().external_work;
+    eprintln!(
+        "work of gravity {gained:.6e} J, energy lost {lost:.6e} J, damper {dissipated:.6e} J"
+    );
+    assert!(dissipated > 0.05 * gained, "{dissipated} of {gained}");
+    assert!(
+        (lost - dissipated).abs() < 1e-5 * dissipated,
+        "energy lost {lost:.6e} J, damper dissipation {dissipated:.6e} J"
+    );
+}
