@@ -331,7 +331,11 @@ fn run(cli: Cli) -> anyhow::Result<()> {
         } if model.is_dir() => {
             use icada_preprocessor::ffr_frame::EigenMethod;
             anyhow::ensure!(count > 0, "--count must be at least 1");
-            let frame = package_io::read_frame_dir(&model, per_member)?;
+            anyhow::ensure!(
+                (1..=64).contains(&per_member),
+                "--per-member must be 1 to 64"
+            );
+            let frame = icada_preprocessor::ffr_tables::read_frame_dir(&model, per_member)?;
             let method = match solver {
                 EigenSolver::Auto => EigenMethod::Auto,
                 EigenSolver::Dense => EigenMethod::Dense,
@@ -623,10 +627,8 @@ fn print_inspection(s: &package_io::Inspection) {
 
 /// Prints one JSON document on stdout.
 fn print_json(report: &impl serde::Serialize) -> anyhow::Result<()> {
-    println!(
-        "{}",
-        serde_json::to_string_pretty(report).context("serializing report")?
-    );
+    let text = serde_json::to_string_pretty(report).context("serializing report")?;
+    println!("{text}");
     Ok(())
 }
 

@@ -462,7 +462,7 @@ fn frame_frequencies(dir: &Path, per_member: usize) -> anyhow::Result<Vec<f64>> 
     if let Some(f) = cache.lock().expect("cache lock").get(&key) {
         return Ok(f.clone());
     }
-    let frame = icada_preprocessor::ffr_frame::read_frame_tables(
+    let frame = icada_preprocessor::ffr_tables::read_frame_tables(
         &dir.join("nodes.csv"),
         &dir.join("elements.csv"),
         &dir.join("sections_tubos_atualizado.csv"),

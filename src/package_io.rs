@@ -306,78 +306,25 @@ pub fn export_vtu(pkg: &Package, out: &Path) -> anyhow::Result<()> {
         });
         kinds.push(kind.name());
     }
-    let join = |v: &[String]| v.join(" ");
-    let points: Vec<String> = s
+    let points: Vec<[f64; 3]> = s
         .nodes
         .iter()
         .map(|n| {
             let f = n.first_coordinate;
             let z = if d == 3 { s.reference[f + 2] } else { 0.0 };
-            format!("{:e} {:e} {:e}", s.reference[f], s.reference[f + 1], z)
+            [s.reference[f], s.reference[f + 1], z]
         })
         .collect();
-    let ints = |v: &[usize]| v.iter().map(|x| x.to_string()).collect::<Vec<_>>();
-    let mut kind_ids: Vec<&str> = kinds.clone();
-    kind_ids.sort();
-    kind_ids.dedup();
-    let kind_index: Vec<usize> = kinds
-        .iter()
-        .map(|k| kind_ids.iter().position(|x| x == k).unwrap_or(0))
-        .collect();
-    let text = format!(
-        r#"<?xml version="1.0"?>
-<!-- icada reference mesh of `{name}`; element_kind codes: {codes} -->
-<VTKFile type="UnstructuredGrid" version="1.0" byte_order="LittleEndian">
-  <UnstructuredGrid>
-    <Piece NumberOfPoints="{np}" NumberOfCells="{nc}">
-      <PointData Scalars="node_id">
-        <DataArray type="Int64" Name="node_id" format="ascii">{node_ids}</DataArray>
-        <DataArray type="UInt8" Name="discontinuity" format="ascii">{disc}</DataArray>
-      </PointData>
-      <CellData Scalars="element_id">
-        <DataArray type="Int64" Name="element_id" format="ascii">{element_ids}</DataArray>
-        <DataArray type="Int32" Name="element_kind" format="ascii">{kind_index}</DataArray>
-      </CellData>
-      <Points>
-        <DataArray type="Float64" NumberOfComponents="3" format="ascii">{points}</DataArray>
-      </Points>
-      <Cells>
-        <DataArray type="Int64" Name="connectivity" format="ascii">{conn}</DataArray>
-        <DataArray type="Int64" Name="offsets" format="ascii">{offs}</DataArray>
-        <DataArray type="UInt8" Name="types" format="ascii">{types}</DataArray>
-      </Cells>
-    </Piece>
-  </UnstructuredGrid>
-</VTKFile>
-"#,
-        name = pkg.record.name,
-        codes = kind_ids
-            .iter()
-            .enumerate()
-            .map(|(i, k)| format!("{i} = {k}"))
-            .collect::<Vec<_>>()
-            .join(", "),
-        np = s.nodes.len(),
-        nc = s.elements.len(),
-        node_ids = join(&ints(&(0..s.nodes.len()).collect::<Vec<_>>())),
-        disc = discontinuity
-            .iter()
-            .map(|x| x.to_string())
-            .collect::<Vec<_>>()
-            .join(" "),
-        element_ids = join(&ints(&(0..s.elements.len()).collect::<Vec<_>>())),
-        kind_index = join(&ints(&kind_index)),
-        points = points.join(" "),
-        conn = join(&ints(&connectivity)),
-        offs = join(&ints(&offsets)),
-        types = types
-            .iter()
-            .map(|x: &u8| x.to_string())
-            .collect::<Vec<_>>()
-            .join(" "),
-    );
-    std::fs::write(out, text).map_err(|e| anyhow::anyhow!("{}: {e}", out.display()))?;
-    Ok(())
+    let mesh = icada_formats::mesh_export::ReferenceMesh {
+        name: &pkg.record.name,
+        points: &points,
+        discontinuity: &discontinuity,
+        connectivity: &connectivity,
+        offsets: &offsets,
+        types: &types,
+        kinds: &kinds,
+    };
+    Ok(icada_formats::mesh_export::write_reference_vtu(out, &mesh)?)
 }
 
 /// `icada export --surface OUT.glb|OUT.vtu`: the outer surfaces of the plate and tire
@@ -409,21 +356,6 @@ pub fn export_surfaces(pkg: &Package, out: &Path, divisions: usize) -> anyhow::R
     Ok(())
 }
 
-/// Reads an FFR frame from a directory holding `nodes.csv`, `elements.csv` and one
-/// `sections*.csv`.
-pub fn read_frame_dir(
-    dir: &Path,
-    per_member: usize,
-) -> anyhow::Result<icada_preprocessor::ffr_frame::Frame> {
-    anyhow::ensure!(
-        (1..=64).contains(&per_member),
-        "--per-member must be 1 to 64"
-    );
-    Ok(icada_preprocessor::ffr_frame::read_frame_dir(
-        dir, per_member,
-    )?)
-}
-
 /// Frame mode shapes as a VTK XML unstructured grid of lines: one displacement vector per
 /// mode (the translations of each node), named `mode N (F Hz)`.
 pub fn write_frame_modes_vtu(
@@ -442,7 +374,9 @@ pub fn write_frame_modes_vtu(
             (m.frequency, d)
         })
         .collect();
-    write_line_modes_vtu(&points, &lines, &shapes, out)
+    Ok(icada_formats::mesh_export::write_line_modes_vtu(
+        out, &points, &lines, &shapes,
+    )?)
 }
 
 /// The kept modes of an FFR body (its nodes' modal translations Φ_t) as VTK lines.
@@ -472,53 +406,7 @@ pub fn write_modal_body_vtu(
             (body.frequencies[k], d)
         })
         .collect();
-    write_line_modes_vtu(&points, &lines, &shapes, out)
-}
-
-/// Line cells with one displacement vector per mode, named `mode N (F Hz)`.
-fn write_line_modes_vtu(
-    points: &[[f64; 3]],
-    lines: &[[usize; 2]],
-    shapes: &[(f64, Vec<[f64; 3]>)],
-    out: &Path,
-) -> anyhow::Result<()> {
-    use std::fmt::Write as _;
-    let mut pts = String::new();
-    for p in points {
-        let _ = write!(pts, "{} {} {} ", p[0], p[1], p[2]);
-    }
-    let mut conn = String::new();
-    let mut offsets = String::new();
-    for (k, e) in lines.iter().enumerate() {
-        let _ = write!(conn, "{} {} ", e[0], e[1]);
-        let _ = write!(offsets, "{} ", 2 * (k + 1));
-    }
-    let mut data = String::new();
-    for (i, (f, d)) in shapes.iter().enumerate() {
-        let _ = write!(
-            data,
-            r#"<DataArray type="Float64" Name="mode {} ({:.3} Hz)" NumberOfComponents="3" format="ascii">"#,
-            i + 1,
-            f
-        );
-        for v in d {
-            let _ = write!(data, "{} {} {} ", v[0], v[1], v[2]);
-        }
-        data.push_str("</DataArray>");
-    }
-    let types = "3 ".repeat(lines.len());
-    let text = format!(
-        r#"<?xml version="1.0"?>
-<VTKFile type="UnstructuredGrid" version="0.1" byte_order="LittleEndian">
-<UnstructuredGrid><Piece NumberOfPoints="{}" NumberOfCells="{}">
-<PointData>{data}</PointData>
-<Points><DataArray type="Float64" NumberOfComponents="3" format="ascii">{pts}</DataArray></Points>
-<Cells><DataArray type="Int32" Name="connectivity" format="ascii">{conn}</DataArray><DataArray type="Int32" Name="offsets" format="ascii">{offsets}</DataArray><DataArray type="UInt8" Name="types" format="ascii">{types}</DataArray></Cells>
-</Piece></UnstructuredGrid></VTKFile>
-"#,
-        points.len(),
-        lines.len()
-    );
-    std::fs::write(out, text).map_err(|e| anyhow::anyhow!("{}: {e}", out.display()))?;
-    Ok(())
+    Ok(icada_formats::mesh_export::write_line_modes_vtu(
+        out, &points, &lines, &shapes,
+    )?)
 }

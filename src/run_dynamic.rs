@@ -37,46 +37,9 @@ pub struct RunReport {
     pub max_velocity_violation: f64,
 }
 
-#[derive(Debug, Clone, Serialize)]
-pub struct FinalBody {
-    pub name: String,
-    pub position: Vec<f64>,
-    pub euler_parameters: Vec<f64>,
-    /// FFR bodies: the modal coordinates q_f.
-    #[serde(skip_serializing_if = "Vec::is_empty")]
-    pub modal_coordinates: Vec<f64>,
-}
-
-impl FinalBody {
-    /// The pose of body `name` from its coordinates [r, θ(, q_f)].
-    pub fn of(name: &str, q: &[f64]) -> FinalBody {
-        FinalBody {
-            name: name.to_string(),
-            position: q[..3].to_vec(),
-            euler_parameters: q[3..7].to_vec(),
-            modal_coordinates: q[7..].to_vec(),
-        }
-    }
-}
-
-/// The poses of every body of `system` at system coordinates `q`.
-pub fn final_bodies(
-    system: &icada_solver::multibody::system::MultibodySystem,
-    q: &[f64],
-) -> Vec<FinalBody> {
-    system
-        .bodies
-        .iter()
-        .enumerate()
-        .map(|(b, body)| {
-            let first = system.body_first(b);
-            FinalBody::of(&body.name, &q[first..first + body.coordinate_count()])
-        })
-        .collect()
-}
-
 pub use icada_solver::postprocess::{
-    energy_statistics, ffr_probe_series, low_pass, EnergyStatistics, FfrProbeSeries,
+    energy_statistics, ffr_probe_series, final_bodies, low_pass, EnergyStatistics, FfrProbeSeries,
+    FinalBody,
 };
 
 #[derive(Debug, Clone, Serialize)]

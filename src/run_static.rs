@@ -109,8 +109,9 @@ pub fn report(built: &Package, solution: &StaticSolution) -> StaticReport {
         converged: true,
         load_steps: solution.steps.len(),
         iterations: solution.iterations,
-        coordinates: m.coordinate_count(),
-        free_coordinates: m.fixed.iter().filter(|f| !**f).count(),
+        coordinates: solution.q.len(),
+        free_coordinates: m.fixed.iter().filter(|f| !**f).count()
+            + built.model.system.body_coordinate_count(),
         elements: m.elements.len(),
         probes: probes(built, solution),
         bodies: Vec::new(),
@@ -122,14 +123,8 @@ pub fn report(built: &Package, solution: &StaticSolution) -> StaticReport {
 
 /// Solves a package or assembly file's static equilibrium and reports it.
 pub fn solve_and_report(path: &Path) -> anyhow::Result<StaticReport> {
-    let built = crate::package_io::open(path, &Overrides::default())?;
-    let solution = solve_static(&built.model.system, &built.model.statics)
-        .map_err(|e| anyhow::anyhow!("{}: {e}", path.display()))?;
-    let m = built.structure();
+    let (built, solution) = solve_file(path, &Overrides::default())?;
     let mut out = report(&built, &solution);
-    out.coordinates = solution.q.len();
-    out.free_coordinates =
-        m.fixed.iter().filter(|f| !**f).count() + built.model.system.body_coordinate_count();
     out.bodies = crate::run_dynamic::final_bodies(&built.model.system, &solution.q);
     out.joints = built
         .model

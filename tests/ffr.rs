@@ -234,7 +234,7 @@ fn frame_table_errors_name_file_and_line() {
     .unwrap();
     let read = |elements: &str| {
         std::fs::write(dir.join("elements.csv"), elements).unwrap();
-        icada_preprocessor::ffr_frame::read_frame_tables(
+        icada_preprocessor::ffr_tables::read_frame_tables(
             &dir.join("nodes.csv"),
             &dir.join("elements.csv"),
             &dir.join("sections.csv"),
@@ -355,7 +355,7 @@ const STEEL_FSAE_DENSITY: f64 = 7870.0;
 fn fsae_frame(k: usize) -> icada_preprocessor::ffr_frame::Frame {
     let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
         .join("../shared/data/fe_chassis_frame_xangoer");
-    icada_preprocessor::ffr_frame::read_frame_tables(
+    icada_preprocessor::ffr_tables::read_frame_tables(
         &dir.join("nodes.csv"),
         &dir.join("elements.csv"),
         &dir.join("sections_tubos_atualizado.csv"),

@@ -252,7 +252,7 @@ fn fsae_frame_support_reactions_match_the_full_beam_model() {
         .parent()
         .unwrap()
         .join("../../../shared/data/fe_chassis_frame_xangoer");
-    let frame = icada_preprocessor::ffr_frame::read_frame_dir(&dir, 2).unwrap();
+    let frame = icada_preprocessor::ffr_tables::read_frame_dir(&dir, 2).unwrap();
     let supports = [0usize, 1, 26, 27];
     // Full beam model: K u = M g + r, translations of the supports fixed.
     let (k, m) = frame.matrices();

@@ -297,6 +297,147 @@ pub fn write_surface_vtu(path: &Path, meshes: &[SurfaceMesh]) -> Result<(), Mesh
     Ok(())
 }
 
+/// A reference mesh for ParaView: node positions with a discontinuity flag, cells as VTK
+/// connectivity, offsets and cell types, and the element kind of each cell.
+#[derive(Debug, Clone, Copy)]
+pub struct ReferenceMesh<'a> {
+    pub name: &'a str,
+    pub points: &'a [[f64; 3]],
+    pub discontinuity: &'a [u8],
+    pub connectivity: &'a [usize],
+    pub offsets: &'a [usize],
+    pub types: &'a [u8],
+    pub kinds: &'a [&'a str],
+}
+
+/// Writes a reference mesh as a VTK XML unstructured grid with `node_id`, `discontinuity`,
+/// `element_id` and `element_kind` (its codes listed in a comment).
+pub fn write_reference_vtu(out: &Path, m: &ReferenceMesh) -> Result<(), MeshExportError> {
+    let join = |v: &[String]| v.join(" ");
+    let points: Vec<String> = m
+        .points
+        .iter()
+        .map(|p| format!("{:e} {:e} {:e}", p[0], p[1], p[2]))
+        .collect();
+    let ints = |v: &[usize]| v.iter().map(|x| x.to_string()).collect::<Vec<_>>();
+    let mut kind_ids: Vec<&str> = m.kinds.to_vec();
+    kind_ids.sort();
+    kind_ids.dedup();
+    let kind_index: Vec<usize> = m
+        .kinds
+        .iter()
+        .map(|k| kind_ids.iter().position(|x| x == k).unwrap_or(0))
+        .collect();
+    let text = format!(
+        r#"<?xml version="1.0"?>
+<!-- icada reference mesh of `{name}`; element_kind codes: {codes} -->
+<VTKFile type="UnstructuredGrid" version="1.0" byte_order="LittleEndian">
+  <UnstructuredGrid>
+    <Piece NumberOfPoints="{np}" NumberOfCells="{nc}">
+      <PointData Scalars="node_id">
+        <DataArray type="Int64" Name="node_id" format="ascii">{node_ids}</DataArray>
+        <DataArray type="UInt8" Name="discontinuity" format="ascii">{disc}</DataArray>
+      </PointData>
+      <CellData Scalars="element_id">
+        <DataArray type="Int64" Name="element_id" format="ascii">{element_ids}</DataArray>
+        <DataArray type="Int32" Name="element_kind" format="ascii">{kind_index}</DataArray>
+      </CellData>
+      <Points>
+        <DataArray type="Float64" NumberOfComponents="3" format="ascii">{points}</DataArray>
+      </Points>
+      <Cells>
+        <DataArray type="Int64" Name="connectivity" format="ascii">{conn}</DataArray>
+        <DataArray type="Int64" Name="offsets" format="ascii">{offs}</DataArray>
+        <DataArray type="UInt8" Name="types" format="ascii">{types}</DataArray>
+      </Cells>
+    </Piece>
+  </UnstructuredGrid>
+</VTKFile>
+"#,
+        name = m.name,
+        codes = kind_ids
+            .iter()
+            .enumerate()
+            .map(|(i, k)| format!("{i} = {k}"))
+            .collect::<Vec<_>>()
+            .join(", "),
+        np = m.points.len(),
+        nc = m.offsets.len(),
+        node_ids = join(&ints(&(0..m.points.len()).collect::<Vec<_>>())),
+        disc = m
+            .discontinuity
+            .iter()
+            .map(|x| x.to_string())
+            .collect::<Vec<_>>()
+            .join(" "),
+        element_ids = join(&ints(&(0..m.offsets.len()).collect::<Vec<_>>())),
+        kind_index = join(&ints(&kind_index)),
+        points = points.join(" "),
+        conn = join(&ints(m.connectivity)),
+        offs = join(&ints(m.offsets)),
+        types = m
+            .types
+            .iter()
+            .map(|x: &u8| x.to_string())
+            .collect::<Vec<_>>()
+            .join(" "),
+    );
+    std::fs::write(out, text).map_err(|e| MeshExportError::Write {
+        path: out.to_path_buf(),
+        detail: e.to_string(),
+    })
+}
+
+/// Line cells with one displacement vector per mode, named `mode N (F Hz)`.
+pub fn write_line_modes_vtu(
+    out: &Path,
+    points: &[[f64; 3]],
+    lines: &[[usize; 2]],
+    shapes: &[(f64, Vec<[f64; 3]>)],
+) -> Result<(), MeshExportError> {
+    use std::fmt::Write as _;
+    let mut pts = String::new();
+    for p in points {
+        let _ = write!(pts, "{} {} {} ", p[0], p[1], p[2]);
+    }
+    let mut conn = String::new();
+    let mut offsets = String::new();
+    for (k, e) in lines.iter().enumerate() {
+        let _ = write!(conn, "{} {} ", e[0], e[1]);
+        let _ = write!(offsets, "{} ", 2 * (k + 1));
+    }
+    let mut data = String::new();
+    for (i, (f, d)) in shapes.iter().enumerate() {
+        let _ = write!(
+            data,
+            r#"<DataArray type="Float64" Name="mode {} ({:.3} Hz)" NumberOfComponents="3" format="ascii">"#,
+            i + 1,
+            f
+        );
+        for v in d {
+            let _ = write!(data, "{} {} {} ", v[0], v[1], v[2]);
+        }
+        data.push_str("</DataArray>");
+    }
+    let types = "3 ".repeat(lines.len());
+    let text = format!(
+        r#"<?xml version="1.0"?>
+<VTKFile type="UnstructuredGrid" version="0.1" byte_order="LittleEndian">
+<UnstructuredGrid><Piece NumberOfPoints="{}" NumberOfCells="{}">
+<PointData>{data}</PointData>
+<Points><DataArray type="Float64" NumberOfComponents="3" format="ascii">{pts}</DataArray></Points>
+<Cells><DataArray type="Int32" Name="connectivity" format="ascii">{conn}</DataArray><DataArray type="Int32" Name="offsets" format="ascii">{offsets}</DataArray><DataArray type="UInt8" Name="types" format="ascii">{types}</DataArray></Cells>
+</Piece></UnstructuredGrid></VTKFile>
+"#,
+        points.len(),
+        lines.len()
+    );
+    std::fs::write(out, text).map_err(|e| MeshExportError::Write {
+        path: out.to_path_buf(),
+        detail: e.to_string(),
+    })
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

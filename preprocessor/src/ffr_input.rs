@@ -2,7 +2,8 @@
 //! node/element/section tables, the nodal reference conditions, the mode reduction and the
 //! modal body the solver integrates. Every error names the file, line and entity.
 
-use crate::ffr_frame::{mesh_frame, read_frame_dir, Frame, Member, ReferenceCondition};
+use crate::ffr_frame::{mesh_frame, Frame, Member, ReferenceCondition};
+use crate::ffr_tables::read_frame_dir;
 use crate::tire_input::relative_to;
 use icada_formats::model_file::{FfrBodyInput, LoadedModel, SectionInput};
 use icada_formats::{InputError, KeyPath};

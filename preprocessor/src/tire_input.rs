@@ -4,7 +4,7 @@
 //! diagnostics and meshes with [`crate::tire_mesh`], [`crate::tread`] and
 //! [`crate::plate_mesh`].
 
-use crate::nurbs::{select_columns, Curve, FitReport, Geometry};
+use crate::nurbs::{Curve, FitReport, Geometry};
 use crate::plate_mesh::{add_plate_grid, PlateGrid, PlateMesh};
 use crate::tire_mesh::{
     add_pneumatic_tire, geometry_report, GeometryReport, PneumaticTire, RevolvedProfile,
@@ -14,7 +14,7 @@ use crate::tread::{band_on_column, element_rule, Band, Integration, Method, Shap
 use icada_formats::model_file::{AirlessTireInput, LoadedModel, PressureInput, TireInput};
 use icada_formats::{InputError, KeyPath};
 use icada_solver::elements::{
-    Formulation, Layer, Orthotropic, PlateMaterial, PlateQuadrature, PlateSpec, RulePoint,
+    Formulation, Layer, PlateMaterial, PlateQuadrature, PlateSpec, RulePoint,
 };
 use icada_solver::material::LinearElastic;
 use icada_solver::model::StructuralModel;
@@ -147,125 +147,6 @@ pub fn relative_to(model_file: &Path, rel: &str) -> PathBuf {
         .unwrap_or_else(|| Path::new("."))
         .join(rel);
     std::fs::canonicalize(&joined).unwrap_or(joined)
-}
-
-/// A Chrono `ANCFTire` JSON file's geometry and layup.
-struct ChronoTire {
-    rim_radius: f64,
-    around: usize,
-    /// (name, elements, layers).
-    sections: Vec<(String, usize, Vec<Layer>)>,
-    profile: Vec<Vector3<f64>>,
-}
-
-fn read_chrono(path: &Path) -> Result<ChronoTire, String> {
-    let text = std::fs::read_to_string(path).map_err(|e| format!("cannot read: {e}"))?;
-    let v: serde_json::Value = serde_json::from_str(&text).map_err(|e| format!("not JSON: {e}"))?;
-    let num = |v: &serde_json::Value, key: &str| -> Result<f64, String> {
-        v.get(key)
-            .and_then(|x| x.as_f64())
-            .filter(|x| x.is_finite())
-            .ok_or_else(|| format!("missing number `{key}`"))
-    };
-    let list = |v: &serde_json::Value, key: &str| -> Result<Vec<f64>, String> {
-        v.get(key)
-            .and_then(|x| x.as_array())
-            .ok_or_else(|| format!("missing list `{key}`"))?
-            .iter()
-            .map(|x| {
-                x.as_f64()
-                    .ok_or_else(|| format!("`{key}` holds a non-number"))
-            })
-            .collect()
-    };
-    if v.get("Template").and_then(|t| t.as_str()) != Some("ANCFTire") {
-        return Err("not a Chrono ANCFTire file (`Template` is not \"ANCFTire\")".into());
-    }
-    let mut materials = Vec::new();
-    for (k, m) in v
-        .get("Materials")
-        .and_then(|m| m.as_array())
-        .ok_or("missing list `Materials`")?
-        .iter()
-        .enumerate()
-    {
-        let three = |key: &str| -> Result<[f64; 3], String> {
-            let l = list(m, key).map_err(|e| format!("Materials[{k}]: {e}"))?;
-            l.try_into()
-                .map_err(|_| format!("Materials[{k}]: `{key}` needs 3 values"))
-        };
-        materials.push(Orthotropic {
-            youngs_moduli: three("E")?,
-            poisson_ratios: three("nu")?,
-            shear_moduli: three("G")?,
-            density: num(m, "Density").map_err(|e| format!("Materials[{k}]: {e}"))?,
-        });
-    }
-    let mut layup = HashMap::new();
-    for key in ["Bead Section", "Sidewall Section", "Tread Section"] {
-        let s = v.get(key).ok_or_else(|| format!("missing `{key}`"))?;
-        let at = |e: String| format!("{key}: {e}");
-        let thickness = list(s, "Layer Thickness").map_err(at)?;
-        let angle = list(s, "Ply Angle").map_err(at)?;
-        let ids = list(s, "Material ID").map_err(at)?;
-        if thickness.len() != angle.len() || thickness.len() != ids.len() || thickness.is_empty() {
-            return Err(format!(
-                "{key}: `Layer Thickness`, `Ply Angle` and `Material ID` differ in length"
-            ));
-        }
-        let mut layers = Vec::new();
-        for ((t, a), id) in thickness.iter().zip(&angle).zip(&ids) {
-            let material = materials
-                .get(*id as usize)
-                .filter(|_| *id >= 0.0 && id.fract() == 0.0)
-                .ok_or_else(|| format!("{key}: no material {id}"))?;
-            if t.is_nan() || *t <= 0.0 {
-                return Err(format!("{key}: layer thickness {t} is not positive"));
-            }
-            layers.push(Layer {
-                thickness: *t,
-                material: *material,
-                angle_deg: *a,
-            });
-        }
-        let count = num(s, "Number Elements").map_err(at)?;
-        if !(count >= 1.0 && count.fract() == 0.0) {
-            return Err(format!(
-                "{key}: `Number Elements` must be a positive integer"
-            ));
-        }
-        layup.insert(key, (count as usize, layers));
-    }
-    let rows: Vec<Vec<f64>> = v
-        .get("Profile")
-        .and_then(|p| p.as_array())
-        .ok_or("missing list `Profile`")?
-        .iter()
-        .map(|r| {
-            r.as_array()
-                .map(|r| r.iter().filter_map(|x| x.as_f64()).collect())
-                .unwrap_or_default()
-        })
-        .collect();
-    let profile = select_columns("Profile", &rows, &[1, 2]).map_err(|e| e.to_string())?;
-    let around = num(&v, "Number Elements Circumference")?;
-    let mut sections = Vec::new();
-    for (name, key) in [
-        ("bead-1", "Bead Section"),
-        ("sidewall-1", "Sidewall Section"),
-        ("tread", "Tread Section"),
-        ("sidewall-2", "Sidewall Section"),
-        ("bead-2", "Bead Section"),
-    ] {
-        let (n, layers) = layup[key].clone();
-        sections.push((name.to_string(), n, layers));
-    }
-    Ok(ChronoTire {
-        rim_radius: num(&v, "Rim Radius")?,
-        around: around as usize,
-        sections,
-        profile,
-    })
 }
 
 /// The default groove cross-section: a flat bottom with rounded walls, d(g) from a quadratic
@@ -426,7 +307,7 @@ fn pneumatic_input(
         }
         (None, Some(c)) => {
             let path = relative_to(&loaded.path, c);
-            let ch = read_chrono(&path)
+            let ch = crate::tire_chrono::read_chrono(&path)
                 .map_err(|e| err(at("chrono"), format!("{}: {e}", path.display())))?;
             offset = ch.rim_radius;
             profile_points = Some(ch.profile);

@@ -1,7 +1,7 @@
 //! Post-processing of a run's samples: FFR probe histories (deformation, axial and bending
 //! stress per element) with an optional zero-phase low-pass (the `biquad` crate's
 //! second-order Butterworth section run forward and backward), and the conservation of the
-//! mechanical energy E = T + U + V − W.
+//! mechanical energy E = T + U + V − W; body poses for reports.
 
 use crate::dynamics::DynamicSolution;
 use crate::multibody::system::MultibodySystem;
@@ -212,4 +212,40 @@ pub fn energy_statistics(sol: &DynamicSolution) -> Option<EnergyStatistics> {
         max_deviation: first.max(second),
         drift: 2.0 * (second - first).abs(),
     })
+}
+
+/// A body's pose [r, θ] (and FFR modal coordinates) in a report.
+#[derive(Debug, Clone, Serialize)]
+pub struct FinalBody {
+    pub name: String,
+    pub position: Vec<f64>,
+    pub euler_parameters: Vec<f64>,
+    /// FFR bodies: the modal coordinates q_f.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub modal_coordinates: Vec<f64>,
+}
+
+impl FinalBody {
+    /// The pose of body `name` from its coordinates [r, θ(, q_f)].
+    pub fn of(name: &str, q: &[f64]) -> FinalBody {
+        FinalBody {
+            name: name.to_string(),
+            position: q[..3].to_vec(),
+            euler_parameters: q[3..7].to_vec(),
+            modal_coordinates: q[7..].to_vec(),
+        }
+    }
+}
+
+/// The poses of every body of `system` at system coordinates `q`.
+pub fn final_bodies(system: &MultibodySystem, q: &[f64]) -> Vec<FinalBody> {
+    system
+        .bodies
+        .iter()
+        .enumerate()
+        .map(|(b, body)| {
+            let first = system.body_first(b);
+            FinalBody::of(&body.name, &q[first..first + body.coordinate_count()])
+        })
+        .collect()
 }

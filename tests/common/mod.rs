@@ -63,3 +63,35 @@ pub fn temp_file(name: &str, text: &str) -> TempFile {
     std::fs::write(&path, text).expect("a writable temporary file");
     TempFile { _dir: dir, path }
 }
+
+/// Runs the `icada` binary: exit code, stdout, stderr.
+pub fn icada(args: &[&str]) -> (i32, String, String) {
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_icada"))
+        .args(args)
+        .output()
+        .expect("run icada");
+    (
+        out.status.code().unwrap_or(-1),
+        String::from_utf8_lossy(&out.stdout).into_owned(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
+}
+
+/// A file of the shared real input data beside the repository.
+pub fn shared_data(rel: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../shared/data")
+        .join(rel)
+}
+
+/// Every MCAP message of a file as (topic, payload).
+pub fn payloads(path: &Path) -> Vec<(String, Vec<u8>)> {
+    let bytes = std::fs::read(path).unwrap();
+    mcap::MessageStream::new(&bytes)
+        .unwrap()
+        .map(|m| {
+            let m = m.unwrap();
+            (m.channel.topic.clone(), m.data.to_vec())
+        })
+        .collect()
+}
