@@ -1,0 +1,151 @@
+//! Time functions of loads and the `[dynamics]` settings, checked with their keys.
+
+use super::*;
+
+/// Checks and converts a load time history (shared with the multibody builder).
+pub fn time_function_of(t: &TimeFunctionInput) -> Result<TimeFunction, String> {
+    time_function(t)
+}
+
+/// Checks and converts a load time history.
+pub(super) fn time_function(t: &TimeFunctionInput) -> Result<TimeFunction, String> {
+    let finite = |v: f64, what: &str| {
+        if v.is_finite() {
+            Ok(v)
+        } else {
+            Err(format!("{what} must be finite"))
+        }
+    };
+    Ok(match t {
+        TimeFunctionInput::Constant => TimeFunction::Constant,
+        TimeFunctionInput::Ramp { duration } => {
+            if !(*duration > 0.0 && duration.is_finite()) {
+                return Err(format!("ramp duration must be positive, got {duration}"));
+            }
+            TimeFunction::Ramp {
+                duration: *duration,
+            }
+        }
+        TimeFunctionInput::Step { time } => TimeFunction::Step {
+            time: finite(*time, "step time")?,
+        },
+        TimeFunctionInput::PiecewiseLinear { points } => {
+            if points.is_empty() {
+                return Err("piecewise-linear needs at least one point".to_string());
+            }
+            for w in points.windows(2) {
+                if w[1][0] < w[0][0] || w[1][0].is_nan() {
+                    return Err(format!(
+                        "piecewise-linear times must increase, got {} after {}",
+                        w[1][0], w[0][0]
+                    ));
+                }
+            }
+            if points.iter().flatten().any(|v| !v.is_finite()) {
+                return Err("piecewise-linear points must be finite".to_string());
+            }
+            TimeFunction::PiecewiseLinear {
+                points: points.iter().map(|p| (p[0], p[1])).collect(),
+            }
+        }
+        TimeFunctionInput::Sine {
+            amplitude,
+            frequency,
+            phase,
+            offset,
+        } => TimeFunction::Sine {
+            amplitude: finite(*amplitude, "amplitude")?,
+            frequency: finite(*frequency, "frequency")?,
+            phase: finite(*phase, "phase")?,
+            offset: finite(*offset, "offset")?,
+        },
+    })
+}
+
+/// Checks and converts the `[dynamics]` table.
+pub(super) fn dynamic_settings(
+    d: &DynamicsInput,
+) -> Result<DynamicSettings, (&'static str, String)> {
+    if !(d.step > 0.0 && d.step.is_finite()) {
+        return Err((
+            "step",
+            format!("time step must be positive, got {}", d.step),
+        ));
+    }
+    if !(d.t_end > 0.0 && d.t_end.is_finite()) {
+        return Err((
+            "t_end",
+            format!("end time must be after the start (0 s), got {}", d.t_end),
+        ));
+    }
+    if d.method == "generalized-alpha" {
+        let r = d.rho_inf.ok_or((
+            "rho_inf",
+            "generalized-alpha needs `rho_inf` in [0, 1]".to_string(),
+        ))?;
+        if !(0.0..=1.0).contains(&r) {
+            return Err(("rho_inf", format!("must lie in [0, 1], got {r}")));
+        }
+        if d.alpha != 0.0 {
+            return Err((
+                "alpha",
+                "generalized-alpha takes `rho_inf`, not `alpha`".to_string(),
+            ));
+        }
+        // Chung & Hulbert (1993) in the Arnold–Brüls convention.
+        let (alpha_m, alpha_f) = ((2.0 * r - 1.0) / (r + 1.0), r / (r + 1.0));
+        return checked_common(d).map(|base| DynamicSettings {
+            alpha: -alpha_f,
+            alpha_m,
+            ..base
+        });
+    } else if d.method != "hht" {
+        return Err((
+            "method",
+            format!(
+                "unknown method `{}` (expected hht or generalized-alpha)",
+                d.method
+            ),
+        ));
+    }
+    let alpha = match d.rho_inf {
+        Some(r) if !(0.5..=1.0).contains(&r) => {
+            return Err(("rho_inf", format!("must lie in [0.5, 1], got {r}")))
+        }
+        Some(_) if d.alpha != 0.0 => {
+            return Err(("rho_inf", "give either alpha or rho_inf".to_string()))
+        }
+        Some(r) => (r - 1.0) / (r + 1.0),
+        None => d.alpha,
+    };
+    if !(-1.0 / 3.0 - 1e-12..=0.0).contains(&alpha) {
+        return Err((
+            "alpha",
+            format!("HHT α must lie in [-1/3, 0], got {}", d.alpha),
+        ));
+    }
+    checked_common(d).map(|base| DynamicSettings { alpha, ..base })
+}
+
+/// Output interval and tolerance checks, and the settings shared by both methods.
+pub(super) fn checked_common(d: &DynamicsInput) -> Result<DynamicSettings, (&'static str, String)> {
+    if let Some(o) = d.output_interval {
+        if !(o > 0.0 && o.is_finite()) {
+            return Err(("output_interval", format!("must be positive, got {o}")));
+        }
+    }
+    if !(d.tolerance > 0.0 && d.tolerance < 1.0) {
+        return Err((
+            "tolerance",
+            format!("must lie in (0, 1), got {}", d.tolerance),
+        ));
+    }
+    Ok(DynamicSettings {
+        t_end: d.t_end,
+        step: d.step,
+        output_interval: d.output_interval,
+        tolerance: d.tolerance,
+        project_velocities: d.project_velocities,
+        ..DynamicSettings::default()
+    })
+}
