@@ -286,9 +286,13 @@ fn newton(
     let mut stiffness = Vec::new();
     let mut history: Vec<f64> = Vec::new();
     let mut last_inc = f64::INFINITY;
+    // The element tangent comes with the residual, except where the step is likely to be
+    // accepted (small increment, residual near the tolerance): there the residual is taken
+    // alone first, and the tangent only if Newton has to go on.
+    let mut with_tangent = true;
     for it in 0..settings.max_iterations {
         let st = State { q, v, loading };
-        let f = terms::residual(cx, &st, Some(&mut stiffness));
+        let f = terms::residual(cx, &st, with_tangent.then_some(&mut stiffness));
         let rows = system.constraint_rows(q, v, 0.0);
         let cf = pat.constraint_force(&rows, lambda);
         let mut r: Vec<f64> = (0..n_q).map(|j| cf[j] - f[j]).collect();
@@ -313,6 +317,9 @@ fn newton(
                 iterations: it + 1,
                 residual: rel,
             };
+        }
+        if !with_tangent {
+            terms::residual(cx, &st, Some(&mut stiffness));
         }
         let mut values = newton_values(
             cx,
@@ -352,6 +359,8 @@ fn newton(
         }
         s.fill_dependents(q);
         last_inc = inc;
+        with_tangent =
+            !(inc <= settings.increment_tolerance && rel <= settings.residual_tolerance.sqrt());
     }
     Attempt::Failed {
         iterations: settings.max_iterations,
