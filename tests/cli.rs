@@ -350,24 +350,23 @@ fn run_writes_mcap_readable_by_the_python_reader_and_deterministic() {
     for topic in ["/probes", "/energy", "/constraints", "/solver", "/tf"] {
         assert!(pa.iter().any(|(t, _)| t == topic), "missing {topic}");
     }
-    // The official Python reader (PyPI `mcap`), installed here if missing.
-    let have = Command::new("python3")
+    // The official Python reader (PyPI `mcap`), from the virtual environment `.ci/run` sets
+    // up from `tests/python-requirements.txt` (ICADA_PYTHON); never installed from here.
+    let python = std::env::var("ICADA_PYTHON").unwrap_or_else(|_| "python3".to_string());
+    let have = Command::new(&python)
         .args(["-c", "import mcap"])
         .status()
         .map(|s| s.success())
         .unwrap_or(false);
-    if !have {
-        let st = Command::new("python3")
-            .args(["-m", "pip", "install", "--quiet", "mcap"])
-            .status()
-            .expect("python3 -m pip");
-        assert!(st.success(), "installing the Python mcap reader failed");
-    }
+    assert!(
+        have,
+        "{python} cannot import the Python `mcap` reader: run the tests through `.ci/run`, or set ICADA_PYTHON to a Python with tests/python-requirements.txt installed"
+    );
     let script = format!(
         "from mcap.reader import make_reader\nr = make_reader(open(r'{}', 'rb'))\nn = sum(1 for _ in r.iter_messages())\nassert [m.name for m in r.iter_metadata()] == ['model']\nprint(n)",
         a.display()
     );
-    let out = Command::new("python3")
+    let out = Command::new(&python)
         .args(["-c", &script])
         .output()
         .expect("python3");

@@ -55,18 +55,22 @@ impl ForceTerm for BodyForces {
             let first = block.coordinates[0];
             let force = |q: &[f64], v: &[f64]| cx.system.body_force(b, q, v, s.loading);
             let (mut k, mut d) = (vec![0.0; n * n], vec![0.0; n * n]);
+            // One copy of q and q̇, perturbed in place.
+            let (mut qq, mut vv) = (s.q.to_vec(), s.v.to_vec());
             for col in 0..n {
                 let c = first + col;
-                let (mut qp, mut qm) = (s.q.to_vec(), s.q.to_vec());
                 let h = 1e-7 * (1.0 + s.q[c].abs());
-                qp[c] += h;
-                qm[c] -= h;
-                let (mut vp, mut vm) = (s.v.to_vec(), s.v.to_vec());
+                qq[c] = s.q[c] + h;
+                let fqp = force(&qq, s.v);
+                qq[c] = s.q[c] - h;
+                let fqm = force(&qq, s.v);
+                qq[c] = s.q[c];
                 let hv = 1e-7 * (1.0 + s.v[c].abs());
-                vp[c] += hv;
-                vm[c] -= hv;
-                let (fqp, fqm) = (force(&qp, s.v), force(&qm, s.v));
-                let (fvp, fvm) = (force(s.q, &vp), force(s.q, &vm));
+                vv[c] = s.v[c] + hv;
+                let fvp = force(s.q, &vv);
+                vv[c] = s.v[c] - hv;
+                let fvm = force(s.q, &vv);
+                vv[c] = s.v[c];
                 for row in 0..n {
                     k[row * n + col] = -(fqp[row] - fqm[row]) / (2.0 * h);
                     d[row * n + col] = -(fvp[row] - fvm[row]) / (2.0 * hv);

@@ -26,8 +26,6 @@ impl ForceTerm for Elastic {
         }
         let ns = cx.system.structural_count();
         let q = cx.pattern.asm.internal(structural, &s.q[..ns], stiffness);
-        for (o, x) in out.iter_mut().zip(q) {
-            *o -= x;
-        }
+        super::add_scaled(out, &q, -1.0);
     }
 }

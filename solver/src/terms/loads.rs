@@ -35,8 +35,6 @@ impl ForceTerm for AncfLoads {
                 .map(|x| factor * x)
                 .collect(),
         };
-        for (o, x) in out.iter_mut().zip(f) {
-            *o += x;
-        }
+        super::add_scaled(out, &f, 1.0);
     }
 }

@@ -78,6 +78,13 @@ impl Context<'_> {
     }
 }
 
+/// Adds `sign` × `f` onto the first entries of `out`.
+pub(crate) fn add_scaled(out: &mut [f64], f: &[f64], sign: f64) {
+    for (o, x) in out.iter_mut().zip(f) {
+        *o += sign * x;
+    }
+}
+
 /// A source of generalized forces.
 pub trait ForceTerm: Sync {
     /// Name in reports and tests.

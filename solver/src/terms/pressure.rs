@@ -35,8 +35,6 @@ impl ForceTerm for Pressure {
             |l| s.loading.factor(&l.function) * l.pressure,
             stiffness,
         );
-        for (o, x) in out.iter_mut().zip(f) {
-            *o += x;
-        }
+        super::add_scaled(out, &f, 1.0);
     }
 }
