@@ -3,7 +3,7 @@
 use anyhow::Context;
 use clap::{Parser, Subcommand};
 use icada::{package_io, run_dynamic, run_static, validate};
-use icada_preprocessor::structural::Overrides;
+use icada_preprocessor::overrides::Overrides;
 use std::path::PathBuf;
 use std::process::ExitCode;
 
@@ -273,7 +273,7 @@ fn run(cli: Cli) -> anyhow::Result<()> {
             }
         }
         Command::Inspect { model, json } => {
-            let pkg = package_io::open(&model, &Overrides::default())?;
+            let pkg = package_io::open(&model)?;
             let (_, hash) = icada_formats::package::encode(&pkg)?;
             let summary = package_io::inspect(&pkg, &hash);
             if json {
@@ -293,7 +293,7 @@ fn run(cli: Cli) -> anyhow::Result<()> {
                 "give --mesh OUT.vtu|OUT.glb and/or --surface OUT.glb|OUT.vtu"
             );
             anyhow::ensure!((1..=64).contains(&divisions), "--divisions must be 1 to 64");
-            let pkg = package_io::open(&model, &Overrides::default())?;
+            let pkg = package_io::open(&model)?;
             let ext = |p: &PathBuf| {
                 p.extension()
                     .and_then(|e| e.to_str())
@@ -384,12 +384,12 @@ fn run(cli: Cli) -> anyhow::Result<()> {
             vtk,
             ..
         } => {
-            let pkg = package_io::open(&model, &Overrides::default())?;
+            let pkg = package_io::open(&model)?;
             let system = &pkg.model.system;
             let flexible: Vec<_> = system
                 .bodies
                 .iter()
-                .filter_map(|b| b.flexible.as_ref().map(|f| (b.name.clone(), f)))
+                .filter_map(|b| b.modal().map(|f| (b.name.clone(), f)))
                 .collect();
             if !flexible.is_empty() && system.structural.elements.is_empty() {
                 // The FFR bodies' kept modes (under their reference conditions).

@@ -1,17 +1,22 @@
 //! Models from either an assembly file or a package, `icada build`, and `icada inspect`.
 
 use icada_formats::package;
+use icada_preprocessor::overrides::Overrides;
 use icada_preprocessor::package::Package;
-use icada_preprocessor::structural::Overrides;
 use icada_solver::multibody::forces::ForceKind;
 use serde::Serialize;
 use std::collections::BTreeMap;
 use std::path::Path;
 
-/// Opens a model (a package file, or an assembly or URDF compiled in memory, with
-/// `overrides`); import warnings go to stderr.
-pub fn open(path: &Path, overrides: &Overrides) -> anyhow::Result<Package> {
-    let pkg = icada_preprocessor::package::open(path, overrides)?;
+/// Opens a model (a package file, or an assembly or URDF compiled in memory); import
+/// warnings go to stderr.
+pub fn open(path: &Path) -> anyhow::Result<Package> {
+    open_with(path, &Overrides::default())
+}
+
+/// [`open`] with a validation sweep's `overrides` applied to the assembly.
+pub fn open_with(path: &Path, overrides: &Overrides) -> anyhow::Result<Package> {
+    let pkg = overrides.open(path)?;
     for w in &pkg.record.warnings {
         eprintln!("warning: {w}");
     }
@@ -29,7 +34,7 @@ pub fn build(
         "{}: is a package already; `icada build` takes an assembly or a URDF",
         assembly.display()
     );
-    let pkg = open(assembly, &Overrides::default())?;
+    let pkg = open(assembly)?;
     let hash = package::write(output, &pkg)?;
     if let Some(view) = json_view {
         let text = serde_json::to_string_pretty(&package::json_view(&pkg, &hash))?;
@@ -123,11 +128,11 @@ pub struct Inspection {
     pub nonlinear_constraints: NonlinearConstraints,
     pub discontinuities: Vec<DiscontinuityEntry>,
     /// Meshed tires: size, fit and geometric errors, grooves.
-    pub tires: Vec<icada_preprocessor::tire_input::TireReport>,
+    pub tires: Vec<icada_preprocessor::compile::TireReport>,
     /// Follower pressures: mesh, Pa, elements.
     pub pressures: Vec<PressureEntry>,
     /// FFR bodies: frame, reference conditions, kept modes.
-    pub ffr_bodies: Vec<icada_preprocessor::ffr_input::FfrBodyReport>,
+    pub ffr_bodies: Vec<icada_preprocessor::compile::FfrBodyReport>,
     pub total_mass: f64,
 }
 
@@ -154,11 +159,11 @@ pub fn inspect(pkg: &Package, hash: &str) -> Inspection {
         .collect();
     bodies.extend(sys.bodies.iter().map(|b| BodyEntry {
         name: b.name.clone(),
-        kind: match &b.flexible {
+        kind: match b.modal() {
             None => "rigid".into(),
             Some(f) => format!("ffr ({} modes)", f.modes()),
         },
-        mass: b.mass,
+        mass: b.mass(),
     }));
     let joints = sys
         .joints
@@ -265,7 +270,7 @@ pub fn inspect(pkg: &Package, hash: &str) -> Inspection {
                 elements: p.elements.len(),
             })
             .collect(),
-        total_mass: s.mass() + sys.bodies.iter().map(|b| b.mass).sum::<f64>(),
+        total_mass: s.mass() + sys.bodies.iter().map(|b| b.mass()).sum::<f64>(),
     }
 }
 

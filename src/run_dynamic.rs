@@ -1,8 +1,8 @@
 //! `icada run`: implicit dynamics of a model file, with a JSON summary and a CSV history.
 
 use icada_formats::results::ResultsWriter;
+use icada_preprocessor::overrides::Overrides;
 use icada_preprocessor::package::Package;
-use icada_preprocessor::structural::Overrides;
 use icada_solver::dynamics::{DynamicSettings, DynamicSolution};
 use icada_solver::multibody::integrator::solve_system_with_progress;
 use serde::Serialize;
@@ -68,7 +68,7 @@ pub fn run_file(
     options: &RunOptions,
 ) -> anyhow::Result<(Package, DynamicSettings, DynamicSolution, f64)> {
     let (t_end, dt, every_step) = (options.t_end, options.dt, options.every_step);
-    let built = crate::package_io::open(path, overrides)?;
+    let built = crate::package_io::open_with(path, overrides)?;
     let mut settings = built.model.dynamics.clone().unwrap_or_default();
     if built.model.dynamics.is_none() && (t_end.is_none() || dt.is_none()) {
         anyhow::bail!(

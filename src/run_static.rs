@@ -2,8 +2,8 @@
 //! structures and multibody systems, [`icada_solver::statics`]), report probes, body poses,
 //! joint reactions, spring loads and FFR probes.
 
+use icada_preprocessor::overrides::Overrides;
 use icada_preprocessor::package::Package;
-use icada_preprocessor::structural::Overrides;
 use icada_solver::statics::{joint_reactions, solve_static, StaticSolution};
 use serde::Serialize;
 use std::path::Path;
@@ -72,7 +72,7 @@ pub struct JointReaction {
 
 /// Reads, builds and solves a model file's structure.
 pub fn solve_file(path: &Path, overrides: &Overrides) -> anyhow::Result<(Package, StaticSolution)> {
-    let built = crate::package_io::open(path, overrides)?;
+    let built = crate::package_io::open_with(path, overrides)?;
     let solution = solve_static(&built.model.system, &built.model.statics)
         .map_err(|e| anyhow::anyhow!("{}: {e}", path.display()))?;
     Ok((built, solution))
@@ -153,7 +153,7 @@ pub fn solve_and_report(path: &Path) -> anyhow::Result<StaticReport> {
         })
         .collect();
     for (b, body) in built.model.system.bodies.iter().enumerate() {
-        let Some(flex) = &body.flexible else {
+        let Some(flex) = body.modal() else {
             continue;
         };
         let first = built.model.system.body_first(b);

@@ -1,7 +1,7 @@
 //! `icada validate`: runs the bundled validation cases and reports every value next to its
 //! published reference (or null where held out) and source.
 
-use icada_preprocessor::structural::{parse_kind, Overrides};
+use icada_preprocessor::{compile::parse_kind, overrides::Overrides};
 use icada_samples::{cases, cases_dir, Case, Run};
 use icada_solver::elements::Formulation;
 use icada_solver::material::Plane;

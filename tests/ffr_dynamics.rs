@@ -7,9 +7,10 @@ mod common;
 use icada_preprocessor::ffr_frame::{mesh_frame, Frame, Member, ReferenceCondition};
 use icada_solver::dynamics::DynamicSettings;
 use icada_solver::ffr_beam::{BeamMaterial, Section};
+use icada_solver::multibody::body::{Body, BodyKind};
 use icada_solver::multibody::integrator::solve_system;
 use icada_solver::multibody::joints::{Endpoint, Joint, JointKind, ModalAttachment};
-use icada_solver::multibody::rigid::RigidBody;
+use icada_solver::multibody::rigid::RigidInertia;
 use icada_solver::multibody::rotation::rotation;
 use icada_solver::multibody::system::MultibodySystem;
 use nalgebra::{Matrix3, Vector3, Vector4};
@@ -45,26 +46,24 @@ fn clamped_at_first_node() -> Vec<ReferenceCondition> {
 }
 
 /// An FFR body from a frame reduced to `modes` modes, frame origin at the world origin.
-fn ffr_body(frame: &Frame, modes: usize, damped: bool) -> RigidBody {
+fn ffr_body(frame: &Frame, modes: usize, damped: bool) -> Body {
     let mut reduced = frame.reduce(&clamped_at_first_node(), modes).unwrap();
     if !damped {
         reduced.damping.iter_mut().for_each(|z| *z = 0.0);
     }
     let modal = frame.modal_body(&reduced);
-    RigidBody {
+    Body {
         name: "ffr".into(),
-        mass: modal.mass,
-        inertia: Matrix3::identity(),
         position: Vector3::zeros(),
         orientation: Matrix3::identity(),
         velocity: Vector3::zeros(),
         angular_velocity: Vector3::zeros(),
-        flexible: Some(modal),
+        kind: BodyKind::Ffr(Box::new(modal)),
     }
 }
 
-fn attachment(body: &RigidBody, node: usize, axes: Matrix3<f64>) -> Box<ModalAttachment> {
-    let n = &body.flexible.as_ref().unwrap().nodes[node];
+fn attachment(body: &Body, node: usize, axes: Matrix3<f64>) -> Box<ModalAttachment> {
+    let n = &body.modal().unwrap().nodes[node];
     Box::new(ModalAttachment {
         point: n.position,
         translation: n.translation.clone(),
@@ -87,7 +86,7 @@ fn ground_revolute(name: &str, j: Endpoint) -> Joint {
     }
 }
 
-fn system_of(body: RigidBody, joint: Joint) -> MultibodySystem {
+fn system_of(body: Body, joint: Joint) -> MultibodySystem {
     let mut s =
         MultibodySystem::structural_only(icada_preprocessor::beam_mesh::empty_model("pendulum", 3));
     s.bodies.push(body);
@@ -122,11 +121,7 @@ fn ffr_pendulum(scale: f64, damped: bool) -> (MultibodySystem, usize) {
 }
 
 fn tip_of_ffr(system: &MultibodySystem, tip: usize, q: &[f64]) -> Vector3<f64> {
-    system.bodies[0]
-        .flexible
-        .as_ref()
-        .unwrap()
-        .node_position(tip, q)
+    system.bodies[0].modal().unwrap().node_position(tip, q)
 }
 
 /// The rigid pendulum of the same beam (thin rod plus section inertia).
@@ -135,15 +130,16 @@ fn rigid_pendulum() -> MultibodySystem {
     let l = PENDULUM_LENGTH;
     let ix = m * SIDE * SIDE / 6.0;
     let it = m * (l * l / 12.0 + SIDE * SIDE / 12.0);
-    let body = RigidBody {
+    let body = Body {
         name: "rigid".into(),
-        mass: m,
-        inertia: Matrix3::from_diagonal(&Vector3::new(ix, it, it)),
         position: Vector3::new(0.5 * l, 0.0, 0.0),
         orientation: Matrix3::identity(),
         velocity: Vector3::zeros(),
         angular_velocity: Vector3::zeros(),
-        flexible: None,
+        kind: BodyKind::Rigid(RigidInertia {
+            mass: m,
+            inertia: Matrix3::from_diagonal(&Vector3::new(ix, it, it)),
+        }),
     };
     system_of(
         body,
@@ -232,11 +228,7 @@ type Built = icada_preprocessor::package::Package;
 /// Builds an assembly from its text (as if read from `path`).
 fn build_text(path: &std::path::Path, text: String) -> Result<Built, String> {
     let loaded = icada_formats::model_file::parse_model(path, text).map_err(|e| e.to_string())?;
-    icada_preprocessor::package::Package::compile(
-        &loaded,
-        &icada_preprocessor::structural::Overrides::default(),
-    )
-    .map_err(|e| e.to_string())
+    icada_preprocessor::package::Package::compile(&loaded).map_err(|e| e.to_string())
 }
 
 fn sample_path(sample: &str) -> std::path::PathBuf {
@@ -252,7 +244,7 @@ fn built(sample: &str) -> Built {
 
 /// The spinning beam's FFR tip deflection across the beam in its body (hub) frame.
 fn ffr_tip_deflection(b: &Built, sol: &icada_solver::dynamics::DynamicSolution) -> Vec<f64> {
-    let modal = b.model.system.bodies[0].flexible.as_ref().unwrap();
+    let modal = b.model.system.bodies[0].modal().unwrap();
     let tip = modal
         .nodes
         .iter()
@@ -484,7 +476,7 @@ fn ffr_spinning_beam_craig_bampton_matches_normal_modes() {
             "damping = [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0]\n",
         );
     let cb = build_text(&path, text).unwrap();
-    let tip_node = &cb.model.system.bodies[0].flexible.as_ref().unwrap().nodes[8];
+    let tip_node = &cb.model.system.bodies[0].modal().unwrap().nodes[8];
     assert!(
         (tip_node.position - Vector3::new(2.0, 0.0, 0.0)).norm() < 1e-9,
         "interface is the tip"
@@ -492,7 +484,7 @@ fn ffr_spinning_beam_craig_bampton_matches_normal_modes() {
     let normal = built("ffr_spinning_beam.toml");
     let tip_history = |b: &Built| {
         let sol = solve_system(&b.model.system, b.model.dynamics.as_ref().unwrap()).unwrap();
-        let modes = b.model.system.bodies[0].flexible.as_ref().unwrap().modes();
+        let modes = b.model.system.bodies[0].modal().unwrap().modes();
         (modes, ffr_tip_deflection(b, &sol))
     };
     let (n_cb, a) = tip_history(&cb);

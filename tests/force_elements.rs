@@ -17,11 +17,7 @@ fn stiff_bushing_takes_the_nominal_step_and_matches_the_discrete_solution() {
     let path = icada_samples::cases_dir().join("bushing.toml");
     let text = std::fs::read_to_string(&path).unwrap();
     let loaded = icada_formats::model_file::parse_model(&path, text).unwrap();
-    let b = icada_preprocessor::package::Package::compile(
-        &loaded,
-        &icada_preprocessor::structural::Overrides::default(),
-    )
-    .unwrap();
+    let b = icada_preprocessor::package::Package::compile(&loaded).unwrap();
     let settings = b.model.dynamics.as_ref().unwrap();
     let sol = solve_system(&b.model.system, settings).unwrap();
     let h = settings.step;

@@ -86,7 +86,7 @@ fn ffr_bodies_and_springs_on_their_nodes_tangents_match_finite_differences() {
 fn elastic_pressure_and_load_tangents_match_finite_differences() {
     let b = common::build_sample_with(
         "pneumatic_tire_table4.toml",
-        &icada_preprocessor::structural::Overrides {
+        &icada_preprocessor::overrides::Overrides {
             mesh: Some([6, 4]),
             ..Default::default()
         },

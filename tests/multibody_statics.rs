@@ -170,7 +170,7 @@ child = {{ body = "beam", node = 0 }}
         let b = build(&format!("ffr-{modes}"), &text(modes));
         let sol = solve_static_system(&b.model.system, &StaticSettings::default()).unwrap();
         let body = &b.model.system.bodies[0];
-        let flex = body.flexible.as_ref().unwrap();
+        let flex = body.modal().unwrap();
         let tip = flex.nodes.len() - 1;
         assert!((flex.nodes[tip].position.x - 2.0).abs() < 1e-12);
         let n = body.coordinate_count();

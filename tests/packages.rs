@@ -8,7 +8,6 @@ mod common;
 fn elimination_is_exact_and_counts_add_up() {
     use icada_formats::model_file::read_model;
     use icada_preprocessor::package::Package;
-    use icada_preprocessor::structural::Overrides;
     // (sample, coordinates, linear equations, rank, redundant, rigidity equations)
     let expected = [
         ("l_pendulum.toml", 48, 12, 12, 0, 0),
@@ -17,7 +16,7 @@ fn elimination_is_exact_and_counts_add_up() {
     ];
     for (name, n, eq, rank, redundant, rigidity) in expected {
         let path = icada_samples::cases_dir().join(name);
-        let built = Package::compile(&read_model(&path).unwrap(), &Overrides::default()).unwrap();
+        let built = Package::compile(&read_model(&path).unwrap()).unwrap();
         let m = &built.structure();
         let e = &built.record.elimination;
         assert_eq!(m.coordinate_count(), n, "{name} coordinates");
@@ -45,7 +44,7 @@ fn package_round_trip_and_first_difference() {
     use icada_formats::package;
     use icada_preprocessor::package::Package;
     let path = icada_samples::cases_dir().join("y_pendulum.toml");
-    let pkg = Package::compile(&read_model(&path).unwrap(), &Default::default()).unwrap();
+    let pkg = Package::compile(&read_model(&path).unwrap()).unwrap();
     let (bytes, hash) = package::encode(&pkg).unwrap();
     let (back, hash2): (Package, String) = package::decode(&path, &bytes).unwrap();
     assert_eq!(hash, hash2);
@@ -61,7 +60,7 @@ fn package_round_trip_and_first_difference() {
     let dir = tmp.path();
     let other = dir.join("y.toml");
     std::fs::write(&other, text).unwrap();
-    let mut changed = Package::compile(&read_model(&other).unwrap(), &Default::default()).unwrap();
+    let mut changed = Package::compile(&read_model(&other).unwrap()).unwrap();
     // The content is { model, record }: the modulus (in the model) is met before the source
     // (in the record); with the models equal, the source is the first difference.
     let c = package::json_view(&changed, &hash);

@@ -8,7 +8,6 @@ mod common;
 use icada_formats::model_file::{parse_model, read_model};
 use icada_preprocessor::nurbs::Curve;
 use icada_preprocessor::package::Package;
-use icada_preprocessor::structural::Overrides;
 use icada_preprocessor::tread::{element_rule, Feature, Integration, Method, Shape, Side};
 use icada_solver::elements::{Element, Formulation, PlateMaterial, PlateQuadrature, PlateSpec};
 use icada_solver::material::LinearElastic;
@@ -135,7 +134,7 @@ fn hmmwv_tire_geometry_errors_fall_with_refinement() {
             .replace("mesh = [90, 24]", &format!("mesh = [{n}, {m}]"))
             .replace("node = [0, 12]", &format!("node = [0, {}]", m / 2));
         let loaded = parse_model(&sample("hmmwv_tire.toml"), t).unwrap();
-        let built = Package::compile(&loaded, &Overrides::default()).unwrap();
+        let built = Package::compile(&loaded).unwrap();
         let r = &built.record.tires[0];
         eprintln!(
             "{n:>4} x {m:<3} | {:.3e} | {:.3e} | {:.3e} | {:+.3e}",
@@ -160,7 +159,7 @@ fn table4_growth(n: usize) -> f64 {
         .replace("mesh = [6, 6]", &format!("mesh = [{n}, {n}]"))
         .replace("node = [0, 3]", &format!("node = [0, {}]", n / 2));
     let loaded = parse_model(&sample("pneumatic_tire_table4.toml"), text).unwrap();
-    let built = Package::compile(&loaded, &Overrides::default()).unwrap();
+    let built = Package::compile(&loaded).unwrap();
     let sol = solve_structure(built.structure(), &built.model.statics).unwrap();
     let probe = &built.structure().probes[0];
     let p = built.structure().probe_position(probe, &sol.q);
@@ -194,7 +193,7 @@ fn pressure_force_on_half_tire_equals_p_times_projected_area() {
             .unwrap()
             .replace("mesh = [6, 6]", &format!("mesh = [{n}, {n}]"));
         let loaded = parse_model(&sample("pneumatic_tire_table4.toml"), text).unwrap();
-        let built = Package::compile(&loaded, &Overrides::default()).unwrap();
+        let built = Package::compile(&loaded).unwrap();
         let model = &built.structure();
         let load = &model.pressures[0];
         let mut force = [0.0; 3];
@@ -300,7 +299,7 @@ node = [3, 1]
         h = around / 2
     );
     let loaded = parse_model(Path::new("cylinder.toml"), text).unwrap();
-    let built = Package::compile(&loaded, &Overrides::default()).unwrap();
+    let built = Package::compile(&loaded).unwrap();
     let sol = solve_structure(built.structure(), &built.model.statics).unwrap();
     let probe = &built.structure().probes[0];
     let q = built.structure().probe_position(probe, &sol.q);
@@ -335,7 +334,7 @@ fn pressurized_cylinder_matches_membrane_theory() {
 #[test]
 fn airless_tire_lists_its_discontinuities() {
     let loaded = read_model(&sample("airless_tire.toml")).unwrap();
-    let built = Package::compile(&loaded, &Overrides::default()).unwrap();
+    let built = Package::compile(&loaded).unwrap();
     assert_eq!(built.structure().elements.len(), 25 + 1);
     assert_eq!(built.record.tires[0].elements, 25);
     let junctions: Vec<_> = built
@@ -360,8 +359,7 @@ fn airless_tire_lists_its_discontinuities() {
 #[test]
 fn jackal_urdf_with_flexible_tires_builds() {
     let loaded = read_model(&sample("jackal_flexible_tires.toml")).unwrap();
-    let built =
-        icada_preprocessor::package::Package::compile(&loaded, &Overrides::default()).unwrap();
+    let built = icada_preprocessor::package::Package::compile(&loaded).unwrap();
     let (s, record) = (built.structure(), &built.record);
     assert_eq!(record.tires.len(), 4);
     let tire_mass: f64 = record.tires.iter().map(|t| t.mass).sum();
@@ -372,7 +370,7 @@ fn jackal_urdf_with_flexible_tires_builds() {
             .system
             .bodies
             .iter()
-            .map(|b| b.mass)
+            .map(|b| b.mass())
             .sum::<f64>();
     assert!(
         (total - urdf_mass - tire_mass).abs() < 1e-9,
@@ -403,7 +401,7 @@ fn tire_on_a_missing_wheel_link_names_the_line() {
         .unwrap()
         .replacen("front_left_wheel_link", "front_left_wheel", 1);
     let loaded = parse_model(&sample("jackal_flexible_tires.toml"), text).unwrap();
-    let err = icada_preprocessor::package::Package::compile(&loaded, &Overrides::default())
+    let err = icada_preprocessor::package::Package::compile(&loaded)
         .unwrap_err()
         .to_string();
     assert!(
@@ -418,8 +416,7 @@ fn tire_on_a_missing_wheel_link_names_the_line() {
 fn reference_node_pendulum_follows_the_rigid_body_pendulum() {
     let run = |name: &str| {
         let loaded = read_model(&sample(name)).unwrap();
-        let built =
-            icada_preprocessor::package::Package::compile(&loaded, &Overrides::default()).unwrap();
+        let built = icada_preprocessor::package::Package::compile(&loaded).unwrap();
         let settings = built.model.dynamics.clone().unwrap();
         let sol = icada_solver::multibody::integrator::solve_system(&built.model.system, &settings)
             .unwrap();
@@ -442,7 +439,7 @@ fn reference_node_pendulum_follows_the_rigid_body_pendulum() {
 #[test]
 fn tread_grooves_remove_their_volume() {
     let with = read_model(&sample("tire_tread_grooves.toml")).unwrap();
-    let grooved = Package::compile(&with, &Overrides::default()).unwrap();
+    let grooved = Package::compile(&with).unwrap();
     let text = std::fs::read_to_string(sample("tire_tread_grooves.toml")).unwrap();
     let plain_text: String = text
         .split("[[tire.groove]]")
@@ -456,16 +453,14 @@ fn tread_grooves_remove_their_volume() {
             }
         })
         .collect();
-    let plain = Package::compile(
-        &parse_model(&sample("tire_tread_grooves.toml"), plain_text).unwrap(),
-        &Overrides::default(),
-    )
-    .unwrap();
+    let plain =
+        Package::compile(&parse_model(&sample("tire_tread_grooves.toml"), plain_text).unwrap())
+            .unwrap();
     assert_eq!(plain.record.tires[0].grooved_elements, 0);
     assert!(grooved.record.tires[0].grooved_elements > 0);
     let removed = plain.structure().mass() - grooved.structure().mass();
     // ∫₀¹ d(g) dg of the default shape, by dense sampling of its mapping.
-    let shape = icada_preprocessor::tire_input::default_groove_shape();
+    let shape = icada_preprocessor::compile::default_groove_shape();
     let n = 4000;
     let fill: f64 = (0..n)
         .map(|k| shape.depth_at((k as f64 + 0.5) / n as f64))
@@ -535,7 +530,7 @@ mesh = [{n}, 2]
 "#
         );
         let loaded = parse_model(&dir.join("panel.toml"), text).unwrap();
-        let built = Package::compile(&loaded, &Overrides::default()).unwrap();
+        let built = Package::compile(&loaded).unwrap();
         (built.structure().mass() - exact) / exact
     };
     let analytic = "cylinder = { radius = 1.0, length = 0.5, sweep_deg = 90.0 }";

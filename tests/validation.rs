@@ -221,7 +221,7 @@ fn mooney_rivlin_block_volume_ratio_matches_homogeneous_solution() {
 /// (≈ 6 periods of the first mode); HHT α = −0.3 at h = 1e-3 s dissipates (balance < 0).
 #[test]
 fn dynamics_energy_balance_of_step_loaded_cantilever() {
-    use icada_preprocessor::structural::Overrides;
+    use icada_preprocessor::overrides::Overrides;
     let path = icada_samples::cases_dir().join("beam3d_step.toml");
     let (_, _, sol, _) = icada::run_dynamic::run_file(
         &path,
@@ -260,8 +260,7 @@ fn dynamics_energy_balance_of_step_loaded_cantilever() {
 
     let (_, _, damped, _) = {
         let loaded = icada_formats::model_file::read_model(&path).unwrap();
-        let built =
-            icada_preprocessor::package::Package::compile(&loaded, &Overrides::default()).unwrap();
+        let built = icada_preprocessor::package::Package::compile(&loaded).unwrap();
         let mut settings = built.model.dynamics.clone().unwrap();
         settings.alpha = -0.3;
         settings.step = 1e-3;
@@ -504,7 +503,7 @@ fn variant(name: &str, edits: &[(&str, &str)], extra: &str) -> common::TempFile 
 #[test]
 fn eliminated_and_multiplier_constraints_give_the_same_motion() {
     use icada::run_dynamic::{run_file, RunOptions};
-    use icada_preprocessor::structural::Overrides;
+    use icada_preprocessor::overrides::Overrides;
     for (name, t_end) in [("l_pendulum_soft.toml", 0.3), ("tire_rim_ring.toml", 0.05)] {
         let tight = [(
             "output_interval = 0.01",
@@ -573,9 +572,8 @@ fn cantilever_frequencies_match_euler_bernoulli() {
 fn free_tire_rim_assembly_has_six_rigid_modes() {
     use icada_formats::model_file::read_model;
     use icada_preprocessor::package::Package;
-    use icada_preprocessor::structural::Overrides;
     let path = icada_samples::cases_dir().join("tire_rim_ring.toml");
-    let built = Package::compile(&read_model(&path).unwrap(), &Overrides::default()).unwrap();
+    let built = Package::compile(&read_model(&path).unwrap()).unwrap();
     let modes = icada_solver::modes::modes(built.structure(), 8).unwrap();
     for m in &modes[..6] {
         assert!(m.omega.abs() < 1e-2, "rigid mode ω = {}", m.omega);
@@ -594,7 +592,7 @@ fn free_tire_rim_assembly_has_six_rigid_modes() {
 #[test]
 fn chassis_axle_rim_keep_the_minimal_rigidity_set() {
     use icada::run_dynamic::{run_file, RunOptions};
-    use icada_preprocessor::structural::Overrides;
+    use icada_preprocessor::overrides::Overrides;
     let text = r#"
 name = "axle-rim"
 [[material]]
@@ -829,7 +827,7 @@ fn generalized_alpha_is_second_order_and_reduces_to_trapezoidal() {
 #[test]
 fn unloaded_model_at_rest_stays_at_rest() {
     use icada::run_dynamic::{run_file, RunOptions};
-    use icada_preprocessor::structural::Overrides;
+    use icada_preprocessor::overrides::Overrides;
     let path = variant(
         "tire_rim_ring.toml",
         &[(
@@ -863,7 +861,7 @@ fn unloaded_model_at_rest_stays_at_rest() {
 /// Rigid-pendulum angle below the horizontal at the sample's end time, step `h`.
 fn pendulum_angle_at(path: &std::path::Path, h: f64) -> f64 {
     use icada::run_dynamic::{run_file, RunOptions};
-    use icada_preprocessor::structural::Overrides;
+    use icada_preprocessor::overrides::Overrides;
     let (_, _, sol, _) = run_file(
         path,
         &Overrides::default(),

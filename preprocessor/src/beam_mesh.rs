@@ -141,7 +141,6 @@ pub fn add_beam(
                     component: c,
                 });
                 model.fixed.push(false);
-                model.nodal_loads.push(0.0);
                 model.prescribed.push(0.0);
             }
         }
@@ -180,9 +179,7 @@ pub fn empty_model(name: &str, dimension: usize) -> StructuralModel {
         coordinate_scale: Vec::new(),
         fixed: Vec::new(),
         prescribed: Vec::new(),
-        nodal_loads: Vec::new(),
         load_sets: Vec::new(),
-        gravity: None,
         probes: Vec::new(),
         linear_rows: Vec::new(),
         reduction: Default::default(),

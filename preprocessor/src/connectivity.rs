@@ -181,7 +181,6 @@ pub fn add_reference_node(
         model.coordinate_scale.push(if v < 3 { 1.0 } else { size });
         model.fixed.push(false);
         model.prescribed.push(0.0);
-        model.nodal_loads.push(0.0);
     }
     model.nodes.push(Node {
         name: name.to_string(),

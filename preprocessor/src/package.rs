@@ -8,8 +8,8 @@
 //! package runs bit-identically to its assembly. [`open`] is the one way in: a package file
 //! is read, anything else is compiled in memory, and both take the same path afterwards.
 
+use crate::compile::{FfrBodyReport, MeshSummary, TireReport};
 use crate::connectivity::{ConstraintRecord, Discontinuity, EliminationSummary};
-use crate::structural::{MeshSummary, Overrides};
 use icada_formats::model_file::LoadedModel;
 use icada_formats::InputError;
 use icada_solver::compiled::Model;
@@ -38,10 +38,10 @@ pub struct Record {
     pub elimination: EliminationSummary,
     pub meshes: Vec<MeshSummary>,
     /// Meshed tires with their geometric error reports.
-    pub tires: Vec<crate::tire_input::TireReport>,
+    pub tires: Vec<TireReport>,
     /// FFR bodies: frame size, reference conditions and kept modes (the reduced bodies
     /// themselves are in the model).
-    pub ffr: Vec<crate::ffr_input::FfrBodyReport>,
+    pub ffr: Vec<FfrBodyReport>,
     /// Import warnings (URDF meaning icada does not model), one line each.
     pub warnings: Vec<String>,
 }
@@ -57,28 +57,11 @@ pub enum OpenError {
 
 impl Package {
     /// Compiles a parsed assembly into a package.
-    pub fn compile(loaded: &LoadedModel, overrides: &Overrides) -> Result<Package, InputError> {
-        let c = crate::multibody_build::compile(loaded, overrides)?;
-        let s = c.structural;
+    pub fn compile(loaded: &LoadedModel) -> Result<Package, InputError> {
+        let c = crate::compile::compile(loaded)?;
         Ok(Package {
-            record: Record {
-                name: c.system.structural.name.clone(),
-                description: loaded.model.description.clone(),
-                source: loaded.path.display().to_string(),
-                producer: format!("icada {}", env!("CARGO_PKG_VERSION")),
-                constraints: s.constraints,
-                discontinuities: s.discontinuities,
-                elimination: s.elimination,
-                meshes: c.meshes,
-                tires: s.tires,
-                ffr: c.ffr,
-                warnings: Vec::new(),
-            },
-            model: Model {
-                system: c.system,
-                statics: s.settings,
-                dynamics: s.dynamics,
-            },
+            record: c.record,
+            model: c.model,
         })
     }
 
@@ -98,25 +81,14 @@ pub fn read_input(path: &Path) -> Result<(LoadedModel, Vec<String>), InputError>
     Ok((icada_formats::model_file::read_model(path)?, Vec::new()))
 }
 
-/// Opens a model: reads a package file, or reads and compiles an assembly or URDF (with
-/// `overrides`, which a package cannot take: it is compiled already).
-pub fn open(path: &Path, overrides: &Overrides) -> Result<Package, OpenError> {
+/// Opens a model: reads a package file, or reads and compiles an assembly or URDF.
+pub fn open(path: &Path) -> Result<Package, OpenError> {
     if icada_formats::package::is_package(path) {
-        if *overrides != Overrides::default() {
-            return Err(InputError {
-                file: path.to_path_buf(),
-                position: None,
-                key: String::new(),
-                message: "a package is already built; element or mesh overrides need the assembly"
-                    .to_string(),
-            }
-            .into());
-        }
         let (package, _hash) = icada_formats::package::read(path)?;
         return Ok(package);
     }
     let (loaded, warnings) = read_input(path)?;
-    let mut package = Package::compile(&loaded, overrides)?;
+    let mut package = Package::compile(&loaded)?;
     package.record.warnings.extend(warnings);
     Ok(package)
 }

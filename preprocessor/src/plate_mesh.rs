@@ -291,7 +291,6 @@ pub fn add_plate_grid(
                     });
                     model.coordinate_scale.push(scales[v]);
                     model.fixed.push(false);
-                    model.nodal_loads.push(0.0);
                     model.prescribed.push(0.0);
                 }
             }

@@ -3,7 +3,7 @@
 //! sampled where the groove profile was, so the grooves are visible. Vertex normals average
 //! the adjacent triangles' normals within an element. The project's own.
 
-use crate::tire_input::GroovedSurface;
+use crate::compile::GroovedSurface;
 use icada_formats::mesh_export::SurfaceMesh;
 use icada_solver::elements::ElementKind;
 use icada_solver::model::StructuralModel;

@@ -407,7 +407,7 @@ pub fn merge_urdf(loaded: LoadedModel) -> Result<(LoadedModel, Option<UrdfReport
     let Some(rel) = loaded.model.urdf.clone() else {
         return Ok((loaded, None));
     };
-    let path = crate::tire_input::relative_to(&loaded.path, &rel);
+    let path = crate::input::relative_to(&loaded.path, &rel);
     let (robot, report) = read_urdf(&path)?;
     let mut model = loaded.model.clone();
     let mut bodies = robot.model.bodies;

@@ -75,13 +75,9 @@ pub struct StructuralModel {
     pub fixed: Vec<bool>,
     /// Prescribed change of each fixed coordinate at load factor 1 (zero for clamps).
     pub prescribed: Vec<f64>,
-    /// Generalized nodal forces at load factor 1, per coordinate (N): the sum of all load
-    /// sets at f = 1, used by statics.
-    pub nodal_loads: Vec<f64>,
-    /// Loads with their time functions, for dynamics: F(t) = Σ f_i(t) F_i.
+    /// The nodal loads with their time functions: F(t) = Σ f_i(t) F_i (statics takes every
+    /// set at its full magnitude times the load factor).
     pub load_sets: Vec<LoadSet>,
-    /// Uniform gravitational acceleration (m/s²), if any.
-    pub gravity: Option<Vec<f64>>,
     pub probes: Vec<Probe>,
     /// Every constant linear constraint row C_p p = 0 (connections, discontinuities).
     pub linear_rows: Vec<crate::reduction::LinearRow>,
@@ -116,31 +112,28 @@ impl StructuralModel {
         format!("{} {}[{}]", node.name, node.vectors[c.vector], c.component)
     }
 
-    /// External load at factor 1: nodal loads plus ∫ρSᵀg dV₀ of every element.
-    pub fn external_load(&self) -> Vec<f64> {
-        let mut f = self.nodal_loads.clone();
-        if let Some(g) = &self.gravity {
+    /// External load Σ s_i F_i over the load sets, s_i = `scale` of set i's time function,
+    /// plus gravity ∫ρSᵀg dV₀ of every element (`gravity`: the model's `dimension`
+    /// components; none if zero).
+    pub fn external_load(
+        &self,
+        gravity: &[f64],
+        scale: impl Fn(&crate::time_function::TimeFunction) -> f64,
+    ) -> Vec<f64> {
+        let mut f = vec![0.0; self.coordinate_count()];
+        for set in &self.load_sets {
+            let s = scale(&set.function);
+            for &(c, v) in &set.forces {
+                f[c] += s * v;
+            }
+        }
+        if gravity.iter().any(|&g| g != 0.0) {
             for rec in &self.elements {
                 let mut q = vec![0.0; rec.coordinates.len()];
-                rec.element.add_body_force(g, &mut q);
+                rec.element.add_body_force(gravity, &mut q);
                 for (qi, &gi) in q.iter().zip(&rec.coordinates) {
                     f[gi] += qi;
                 }
-            }
-        }
-        f
-    }
-
-    /// External load at time t: Σ f_i(t) F_i plus gravity (constant).
-    pub fn external_load_at(&self, t: f64) -> Vec<f64> {
-        let mut f = self.external_load();
-        for i in f.iter_mut().zip(&self.nodal_loads) {
-            *i.0 -= i.1;
-        }
-        for set in &self.load_sets {
-            let s = set.function.value(t);
-            for &(c, v) in &set.forces {
-                f[c] += s * v;
             }
         }
         f

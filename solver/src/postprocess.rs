@@ -102,7 +102,7 @@ pub fn ffr_probe_series(
         (None, _) => 0.0,
     };
     for (b, body) in system.bodies.iter().enumerate() {
-        let Some(flex) = &body.flexible else {
+        let Some(flex) = body.modal() else {
             continue;
         };
         for (k, p) in flex.probes.iter().enumerate() {

@@ -2,8 +2,8 @@
 //! building.
 #![allow(dead_code)]
 
+use icada_preprocessor::overrides::Overrides;
 use icada_preprocessor::package::Package;
-use icada_preprocessor::structural::Overrides;
 use std::path::{Path, PathBuf};
 
 /// A temporary directory removed when dropped.
@@ -31,15 +31,16 @@ pub fn build_sample(name: &str) -> Package {
 
 /// Builds an assembly file.
 pub fn build_file(path: &Path, overrides: &Overrides) -> Package {
-    let loaded = icada_formats::model_file::read_model(path).expect("a valid assembly");
-    Package::compile(&loaded, overrides).expect("a buildable assembly")
+    let mut loaded = icada_formats::model_file::read_model(path).expect("a valid assembly");
+    overrides.apply(&mut loaded);
+    Package::compile(&loaded).expect("a buildable assembly")
 }
 
 /// Builds an assembly from its text as if read from `path` (relative paths resolve there).
 pub fn build_text(path: &Path, text: &str) -> Package {
     let loaded =
         icada_formats::model_file::parse_model(path, text.to_string()).expect("a valid assembly");
-    Package::compile(&loaded, &Overrides::default()).expect("a buildable assembly")
+    Package::compile(&loaded).expect("a buildable assembly")
 }
 
 /// A file in its own temporary directory, removed with it when dropped; derefs to its path.

@@ -3,13 +3,17 @@
 //!
 //! - Linear spring–damper: d = p_j − p_i, ℓ = |d|, n = d/ℓ, ℓ̇ = n·(ṗ_j − ṗ_i);
 //!   tension f = k(ℓ − ℓ₀) + c ℓ̇ acts as +f n on i and −f n on j, i.e.
-//!   Q = f (∂p_i/∂q − ∂p_j/∂q)ᵀ n.
+//!   Q = f (∂p_i/∂q − ∂p_j/∂q)ᵀ n. With g_a = ∂d/∂q_a, w = ḋ, P = (1 − n nᵀ)/ℓ and the
+//!   endpoints' second derivatives T_ab = ∂²d/∂q_a∂q_b ([`super::joints`]), its tangent is
+//!   −∂Q_a/∂q_b = (n·g_a) ∂f/∂q_b + f (g_a·P g_b + n·T_ab) with
+//!   ∂f/∂q_b = k n·g_b + c (w·P g_b + n·Σ_c T_bc q̇_c), and −∂Q_a/∂q̇_b = c (n·g_a)(n·g_b).
 //! - Torsional spring–damper about the axis z_i of a joint frame: φ = atan2((x_i × x_j)·z_i,
 //!   x_i·x_j), φ̇ = (∂φ/∂q) q̇; the moment τ = −k(φ − φ₀) − c φ̇ enters as Q = τ (∂φ/∂q)ᵀ,
 //!   the exact gradient of the potential ½k(φ − φ₀)² for any endpoint with axes (bodies,
-//!   reference-node frames, FFR mesh nodes), where z_j need not stay along z_i.
+//!   reference-node frames, FFR mesh nodes), where z_j need not stay along z_i. Its tangent
+//!   is taken by central differences of Q.
 
-use super::joints::{endpoint_axis, endpoint_point, Endpoint, Kin};
+use super::joints::{endpoint_axis, endpoint_point, endpoint_point_hessian, Endpoint, Kin};
 use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
 
@@ -186,10 +190,84 @@ impl ForceElement {
         out
     }
 
-    /// −∂Q/∂q and −∂Q/∂q̇ on `coordinates` (row-major, n × n), by central differences of
-    /// [`Self::add_forces`] (the element's own tangent, computed per element, so bodies or
-    /// nodes that only a spring connects are coupled in the Newton matrix).
+    /// −∂Q/∂q and −∂Q/∂q̇ on `coordinates` (row-major, n × n): analytic for a linear
+    /// element (module doc), central differences of [`Self::add_forces`] for a torsional one.
+    /// Computed per element, so bodies or nodes that only a spring connects are coupled in
+    /// the Newton matrix.
     pub fn tangent(&self, q: &[f64], v: &[f64], coordinates: &[usize]) -> (Vec<f64>, Vec<f64>) {
+        match self.kind {
+            ForceKind::Linear {
+                stiffness,
+                damping,
+                free_length,
+            } => self.linear_tangent(q, v, coordinates, stiffness, damping, free_length),
+            ForceKind::Torsional { .. } => self.tangent_by_differences(q, v, coordinates),
+        }
+    }
+
+    /// The analytic tangent of a linear spring–damper (zero when its ends coincide).
+    fn linear_tangent(
+        &self,
+        q: &[f64],
+        v: &[f64],
+        coordinates: &[usize],
+        stiffness: f64,
+        damping: f64,
+        free_length: f64,
+    ) -> (Vec<f64>, Vec<f64>) {
+        let n = coordinates.len();
+        let (mut k, mut d) = (vec![0.0; n * n], vec![0.0; n * n]);
+        let Some((pi, pj, dir, f)) = self.linear_state(q, v, stiffness, damping, free_length)
+        else {
+            return (k, d);
+        };
+        let index = |c: usize| coordinates.binary_search(&c).ok();
+        let mut g = vec![Vector3::zeros(); n];
+        for (sign, kin) in [(1.0, &pj), (-1.0, &pi)] {
+            for (c, col) in &kin.jac {
+                if let Some(a) = index(*c) {
+                    g[a] += sign * col;
+                }
+            }
+        }
+        let length = (pj.value - pi.value).norm();
+        let rate = pj.rate - pi.rate;
+        let across = (nalgebra::Matrix3::identity() - dir * dir.transpose()) / length;
+        // n·T_ab and Σ_b T_ab q̇_b.
+        let mut normal_second = vec![0.0; n * n];
+        let mut rate_gradient = vec![Vector3::zeros(); n];
+        for (sign, end) in [(1.0, &self.j), (-1.0, &self.i)] {
+            for (a, b, t) in endpoint_point_hessian(end, q) {
+                if let (Some(ia), Some(ib)) = (index(a), index(b)) {
+                    normal_second[ia * n + ib] += sign * dir.dot(&t);
+                    rate_gradient[ia] += sign * v[b] * t;
+                }
+            }
+        }
+        let along: Vec<f64> = g.iter().map(|ga| dir.dot(ga)).collect();
+        let tension_gradient: Vec<f64> = (0..n)
+            .map(|b| {
+                stiffness * along[b]
+                    + damping * (rate.dot(&(across * g[b])) + dir.dot(&rate_gradient[b]))
+            })
+            .collect();
+        for a in 0..n {
+            for b in 0..n {
+                k[a * n + b] = along[a] * tension_gradient[b]
+                    + f * (g[a].dot(&(across * g[b])) + normal_second[a * n + b]);
+                d[a * n + b] = damping * along[a] * along[b];
+            }
+        }
+        (k, d)
+    }
+
+    /// −∂Q/∂q and −∂Q/∂q̇ on `coordinates` by central differences of [`Self::add_forces`].
+    pub fn tangent_by_differences(
+        &self,
+        q: &[f64],
+        v: &[f64],
+        coordinates: &[usize],
+    ) -> (Vec<f64>, Vec<f64>) {
         let n = coordinates.len();
         let forces = |qq: &[f64], vv: &[f64]| {
             let mut out = vec![0.0; q.len()];
@@ -314,6 +392,37 @@ mod tests {
                 }
             }
         }
+    }
+
+    /// The analytic tangent of a damped linear spring between a tumbling rigid body and an FFR
+    /// mesh node (both endpoints curved in q) against central differences of its force.
+    #[test]
+    fn linear_tangent_matches_finite_differences_on_curved_ends() {
+        let (q, v) = two_body_state(&[0.05, -0.02, 0.03], &[0.7, -0.4, 0.2]);
+        let (body, flexible) = body_and_flexible_ends(3);
+        let spring = ForceElement {
+            name: "s".into(),
+            kind: ForceKind::Linear {
+                stiffness: 40.0,
+                damping: 2.5,
+                free_length: 0.3,
+            },
+            i: body,
+            j: flexible,
+        };
+        let coordinates = spring.coordinates(&q, &v);
+        assert_eq!(coordinates.len(), 17);
+        let (ka, da) = spring.tangent(&q, &v, &coordinates);
+        let (kf, df) = spring.tangent_by_differences(&q, &v, &coordinates);
+        let scale = kf.iter().fold(0.0_f64, |m, x| m.max(x.abs()));
+        let worst = |a: &[f64], b: &[f64]| {
+            a.iter()
+                .zip(b)
+                .map(|(x, y)| (x - y).abs())
+                .fold(0.0_f64, f64::max)
+        };
+        assert!(worst(&ka, &kf) < 1e-6 * scale, "K: {}", worst(&ka, &kf));
+        assert!(worst(&da, &df) < 1e-6 * scale, "D: {}", worst(&da, &df));
     }
 
     /// A spring–damper between a rigid body and an FFR mesh node in a tumbling state: the

@@ -174,7 +174,7 @@ pub fn solve_system_with_progress(
             angular_velocities: (0..system.bodies.len())
                 .map(|b| {
                     let f = system.body_first(b) + 3;
-                    let w = super::rigid::RigidBody::angular_velocity_of(
+                    let w = super::rigid::RigidInertia::angular_velocity_of(
                         &nalgebra::Vector4::from_column_slice(&q[f..f + 4]),
                         &nalgebra::Vector4::from_column_slice(&v_full[f..f + 4]),
                     );

@@ -308,6 +308,43 @@ pub(crate) fn endpoint_point(e: &Endpoint, q: &[f64], v: &[f64]) -> Kin {
     }
 }
 
+/// Second derivatives ∂²p/∂q_a∂q_b (system coordinates, every ordered pair) of an endpoint
+/// point p: with A(θ) = B(θ, θ) quadratic, p = r + A(θ)(w₀ + W q_f) gives
+/// ∂²p/∂θ_a∂θ_b = 2B(e_a, e_b)ū (ū = w₀ + W q_f) and ∂²p/∂θ_a∂q_fj = 2B(θ, e_a)W_j; ground
+/// and ANCF-node points are linear in q (none).
+pub(crate) fn endpoint_point_hessian(e: &Endpoint, q: &[f64]) -> Vec<(usize, usize, Vector3<f64>)> {
+    let (first, w0, modal) = match e {
+        Endpoint::Ground { .. } | Endpoint::Node { .. } => return Vec::new(),
+        Endpoint::Body { first, point, .. } => (*first, *point, None),
+        Endpoint::FlexibleNode {
+            first, attachment, ..
+        } => (*first, attachment.point, Some(&attachment.translation)),
+    };
+    let t = Vector4::from_column_slice(&q[first + 3..first + 7]);
+    let mut bar = w0;
+    if let Some(w) = modal {
+        for j in 0..w.ncols() {
+            bar += Vector3::new(w[(0, j)], w[(1, j)], w[(2, j)]) * q[first + 7 + j];
+        }
+    }
+    let mut out = Vec::new();
+    for a in 0..4 {
+        for b in 0..4 {
+            let second = 2.0 * bilinear(&Vector4::ith(a, 1.0), &Vector4::ith(b, 1.0)) * bar;
+            out.push((first + 3 + a, first + 3 + b, second));
+        }
+        if let Some(w) = modal {
+            let along = 2.0 * bilinear(&t, &Vector4::ith(a, 1.0));
+            for j in 0..w.ncols() {
+                let second = along * Vector3::new(w[(0, j)], w[(1, j)], w[(2, j)]);
+                out.push((first + 3 + a, first + 7 + j, second));
+                out.push((first + 7 + j, first + 3 + a, second));
+            }
+        }
+    }
+    out
+}
+
 /// Adds Σ_j c_j r_j (the node's gradients r_x, r_y, r_z) to `k`.
 fn add_gradient_combination(k: &mut Kin, q: &[f64], v: &[f64], first: usize, c: &Vector3<f64>) {
     for j in 0..3 {

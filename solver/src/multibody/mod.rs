@@ -1,6 +1,7 @@
-//! Multibody systems: rigid bodies (position + Euler parameters), ANCF meshes, joints, and
+//! Multibody systems: rigid and FFR bodies (position + Euler parameters), ANCF meshes, joints, and
 //! the index-3 implicit integrator of eq. 55.
 
+pub mod body;
 pub mod ffr;
 pub mod forces;
 pub mod integrator;

@@ -7,8 +7,8 @@
 //! sparse pattern (element blocks, body blocks, constraint Jacobian and its transpose) is
 //! built once ([`super::pattern`]), so one symbolic LU serves the whole run.
 
+use super::body::{Body, BodyKind};
 use super::joints::{Endpoint, Joint, Row};
-use super::rigid::RigidBody;
 use super::rotation::g_bar;
 use crate::model::StructuralModel;
 use crate::time_function::TimeFunction;
@@ -56,7 +56,7 @@ impl Loading {
 #[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct MultibodySystem {
     pub structural: StructuralModel,
-    pub bodies: Vec<RigidBody>,
+    pub bodies: Vec<Body>,
     pub joints: Vec<Joint>,
     pub body_loads: Vec<BodyLoad>,
     /// Spring–dampers.
@@ -102,7 +102,7 @@ impl MultibodySystem {
 
     /// Total mass of the structure and the bodies (kg).
     pub fn total_mass(&self) -> f64 {
-        self.structural.mass() + self.bodies.iter().map(|b| b.mass).sum::<f64>()
+        self.structural.mass() + self.bodies.iter().map(|b| b.mass()).sum::<f64>()
     }
 
     /// Initial q and q̇.
@@ -228,20 +228,23 @@ impl MultibodySystem {
         let gravity = loading.gravity_factor() * self.gravity;
         let body = &self.bodies[b];
         let f = self.body_first(b);
-        if let Some(flex) = &body.flexible {
-            let (mut force, mut torque) = (Vector3::zeros(), Vector3::zeros());
-            for l in self.body_loads.iter().filter(|l| l.body == b) {
-                let s = loading.factor(&l.function);
-                force += s * l.force;
-                torque += s * l.torque;
+        let rigid = match &body.kind {
+            BodyKind::Rigid(r) => r,
+            BodyKind::Ffr(flex) => {
+                let (mut force, mut torque) = (Vector3::zeros(), Vector3::zeros());
+                for l in self.body_loads.iter().filter(|l| l.body == b) {
+                    let s = loading.factor(&l.function);
+                    force += s * l.force;
+                    torque += s * l.torque;
+                }
+                let n = body.coordinate_count();
+                return flex.forces(&q[f..f + n], &v[f..f + n], &gravity, &force, &torque);
             }
-            let n = body.coordinate_count();
-            return flex.forces(&q[f..f + n], &v[f..f + n], &gravity, &force, &torque);
-        }
+        };
         let th = Vector4::from_column_slice(&q[f + 3..f + 7]);
         let td = Vector4::from_column_slice(&v[f + 3..f + 7]);
-        let qv = body.quadratic_velocity(&th, &td);
-        let mut force = body.mass * gravity;
+        let qv = rigid.quadratic_velocity(&th, &td);
+        let mut force = rigid.mass * gravity;
         let mut torque_body = Vector3::zeros();
         for l in self.body_loads.iter().filter(|l| l.body == b) {
             let s = loading.factor(&l.function);
@@ -283,7 +286,7 @@ impl MultibodySystem {
                 .map(|b| {
                     let f = self.body_first(b);
                     let n = self.bodies[b].coordinate_count();
-                    -self.bodies[b].mass
+                    -self.bodies[b].mass()
                         * self
                             .gravity
                             .dot(&self.bodies[b].centre_of_mass(&q[f..f + n]))
@@ -296,10 +299,7 @@ impl MultibodySystem {
         (0..self.bodies.len())
             .filter_map(|b| {
                 let f = self.body_first(b);
-                self.bodies[b]
-                    .flexible
-                    .as_ref()
-                    .map(|x| x.strain_energy(&q[f..]))
+                self.bodies[b].modal().map(|x| x.strain_energy(&q[f..]))
             })
             .sum()
     }
@@ -328,8 +328,7 @@ impl MultibodySystem {
                 "{}.{}",
                 self.bodies[*body].name,
                 self.bodies[*body]
-                    .flexible
-                    .as_ref()
+                    .modal()
                     .map_or_else(|| node.to_string(), |f| f.nodes[*node].name.clone())
             ),
         }

@@ -1,5 +1,5 @@
 //! Applied loads on the ANCF coordinates: nodal load sets F_i scaled by their time functions
-//! and gravity ∫ρSᵀg dV₀ ([`crate::model::StructuralModel::external_load_at`]); in statics
+//! and the system's gravity ∫ρSᵀg dV₀ ([`crate::model::StructuralModel::external_load`]); in statics
 //! every load at its full magnitude times the load factor. They do not depend on q.
 
 use super::{Context, ForceTerm, State};
@@ -27,10 +27,11 @@ impl ForceTerm for AncfLoads {
     ) {
         let structural = &cx.system.structural;
         let asm = &cx.pattern.asm;
+        let gravity = &cx.system.gravity.as_slice()[..structural.dimension];
         let f = match s.loading {
-            Loading::At(t) => asm.reduce(&structural.external_load_at(t)),
+            Loading::At(t) => asm.reduce(&structural.external_load(gravity, |f| f.value(t))),
             Loading::Static(factor) => asm
-                .reduce(&structural.external_load())
+                .reduce(&structural.external_load(gravity, |_| 1.0))
                 .into_iter()
                 .map(|x| factor * x)
                 .collect(),

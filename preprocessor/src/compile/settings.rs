@@ -1,6 +1,52 @@
 //! Time functions of loads and the `[dynamics]` settings, checked with their keys.
 
 use super::*;
+use icada_formats::model_file::{DynamicsInput, TimeFunctionInput};
+use icada_solver::time_function::TimeFunction;
+
+/// The `[static]` settings, checked, and the `[dynamics]` settings if given.
+pub(super) fn read_settings(
+    loaded: &LoadedModel,
+) -> Result<(StaticSettings, Option<DynamicSettings>), InputError> {
+    let m = &loaded.model;
+    let err = |path: KeyPath, msg: String| loaded.error(&path, msg);
+    let s = &m.statics;
+    let at = |k: &str| root("static").key(k);
+    if !(1..=100_000).contains(&s.load_steps) {
+        return Err(err(
+            at("load_steps"),
+            format!("must be between 1 and 100000, got {}", s.load_steps),
+        ));
+    }
+    if !(1..=1000).contains(&s.max_iterations) {
+        return Err(err(
+            at("max_iterations"),
+            format!("must be between 1 and 1000, got {}", s.max_iterations),
+        ));
+    }
+    for (key, v) in [
+        ("residual_tolerance", s.residual_tolerance),
+        ("increment_tolerance", s.increment_tolerance),
+    ] {
+        if !(v > 0.0 && v < 1.0) {
+            return Err(err(at(key), format!("must lie in (0, 1), got {v}")));
+        }
+    }
+    let settings = StaticSettings {
+        load_steps: s.load_steps as usize,
+        max_iterations: s.max_iterations as usize,
+        residual_tolerance: s.residual_tolerance,
+        increment_tolerance: s.increment_tolerance,
+        ..StaticSettings::default()
+    };
+    let dynamics = match &m.dynamics {
+        None => None,
+        Some(d) => {
+            Some(dynamic_settings(d).map_err(|(key, msg)| err(root("dynamics").key(key), msg))?)
+        }
+    };
+    Ok((settings, dynamics))
+}
 
 /// Checks and converts a load time history (shared with the multibody builder).
 pub fn time_function_of(t: &TimeFunctionInput) -> Result<TimeFunction, String> {

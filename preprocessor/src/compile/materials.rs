@@ -1,14 +1,86 @@
-//! Material tables of an assembly: isotropic `[[material]]` (E with ν or G), `[[orthotropic]]`
-//! plies, `[[laminate]]` stacks and `[[mooney_rivlin]]` rubbers, each checked with its key.
+//! The one material table of an assembly: isotropic `[[material]]` (E with ν or G),
+//! `[[orthotropic]]` plies, `[[laminate]]` stacks and `[[mooney_rivlin]]` rubbers, each
+//! checked with its key once; beams, plates, tires and FFR frames look their materials up
+//! here. An isotropic material keeps the shear modulus as given (G = E/2(1+ν) otherwise).
 
 use super::*;
+use icada_solver::elements::{Layer, Orthotropic, PlateMaterial};
+use icada_solver::ffr_beam::BeamMaterial;
+use icada_solver::material::LinearElastic;
 
 /// The materials by name.
 #[derive(Debug)]
-pub(super) struct MaterialTables {
+pub(crate) struct MaterialTables {
     pub isotropic: HashMap<String, LinearElastic>,
+    /// Shear modulus of each isotropic material.
+    shear_moduli: HashMap<String, f64>,
     pub laminates: HashMap<String, Vec<Layer>>,
     pub rubbers: HashMap<String, PlateMaterial>,
+}
+
+impl MaterialTables {
+    /// A plate's `material` / `laminate` / `mooney_rivlin` choice (exactly one), laminates
+    /// checked to add up to `thickness`. Errors carry the key they concern ("" for the entry).
+    pub(crate) fn plate_material(
+        &self,
+        material: &Option<String>,
+        laminate: &Option<String>,
+        mooney_rivlin: &Option<String>,
+        thickness: f64,
+    ) -> Result<PlateMaterial, (&'static str, String)> {
+        match (material, laminate, mooney_rivlin) {
+            (Some(n), None, None) => self
+                .isotropic
+                .get(n)
+                .map(|m| PlateMaterial::Isotropic(*m))
+                .ok_or_else(|| ("material", format!("no isotropic material named `{n}`"))),
+            (None, Some(n), None) => {
+                let layers = self
+                    .laminates
+                    .get(n)
+                    .ok_or_else(|| ("laminate", format!("no laminate named `{n}`")))?;
+                let total: f64 = layers.iter().map(|l| l.thickness).sum();
+                if (total - thickness).abs() > 1e-9 * thickness {
+                    return Err((
+                        "thickness",
+                        format!(
+                            "is {thickness} m but the layers of laminate `{n}` add up to {total} m"
+                        ),
+                    ));
+                }
+                Ok(PlateMaterial::Layered(layers.clone()))
+            }
+            (None, None, Some(n)) => self.rubbers.get(n).cloned().ok_or_else(|| {
+                (
+                    "mooney_rivlin",
+                    format!("no Mooney–Rivlin material named `{n}`"),
+                )
+            }),
+            _ => Err((
+                "",
+                "give exactly one of `material`, `laminate` or `mooney_rivlin`".to_string(),
+            )),
+        }
+    }
+
+    /// The beam material of an FFR frame: isotropic `name` with positive E, G and density.
+    pub(crate) fn beam_material(&self, name: &str) -> Result<BeamMaterial, String> {
+        let mat = self
+            .isotropic
+            .get(name)
+            .ok_or_else(|| format!("no material named `{name}`"))?;
+        let shear_modulus = self.shear_moduli[name];
+        if !(mat.youngs_modulus > 0.0 && shear_modulus > 0.0 && mat.density > 0.0) {
+            return Err(format!(
+                "material `{name}` needs positive E, G and density for an FFR frame"
+            ));
+        }
+        Ok(BeamMaterial {
+            youngs_modulus: mat.youngs_modulus,
+            shear_modulus,
+            density: mat.density,
+        })
+    }
 }
 
 /// Reads and checks the material tables.
@@ -16,6 +88,7 @@ pub(super) fn read_materials(loaded: &LoadedModel) -> Result<MaterialTables, Inp
     let m = &loaded.model;
     let err = |path: KeyPath, msg: String| loaded.error(&path, msg);
     let mut materials = HashMap::new();
+    let mut shear_moduli = HashMap::new();
     for (i, mat) in m.materials.iter().enumerate() {
         let at = |k: &str| root("material").index(i).key(k);
         if !(mat.youngs_modulus > 0.0 && mat.youngs_modulus.is_finite()) {
@@ -24,7 +97,7 @@ pub(super) fn read_materials(loaded: &LoadedModel) -> Result<MaterialTables, Inp
                 format!("must be positive, got {}", mat.youngs_modulus),
             ));
         }
-        let poisson_ratio = match (mat.poisson_ratio, mat.shear_modulus) {
+        let (poisson_ratio, shear_modulus) = match (mat.poisson_ratio, mat.shear_modulus) {
             (Some(nu), None) => {
                 if !(nu > -1.0 && nu < 0.5) {
                     return Err(err(
@@ -32,7 +105,7 @@ pub(super) fn read_materials(loaded: &LoadedModel) -> Result<MaterialTables, Inp
                         format!("must lie in (-1, 0.5), got {nu}"),
                     ));
                 }
-                nu
+                (nu, mat.youngs_modulus / (2.0 * (1.0 + nu)))
             }
             (None, Some(g)) => {
                 let nu = mat.youngs_modulus / (2.0 * g) - 1.0;
@@ -42,7 +115,7 @@ pub(super) fn read_materials(loaded: &LoadedModel) -> Result<MaterialTables, Inp
                         format!("G = {g} gives ν = E/(2G) − 1 = {nu}, outside (-1, 0.5)"),
                     ));
                 }
-                nu
+                (nu, g)
             }
             _ => {
                 return Err(err(
@@ -62,6 +135,7 @@ pub(super) fn read_materials(loaded: &LoadedModel) -> Result<MaterialTables, Inp
             poisson_ratio,
             density: mat.density,
         };
+        shear_moduli.insert(mat.name.clone(), shear_modulus);
         if materials.insert(mat.name.clone(), value).is_some() {
             return Err(err(
                 at("name"),
@@ -147,6 +221,7 @@ pub(super) fn read_materials(loaded: &LoadedModel) -> Result<MaterialTables, Inp
     }
     Ok(MaterialTables {
         isotropic: materials,
+        shear_moduli,
         laminates,
         rubbers,
     })

@@ -2,14 +2,17 @@
 //! node/element/section tables, the nodal reference conditions, the mode reduction and the
 //! modal body the solver integrates. Every error names the file, line and entity.
 
+use super::bodies::BodyNames;
+use super::{root, MaterialTables};
 use crate::ffr_frame::{mesh_frame, Frame, Member, ReferenceCondition};
 use crate::ffr_tables::read_frame_dir;
-use crate::tire_input::relative_to;
+use crate::input::relative_to;
 use icada_formats::model_file::{FfrBodyInput, LoadedModel, SectionInput};
 use icada_formats::{InputError, KeyPath};
-use icada_solver::ffr_beam::{BeamMaterial, Section};
-use icada_solver::multibody::rigid::RigidBody;
-use nalgebra::{Matrix3, Vector3};
+use icada_solver::ffr_beam::Section;
+use icada_solver::multibody::body::{Body, BodyKind};
+use icada_solver::multibody::system::MultibodySystem;
+use nalgebra::Vector3;
 
 /// What was built for one FFR body, for reports (kept in the package).
 #[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
@@ -43,7 +46,12 @@ fn component(name: &str) -> Option<Vec<usize>> {
     })
 }
 
-fn frame_of(loaded: &LoadedModel, i: usize, b: &FfrBodyInput) -> Result<Frame, InputError> {
+fn frame_of(
+    loaded: &LoadedModel,
+    materials: &MaterialTables,
+    i: usize,
+    b: &FfrBodyInput,
+) -> Result<Frame, InputError> {
     let at = |k: &str| KeyPath::default().key("ffr_body").index(i).key(k);
     let err = |p: KeyPath, m: String| loaded.error(&p, m);
     match (&b.tables, b.members.is_empty()) {
@@ -67,33 +75,9 @@ fn frame_of(loaded: &LoadedModel, i: usize, b: &FfrBodyInput) -> Result<Frame, I
                 .material
                 .as_ref()
                 .ok_or_else(|| err(at("material"), "members need a `material`".into()))?;
-            let mat = loaded
-                .model
-                .materials
-                .iter()
-                .find(|m| &m.name == name)
-                .ok_or_else(|| err(at("material"), format!("no material named `{name}`")))?;
-            let g = match (mat.shear_modulus, mat.poisson_ratio) {
-                (Some(g), _) => g,
-                (None, Some(nu)) => mat.youngs_modulus / (2.0 * (1.0 + nu)),
-                (None, None) => {
-                    return Err(err(
-                        at("material"),
-                        format!("material `{name}` needs poisson_ratio or shear_modulus"),
-                    ))
-                }
-            };
-            if !(mat.youngs_modulus > 0.0 && g > 0.0 && mat.density > 0.0) {
-                return Err(err(
-                    at("material"),
-                    format!("material `{name}` needs positive E, G and density for an FFR frame"),
-                ));
-            }
-            let material = BeamMaterial {
-                youngs_modulus: mat.youngs_modulus,
-                shear_modulus: g,
-                density: mat.density,
-            };
+            let material = materials
+                .beam_material(name)
+                .map_err(|msg| err(at("material"), msg))?;
             let mut members = Vec::with_capacity(b.members.len());
             for (k, m) in b.members.iter().enumerate() {
                 let mat_at = |key: &str| at("member").index(k).key(key);
@@ -122,14 +106,15 @@ fn frame_of(loaded: &LoadedModel, i: usize, b: &FfrBodyInput) -> Result<Frame, I
 }
 
 /// Builds `[[ffr_body]]` number `i`: the body (with its modal description) and its report.
-pub fn build_ffr_body(
+fn build_ffr_body(
     loaded: &LoadedModel,
+    materials: &MaterialTables,
     i: usize,
-) -> Result<(RigidBody, FfrBodyReport), InputError> {
+) -> Result<(Body, FfrBodyReport), InputError> {
     let b = &loaded.model.ffr_bodies[i];
     let at = |k: &str| KeyPath::default().key("ffr_body").index(i).key(k);
     let err = |p: KeyPath, m: String| loaded.error(&p, m);
-    let frame = frame_of(loaded, i, b)?;
+    let frame = frame_of(loaded, materials, i, b)?;
     let mean_axis = match b.reference_frame.as_deref() {
         None | Some("nodal") => false,
         Some("mean-axis") => true,
@@ -249,11 +234,6 @@ pub fn build_ffr_body(
             "must be a non-zero vector".into(),
         )
     })?;
-    // Inertia about the centre of mass (reports only; the solver uses the invariants).
-    let c = modal.first_moment / modal.mass;
-    let about_origin = Matrix3::identity() * modal.second_moment.trace() - modal.second_moment;
-    let inertia =
-        about_origin - modal.mass * (Matrix3::identity() * c.norm_squared() - c * c.transpose());
     let report = FfrBodyReport {
         name: b.name.clone(),
         frame_nodes: frame.nodes.len(),
@@ -265,15 +245,38 @@ pub fn build_ffr_body(
         reference_frame: if mean_axis { "mean-axis" } else { "nodal" }.into(),
         mass: modal.mass,
     };
-    let body = RigidBody {
+    let body = Body {
         name: b.name.clone(),
-        mass: modal.mass,
-        inertia,
         position: Vector3::from(b.position),
         orientation,
         velocity: Vector3::from(b.velocity),
         angular_velocity: Vector3::from(b.angular_velocity),
-        flexible: Some(modal),
+        kind: BodyKind::Ffr(Box::new(modal)),
     };
     Ok((body, report))
+}
+
+/// Adds every `[[ffr_body]]`, naming each in `names`; returns their reports.
+pub(super) fn add_ffr_bodies(
+    loaded: &LoadedModel,
+    materials: &MaterialTables,
+    system: &mut MultibodySystem,
+    names: &mut BodyNames,
+) -> Result<Vec<FfrBodyReport>, InputError> {
+    let m = &loaded.model;
+    let err = |path: KeyPath, msg: String| loaded.error(&path, msg);
+    let mut ffr = Vec::new();
+    for i in 0..m.ffr_bodies.len() {
+        let (body, report) = build_ffr_body(loaded, materials, i)?;
+        if names.contains_key(&body.name) || body.name == "ground" {
+            return Err(err(
+                root("ffr_body").index(i).key("name"),
+                format!("duplicate or reserved body name `{}`", body.name),
+            ));
+        }
+        names.insert(body.name.clone(), system.bodies.len());
+        system.bodies.push(body);
+        ffr.push(report);
+    }
+    Ok(ffr)
 }

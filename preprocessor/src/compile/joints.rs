@@ -1,29 +1,21 @@
-//! Model file → [`MultibodySystem`] (packaged by [`crate::package`]): the structural part (`structural`), rigid bodies and
-//! joints, with checks that name the file, line and entity: a joint naming a missing body,
-//! a non-positive mass, an inertia that is not positive definite (or violates the triangle
-//! inequality), a joint set that is redundant (rank-deficient Φ_q, the joints named) or
-//! inconsistent (|Φ(q₀)| too large) at the initial configuration.
+//! `[[joint]]` → joints between bodies, FFR mesh nodes, ANCF (reference) nodes and the
+//! ground (fixed, spherical, revolute, cylindrical, prismatic, node-to-body, motor), each end
+//! resolved by name, and the check of the joint set at q₀: a joint violated at the initial
+//! configuration, or a redundant set (rank-deficient Φ_q, the joints named), is rejected.
 
-use crate::frames::{frame_with_axis, orientation_of};
-use crate::structural::{build_structural, mesh_nodes, Overrides, StructuralBuild};
-use icada_formats::model_file::{JointEnd, LoadedModel};
-use icada_formats::{InputError, KeyPath};
-use icada_solver::multibody::forces::{ForceElement, ForceKind};
+use super::bodies::BodyNames;
+use super::selection::mesh_nodes;
+use super::*;
+use crate::frames::frame_with_axis;
+use icada_formats::model_file::JointEnd;
 use icada_solver::multibody::joints::{
     Endpoint, Joint, JointKind, ModalAttachment, NodeFrame, SpinProfile,
 };
-use icada_solver::multibody::rigid::RigidBody;
-use icada_solver::multibody::system::{BodyLoad, MultibodySystem};
-use nalgebra::{DMatrix, Matrix3, SymmetricEigen, Vector3};
+use nalgebra::{DMatrix, Matrix3, Vector3};
 
-fn root(key: &str) -> KeyPath {
-    KeyPath::default().key(key)
-}
-
-/// Builds the multibody system of a parsed model file.
 /// The index of FFR body `body`, checking that it is flexible and has node `node`.
-fn flexible_body(
-    names: &std::collections::HashMap<String, usize>,
+pub(super) fn flexible_body(
+    names: &BodyNames,
     system: &MultibodySystem,
     body: &str,
     node: usize,
@@ -31,7 +23,7 @@ fn flexible_body(
     let &b = names
         .get(body)
         .ok_or_else(|| format!("no body named `{body}`"))?;
-    let Some(flex) = &system.bodies[b].flexible else {
+    let Some(flex) = system.bodies[b].modal() else {
         return Err(format!(
             "body `{body}` is rigid; mesh nodes belong to FFR bodies"
         ));
@@ -46,16 +38,20 @@ fn flexible_body(
 }
 
 /// Initial world position of node `node` of FFR body `b`.
-fn endpoint_world_position(system: &MultibodySystem, b: usize, node: usize) -> Vector3<f64> {
+pub(super) fn endpoint_world_position(
+    system: &MultibodySystem,
+    b: usize,
+    node: usize,
+) -> Vector3<f64> {
     let body = &system.bodies[b];
-    let flex = body.flexible.as_ref().expect("checked by flexible_body");
+    let flex = body.modal().expect("checked by flexible_body");
     body.position + body.orientation * flex.nodes[node].position
 }
 
 /// The endpoint at `point` (world, initial) carried by node `node` of FFR body `b`, with world
 /// axes `frame`. A point off the node rides on the node's small rotation: with d its body-frame
 /// offset, its translation modes are Φ_t − [d]×Φ_r (ψ × d for the node rotation ψ = Φ_r q_f).
-fn flexible_endpoint(
+pub(super) fn flexible_endpoint(
     system: &MultibodySystem,
     b: usize,
     node: usize,
@@ -63,11 +59,7 @@ fn flexible_endpoint(
     frame: &Matrix3<f64>,
 ) -> Endpoint {
     let body = &system.bodies[b];
-    let nd = &body
-        .flexible
-        .as_ref()
-        .expect("checked by flexible_body")
-        .nodes[node];
+    let nd = &body.modal().expect("checked by flexible_body").nodes[node];
     let at = body.orientation.transpose();
     let d = at * (point - endpoint_world_position(system, b, node));
     let skew = d.cross_matrix();
@@ -85,98 +77,15 @@ fn flexible_endpoint(
     }
 }
 
-/// What compiling an assembly produces: the system, the structural build (settings and
-/// preprocessing record), the mesh summaries and the FFR reports.
-#[derive(Debug)]
-pub(crate) struct Compiled {
-    pub system: MultibodySystem,
-    pub structural: StructuralBuild,
-    pub meshes: Vec<crate::structural::MeshSummary>,
-    pub ffr: Vec<crate::ffr_input::FfrBodyReport>,
-}
-
-/// Compiles a parsed assembly (merged with its URDF, if it names one).
-pub(crate) fn compile(loaded: &LoadedModel, overrides: &Overrides) -> Result<Compiled, InputError> {
-    if loaded.model.urdf.is_some() {
-        let (merged, _) = crate::urdf::merge_urdf(loaded.clone())?;
-        return build_merged(&merged, overrides);
-    }
-    build_merged(loaded, overrides)
-}
-
-fn build_merged(loaded: &LoadedModel, overrides: &Overrides) -> Result<Compiled, InputError> {
+/// Adds every `[[joint]]`.
+pub(super) fn add_joints(
+    loaded: &LoadedModel,
+    structure: &Structure,
+    names: &BodyNames,
+    system: &mut MultibodySystem,
+) -> Result<(), InputError> {
     let m = &loaded.model;
     let err = |path: KeyPath, msg: String| loaded.error(&path, msg);
-    let mut structural = build_structural(loaded, overrides)?;
-    let meshes = structural.mesh_summaries();
-    // The structure moves into the system; the build keeps its meshes for the joints.
-    let placeholder = crate::beam_mesh::empty_model(&structural.model.name, 3);
-    let mut system =
-        MultibodySystem::structural_only(std::mem::replace(&mut structural.model, placeholder));
-    if !(m.bodies.is_empty() && m.ffr_bodies.is_empty()) && system.structural.dimension != 3 {
-        return Err(err(
-            root("body"),
-            "rigid bodies need a spatial (3-D) model; the meshes are planar".to_string(),
-        ));
-    }
-    if let Some(g) = &m.gravity {
-        if g.len() == 3 {
-            system.gravity = Vector3::new(g[0], g[1], g[2]);
-        }
-    }
-    let mut names = std::collections::HashMap::new();
-    for (i, b) in m.bodies.iter().enumerate() {
-        let at = |k: &str| root("body").index(i).key(k);
-        if !(b.mass > 0.0 && b.mass.is_finite()) {
-            return Err(err(at("mass"), format!("must be positive, got {}", b.mass)));
-        }
-        let [ixx, iyy, izz, ixy, ixz, iyz] = b.inertia;
-        let inertia = Matrix3::new(ixx, ixy, ixz, ixy, iyy, iyz, ixz, iyz, izz);
-        let eig = SymmetricEigen::new(inertia).eigenvalues;
-        let (e0, e1, e2) = (eig[0], eig[1], eig[2]);
-        if eig.iter().any(|&l| l.is_nan() || l <= 0.0)
-            || e0 > e1 + e2 + 1e-12 * (e0 + e1 + e2)
-            || e1 > e0 + e2 + 1e-12 * (e0 + e1 + e2)
-            || e2 > e0 + e1 + 1e-12 * (e0 + e1 + e2)
-        {
-            return Err(err(at("inertia"), format!("is not a physical inertia (principal moments {e0:.4e}, {e1:.4e}, {e2:.4e} must be positive and satisfy the triangle inequality)")));
-        }
-        let orientation = orientation_of(b.orientation).ok_or_else(|| {
-            err(
-                at("orientation").key("axis"),
-                "must be a non-zero vector".to_string(),
-            )
-        })?;
-        if names.insert(b.name.clone(), i).is_some() || b.name == "ground" {
-            return Err(err(
-                at("name"),
-                format!("duplicate or reserved body name `{}`", b.name),
-            ));
-        }
-        system.bodies.push(RigidBody {
-            name: b.name.clone(),
-            mass: b.mass,
-            inertia,
-            position: Vector3::from(b.position),
-            orientation,
-            velocity: Vector3::from(b.velocity),
-            angular_velocity: Vector3::from(b.angular_velocity),
-            flexible: None,
-        });
-    }
-    let mut ffr = Vec::new();
-    for i in 0..m.ffr_bodies.len() {
-        let (body, report) = crate::ffr_input::build_ffr_body(loaded, i)?;
-        if names.contains_key(&body.name) || body.name == "ground" {
-            return Err(err(
-                root("ffr_body").index(i).key("name"),
-                format!("duplicate or reserved body name `{}`", body.name),
-            ));
-        }
-        names.insert(body.name.clone(), system.bodies.len());
-        system.bodies.push(body);
-        ffr.push(report);
-    }
     let reference_firsts: Vec<usize> = system
         .structural
         .elements
@@ -249,7 +158,7 @@ fn build_merged(loaded: &LoadedModel, overrides: &Overrides) -> Result<Compiled,
                 }),
                 JointEnd::Node { mesh, node } => {
                     let nodes =
-                        mesh_nodes(&structural, mesh, node).map_err(|msg| err(at(key), msg))?;
+                        mesh_nodes(structure, mesh, node).map_err(|msg| err(at(key), msg))?;
                     if nodes.len() != 1 {
                         return Err(err(at(key), "a joint needs a single ANCF node".to_string()));
                     }
@@ -257,7 +166,7 @@ fn build_merged(loaded: &LoadedModel, overrides: &Overrides) -> Result<Compiled,
                     Ok(End::Node(nodes[0], first))
                 }
                 JointEnd::FlexibleNode { body, node } => {
-                    let b = flexible_body(&names, &system, body, *node)
+                    let b = flexible_body(names, system, body, *node)
                         .map_err(|msg| err(at(key), msg))?;
                     Ok(End::Flexible(b, *node))
                 }
@@ -268,7 +177,7 @@ fn build_merged(loaded: &LoadedModel, overrides: &Overrides) -> Result<Compiled,
             End::Node(_, f) => Some(Vector3::from_column_slice(
                 &system.structural.reference[*f..*f + 3],
             )),
-            End::Flexible(b, n) => Some(endpoint_world_position(&system, *b, *n)),
+            End::Flexible(b, n) => Some(endpoint_world_position(system, *b, *n)),
             _ => None,
         };
         let position = match (j.position, node_position(&pe).or(node_position(&ce))) {
@@ -335,7 +244,7 @@ fn build_merged(loaded: &LoadedModel, overrides: &Overrides) -> Result<Compiled,
                         frame,
                     }
                 }
-                End::Flexible(b, n) => flexible_endpoint(&system, *b, *n, position, &frame),
+                End::Flexible(b, n) => flexible_endpoint(system, *b, *n, position, &frame),
             }
         };
         let plain_node = |e: &End| matches!(e, End::Node(_, f) if !is_reference(*f));
@@ -387,183 +296,12 @@ fn build_merged(loaded: &LoadedModel, overrides: &Overrides) -> Result<Compiled,
             motor,
         });
     }
-    for (i, sp) in m.springs.iter().enumerate() {
-        let at = |k: &str| root("spring").index(i).key(k);
-        if !(sp.stiffness >= 0.0
-            && sp.stiffness.is_finite()
-            && sp.damping >= 0.0
-            && sp.damping.is_finite())
-        {
-            return Err(err(
-                root("spring").index(i),
-                "stiffness and damping must be non-negative".to_string(),
-            ));
-        }
-        let end = |key: &str,
-                   e: &JointEnd,
-                   point: Option<[f64; 3]>,
-                   frame: &Matrix3<f64>|
-         -> Result<(Endpoint, Vector3<f64>), InputError> {
-            match e {
-                JointEnd::Named(n) if n == "ground" => {
-                    let p = point
-                        .map(Vector3::from)
-                        .ok_or_else(|| err(at(key), "a ground end needs its point".to_string()))?;
-                    Ok((
-                        Endpoint::Ground {
-                            point: p,
-                            axes: *frame,
-                        },
-                        p,
-                    ))
-                }
-                JointEnd::Named(n) => {
-                    let b = *names.get(n).ok_or_else(|| {
-                        err(at(key), format!("no body named `{n}` (or use \"ground\")"))
-                    })?;
-                    let body = &system.bodies[b];
-                    let p = point.map(Vector3::from).unwrap_or(body.position);
-                    let a = body.orientation.transpose();
-                    Ok((
-                        Endpoint::Body {
-                            body: b,
-                            first: system.body_first(b),
-                            point: a * (p - body.position),
-                            axes: a * frame,
-                        },
-                        p,
-                    ))
-                }
-                JointEnd::FlexibleNode { body, node } => {
-                    let b = flexible_body(&names, &system, body, *node)
-                        .map_err(|msg| err(at(key), msg))?;
-                    let p = point
-                        .map(Vector3::from)
-                        .unwrap_or_else(|| endpoint_world_position(&system, b, *node));
-                    Ok((flexible_endpoint(&system, b, *node, p, frame), p))
-                }
-                JointEnd::Node { mesh, node } => {
-                    let nodes =
-                        mesh_nodes(&structural, mesh, node).map_err(|msg| err(at(key), msg))?;
-                    if nodes.len() != 1 {
-                        return Err(err(
-                            at(key),
-                            "a spring needs a single ANCF node".to_string(),
-                        ));
-                    }
-                    let first = system.structural.nodes[nodes[0]].first_coordinate;
-                    let p =
-                        Vector3::from_column_slice(&system.structural.reference[first..first + 3]);
-                    Ok((
-                        Endpoint::Node {
-                            node: nodes[0],
-                            first,
-                            frame: None,
-                        },
-                        p,
-                    ))
-                }
-            }
-        };
-        let (kind, i_end, j_end) = match sp.kind.as_str() {
-            "linear" => {
-                let id = Matrix3::identity();
-                let (ie, pi) = end("parent", &sp.parent, sp.parent_point, &id)?;
-                let (je, pj) = end("child", &sp.child, sp.child_point, &id)?;
-                let free_length = sp.free_length.unwrap_or((pj - pi).norm());
-                (
-                    ForceKind::Linear {
-                        stiffness: sp.stiffness,
-                        damping: sp.damping,
-                        free_length,
-                    },
-                    ie,
-                    je,
-                )
-            }
-            "torsional" => {
-                let axis = sp.axis.map(Vector3::from).ok_or_else(|| {
-                    err(at("axis"), "a torsional spring needs an axis".to_string())
-                })?;
-                let frame = frame_with_axis(&axis, 2)
-                    .ok_or_else(|| err(at("axis"), "must be a non-zero vector".to_string()))?;
-                let position = sp.position.ok_or_else(|| {
-                    err(
-                        at("position"),
-                        "a torsional spring needs its position".to_string(),
-                    )
-                })?;
-                if matches!(sp.parent, JointEnd::Node { .. })
-                    || matches!(sp.child, JointEnd::Node { .. })
-                {
-                    return Err(err(
-                        at("kind"),
-                        "torsional springs connect bodies, FFR mesh nodes or the ground"
-                            .to_string(),
-                    ));
-                }
-                let (ie, _) = end("parent", &sp.parent, Some(position), &frame)?;
-                let (je, _) = end("child", &sp.child, Some(position), &frame)?;
-                (
-                    ForceKind::Torsional {
-                        stiffness: sp.stiffness,
-                        damping: sp.damping,
-                        angle0: sp.free_angle,
-                    },
-                    ie,
-                    je,
-                )
-            }
-            other => {
-                return Err(err(
-                    at("kind"),
-                    format!("unknown spring kind `{other}` (linear, torsional)"),
-                ))
-            }
-        };
-        system.force_elements.push(ForceElement {
-            name: sp.name.clone(),
-            kind,
-            i: i_end,
-            j: j_end,
-        });
-    }
-    for (i, l) in m.body_loads.iter().enumerate() {
-        let at = |k: &str| root("body_load").index(i).key(k);
-        let b = *names
-            .get(&l.body)
-            .ok_or_else(|| err(at("body"), format!("no body named `{}`", l.body)))?;
-        if l.force.iter().chain(&l.torque).any(|x| !x.is_finite()) {
-            return Err(err(
-                root("body_load").index(i),
-                "force and torque must be finite".to_string(),
-            ));
-        }
-        let function = match &l.time {
-            None => icada_solver::time_function::TimeFunction::Constant,
-            Some(t) => {
-                crate::structural::time_function_of(t).map_err(|msg| err(at("time"), msg))?
-            }
-        };
-        system.body_loads.push(BodyLoad {
-            body: b,
-            force: Vector3::from(l.force),
-            torque: Vector3::from(l.torque),
-            function,
-        });
-    }
-    check_joint_set(&system).map_err(|msg| err(root("joint"), msg))?;
-    Ok(Compiled {
-        system,
-        structural,
-        meshes,
-        ffr,
-    })
+    Ok(())
 }
 
 /// Rejects initially violated joints and redundant constraint sets (rank of Φ_q on the
 /// unknowns at q₀, by Gram–Schmidt over the rows in order), naming the joints.
-fn check_joint_set(system: &MultibodySystem) -> Result<(), String> {
+pub(super) fn check_joint_set(system: &MultibodySystem) -> Result<(), String> {
     if system.joints.is_empty() {
         return Ok(());
     }

@@ -1,6 +1,7 @@
 //! Selecting coordinates, nodes, edges and probe points of the meshes by their input names.
 
 use super::*;
+use icada_formats::model_file::NodeRef;
 
 /// Offsets within a node of a coordinate selection: `all`, a vector name, or `name[i]`.
 pub(super) fn select_coordinates(spec: &str, names: &[&str], dim: usize) -> Option<Vec<usize>> {
@@ -26,7 +27,7 @@ pub(super) fn select_coordinates(spec: &str, names: &[&str], dim: usize) -> Opti
 
 /// Model node indices selected by a node reference of mesh `mesh` (for joints).
 pub(crate) fn mesh_nodes(
-    built: &StructuralBuild,
+    built: &Structure,
     mesh: &str,
     node: &NodeRef,
 ) -> Result<Vec<usize>, String> {

@@ -4,6 +4,7 @@
 //! diagnostics and meshes with [`crate::tire_mesh`], [`crate::tread`] and
 //! [`crate::plate_mesh`].
 
+use super::{root, time_function_of, MaterialTables, MeshInfo, Structure};
 use crate::nurbs::{Curve, FitReport, Geometry};
 use crate::plate_mesh::{add_plate_grid, PlateGrid, PlateMesh};
 use crate::tire_mesh::{
@@ -13,70 +14,12 @@ use crate::tire_mesh::{
 use crate::tread::{band_on_column, element_rule, Band, Integration, Method, Shape, Side};
 use icada_formats::model_file::{AirlessTireInput, LoadedModel, PressureInput, TireInput};
 use icada_formats::{InputError, KeyPath};
-use icada_solver::elements::{
-    Formulation, Layer, PlateMaterial, PlateQuadrature, PlateSpec, RulePoint,
-};
-use icada_solver::material::LinearElastic;
+use icada_solver::elements::{Formulation, PlateMaterial, PlateQuadrature, PlateSpec, RulePoint};
 use icada_solver::model::StructuralModel;
 use icada_solver::pressure::{PressureLoad, PressureSurface};
 use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
-use std::collections::HashMap;
 use std::f64::consts::PI;
-use std::path::{Path, PathBuf};
-
-/// The material tables of a model file.
-pub(crate) struct Materials<'a> {
-    pub isotropic: &'a HashMap<String, LinearElastic>,
-    pub laminates: &'a HashMap<String, Vec<Layer>>,
-    pub rubbers: &'a HashMap<String, PlateMaterial>,
-}
-
-impl Materials<'_> {
-    /// A plate's `material` / `laminate` / `mooney_rivlin` choice (exactly one), laminates
-    /// checked to add up to `thickness`. Errors carry the key they concern ("" for the entry).
-    pub(crate) fn plate_material(
-        &self,
-        material: &Option<String>,
-        laminate: &Option<String>,
-        mooney_rivlin: &Option<String>,
-        thickness: f64,
-    ) -> Result<PlateMaterial, (&'static str, String)> {
-        match (material, laminate, mooney_rivlin) {
-            (Some(n), None, None) => self
-                .isotropic
-                .get(n)
-                .map(|m| PlateMaterial::Isotropic(*m))
-                .ok_or_else(|| ("material", format!("no isotropic material named `{n}`"))),
-            (None, Some(n), None) => {
-                let layers = self
-                    .laminates
-                    .get(n)
-                    .ok_or_else(|| ("laminate", format!("no laminate named `{n}`")))?;
-                let total: f64 = layers.iter().map(|l| l.thickness).sum();
-                if (total - thickness).abs() > 1e-9 * thickness {
-                    return Err((
-                        "thickness",
-                        format!(
-                            "is {thickness} m but the layers of laminate `{n}` add up to {total} m"
-                        ),
-                    ));
-                }
-                Ok(PlateMaterial::Layered(layers.clone()))
-            }
-            (None, None, Some(n)) => self.rubbers.get(n).cloned().ok_or_else(|| {
-                (
-                    "mooney_rivlin",
-                    format!("no Mooney–Rivlin material named `{n}`"),
-                )
-            }),
-            _ => Err((
-                "",
-                "give exactly one of `material`, `laminate` or `mooney_rivlin`".to_string(),
-            )),
-        }
-    }
-}
 
 /// A plate quadrature input checked (1 to 20 points each); errors carry the key.
 pub(crate) fn plate_quadrature(
@@ -136,19 +79,6 @@ pub struct GroovedSurface {
     pub samples: Vec<[f64; 3]>,
 }
 
-fn root(key: &str) -> KeyPath {
-    KeyPath::default().key(key)
-}
-
-/// `rel` relative to the model file's directory.
-pub fn relative_to(model_file: &Path, rel: &str) -> PathBuf {
-    let joined = model_file
-        .parent()
-        .unwrap_or_else(|| Path::new("."))
-        .join(rel);
-    std::fs::canonicalize(&joined).unwrap_or(joined)
-}
-
 /// The default groove cross-section: a flat bottom with rounded walls, d(g) from a quadratic
 /// B-spline through (0, 0), (0.1, 1), (0.9, 1), (1, 0).
 pub fn default_groove_shape() -> Shape {
@@ -177,12 +107,47 @@ fn formulation_of(s: &str) -> Option<Formulation> {
     })
 }
 
+/// Meshes every `[[tire]]` and `[[airless_tire]]` (registering their meshes by name) and
+/// applies the `[[pressure]]` loads on plate and tire meshes.
+pub(super) fn add_all(
+    loaded: &LoadedModel,
+    tables: &MaterialTables,
+    structure: &mut Structure,
+) -> Result<Vec<TireReport>, InputError> {
+    let m = &loaded.model;
+    if !(m.tires.is_empty() && m.airless_tires.is_empty()) {
+        structure.spatial().map_err(|d| {
+            loaded.error(
+                &KeyPath::default(),
+                format!("tires are 3-D but earlier beams are {d}-D"),
+            )
+        })?;
+    }
+    let Structure { model, meshes, .. } = structure;
+    let mut register = |name: &str, mesh: PlateMesh| {
+        meshes
+            .insert(name.to_string(), MeshInfo::Plate(mesh))
+            .is_none()
+    };
+    let mut tires = add_tires(loaded, model, tables, &mut register)?;
+    tires.extend(add_airless_tires(loaded, model, tables, &mut register)?);
+    add_pressures(
+        loaded,
+        model,
+        |name| match meshes.get(name) {
+            Some(MeshInfo::Plate(p)) => Some(p.elements.iter().flatten().copied().collect()),
+            _ => None,
+        },
+        time_function_of,
+    )?;
+    Ok(tires)
+}
+
 /// Builds the `[[tire]]` entries.
-pub(crate) fn add_tires(
+fn add_tires(
     loaded: &LoadedModel,
     model: &mut StructuralModel,
-    tables: &Materials<'_>,
-    mesh_override: Option<[usize; 2]>,
+    tables: &MaterialTables,
     mut register: impl FnMut(&str, PlateMesh) -> bool,
 ) -> Result<Vec<TireReport>, InputError> {
     let mut reports = Vec::new();
@@ -190,7 +155,7 @@ pub(crate) fn add_tires(
         let at = |k: &str| root("tire").index(i).key(k);
         let here = root("tire").index(i);
         let err = |path: KeyPath, msg: String| loaded.error(&path, msg);
-        let (tire, fit, profiles) = pneumatic_input(loaded, i, tin, tables, mesh_override)?;
+        let (tire, fit, profiles) = pneumatic_input(loaded, i, tin, tables)?;
         let start = model.elements.len();
         let mesh = add_pneumatic_tire(model, &tin.name, &tire)
             .map_err(|e| err(here.clone(), e.to_string()))?;
@@ -246,8 +211,7 @@ fn pneumatic_input(
     loaded: &LoadedModel,
     i: usize,
     tin: &TireInput,
-    tables: &Materials<'_>,
-    mesh_override: Option<[usize; 2]>,
+    tables: &MaterialTables,
 ) -> Result<(PneumaticTire, Option<FitReport>, Vec<ColumnProfile>), InputError> {
     let at = |k: &str| root("tire").index(i).key(k);
     let err = |path: KeyPath, msg: String| loaded.error(&path, msg);
@@ -287,7 +251,7 @@ fn pneumatic_input(
         (None, None, Vec::new(), None, None, 0.0);
     match (&tin.profile, &tin.chrono) {
         (Some(p), None) => {
-            let path = relative_to(&loaded.path, p);
+            let path = crate::input::relative_to(&loaded.path, p);
             match Geometry::read(&path).map_err(|e| err(at("profile"), e.to_string()))? {
                 Geometry::Curve(c) => curve = Some(c),
                 Geometry::Fitted(c, _) => {
@@ -306,7 +270,7 @@ fn pneumatic_input(
             }
         }
         (None, Some(c)) => {
-            let path = relative_to(&loaded.path, c);
+            let path = crate::input::relative_to(&loaded.path, c);
             let ch = crate::tire_chrono::read_chrono(&path)
                 .map_err(|e| err(at("chrono"), format!("{}: {e}", path.display())))?;
             offset = ch.rim_radius;
@@ -384,10 +348,9 @@ fn pneumatic_input(
             "needs [[tire.section]] entries (or a `chrono` file)".into(),
         ));
     }
-    let [n, m] = match (mesh_override, tin.mesh, around, across) {
-        (Some([a, b]), _, _, _) => [a as i64, b as i64],
-        (None, Some(mesh), _, _) => mesh,
-        (None, None, Some(a), Some(b)) => [a as i64, b as i64],
+    let [n, m] = match (tin.mesh, around, across) {
+        (Some(mesh), _, _) => mesh,
+        (None, Some(a), Some(b)) => [a as i64, b as i64],
         _ => return Err(err(at("mesh"), "missing: elements [around, across]".into())),
     };
     if !(3..=10_000).contains(&n) || !(1..=10_000).contains(&m) {
@@ -475,7 +438,7 @@ fn groove_rules(
         let shape = match &g.shape {
             None => default_groove_shape(),
             Some(p) => {
-                let path = relative_to(&loaded.path, p);
+                let path = crate::input::relative_to(&loaded.path, p);
                 match Geometry::read(&path).map_err(|e| err(gat("shape"), e.to_string()))? {
                     Geometry::Curve(c) | Geometry::Fitted(c, _) => Shape { curve: c },
                     Geometry::Surface(_) => {
@@ -579,10 +542,10 @@ fn groove_rules(
 }
 
 /// Builds the `[[airless_tire]]` entries; returns their meshes' names.
-pub(crate) fn add_airless_tires(
+fn add_airless_tires(
     loaded: &LoadedModel,
     model: &mut StructuralModel,
-    tables: &Materials<'_>,
+    tables: &MaterialTables,
     mut register: impl FnMut(&str, PlateMesh) -> bool,
 ) -> Result<Vec<TireReport>, InputError> {
     let mut reports = Vec::new();
@@ -635,7 +598,7 @@ fn airless_meshes(
     loaded: &LoadedModel,
     i: usize,
     a: &AirlessTireInput,
-    tables: &Materials<'_>,
+    tables: &MaterialTables,
     model: &mut StructuralModel,
 ) -> Result<Vec<(String, PlateMesh)>, InputError> {
     let at = |k: &str| root("airless_tire").index(i).key(k);
@@ -788,7 +751,7 @@ fn airless_meshes(
 }
 
 /// Builds the `[[pressure]]` entries on meshes found by `elements_of`.
-pub(crate) fn add_pressures(
+fn add_pressures(
     loaded: &LoadedModel,
     model: &mut StructuralModel,
     elements_of: impl Fn(&str) -> Option<Vec<usize>>,

@@ -2,47 +2,69 @@
 //! quadrature and centre line (straight or circular arc), each checked with its key.
 
 use super::*;
+use crate::beam_mesh::{add_beam, CentreLine};
+use icada_solver::elements::{BeamSpec, Formulation, QuadratureOrder};
+use icada_solver::material::{LinearElastic, Plane};
+use selection::check_points;
+
+/// Meshes every `[[beam]]`, registering each under its name.
+pub(super) fn add_beams(
+    loaded: &LoadedModel,
+    materials: &MaterialTables,
+    structure: &mut Structure,
+) -> Result<(), InputError> {
+    for (i, b) in loaded.model.beams.iter().enumerate() {
+        let info = beam(
+            loaded,
+            i,
+            b,
+            &materials.isotropic,
+            &mut structure.model,
+            &mut structure.dimension,
+        )?;
+        if !structure.insert(&b.name, info) {
+            return Err(loaded.error(
+                &root("beam").index(i).key("name"),
+                format!("duplicate beam name `{}`", b.name),
+            ));
+        }
+    }
+    Ok(())
+}
 
 /// Meshes beam `i` into `model`, checking its dimension against the earlier beams'.
 pub(super) fn beam(
     loaded: &LoadedModel,
     i: usize,
     b: &icada_formats::model_file::BeamInput,
-    overrides: &Overrides,
     materials: &HashMap<String, LinearElastic>,
     model: &mut StructuralModel,
     dimension: &mut Option<usize>,
 ) -> Result<MeshInfo, InputError> {
     let err = |path: KeyPath, msg: String| loaded.error(&path, msg);
     let at = |k: &str| root("beam").index(i).key(k);
-    let kind = match overrides.kind {
-        Some(k) => k,
-        None => parse_kind(&b.element).ok_or_else(|| {
-            let names: Vec<_> = ElementKind::ALL.iter().map(|k| k.name()).collect();
-            err(
-                at("element"),
-                format!(
-                    "unknown element `{}` (expected one of {})",
-                    b.element,
-                    names.join(", ")
-                ),
-            )
-        })?,
-    };
-    let formulation = match overrides.formulation {
-        Some(f) => f,
-        None => Formulation::parse(&b.formulation).ok_or_else(|| {
-            let names: Vec<_> = Formulation::ALL.iter().map(|f| f.name()).collect();
-            err(
-                at("formulation"),
-                format!(
-                    "unknown formulation `{}` (expected one of {})",
-                    b.formulation,
-                    names.join(", ")
-                ),
-            )
-        })?,
-    };
+    let kind = parse_kind(&b.element).ok_or_else(|| {
+        let names: Vec<_> = ElementKind::ALL.iter().map(|k| k.name()).collect();
+        err(
+            at("element"),
+            format!(
+                "unknown element `{}` (expected one of {})",
+                b.element,
+                names.join(", ")
+            ),
+        )
+    })?;
+    let formulation = Formulation::parse(&b.formulation).ok_or_else(|| {
+        let names: Vec<_> = Formulation::ALL.iter().map(|f| f.name()).collect();
+        err(
+            at("formulation"),
+            format!(
+                "unknown formulation `{}` (expected one of {})",
+                b.formulation,
+                names.join(", ")
+            ),
+        )
+    })?;
     if !kind.formulations().contains(&formulation) {
         let names: Vec<_> = kind.formulations().iter().map(|f| f.name()).collect();
         return Err(err(
@@ -55,11 +77,10 @@ pub(super) fn beam(
             ),
         ));
     }
-    let plane = match (overrides.plane, b.plane.as_deref()) {
-        (Some(p), _) => p,
-        (None, None | Some("stress")) => Plane::Stress,
-        (None, Some("strain")) => Plane::Strain,
-        (None, Some(other)) => {
+    let plane = match b.plane.as_deref() {
+        None | Some("stress") => Plane::Stress,
+        Some("strain") => Plane::Strain,
+        Some(other) => {
             return Err(err(
                 at("plane"),
                 format!("unknown plane assumption `{other}` (expected stress or strain)"),
@@ -81,10 +102,7 @@ pub(super) fn beam(
             format!("no material named `{}`", b.material),
         )
     })?;
-    let elements = match overrides.elements {
-        Some(n) => n as i64,
-        None => b.elements,
-    };
+    let elements = b.elements;
     if !(1..=1_000_000).contains(&elements) {
         return Err(err(
             at("elements"),
