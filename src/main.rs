@@ -273,7 +273,7 @@ fn run(cli: Cli) -> anyhow::Result<()> {
             }
         }
         Command::Inspect { model, json } => {
-            let pkg = package_io::open(&model)?;
+            let pkg = package_io::open(&model, &Overrides::default())?;
             let (_, hash) = icada_formats::package::encode(&pkg)?;
             let summary = package_io::inspect(&pkg, &hash);
             if json {
@@ -293,7 +293,7 @@ fn run(cli: Cli) -> anyhow::Result<()> {
                 "give --mesh OUT.vtu|OUT.glb and/or --surface OUT.glb|OUT.vtu"
             );
             anyhow::ensure!((1..=64).contains(&divisions), "--divisions must be 1 to 64");
-            let pkg = package_io::open(&model)?;
+            let pkg = package_io::open(&model, &Overrides::default())?;
             let ext = |p: &PathBuf| {
                 p.extension()
                     .and_then(|e| e.to_str())
@@ -384,7 +384,7 @@ fn run(cli: Cli) -> anyhow::Result<()> {
             vtk,
             ..
         } => {
-            let pkg = package_io::open(&model)?;
+            let pkg = package_io::open(&model, &Overrides::default())?;
             let system = &pkg.model.system;
             let flexible: Vec<_> = system
                 .bodies

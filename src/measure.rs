@@ -330,7 +330,7 @@ pub fn measure(
             Ok(from_run(worst, &sol, model))
         }
         Measure::ModeFrequency { index } => {
-            let built = crate::package_io::open_with(path, overrides)?;
+            let built = crate::package_io::open(path, overrides)?;
             let modes = icada_solver::modes::modes(&built.model.system.structural, index)
                 .map_err(|e| anyhow::anyhow!("{}: {e}", path.display()))?;
             let mode = modes
@@ -354,7 +354,7 @@ pub fn measure(
             })
         }
         Measure::FfrFrequency { index } => {
-            let built = crate::package_io::open_with(path, overrides)?;
+            let built = crate::package_io::open(path, overrides)?;
             let body = built
                 .record
                 .ffr
@@ -394,7 +394,7 @@ pub fn measure(
             exact_volume,
             density,
         } => {
-            let built = crate::package_io::open_with(path, overrides)?;
+            let built = crate::package_io::open(path, overrides)?;
             let m = built.structure();
             Ok(Measured {
                 value: m.mass() / (density * exact_volume) - 1.0,
@@ -403,7 +403,7 @@ pub fn measure(
             })
         }
         Measure::RigidMotionForce { unit_force } => {
-            let built = crate::package_io::open_with(path, overrides)?;
+            let built = crate::package_io::open(path, overrides)?;
             let m = built.structure();
             let d = m.dimension;
             let rotation = nalgebra::Rotation3::from_axis_angle(

@@ -8,14 +8,9 @@ use serde::Serialize;
 use std::collections::BTreeMap;
 use std::path::Path;
 
-/// Opens a model (a package file, or an assembly or URDF compiled in memory); import
-/// warnings go to stderr.
-pub fn open(path: &Path) -> anyhow::Result<Package> {
-    open_with(path, &Overrides::default())
-}
-
-/// [`open`] with a validation sweep's `overrides` applied to the assembly.
-pub fn open_with(path: &Path, overrides: &Overrides) -> anyhow::Result<Package> {
+/// Opens a model (a package file, or an assembly or URDF compiled in memory, with a
+/// validation sweep's `overrides` applied); import warnings go to stderr.
+pub fn open(path: &Path, overrides: &Overrides) -> anyhow::Result<Package> {
     let pkg = overrides.open(path)?;
     for w in &pkg.record.warnings {
         eprintln!("warning: {w}");
@@ -34,7 +29,7 @@ pub fn build(
         "{}: is a package already; `icada build` takes an assembly or a URDF",
         assembly.display()
     );
-    let pkg = open(assembly)?;
+    let pkg = open(assembly, &Overrides::default())?;
     let hash = package::write(output, &pkg)?;
     if let Some(view) = json_view {
         let text = serde_json::to_string_pretty(&package::json_view(&pkg, &hash))?;

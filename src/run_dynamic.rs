@@ -68,7 +68,7 @@ pub fn run_file(
     options: &RunOptions,
 ) -> anyhow::Result<(Package, DynamicSettings, DynamicSolution, f64)> {
     let (t_end, dt, every_step) = (options.t_end, options.dt, options.every_step);
-    let built = crate::package_io::open_with(path, overrides)?;
+    let built = crate::package_io::open(path, overrides)?;
     let mut settings = built.model.dynamics.clone().unwrap_or_default();
     if built.model.dynamics.is_none() && (t_end.is_none() || dt.is_none()) {
         anyhow::bail!(

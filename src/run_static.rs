@@ -72,7 +72,7 @@ pub struct JointReaction {
 
 /// Reads, builds and solves a model file's structure.
 pub fn solve_file(path: &Path, overrides: &Overrides) -> anyhow::Result<(Package, StaticSolution)> {
-    let built = crate::package_io::open_with(path, overrides)?;
+    let built = crate::package_io::open(path, overrides)?;
     let solution = solve_static(&built.model.system, &built.model.statics)
         .map_err(|e| anyhow::anyhow!("{}: {e}", path.display()))?;
     Ok((built, solution))
