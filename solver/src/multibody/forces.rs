@@ -396,6 +396,8 @@ mod tests {
 
     /// The analytic tangent of a damped linear spring between a tumbling rigid body and an FFR
     /// mesh node (both endpoints curved in q) against central differences of its force.
+    /// Tolerance 1e-6 of the largest entry: the central differences (h = 1e-7 (1 + |x|))
+    /// carry O(h²) truncation and O(ε/h) ≈ 1e-9 relative round-off.
     #[test]
     fn linear_tangent_matches_finite_differences_on_curved_ends() {
         let (q, v) = two_body_state(&[0.05, -0.02, 0.03], &[0.7, -0.4, 0.2]);
