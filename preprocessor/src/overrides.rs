@@ -3,7 +3,7 @@
 //! an assembly → assembly edit applied before compiling, so the compiler never sees it; a
 //! package is compiled already and takes none.
 
-use crate::package::{read_input, OpenError, Package};
+use crate::package::{OpenError, Package};
 use icada_formats::model_file::LoadedModel;
 use icada_formats::InputError;
 use icada_solver::elements::{ElementKind, Formulation};
@@ -73,10 +73,6 @@ impl Overrides {
             }
             .into());
         }
-        let (mut loaded, warnings) = read_input(path)?;
-        self.apply(&mut loaded);
-        let mut package = Package::compile(&loaded)?;
-        package.record.warnings.extend(warnings);
-        Ok(package)
+        crate::package::compile_file(path, |loaded| self.apply(loaded))
     }
 }

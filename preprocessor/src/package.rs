@@ -87,7 +87,17 @@ pub fn open(path: &Path) -> Result<Package, OpenError> {
         let (package, _hash) = icada_formats::package::read(path)?;
         return Ok(package);
     }
-    let (loaded, warnings) = read_input(path)?;
+    compile_file(path, |_| {})
+}
+
+/// Reads the assembly or URDF at `path`, applies `edit` to it and compiles it, keeping the
+/// import warnings in the record.
+pub(crate) fn compile_file(
+    path: &Path,
+    edit: impl FnOnce(&mut LoadedModel),
+) -> Result<Package, OpenError> {
+    let (mut loaded, warnings) = read_input(path)?;
+    edit(&mut loaded);
     let mut package = Package::compile(&loaded)?;
     package.record.warnings.extend(warnings);
     Ok(package)
