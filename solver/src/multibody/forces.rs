@@ -10,10 +10,13 @@
 //! - Torsional spring–damper about the axis z_i of a joint frame: φ = atan2((x_i × x_j)·z_i,
 //!   x_i·x_j), φ̇ = (∂φ/∂q) q̇; the moment τ = −k(φ − φ₀) − c φ̇ enters as Q = τ (∂φ/∂q)ᵀ,
 //!   the exact gradient of the potential ½k(φ − φ₀)² for any endpoint with axes (bodies,
-//!   reference-node frames, FFR mesh nodes), where z_j need not stay along z_i. Its tangent
-//!   is taken by central differences of Q.
+//!   reference-node frames, FFR mesh nodes), where z_j need not stay along z_i. With
+//!   g = ∂φ/∂q and H = ∂²φ/∂q² (from the axes' first and second derivatives), its tangent is
+//!   −∂Q/∂q = (k g + c H q̇) gᵀ − τ H and −∂Q/∂q̇ = c g gᵀ.
 
-use super::joints::{endpoint_axis, endpoint_point, endpoint_point_hessian, Endpoint, Kin};
+use super::joints::{
+    endpoint_axis, endpoint_axis_hessian, endpoint_point, endpoint_point_hessian, Endpoint, Kin,
+};
 use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
 
@@ -190,10 +193,9 @@ impl ForceElement {
         out
     }
 
-    /// −∂Q/∂q and −∂Q/∂q̇ on `coordinates` (row-major, n × n): analytic for a linear
-    /// element (module doc), central differences of [`Self::add_forces`] for a torsional one.
-    /// Computed per element, so bodies or nodes that only a spring connects are coupled in
-    /// the Newton matrix.
+    /// −∂Q/∂q and −∂Q/∂q̇ on `coordinates` (sorted; row-major, n × n), analytic (module
+    /// doc). Computed per element, so bodies or nodes that only a spring connects are coupled
+    /// in the Newton matrix.
     pub fn tangent(&self, q: &[f64], v: &[f64], coordinates: &[usize]) -> (Vec<f64>, Vec<f64>) {
         match self.kind {
             ForceKind::Linear {
@@ -201,8 +203,86 @@ impl ForceElement {
                 damping,
                 free_length,
             } => self.linear_tangent(q, v, coordinates, stiffness, damping, free_length),
-            ForceKind::Torsional { .. } => self.tangent_by_differences(q, v, coordinates),
+            ForceKind::Torsional {
+                stiffness,
+                damping,
+                angle0,
+            } => self.torsional_tangent(q, v, coordinates, stiffness, damping, angle0),
         }
+    }
+
+    /// The analytic tangent of a torsional spring–damper: s = (x_i × x_j)·z_i, c = x_i·x_j,
+    /// φ = atan2(s, c), g = (c ∇s − s ∇c)/(s² + c²) and H = ∂g/∂q from the second derivatives
+    /// of s (a triple product) and c (a dot product) of the three axes.
+    fn torsional_tangent(
+        &self,
+        q: &[f64],
+        v: &[f64],
+        coordinates: &[usize],
+        stiffness: f64,
+        damping: f64,
+        angle0: f64,
+    ) -> (Vec<f64>, Vec<f64>) {
+        let n = coordinates.len();
+        let index = |c: usize| coordinates.binary_search(&c).ok();
+        // x_i, z_i, x_j: values, dense Jacobian columns and second derivatives on the block.
+        let axis = |e: &Endpoint, k: usize| {
+            let kin = endpoint_axis(e, q, v, k);
+            let mut jac = vec![Vector3::zeros(); n];
+            for (c, col) in &kin.jac {
+                if let Some(a) = index(*c) {
+                    jac[a] += col;
+                }
+            }
+            let mut second = vec![Vector3::zeros(); n * n];
+            for (a, b, t) in endpoint_axis_hessian(e, q, k) {
+                if let (Some(ia), Some(ib)) = (index(a), index(b)) {
+                    second[ia * n + ib] += t;
+                }
+            }
+            (kin.value, jac, second)
+        };
+        let (x, jx, hx) = axis(&self.i, 0);
+        let (z, jz, hz) = axis(&self.i, 2);
+        let (y, jy, hy) = axis(&self.j, 0);
+        let (s, c) = (x.cross(&y).dot(&z), x.dot(&y));
+        let r2 = s * s + c * c;
+        let (yz, zx, xy) = (y.cross(&z), z.cross(&x), x.cross(&y));
+        let ds: Vec<f64> = (0..n)
+            .map(|a| jx[a].dot(&yz) + jy[a].dot(&zx) + jz[a].dot(&xy))
+            .collect();
+        let dc: Vec<f64> = (0..n).map(|a| jx[a].dot(&y) + jy[a].dot(&x)).collect();
+        let g: Vec<f64> = (0..n).map(|a| (c * ds[a] - s * dc[a]) / r2).collect();
+        let mut h = vec![0.0; n * n];
+        for a in 0..n {
+            for b in 0..n {
+                let ab = a * n + b;
+                let d2c = jx[a].dot(&jy[b]) + jy[a].dot(&jx[b]) + y.dot(&hx[ab]) + x.dot(&hy[ab]);
+                let d2s = (jx[a].cross(&jy[b]) + jx[b].cross(&jy[a])).dot(&z)
+                    + jx[a].cross(&y).dot(&jz[b])
+                    + jx[b].cross(&y).dot(&jz[a])
+                    + x.cross(&jy[a]).dot(&jz[b])
+                    + x.cross(&jy[b]).dot(&jz[a])
+                    + hx[ab].dot(&yz)
+                    + hy[ab].dot(&zx)
+                    + hz[ab].dot(&xy);
+                h[ab] = (dc[b] * ds[a] + c * d2s - ds[b] * dc[a] - s * d2c) / r2
+                    - g[a] * 2.0 * (s * ds[b] + c * dc[b]) / r2;
+            }
+        }
+        let phi = s.atan2(c);
+        let rate: f64 = (0..n).map(|a| g[a] * v[coordinates[a]]).sum();
+        let tau = -stiffness * (phi - angle0) - damping * rate;
+        let (mut k, mut d) = (vec![0.0; n * n], vec![0.0; n * n]);
+        for b in 0..n {
+            let h_rate: f64 = (0..n).map(|e| h[b * n + e] * v[coordinates[e]]).sum();
+            let tau_gradient = -stiffness * g[b] - damping * h_rate;
+            for a in 0..n {
+                k[a * n + b] = -tau_gradient * g[a] - tau * h[a * n + b];
+                d[a * n + b] = damping * g[a] * g[b];
+            }
+        }
+        (k, d)
     }
 
     /// The analytic tangent of a linear spring–damper (zero when its ends coincide).
@@ -261,8 +341,10 @@ impl ForceElement {
         (k, d)
     }
 
-    /// −∂Q/∂q and −∂Q/∂q̇ on `coordinates` by central differences of [`Self::add_forces`].
-    pub fn tangent_by_differences(
+    /// −∂Q/∂q and −∂Q/∂q̇ on `coordinates` by central differences of [`Self::add_forces`]:
+    /// the check of the analytic tangent.
+    #[cfg(test)]
+    fn tangent_by_differences(
         &self,
         q: &[f64],
         v: &[f64],
@@ -394,37 +476,57 @@ mod tests {
         }
     }
 
-    /// The analytic tangent of a damped linear spring between a tumbling rigid body and an FFR
-    /// mesh node (both endpoints curved in q) against central differences of its force.
+    /// The analytic tangents of a damped linear and a damped torsional spring between a
+    /// tumbling rigid body and an FFR mesh node (both endpoints curved in q) against central
+    /// differences of their forces.
     /// Tolerance 1e-6 of the largest entry: the central differences (h = 1e-7 (1 + |x|))
     /// carry O(h²) truncation and O(ε/h) ≈ 1e-9 relative round-off.
     #[test]
-    fn linear_tangent_matches_finite_differences_on_curved_ends() {
+    fn tangents_match_finite_differences_on_curved_ends() {
         let (q, v) = two_body_state(&[0.05, -0.02, 0.03], &[0.7, -0.4, 0.2]);
         let (body, flexible) = body_and_flexible_ends(3);
-        let spring = ForceElement {
-            name: "s".into(),
-            kind: ForceKind::Linear {
+        for kind in [
+            ForceKind::Linear {
                 stiffness: 40.0,
                 damping: 2.5,
                 free_length: 0.3,
             },
-            i: body,
-            j: flexible,
-        };
-        let coordinates = spring.coordinates(&q, &v);
-        assert_eq!(coordinates.len(), 17);
-        let (ka, da) = spring.tangent(&q, &v, &coordinates);
-        let (kf, df) = spring.tangent_by_differences(&q, &v, &coordinates);
-        let scale = kf.iter().fold(0.0_f64, |m, x| m.max(x.abs()));
-        let worst = |a: &[f64], b: &[f64]| {
-            a.iter()
-                .zip(b)
-                .map(|(x, y)| (x - y).abs())
-                .fold(0.0_f64, f64::max)
-        };
-        assert!(worst(&ka, &kf) < 1e-6 * scale, "K: {}", worst(&ka, &kf));
-        assert!(worst(&da, &df) < 1e-6 * scale, "D: {}", worst(&da, &df));
+            ForceKind::Torsional {
+                stiffness: 40.0,
+                damping: 2.5,
+                angle0: 0.4,
+            },
+        ] {
+            let spring = ForceElement {
+                name: "s".into(),
+                kind: kind.clone(),
+                i: body.clone(),
+                j: flexible.clone(),
+            };
+            let coordinates = spring.coordinates(&q, &v);
+            // [r, θ] and [r, θ, q_f] for a point; axes do not move with r.
+            let expected = match kind {
+                ForceKind::Linear { .. } => 17,
+                ForceKind::Torsional { .. } => 11,
+            };
+            assert_eq!(coordinates.len(), expected);
+            let (ka, da) = spring.tangent(&q, &v, &coordinates);
+            let (kf, df) = spring.tangent_by_differences(&q, &v, &coordinates);
+            let scale = kf.iter().fold(0.0_f64, |m, x| m.max(x.abs()));
+            let worst = |a: &[f64], b: &[f64]| {
+                a.iter()
+                    .zip(b)
+                    .map(|(x, y)| (x - y).abs())
+                    .fold(0.0_f64, f64::max)
+            };
+            eprintln!(
+                "{kind:?}: |K − K_fd| {:.2e}, |D − D_fd| {:.2e}, max |K_fd| {scale:.2e}",
+                worst(&ka, &kf),
+                worst(&da, &df)
+            );
+            assert!(worst(&ka, &kf) < 1e-6 * scale, "{kind:?} K");
+            assert!(worst(&da, &df) < 1e-6 * scale, "{kind:?} D");
+        }
     }
 
     /// A spring–damper between a rigid body and an FFR mesh node in a tumbling state: the

@@ -313,13 +313,46 @@ pub(crate) fn endpoint_point(e: &Endpoint, q: &[f64], v: &[f64]) -> Kin {
 /// ∂²p/∂θ_a∂θ_b = 2B(e_a, e_b)ū (ū = w₀ + W q_f) and ∂²p/∂θ_a∂q_fj = 2B(θ, e_a)W_j; ground
 /// and ANCF-node points are linear in q (none).
 pub(crate) fn endpoint_point_hessian(e: &Endpoint, q: &[f64]) -> Vec<(usize, usize, Vector3<f64>)> {
-    let (first, w0, modal) = match e {
-        Endpoint::Ground { .. } | Endpoint::Node { .. } => return Vec::new(),
-        Endpoint::Body { first, point, .. } => (*first, *point, None),
+    match e {
+        Endpoint::Ground { .. } | Endpoint::Node { .. } => Vec::new(),
+        Endpoint::Body { first, point, .. } => body_vector_hessian(q, *first, point, None),
         Endpoint::FlexibleNode {
             first, attachment, ..
-        } => (*first, attachment.point, Some(&attachment.translation)),
-    };
+        } => body_vector_hessian(q, *first, &attachment.point, Some(&attachment.translation)),
+    }
+}
+
+/// Second derivatives of axis `k` of an endpoint frame, as [`endpoint_point_hessian`]: a body
+/// axis is A ā, an FFR-node axis A(ā + W q_f) with W its small-rotation modes; ground and
+/// reference-node axes are linear in q (none).
+pub(crate) fn endpoint_axis_hessian(
+    e: &Endpoint,
+    q: &[f64],
+    k: usize,
+) -> Vec<(usize, usize, Vector3<f64>)> {
+    match e {
+        Endpoint::Ground { .. } | Endpoint::Node { .. } => Vec::new(),
+        Endpoint::Body { first, axes, .. } => {
+            body_vector_hessian(q, *first, &axes.column(k).into(), None)
+        }
+        Endpoint::FlexibleNode {
+            first, attachment, ..
+        } => {
+            let axis: Vector3<f64> = attachment.axes.column(k).into();
+            let w = axis_modes(&axis, &attachment.rotation);
+            body_vector_hessian(q, *first, &axis, Some(&w))
+        }
+    }
+}
+
+/// Second derivatives of A(θ)(w₀ + W q_f) over a body's [θ, q_f] (θ from `first` + 3).
+fn body_vector_hessian(
+    q: &[f64],
+    first: usize,
+    w0: &Vector3<f64>,
+    modal: Option<&nalgebra::DMatrix<f64>>,
+) -> Vec<(usize, usize, Vector3<f64>)> {
+    let w0 = *w0;
     let t = Vector4::from_column_slice(&q[first + 3..first + 7]);
     let mut bar = w0;
     if let Some(w) = modal {

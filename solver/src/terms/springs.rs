@@ -2,8 +2,7 @@
 //! k(ℓ − ℓ₀) + c ℓ̇ along the line of its ends) and torsional (moment −k(φ − φ₀) − c φ̇). Each
 //! element couples the unknowns its ends depend on, so bodies and nodes joined only by a
 //! spring are coupled in the Newton matrix; its tangent is the element's own
-//! ([`crate::multibody::forces::ForceElement::tangent`]: analytic for linear elements, central
-//! differences of the force for torsional ones).
+//! ([`crate::multibody::forces::ForceElement::tangent`], analytic).
 
 use super::{Block, Context, ForceTerm, State};
 use crate::multibody::system::MultibodySystem;
