@@ -2,7 +2,7 @@
 
 use anyhow::Context;
 use clap::{Parser, Subcommand};
-use icada::{package_io, run_dynamic, run_static, validate};
+use icada::{package_io, run_dynamic, run_static};
 use icada_preprocessor::overrides::Overrides;
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -463,7 +463,7 @@ fn run(cli: Cli) -> anyhow::Result<()> {
             }
         }
         Command::Validate { cases, json } => {
-            let report = validate::validate(&cases)?;
+            let report = icada_validation::validate(&cases)?;
             if json {
                 print_json(&report)?;
             } else {

@@ -1,12 +1,13 @@
 //! `icada run`: implicit dynamics of a model file, with a JSON summary and a CSV history.
 
-use icada_formats::results::ResultsWriter;
+use icada_formats::run_channels::{
+    write_run, BodyPose, FfrProbeState, ProbeState, RunHeader, SampleRecord,
+};
 use icada_preprocessor::overrides::Overrides;
 use icada_preprocessor::package::Package;
 use icada_solver::dynamics::{DynamicSettings, DynamicSolution};
 use icada_solver::multibody::integrator::solve_system_with_progress;
 use serde::Serialize;
-use std::collections::BTreeMap;
 use std::path::Path;
 
 /// Summary printed by `icada run --json`.
@@ -48,18 +49,7 @@ pub struct FinalProbe {
     pub position: Vec<f64>,
 }
 
-/// Options of [`run_file`] beyond the model's own `[dynamics]`.
-#[derive(Debug, Clone, Copy, Default, PartialEq)]
-pub struct RunOptions {
-    /// End time override (s).
-    pub t_end: Option<f64>,
-    /// Step override (s).
-    pub dt: Option<f64>,
-    /// Record a sample after every step instead of at the output interval.
-    pub every_step: bool,
-    /// Keep the structural coordinates in every sample.
-    pub record_coordinates: bool,
-}
+pub use icada_solver::compiled::RunOptions;
 
 /// Reads, builds and integrates a model file with `options`.
 pub fn run_file(
@@ -67,30 +57,11 @@ pub fn run_file(
     overrides: &Overrides,
     options: &RunOptions,
 ) -> anyhow::Result<(Package, DynamicSettings, DynamicSolution, f64)> {
-    let (t_end, dt, every_step) = (options.t_end, options.dt, options.every_step);
     let built = crate::package_io::open(path, overrides)?;
-    let mut settings = built.model.dynamics.clone().unwrap_or_default();
-    if built.model.dynamics.is_none() && (t_end.is_none() || dt.is_none()) {
-        anyhow::bail!(
-            "{}: no [dynamics] table; give --t-end and --dt",
-            path.display()
-        );
-    }
-    if let Some(t) = t_end {
-        anyhow::ensure!(
-            t > 0.0 && t.is_finite(),
-            "--t-end must be after the start (0 s), got {t}"
-        );
-        settings.t_end = t;
-    }
-    if let Some(h) = dt {
-        anyhow::ensure!(h > 0.0 && h.is_finite(), "--dt must be positive, got {h}");
-        settings.step = h;
-    }
-    if every_step {
-        settings.output_interval = None;
-    }
-    settings.record_coordinates = options.record_coordinates;
+    let settings = built
+        .model
+        .dynamic_settings(options)
+        .map_err(|e| anyhow::anyhow!("{}: {e}", path.display()))?;
     let start = std::time::Instant::now();
     // A progress bar on stderr, shown once a run has taken more than a second.
     let mut bar: Option<indicatif::ProgressBar> = None;
@@ -243,8 +214,7 @@ pub fn csv(built: &Package, sol: &DynamicSolution, ffr: &[FfrProbeSeries]) -> St
     out
 }
 
-/// Writes the sampled history as MCAP: `/probes`, `/energy`, `/constraints`, `/solver`
-/// (JSON) and `/tf` (foxglove.FrameTransform of every rigid body), plus model metadata.
+/// Writes the sampled history as MCAP ([`icada_formats::run_channels`] has the layout).
 pub fn write_mcap(
     path: &Path,
     built: &Package,
@@ -252,98 +222,70 @@ pub fn write_mcap(
     sol: &DynamicSolution,
     ffr: &[FfrProbeSeries],
 ) -> anyhow::Result<()> {
-    let model = &built.model.system.structural;
-    let mut meta = BTreeMap::new();
-    meta.insert("name".to_string(), model.name.clone());
-    meta.insert(
-        "coordinates".to_string(),
-        (model.coordinate_count() + built.model.system.body_coordinate_count()).to_string(),
-    );
-    meta.insert("elements".to_string(), model.elements.len().to_string());
-    meta.insert(
-        "bodies".to_string(),
-        built
-            .model
-            .system
-            .bodies
-            .iter()
-            .map(|b| b.name.clone())
-            .collect::<Vec<_>>()
-            .join(","),
-    );
-    meta.insert(
-        "joints".to_string(),
-        built
-            .model
-            .system
+    let system = &built.model.system;
+    let model = &system.structural;
+    let header = RunHeader {
+        name: model.name.clone(),
+        coordinates: model.coordinate_count() + system.body_coordinate_count(),
+        elements: model.elements.len(),
+        bodies: system.bodies.iter().map(|b| b.name.clone()).collect(),
+        joints: system
             .joints
             .iter()
             .map(|j| format!("{}:{}", j.name, j.kind.name()))
-            .collect::<Vec<_>>()
-            .join(","),
-    );
-    meta.insert("t_end".to_string(), settings.t_end.to_string());
-    meta.insert("step".to_string(), settings.step.to_string());
-    meta.insert("alpha".to_string(), settings.alpha.to_string());
-    meta.insert(
-        "generator".to_string(),
-        format!("icada {}", env!("CARGO_PKG_VERSION")),
-    );
-    let mut w = ResultsWriter::create(path, meta)?;
-    for (i, s) in sol.samples.iter().enumerate() {
-        let mut probes = serde_json::Map::new();
-        for ((p, x), v) in model.probes.iter().zip(&s.probes).zip(&s.probe_velocities) {
-            probes.insert(
-                p.name.clone(),
-                serde_json::json!({ "position": x, "velocity": v }),
-            );
-        }
-        w.json(
-            "/probes",
-            s.t,
-            &serde_json::json!({ "t": s.t, "probes": probes }),
-        )?;
-        w.json(
-            "/energy",
-            s.t,
-            &serde_json::json!({ "t": s.t, "kinetic": s.kinetic_energy, "strain": s.strain_energy, "potential": s.potential_energy, "external_work": s.external_work }),
-        )?;
-        w.json("/constraints", s.t, &serde_json::json!({ "t": s.t, "position": s.position_violation, "velocity": s.velocity_violation }))?;
-        w.json("/solver", s.t, &serde_json::json!({ "t": s.t, "newton_iterations": s.iterations, "jacobian_evaluations": s.jacobians }))?;
-        for p in ffr {
-            // {element: value at sample i} of a per-element series.
-            let by_element = |series: &[Vec<f64>]| -> serde_json::Value {
-                serde_json::Value::Object(
-                    p.elements
-                        .iter()
-                        .zip(series)
-                        .map(|(name, v)| (name.clone(), serde_json::json!(v[i])))
-                        .collect(),
-                )
-            };
-            let mut record = serde_json::json!({
-                "t": s.t,
-                "position": p.position[i],
-                "deformation": p.deformation[i],
-                "axial_stress": by_element(&p.axial_stress),
-                "bending_stress": by_element(&p.bending_stress),
-            });
-            if !p.axial_stress_filtered.is_empty() {
-                record["axial_stress_filtered"] = by_element(&p.axial_stress_filtered);
-                record["deformation_filtered"] = serde_json::json!(p.deformation_filtered[i]);
-            }
-            w.json(&format!("/ffr/{}/{}", p.body, p.probe), s.t, &record)?;
-        }
-        for (b, q) in built.model.system.bodies.iter().zip(&s.bodies) {
-            w.frame_transform(
-                s.t,
-                "world",
-                &b.name,
-                [q[0], q[1], q[2]],
-                [q[4], q[5], q[6], q[3]],
-            )?;
-        }
-    }
-    w.finish()?;
+            .collect(),
+        t_end: settings.t_end,
+        step: settings.step,
+        alpha: settings.alpha,
+        generator: format!("icada {}", env!("CARGO_PKG_VERSION")),
+    };
+    let at = |series: &[Vec<f64>], i: usize| series.iter().map(|v| v[i]).collect::<Vec<_>>();
+    let samples = sol.samples.iter().enumerate().map(|(i, s)| SampleRecord {
+        t: s.t,
+        probes: model
+            .probes
+            .iter()
+            .zip(&s.probes)
+            .zip(&s.probe_velocities)
+            .map(|((p, x), v)| ProbeState {
+                name: &p.name,
+                position: x,
+                velocity: v,
+            })
+            .collect(),
+        kinetic_energy: s.kinetic_energy,
+        strain_energy: s.strain_energy,
+        potential_energy: s.potential_energy,
+        external_work: s.external_work,
+        position_violation: s.position_violation,
+        velocity_violation: s.velocity_violation,
+        iterations: s.iterations,
+        jacobians: s.jacobians,
+        ffr: ffr
+            .iter()
+            .map(|p| FfrProbeState {
+                body: &p.body,
+                probe: &p.probe,
+                elements: &p.elements,
+                position: p.position[i],
+                deformation: p.deformation[i],
+                axial_stress: at(&p.axial_stress, i),
+                bending_stress: at(&p.bending_stress, i),
+                filtered: (!p.axial_stress_filtered.is_empty())
+                    .then(|| (at(&p.axial_stress_filtered, i), p.deformation_filtered[i])),
+            })
+            .collect(),
+        poses: system
+            .bodies
+            .iter()
+            .zip(&s.bodies)
+            .map(|(b, q)| BodyPose {
+                name: &b.name,
+                translation: [q[0], q[1], q[2]],
+                rotation: [q[4], q[5], q[6], q[3]],
+            })
+            .collect(),
+    });
+    write_run(path, &header, samples)?;
     Ok(())
 }

@@ -3,8 +3,8 @@
 
 mod common;
 
-use icada::validate::run_one;
 use icada_samples::{cases, Case};
+use icada_validation::run_one;
 
 fn case(name: &str) -> Case {
     cases()

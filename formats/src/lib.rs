@@ -6,5 +6,6 @@ pub mod mesh_export;
 pub mod model_file;
 pub mod package;
 pub mod results;
+pub mod run_channels;
 
 pub use diagnostic::{InputError, KeyPath};

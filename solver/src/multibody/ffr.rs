@@ -115,10 +115,10 @@ pub struct ModalBody {
 }
 
 /// The FFR body's state pieces.
-struct State {
-    a: Matrix3<f64>,
-    g: nalgebra::Matrix3x4<f64>,
-    qf: DVector<f64>,
+pub(super) struct State {
+    pub(super) a: Matrix3<f64>,
+    pub(super) g: nalgebra::Matrix3x4<f64>,
+    pub(super) qf: DVector<f64>,
 }
 
 impl ModalBody {
@@ -164,7 +164,7 @@ impl ModalBody {
         self.s_bar.ncols()
     }
 
-    fn state(&self, q: &[f64]) -> State {
+    pub(super) fn state(&self, q: &[f64]) -> State {
         let t = Vector4::from_column_slice(&q[3..7]);
         State {
             a: rotation(&t),
@@ -174,18 +174,18 @@ impl ModalBody {
     }
 
     /// P_ab = ∫ρ ū_a S_b dV = Ī_ab + S̄_abᵀ q_f.
-    fn p(&self, a: usize, b: usize, qf: &DVector<f64>) -> DVector<f64> {
+    pub(super) fn p(&self, a: usize, b: usize, qf: &DVector<f64>) -> DVector<f64> {
         &self.i_kl[3 * a + b] + self.s_kl[3 * a + b].tr_mul(qf)
     }
 
     /// S_t = ∫ρ ū dV.
-    fn first_moment_at(&self, qf: &DVector<f64>) -> Vector3<f64> {
+    pub(super) fn first_moment_at(&self, qf: &DVector<f64>) -> Vector3<f64> {
         let sq = &self.s_bar * qf;
         self.first_moment + Vector3::new(sq[0], sq[1], sq[2])
     }
 
     /// I_θθ = tr(J) 1 − J, J = ∫ρ ūūᵀ dV.
-    fn inertia_at(&self, qf: &DVector<f64>) -> Matrix3<f64> {
+    pub(super) fn inertia_at(&self, qf: &DVector<f64>) -> Matrix3<f64> {
         let mut j = self.second_moment;
         for a in 0..3 {
             for b in 0..3 {
@@ -198,7 +198,7 @@ impl ModalBody {
     }
 
     /// m_ωf = ∫ρ [ū]× S dV (3 × N).
-    fn rotation_coupling(&self, qf: &DVector<f64>) -> DMatrix<f64> {
+    pub(super) fn rotation_coupling(&self, qf: &DVector<f64>) -> DMatrix<f64> {
         let n = self.modes();
         let mut m = DMatrix::zeros(3, n);
         for (row, (a, b)) in [(1, 2), (2, 0), (0, 1)].into_iter().enumerate() {
@@ -411,12 +411,12 @@ impl ModalBody {
 }
 
 #[cfg(test)]
-mod tests {
+pub(crate) mod tests {
     use super::*;
 
     /// A cloud of point masses with arbitrary "mode shapes": its invariants, and the
     /// point data for direct sums.
-    fn point_cloud(n: usize) -> (ModalBody, Vec<PointMass>) {
+    pub(crate) fn point_cloud(n: usize) -> (ModalBody, Vec<PointMass>) {
         let mut pts = Vec::new();
         let mut seed = 0.37_f64;
         let mut rnd = || {
@@ -452,7 +452,7 @@ mod tests {
         j
     }
 
-    fn state(n: usize) -> (Vec<f64>, Vec<f64>) {
+    pub(crate) fn state(n: usize) -> (Vec<f64>, Vec<f64>) {
         let t = Vector4::new(0.8, 0.1, -0.3, 0.5).normalize();
         let w = Vector3::new(0.7, -1.3, 0.4);
         let td = 0.5 * g_bar(&t).transpose() * w;

@@ -188,6 +188,9 @@ pub struct Row {
     pub gamma: f64,
     /// ∂Φ/∂t of rheonomic rows (motors), so Φ_q q̇ + Φ_t = 0.
     pub time_rate: f64,
+    /// ∂²Φ/∂q_a∂q_b as (a, b, value) triplets (repeats add up); filled only by
+    /// [`Joint::rows_with_hessians`].
+    pub hessian: Vec<(usize, usize, f64)>,
 }
 
 /// A vector quantity of an endpoint with its derivatives: value, time derivative,
@@ -197,6 +200,8 @@ pub(crate) struct Kin {
     pub(crate) rate: Vector3<f64>,
     accel: Vector3<f64>,
     pub(crate) jac: Vec<(usize, Vector3<f64>)>,
+    /// ∂²/∂q_a∂q_b as (a, b, vector) triplets, when asked for.
+    hess: Vec<(usize, usize, Vector3<f64>)>,
 }
 
 fn theta(q: &[f64], first: usize) -> (Vector4<f64>, Vector3<f64>) {
@@ -260,6 +265,7 @@ fn modal_vector(
         rate,
         accel,
         jac,
+        hess: Vec::new(),
     }
 }
 
@@ -281,6 +287,7 @@ pub(crate) fn endpoint_point(e: &Endpoint, q: &[f64], v: &[f64]) -> Kin {
             rate: Vector3::zeros(),
             accel: Vector3::zeros(),
             jac: vec![],
+            hess: Vec::new(),
         },
         Endpoint::Body { first, point, .. } => body_vector(q, v, *first, point, true),
         Endpoint::Node {
@@ -398,6 +405,7 @@ fn node_vector(q: &[f64], v: &[f64], first: usize) -> Kin {
         rate: Vector3::from_column_slice(&v[first..first + 3]),
         accel: Vector3::zeros(),
         jac: (0..3).map(|c| (first + c, Vector3::ith(c, 1.0))).collect(),
+        hess: Vec::new(),
     }
 }
 
@@ -408,6 +416,7 @@ pub(crate) fn endpoint_axis(e: &Endpoint, q: &[f64], v: &[f64], k: usize) -> Kin
             rate: Vector3::zeros(),
             accel: Vector3::zeros(),
             jac: vec![],
+            hess: Vec::new(),
         },
         Endpoint::Body { first, axes, .. } => {
             body_vector(q, v, *first, &axes.column(k).into(), false)
@@ -422,6 +431,7 @@ pub(crate) fn endpoint_axis(e: &Endpoint, q: &[f64], v: &[f64], k: usize) -> Kin
                 rate: Vector3::zeros(),
                 accel: Vector3::zeros(),
                 jac: Vec::new(),
+                hess: Vec::new(),
             };
             add_gradient_combination(&mut kin, q, v, *first, &f.axes.column(k).into());
             kin
@@ -457,26 +467,47 @@ fn difference_rows(a: &Kin, b: &Kin) -> Vec<Row> {
             let mut jacobian = Vec::new();
             merge(&mut jacobian, &a.jac, &e, 1.0);
             merge(&mut jacobian, &b.jac, &e, -1.0);
+            let hessian = a
+                .hess
+                .iter()
+                .map(|&(i, j, h)| (i, j, h[c]))
+                .chain(b.hess.iter().map(|&(i, j, h)| (i, j, -h[c])))
+                .collect();
             Row {
                 value: a.value[c] - b.value[c],
                 jacobian,
                 gamma: -(a.accel[c] - b.accel[c]),
                 time_rate: 0.0,
+                hessian,
             }
         })
         .collect()
 }
 
-/// Row of a·b.
-fn dot_row(a: &Kin, b: &Kin) -> Row {
+/// Row of a·b; when both carry second derivatives (`hessians`), its Hessian
+/// ∂²a·b + a·∂²b + ∂aᵀ∂b + ∂bᵀ∂a.
+fn dot_row(a: &Kin, b: &Kin, hessians: bool) -> Row {
     let mut jacobian = Vec::new();
     merge(&mut jacobian, &a.jac, &b.value, 1.0);
     merge(&mut jacobian, &b.jac, &a.value, 1.0);
+    let mut hessian = Vec::new();
+    if hessians {
+        hessian.extend(a.hess.iter().map(|&(i, j, h)| (i, j, h.dot(&b.value))));
+        hessian.extend(b.hess.iter().map(|&(i, j, h)| (i, j, h.dot(&a.value))));
+        for (ca, ja) in &a.jac {
+            for (cb, jb) in &b.jac {
+                let x = ja.dot(jb);
+                hessian.push((*ca, *cb, x));
+                hessian.push((*cb, *ca, x));
+            }
+        }
+    }
     Row {
         value: a.value.dot(&b.value),
         jacobian,
         gamma: -(a.accel.dot(&b.value) + a.value.dot(&b.accel) + 2.0 * a.rate.dot(&b.rate)),
         time_rate: 0.0,
+        hessian,
     }
 }
 
@@ -492,6 +523,12 @@ fn motor_row(d1: (Row, f64), d2: (Row, f64), (phi, rate, accel): (f64, f64, f64)
         }
     }
     let (v1, v2) = (r1.value, r2.value);
+    let hessian = r1
+        .hessian
+        .iter()
+        .map(|&(i, j, h)| (i, j, c * h))
+        .chain(r2.hessian.iter().map(|&(i, j, h)| (i, j, -s * h)))
+        .collect();
     Row {
         value: c * v1 - s * v2,
         jacobian,
@@ -500,6 +537,7 @@ fn motor_row(d1: (Row, f64), d2: (Row, f64), (phi, rate, accel): (f64, f64, f64)
             + accel * (s * v1 + c * v2)
             + rate * rate * (c * v1 - s * v2),
         time_rate: -rate * (s * v1 + c * v2),
+        hessian,
     }
 }
 
@@ -509,19 +547,48 @@ fn relative(pi: &Kin, pj: &Kin) -> Kin {
     for (c, col) in &pi.jac {
         jac.push((*c, -col));
     }
+    let mut hess = pj.hess.clone();
+    hess.extend(pi.hess.iter().map(|&(a, b, h)| (a, b, -h)));
     Kin {
         value: pj.value - pi.value,
         rate: pj.rate - pi.rate,
         accel: pj.accel - pi.accel,
         jac,
+        hess,
     }
 }
 
 impl Joint {
     /// Constraint rows at coordinates q, velocities v (system vectors) and time t.
     pub fn rows(&self, q: &[f64], v: &[f64], t: f64) -> Vec<Row> {
-        let axis = |e: &Endpoint, k: usize| endpoint_axis(e, q, v, k);
-        let (pi, pj) = (endpoint_point(&self.i, q, v), endpoint_point(&self.j, q, v));
+        self.rows_at(q, v, t, false)
+    }
+
+    /// [`Joint::rows`] with each row's Hessian ∂²Φ/∂q² ([`Row::hessian`]): the points and
+    /// axes carry their second derivatives ([`endpoint_point_hessian`],
+    /// [`endpoint_axis_hessian`]) and every row is a difference, a dot product or the
+    /// motor's fixed combination of two dot products of them.
+    pub fn rows_with_hessians(&self, q: &[f64], v: &[f64], t: f64) -> Vec<Row> {
+        self.rows_at(q, v, t, true)
+    }
+
+    fn rows_at(&self, q: &[f64], v: &[f64], t: f64, hessians: bool) -> Vec<Row> {
+        let dot_row = |a: &Kin, b: &Kin| dot_row(a, b, hessians);
+        let axis = |e: &Endpoint, k: usize| {
+            let mut kin = endpoint_axis(e, q, v, k);
+            if hessians {
+                kin.hess = endpoint_axis_hessian(e, q, k);
+            }
+            kin
+        };
+        let point = |e: &Endpoint| {
+            let mut kin = endpoint_point(e, q, v);
+            if hessians {
+                kin.hess = endpoint_point_hessian(e, q);
+            }
+            kin
+        };
+        let (pi, pj) = (point(&self.i), point(&self.j));
         let mut rows = Vec::new();
         match self.kind {
             JointKind::Spherical => rows.extend(difference_rows(&pi, &pj)),
@@ -573,8 +640,11 @@ impl Joint {
                     };
                     for k in 0..3 {
                         let g = node_vector(q, v, nf + 3 * (k + 1));
-                        let b =
-                            body_vector(q, v, *bf, &self.node_gradients.column(k).into(), false);
+                        let column: Vector3<f64> = self.node_gradients.column(k).into();
+                        let mut b = body_vector(q, v, *bf, &column, false);
+                        if hessians {
+                            b.hess = body_vector_hessian(q, *bf, &column, None);
+                        }
                         rows.extend(difference_rows(&g, &b));
                     }
                 }
@@ -646,6 +716,7 @@ mod tests {
     fn check_rows_by_differences(joint: &Joint, q: &[f64], v: &[f64], t: f64) {
         let rows = joint.rows(q, v, t);
         let name = joint.kind.name();
+        check_hessians_by_differences(joint, q, v, t);
         for (r, row) in rows.iter().enumerate() {
             let mut dense = vec![0.0; q.len()];
             for &(c, x) in &row.jacobian {
@@ -680,6 +751,61 @@ mod tests {
                 row.gamma
             );
         }
+    }
+
+    /// Every row's Hessian against central differences of its Jacobian; the rows with
+    /// Hessians are the same rows. Tolerance: h = 1e-6 gives truncation ~h² and round-off
+    /// ~1e-16/h, both below 1e-8 on entries of order 1.
+    fn check_hessians_by_differences(joint: &Joint, q: &[f64], v: &[f64], t: f64) {
+        let n = q.len();
+        let dense_jacobians = |q: &[f64]| -> Vec<Vec<f64>> {
+            joint
+                .rows(q, v, t)
+                .iter()
+                .map(|row| {
+                    let mut d = vec![0.0; n];
+                    for &(c, x) in &row.jacobian {
+                        d[c] += x;
+                    }
+                    d
+                })
+                .collect()
+        };
+        let with = joint.rows_with_hessians(q, v, t);
+        let plain = joint.rows(q, v, t);
+        let mut nonzero = 0;
+        for (r, (a, b)) in with.iter().zip(&plain).enumerate() {
+            assert_eq!(
+                (a.value, &a.jacobian, a.gamma),
+                (b.value, &b.jacobian, b.gamma)
+            );
+            let mut hess = vec![0.0; n * n];
+            for &(i, j, x) in &a.hessian {
+                hess[i * n + j] += x;
+            }
+            for c in 0..n {
+                let h = 1e-6;
+                let (mut qa, mut qb) = (q.to_vec(), q.to_vec());
+                qa[c] += h;
+                qb[c] -= h;
+                let (ja, jb) = (dense_jacobians(&qa), dense_jacobians(&qb));
+                for i in 0..n {
+                    let fd = (ja[r][i] - jb[r][i]) / (2.0 * h);
+                    let an = hess[i * n + c];
+                    nonzero += usize::from(an.abs() > 1e-3);
+                    assert!(
+                        (fd - an).abs() < 1e-8,
+                        "{} row {r}: ∂²Φ/∂q{i}∂q{c} {an} vs {fd}",
+                        joint.kind.name()
+                    );
+                }
+            }
+        }
+        assert!(
+            nonzero > 0,
+            "{}: the Hessians are all zero",
+            joint.kind.name()
+        );
     }
 
     /// A rigid body (7) and an FFR body (7 + 3 modes) joined at an FFR mesh node: every row's
@@ -740,6 +866,46 @@ mod tests {
             };
             assert_eq!(joint.rows(&q, &v, 0.3).len(), kind.equations());
             check_rows_by_differences(&joint, &q, &v, 0.3);
+        }
+    }
+
+    /// An ANCF reference node (r, r_x, r_y, r_z from coordinate 14) on a body, with its
+    /// gradients tied, and a revolute joint between the node's frame and a body: rows and
+    /// Hessians against finite differences.
+    #[test]
+    fn node_joints_match_finite_differences() {
+        let (mut q, mut v) = two_body_state(&[], &[]);
+        let node: Vec<f64> = (0..12).map(|k| ((k as f64) * 0.37).sin()).collect();
+        q.extend(&node);
+        v.extend(node.iter().map(|x| 0.3 * x.cos()));
+        let (b1, _) = body_and_flexible_ends(0);
+        let plain = Endpoint::Node {
+            node: 0,
+            first: 14,
+            frame: None,
+        };
+        let framed = Endpoint::Node {
+            node: 0,
+            first: 14,
+            frame: Some(NodeFrame {
+                point: Vector3::new(0.1, 0.2, -0.1),
+                axes: nalgebra::Rotation3::from_euler_angles(0.3, 0.1, -0.2).into_inner(),
+            }),
+        };
+        let gradients = nalgebra::Rotation3::from_euler_angles(-0.1, 0.5, 0.2).into_inner();
+        for (kind, i) in [
+            (JointKind::NodeToBody { gradients: true }, plain),
+            (JointKind::Revolute, framed),
+        ] {
+            let joint = Joint {
+                name: "j".into(),
+                kind,
+                i,
+                j: b1.clone(),
+                node_gradients: gradients,
+                motor: None,
+            };
+            check_rows_by_differences(&joint, &q, &v, 0.1);
         }
     }
 }

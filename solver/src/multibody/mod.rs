@@ -3,6 +3,7 @@
 
 pub mod body;
 pub mod ffr;
+mod ffr_tangent;
 pub mod forces;
 pub mod integrator;
 pub mod joints;

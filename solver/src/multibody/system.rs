@@ -149,6 +149,7 @@ impl MultibodySystem {
                 jacobian: (0..4).map(|k| (f + k, 2.0 * t[k])).collect(),
                 gamma: -2.0 * td.norm_squared(),
                 time_rate: 0.0,
+                hessian: Vec::new(),
             });
         }
         let s = &self.structural;
@@ -173,6 +174,7 @@ impl MultibodySystem {
                     jacobian,
                     gamma: -2.0 * dot(v, ia, ib),
                     time_rate: 0.0,
+                    hessian: Vec::new(),
                 });
             }
         }
@@ -186,6 +188,7 @@ impl MultibodySystem {
                     jacobian: r.entries.clone(),
                     gamma: 0.0,
                     time_rate: 0.0,
+                    hessian: Vec::new(),
                 });
             }
         }
@@ -253,6 +256,50 @@ impl MultibodySystem {
         }
         let qt = 2.0 * g_bar(&th).transpose() * torque_body + qv;
         vec![force[0], force[1], force[2], qt[0], qt[1], qt[2], qt[3]]
+    }
+
+    /// The tangent (−∂f/∂q, −∂f/∂q̇; row-major, size²) of [`MultibodySystem::body_force`],
+    /// analytic ([`super::rigid::RigidInertia::force_tangent`], [`ModalBody::force_tangent`]).
+    pub fn body_force_tangent(
+        &self,
+        b: usize,
+        q: &[f64],
+        v: &[f64],
+        loading: Loading,
+    ) -> (Vec<f64>, Vec<f64>) {
+        let body = &self.bodies[b];
+        let f = self.body_first(b);
+        let n = body.coordinate_count();
+        let torque: Vector3<f64> = self
+            .body_loads
+            .iter()
+            .filter(|l| l.body == b)
+            .map(|l| loading.factor(&l.function) * l.torque)
+            .sum();
+        let (q, v) = (&q[f..f + n], &v[f..f + n]);
+        match &body.kind {
+            BodyKind::Rigid(rigid) => {
+                let th = Vector4::from_column_slice(&q[3..7]);
+                let td = Vector4::from_column_slice(&v[3..7]);
+                let (kt, dt) = rigid.force_tangent(&th, &td, &torque);
+                let (mut k, mut d) = (vec![0.0; 49], vec![0.0; 49]);
+                for i in 0..4 {
+                    for j in 0..4 {
+                        k[7 * (3 + i) + 3 + j] = kt[(i, j)];
+                        d[7 * (3 + i) + 3 + j] = dt[(i, j)];
+                    }
+                }
+                (k, d)
+            }
+            BodyKind::Ffr(flex) => {
+                let gravity = loading.gravity_factor() * self.gravity;
+                let (k, d) = flex.force_tangent(q, v, &gravity, &torque);
+                let row_major = |m: &nalgebra::DMatrix<f64>| {
+                    (0..n * n).map(|i| m[(i / n, i % n)]).collect::<Vec<f64>>()
+                };
+                (row_major(&k), row_major(&d))
+            }
+        }
     }
 
     /// Generalized forces of the spring–dampers (system coordinates).

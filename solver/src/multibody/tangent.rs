@@ -2,14 +2,19 @@
 //!   H = [[c_M M + c_K K + c_D D + c_K ∂(M a)/∂q + c_K ∂(Φ_qᵀλ)/∂q, Φ_qᵀ], [Φ_q, 0]]
 //! with K and D the force terms' tangents ([`crate::terms`]), ∂(M(q) a)/∂q the change of the
 //! configuration-dependent body inertia (Euler parameters, FFR), and ∂(Φ_qᵀλ)/∂q the
-//! multiplier Hessian: analytic for the reference-node rigidity rows r_a·r_b − δ_ab (λ I on the
-//! gradient pairs) and the Euler-parameter normalizations (2λ I), by central differences over
-//! one body's coordinates of the rows of the joints on that body otherwise. Statics is
-//! c_M = c_D = 0, c_K = 1 and a = 0.
+//! multiplier Hessian. Analytic: the rigid-body inertia ([`super::rigid`]), the reference-node
+//! rigidity rows r_a·r_b − δ_ab (λ I on the gradient pairs), the Euler-parameter
+//! normalizations (2λ I) and the joints' rows on body coordinates
+//! ([`super::joints::Joint::rows_with_hessians`]; their second derivatives in ANCF node
+//! coordinates, which couple a node frame to a body only through dot products, are left out
+//! of the Newton matrix) and the FFR inertia (`ffr_tangent`). Statics is c_M = c_D = 0,
+//! c_K = 1 and a = 0.
 
+use super::body::BodyKind;
 use super::pattern::{RigidTangent, SystemPattern};
 use super::system::MultibodySystem;
 use crate::terms::{self, Context, State};
+use nalgebra::Vector4;
 
 /// Coefficients of the Newton matrix.
 #[derive(Debug, Clone, Copy)]
@@ -112,68 +117,61 @@ fn body_tangent(
                 .expect("a body coordinate")
         })
     };
-    let mut qq = q.to_vec();
-    for b in 0..system.bodies.len() {
+    let add = |out: &mut RigidTangent, (ci, cj): (usize, usize), x: f64| {
+        let (Some(bi), Some(bj)) = (body_of(ci), body_of(cj)) else {
+            return;
+        };
+        let (row, col) = (ci - system.body_first(bi), cj - system.body_first(bj));
+        let width = blocks[bj].1;
+        if bi == bj {
+            out.diagonal[bi][width * row + col] += x;
+        } else if let Some(k) = pat.couplings.iter().position(|&p| p == (bi, bj)) {
+            out.coupling[k][width * row + col] += x;
+        }
+    };
+    // Σ_r λ_r ∂²Φ_r/∂q² of the joints (analytic, [`super::joints::Joint::rows_with_hessians`]).
+    for (joint, &offset) in system.joints.iter().zip(&offsets) {
+        if joint.i.body().is_none() && joint.j.body().is_none() {
+            continue;
+        }
+        for (r, row) in joint.rows_with_hessians(q, v, t).iter().enumerate() {
+            let l = c_q * lambda[offset + r];
+            if l == 0.0 {
+                continue;
+            }
+            for &(ci, cj, h) in &row.hessian {
+                add(&mut out, (ci, cj), l * h);
+            }
+        }
+    }
+    for (b, body) in system.bodies.iter().enumerate() {
         let first = system.body_first(b);
         let (unknown, size) = blocks[b];
-        let on_body: Vec<usize> = (0..system.joints.len())
-            .filter(|&j| {
-                system.joints[j].i.body() == Some(b) || system.joints[j].j.body() == Some(b)
-            })
-            .collect();
         let accel = &a[unknown..unknown + size];
-        // Σ_r λ_r ∂Φ_r/∂q on body coordinates, from the joints on body b, at qq.
-        let multiplier_force = |qq: &[f64]| -> Vec<(usize, f64)> {
-            let mut acc: Vec<(usize, f64)> = Vec::new();
-            for &j in &on_body {
-                for (r, row) in system.joints[j].rows(qq, v, t).iter().enumerate() {
-                    let l = lambda[offsets[j] + r];
-                    for &(c, x) in &row.jacobian {
-                        if c < ns {
-                            continue;
-                        }
-                        match acc.iter_mut().find(|(k, _)| *k == c) {
-                            Some((_, y)) => *y += l * x,
-                            None => acc.push((c, l * x)),
-                        }
+        let block = &mut out.diagonal[b];
+        match &body.kind {
+            BodyKind::Rigid(rigid) => {
+                let th = Vector4::from_column_slice(&q[first + 3..first + 7]);
+                let k = rigid.inertia_tangent(&th, &Vector4::from_column_slice(&accel[3..7]));
+                for i in 0..4 {
+                    for j in 0..4 {
+                        block[size * (3 + i) + 3 + j] += c_q * k[(i, j)];
                     }
                 }
             }
-            acc
-        };
-        let inertia = |qq: &[f64]| -> Vec<f64> {
-            let m = system.bodies[b].mass_block(&qq[first..first + size]);
-            (0..size)
-                .map(|i| (0..size).map(|j| m[size * i + j] * accel[j]).sum())
-                .collect()
-        };
-        for k in 0..size {
-            let c = first + k;
-            let h = 1e-7 * (1.0 + q[c].abs());
-            qq[c] = q[c] + h;
-            let (mp, lp) = (inertia(&qq), multiplier_force(&qq));
-            qq[c] = q[c] - h;
-            let (mm, lm) = (inertia(&qq), multiplier_force(&qq));
-            qq[c] = q[c];
-            for i in 0..size {
-                out.diagonal[b][size * i + k] += c_q * (mp[i] - mm[i]) / (2.0 * h);
-            }
-            for (&(cp, xp), &(cm, xm)) in lp.iter().zip(&lm) {
-                debug_assert_eq!(cp, cm);
-                let d = c_q * (xp - xm) / (2.0 * h);
-                let Some(bi) = body_of(cp) else { continue };
-                let row = cp - system.body_first(bi);
-                if bi == b {
-                    out.diagonal[b][size * row + k] += d;
-                } else if let Some(ci) = pat.couplings.iter().position(|&p| p == (bi, b)) {
-                    out.coupling[ci][size * row + k] += d;
+            BodyKind::Ffr(flex) => {
+                let k = flex.inertia_tangent(&q[first..first + size], accel);
+                for i in 0..size {
+                    for j in 0..size {
+                        block[size * i + j] += c_q * k[(i, j)];
+                    }
                 }
             }
         }
         // The normalization θᵀθ − 1: ∂²/∂θ² = 2 I.
         let l = lambda[normalization_row + b];
         for k in 3..7 {
-            out.diagonal[b][size * k + k] += c_q * 2.0 * l;
+            block[size * k + k] += c_q * 2.0 * l;
         }
     }
     out

@@ -1,11 +1,13 @@
-//! `icada validate`: runs the bundled validation cases and reports every value next to its
-//! published reference (or null where held out) and source.
+//! Runs the bundled validation cases and reports every value next to its published reference
+//! (or null where held out) and source, as `icada validate` prints it.
 
 use icada_preprocessor::{compile::parse_kind, overrides::Overrides};
 use icada_samples::{cases, cases_dir, Case, Run};
 use icada_solver::elements::Formulation;
 use icada_solver::material::Plane;
 use serde::Serialize;
+
+use crate::measure::Measurements;
 
 #[derive(Debug, Clone, Serialize)]
 pub struct ResultReport {
@@ -60,6 +62,11 @@ pub fn case_names() -> Vec<&'static str> {
 
 /// Runs one solve of a case.
 pub fn run_one(case: &Case, run: &Run) -> ResultReport {
+    run_with(&mut Measurements::default(), case, run)
+}
+
+/// Runs one solve of a case, sharing what `measurements` has computed before.
+fn run_with(measurements: &mut Measurements, case: &Case, run: &Run) -> ResultReport {
     let kind = run
         .element
         .map(|e| parse_kind(e).expect("case names a known element"));
@@ -83,13 +90,13 @@ pub fn run_one(case: &Case, run: &Run) -> ResultReport {
         Some(k) if k.name() == "beam2d-hoel" => "HOEL".to_string(),
         _ => formulation.name().to_string(),
     };
-    let outcome = crate::measure::measure(&path, &overrides, case.probe, &run.measure);
+    let outcome = measurements.measure(&path, &overrides, case.probe, &run.measure);
     let (value, iterations, error, element) = match outcome {
         Ok(m) => (Some(m.value), m.iterations, None, m.element),
         Err(e) => (
             None,
             None,
-            Some(format!("{e:#}")),
+            Some(e.to_string()),
             kind.map(|k| k.name().to_string()).unwrap_or_default(),
         ),
     };
@@ -121,23 +128,37 @@ pub fn run_one(case: &Case, run: &Run) -> ResultReport {
     }
 }
 
+/// A case name that is not among the bundled cases.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error("unknown validation case `{name}` (known: {known})")]
+pub struct UnknownCase {
+    pub name: String,
+    pub known: String,
+}
+
 /// Runs the named cases (all when empty). Unknown names are an error.
-pub fn validate(names: &[String]) -> anyhow::Result<ValidationReport> {
+pub fn validate(names: &[String]) -> Result<ValidationReport, UnknownCase> {
     let all = cases();
-    for n in names {
-        if !all.iter().any(|c| c.name == n) {
-            anyhow::bail!(
-                "unknown validation case `{n}` (known: {})",
-                case_names().join(", ")
-            );
-        }
+    if let Some(n) = names
+        .iter()
+        .find(|n| !all.iter().any(|c| c.name == n.as_str()))
+    {
+        return Err(UnknownCase {
+            name: n.clone(),
+            known: case_names().join(", "),
+        });
     }
+    let mut measurements = Measurements::default();
     let mut reports = Vec::new();
     for case in all
         .iter()
         .filter(|c| names.is_empty() || names.iter().any(|n| n == c.name))
     {
-        let results = case.runs.iter().map(|r| run_one(case, r)).collect();
+        let results = case
+            .runs
+            .iter()
+            .map(|r| run_with(&mut measurements, case, r))
+            .collect();
         reports.push(CaseReport {
             case: case.name.to_string(),
             sample: cases_dir().join(case.sample).display().to_string(),
