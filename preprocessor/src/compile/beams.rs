@@ -125,7 +125,7 @@ pub(super) fn beam(
         None => kind.default_shear_correction(&material),
     };
     let quadrature = match b.quadrature {
-        None => QuadratureOrder::default(),
+        None => QuadratureOrder::for_element(kind, formulation),
         Some(q) => {
             for (key, n) in [
                 ("length", q.length),

@@ -31,6 +31,28 @@ impl Default for QuadratureOrder {
     }
 }
 
+impl QuadratureOrder {
+    /// The default rule of an element and formulation:
+    /// - HOEL (`beam2d-hoel`): 5 × 5. Its position is quadratic through the height, so the
+    ///   Green strain is of degree 4 and the GCM energy of degree 8 in y: 5 points are exact
+    ///   on straight references (3 points, exact for the linear-through-height elements,
+    ///   under-integrate it: 5e-6 of the thick cantilever's tip deflection at 5 elements).
+    /// - EAS-1 and EAS-2: 5 × 4, because their pushed-forward enhanced strains carry 1/|J₀|
+    ///   and are not polynomial through the height on curved references.
+    /// - otherwise 5 × 3 (× 3).
+    pub fn for_element(kind: ElementKind, formulation: Formulation) -> Self {
+        let height = match (kind, formulation) {
+            (ElementKind::Beam2dHigherOrder, _) => 5,
+            (_, Formulation::Eas1 | Formulation::Eas2) => 4,
+            _ => 3,
+        };
+        QuadratureOrder {
+            height,
+            ..Self::default()
+        }
+    }
+}
+
 /// Everything that defines one beam element except its nodes.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct BeamSpec {
@@ -250,10 +272,26 @@ fn planar_law<const N: usize>(
     })
 }
 
-/// Enhanced-strain rules. EAS-1 (eq. 42): M̄ = [0, η, 0]ᵀ in the parametric domain,
-/// pushed forward as M_s = (|J₀c|/|J₀|) Tᵀ(J₀c⁻¹) M̄ (eq. B.4, Simo–Rifai), η = y/l.
-/// EAS-2 (eq. 43–45): the linearized strain of the HOEL curvature functions s4, s8 with
-/// the constant correction M_c = −(1/V₀)∫M_s dV₀.
+/// The enhanced-strain interpolation M̄ in the parametric domain (columns, one per enhanced
+/// parameter). EAS-1 (eq. 42): [0, η, 0]ᵀ with η = y/l. EAS-2 (eq. 44): the linearized strain
+/// of the HOEL curvature functions s_j, [s_j,x, 0, s_j,y]ᵀ and [0, s_j,y, s_j,x]ᵀ.
+fn parametric_enhancement(formulation: Formulation, l: f64, x: [f64; 3]) -> Vec<Vector3<f64>> {
+    if formulation == Formulation::Eas1 {
+        return vec![Vector3::new(0.0, x[1] / l, 0.0)];
+    }
+    let (_, gh) = beam2d_ho::curvature_shape(l, x[0], x[1]);
+    gh.iter()
+        .flat_map(|g| [Vector3::new(g[0], 0.0, g[1]), Vector3::new(0.0, g[1], g[0])])
+        .collect()
+}
+
+/// Enhanced-strain rules: M̄ ([`parametric_enhancement`]) pushed forward with the element
+/// centre's Jacobian as M_s = (|J₀c|/|J₀|) T(J₀c⁻¹) M̄ (eq. B.4, Simo–Rifai; T the Voigt form
+/// of ε ↦ J₀c⁻ᵀ ε J₀c⁻¹), the same for EAS-1 and EAS-2, so that the enhanced strain is a
+/// tensor of the element and not of its placement. EAS-2 adds the constant correction
+/// M_c = −(1/V₀)∫M_s dV₀ (eq. 45). With 1/|J₀| the integrands are not polynomial through the
+/// height on curved references: EAS elements default to 4 points there
+/// ([`QuadratureOrder::for_element`]).
 fn eas_law<const N: usize>(
     spec: &BeamSpec,
     e0: &[f64],
@@ -281,16 +319,11 @@ fn eas_law<const N: usize>(
         let (_, grad) = shape(x);
         let j0 = continuum::deformation(e0, &grad);
         let mut m = [SVector::<f64, 3>::zeros(); MAX_ALPHA];
-        if n_alpha == 1 {
-            m[0] = (det_c / j0.determinant()) * (tc * Vector3::new(0.0, x[1] / l, 0.0));
-        } else {
-            let (_, gh) = beam2d_ho::curvature_shape(l, x[0], x[1]);
-            let inv_t = j0.try_inverse().expect("checked").transpose();
-            for (j, ghj) in gh.iter().enumerate() {
-                let gp = inv_t * ghj;
-                m[2 * j] = Vector3::new(gp[0], 0.0, gp[1]);
-                m[2 * j + 1] = Vector3::new(0.0, gp[1], gp[0]);
-            }
+        for (i, mi) in parametric_enhancement(spec.formulation, l, x)
+            .iter()
+            .enumerate()
+        {
+            m[i] = (det_c / j0.determinant()) * (tc * mi);
         }
         pts.push(EasPoint { p, m });
     }
@@ -404,5 +437,119 @@ pub(crate) fn ssm<const D: usize, const N: usize, const V: usize>(
             ec: vec![ec],
             ek: vec![ek],
         }],
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn spec(formulation: Formulation) -> BeamSpec {
+        BeamSpec {
+            kind: ElementKind::Beam2dOmarShabana,
+            formulation,
+            plane: Plane::Stress,
+            material: LinearElastic {
+                youngs_modulus: 2e11,
+                poisson_ratio: 0.3,
+                density: 7800.0,
+            },
+            shear_correction: 1.0,
+            length: 0.2,
+            height: 0.05,
+            width: 0.05,
+            quadrature: QuadratureOrder::for_element(ElementKind::Beam2dOmarShabana, formulation),
+        }
+    }
+
+    /// A circular-arc reference of length l and radius `radius` (straight when infinite),
+    /// rotated by `angle` and moved by `offset`: [r, r_x, r_y] at both nodes.
+    fn arc(l: f64, radius: f64, angle: f64, offset: Vector2<f64>) -> Vec<f64> {
+        let rot = Matrix2::new(angle.cos(), -angle.sin(), angle.sin(), angle.cos());
+        let (phi, end) = if radius.is_finite() {
+            let phi = l / radius;
+            (
+                phi,
+                Vector2::new(radius * phi.sin(), radius * (1.0 - phi.cos())),
+            )
+        } else {
+            (0.0, Vector2::new(l, 0.0))
+        };
+        let mut e0 = Vec::new();
+        for (r, a) in [(Vector2::zeros(), 0.0), (end, phi)] {
+            let (t, n) = (
+                Vector2::new(a.cos(), a.sin()),
+                Vector2::new(-a.sin(), a.cos()),
+            );
+            for v in [rot * r + offset, rot * t, rot * n] {
+                e0.extend([v[0], v[1]]);
+            }
+        }
+        e0
+    }
+
+    fn enhanced(formulation: Formulation, e0: &[f64]) -> Vec<[SVector<f64, 3>; MAX_ALPHA]> {
+        let s = spec(formulation);
+        let shape = |x: [f64; 3]| beam2d_3122::shape(s.length, x[0], x[1]);
+        let d = s.material.planar(s.plane, s.shear_correction);
+        let law = eas_law(&s, e0, &full_rule(&s), d, &shape).expect("a regular element");
+        let Term::Eas { points, .. } = &law.terms[0] else {
+            panic!("EAS law")
+        };
+        points.iter().map(|p| p.m).collect()
+    }
+
+    /// On a straight element (J₀ = I) the centre-Jacobian push-forward is the identity, so
+    /// EAS-2's M_s is the per-point J₀⁻ᵀ mapping it replaces: M̄ itself, less its mean.
+    #[test]
+    fn eas2_on_a_straight_element_is_the_parametric_field() {
+        let s = spec(Formulation::Eas2);
+        let e0 = arc(s.length, f64::INFINITY, 0.0, Vector2::zeros());
+        let rule = full_rule(&s);
+        let m = enhanced(Formulation::Eas2, &e0);
+        let raw: Vec<Vec<Vector3<f64>>> = rule
+            .iter()
+            .map(|&(x, _)| parametric_enhancement(Formulation::Eas2, s.length, x))
+            .collect();
+        let volume: f64 = rule.iter().map(|&(_, w)| w).sum();
+        for i in 0..4 {
+            let mean: Vector3<f64> = rule
+                .iter()
+                .zip(&raw)
+                .map(|(&(_, w), r)| w * r[i])
+                .sum::<Vector3<f64>>()
+                / volume;
+            for (mp, r) in m.iter().zip(&raw) {
+                assert!((mp[i] - (r[i] - mean)).amax() < 1e-12, "parameter {i}");
+            }
+        }
+    }
+
+    /// On a curved element, rotating and moving the reference rotates M_s as a strain tensor,
+    /// ε' = R ε Rᵀ (T(Rᵀ) in Voigt form), for EAS-1 and EAS-2; the per-point J₀⁻ᵀ mapping of
+    /// the enhanced gradients alone, without the frame on the left, would not.
+    #[test]
+    fn eas_strains_follow_the_element_placement() {
+        let s = spec(Formulation::Eas2);
+        let angle = 0.7;
+        let e0 = arc(s.length, 0.5, 0.0, Vector2::zeros());
+        let moved = arc(s.length, 0.5, angle, Vector2::new(1.3, -0.4));
+        let r = Matrix2::new(angle.cos(), -angle.sin(), angle.sin(), angle.cos());
+        let t = planar_strain_transform(&r.transpose());
+        for (formulation, n_alpha) in [(Formulation::Eas1, 1), (Formulation::Eas2, 4)] {
+            let (a, b) = (enhanced(formulation, &e0), enhanced(formulation, &moved));
+            let mut largest: f64 = 0.0;
+            for (ma, mb) in a.iter().zip(&b) {
+                for i in 0..n_alpha {
+                    largest = largest.max(ma[i].amax());
+                    assert!(
+                        (t * ma[i] - mb[i]).amax() < 1e-12 * (1.0 + ma[i].amax()),
+                        "{} parameter {i}",
+                        formulation.name()
+                    );
+                }
+            }
+            assert!(largest > 1e-3, "{}: nothing to compare", formulation.name());
+        }
     }
 }
