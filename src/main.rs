@@ -528,6 +528,18 @@ fn print_inspection(s: &package_io::Inspection) {
             sp.name, sp.kind, sp.parent, sp.child, sp.stiffness, sp.damping
         );
     }
+    for c in &s.contacts {
+        println!(
+            "  contact {:<17} {} points on a {}  k {:.4e}, c {:.4e}, μ {}, v_s {:.1e}",
+            c.name,
+            c.points,
+            c.ground,
+            c.law.stiffness,
+            c.law.damping,
+            c.law.friction,
+            c.law.slip_velocity
+        );
+    }
     for (k, n) in &s.elements {
         println!("  elements {k}: {n}");
     }

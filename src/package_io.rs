@@ -116,6 +116,7 @@ pub struct Inspection {
     pub bodies: Vec<BodyEntry>,
     pub joints: Vec<JointEntry>,
     pub springs: Vec<SpringEntry>,
+    pub contacts: Vec<ContactEntry>,
     pub elements: BTreeMap<String, usize>,
     pub reference_nodes: Vec<String>,
     pub coordinates: Coordinates,
@@ -129,6 +130,16 @@ pub struct Inspection {
     /// FFR bodies: frame, reference conditions, kept modes.
     pub ffr_bodies: Vec<icada_preprocessor::compile::FfrBodyReport>,
     pub total_mass: f64,
+}
+
+/// A contact set: its ground, points and law.
+#[derive(Debug, Clone, Serialize)]
+pub struct ContactEntry {
+    pub name: String,
+    /// plane | mesh (triangles)
+    pub ground: String,
+    pub points: usize,
+    pub law: icada_solver::contact::ContactLaw,
 }
 
 #[derive(Debug, Clone, Serialize)]
@@ -222,6 +233,21 @@ pub fn inspect(pkg: &Package, hash: &str) -> Inspection {
         bodies,
         joints,
         springs,
+        contacts: sys
+            .contacts
+            .iter()
+            .map(|c| ContactEntry {
+                name: c.name.clone(),
+                ground: match &sys.grounds[c.ground] {
+                    icada_solver::contact::Ground::Plane { .. } => "plane".to_string(),
+                    icada_solver::contact::Ground::Mesh(m) => {
+                        format!("mesh ({} triangles)", m.triangles.len())
+                    }
+                },
+                points: c.points.len(),
+                law: c.law,
+            })
+            .collect(),
         elements,
         reference_nodes,
         coordinates: Coordinates {

@@ -1,7 +1,7 @@
 //! `icada run`: implicit dynamics of a model file, with a JSON summary and a CSV history.
 
 use icada_formats::run_channels::{
-    write_run, BodyPose, FfrProbeState, ProbeState, RunHeader, SampleRecord,
+    write_run, BodyPose, ContactSetState, FfrProbeState, ProbeState, RunHeader, SampleRecord,
 };
 use icada_preprocessor::overrides::Overrides;
 use icada_preprocessor::package::Package;
@@ -36,6 +36,9 @@ pub struct RunReport {
     pub energy_error_max: Option<f64>,
     pub max_position_violation: f64,
     pub max_velocity_violation: f64,
+    /// What each contact set carries at the end (its contact points left out).
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub final_contacts: Vec<icada_solver::contact::ContactSummary>,
 }
 
 pub use icada_solver::postprocess::{
@@ -137,6 +140,14 @@ pub fn report(
         energy_error_max: energy.map(|e| e.max_deviation),
         max_position_violation: sol.max_position_violation,
         max_velocity_violation: sol.max_velocity_violation,
+        final_contacts: last
+            .contacts
+            .iter()
+            .map(|c| icada_solver::contact::ContactSummary {
+                points: Vec::new(),
+                ..c.clone()
+            })
+            .collect(),
     }
 }
 
@@ -273,6 +284,21 @@ pub fn write_mcap(
                 bending_stress: at(&p.bending_stress, i),
                 filtered: (!p.axial_stress_filtered.is_empty())
                     .then(|| (at(&p.axial_stress_filtered, i), p.deformation_filtered[i])),
+            })
+            .collect(),
+        contacts: s
+            .contacts
+            .iter()
+            .map(|c| ContactSetState {
+                name: &c.name,
+                points_in_contact: c.points_in_contact,
+                normal_force: c.normal_force,
+                friction_force: c.friction_force,
+                total_force: c.total_force,
+                patch_centre: c.patch_centre,
+                max_point_force: c.max_point_force,
+                max_penetration: c.max_penetration,
+                points: &c.points,
             })
             .collect(),
         poses: system

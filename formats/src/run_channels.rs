@@ -3,7 +3,9 @@
 //! `/energy` (kinetic, strain, potential, external work), `/constraints` (position and
 //! velocity violation), `/solver` (Newton iterations, Jacobian evaluations), one
 //! `/ffr/{body}/{probe}` per FFR probe (position, deformation, axial and bending stress per
-//! element, and their low-passed values when filtered), and `/tf` with every body's pose.
+//! element, and their low-passed values when filtered), one `/contact/{set}` per contact set
+//! (totals, patch centre, and the points in contact with their normal forces), and `/tf`
+//! with every body's pose.
 //! The solver fills these plain records; the layout and names live only here.
 
 use crate::results::{ResultsError, ResultsWriter};
@@ -50,6 +52,22 @@ pub struct FfrProbeState<'a> {
     pub filtered: Option<(Vec<f64>, [f64; 3])>,
 }
 
+/// What a contact set carries in one sample: the count, Σ f_n, ‖Σ f_t‖, Σ f, the
+/// normal-force-weighted patch centre, the largest point force and penetration, and each
+/// point in contact (position, normal force), written as [x, y, z, f_n].
+#[derive(Debug, Clone, PartialEq)]
+pub struct ContactSetState<'a> {
+    pub name: &'a str,
+    pub points_in_contact: usize,
+    pub normal_force: f64,
+    pub friction_force: f64,
+    pub total_force: [f64; 3],
+    pub patch_centre: Option<[f64; 3]>,
+    pub max_point_force: f64,
+    pub max_penetration: f64,
+    pub points: &'a [([f64; 3], f64)],
+}
+
 /// A body's pose: translation (m) and rotation quaternion [x, y, z, w] in `world`.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct BodyPose<'a> {
@@ -72,6 +90,8 @@ pub struct SampleRecord<'a> {
     pub iterations: usize,
     pub jacobians: usize,
     pub ffr: Vec<FfrProbeState<'a>>,
+    /// Per contact set, serialized as it is on `/contact/{name}`.
+    pub contacts: Vec<ContactSetState<'a>>,
     pub poses: Vec<BodyPose<'a>>,
 }
 
@@ -146,6 +166,23 @@ fn write_sample(w: &mut ResultsWriter, s: &SampleRecord) -> Result<(), ResultsEr
             record["deformation_filtered"] = json!(deformation);
         }
         w.json(&format!("/ffr/{}/{}", p.body, p.probe), t, &record)?;
+    }
+    for c in &s.contacts {
+        w.json(
+            &format!("/contact/{}", c.name),
+            t,
+            &json!({
+                "t": t,
+                "points_in_contact": c.points_in_contact,
+                "normal_force": c.normal_force,
+                "friction_force": c.friction_force,
+                "total_force": c.total_force,
+                "patch_centre": c.patch_centre,
+                "max_point_force": c.max_point_force,
+                "max_penetration": c.max_penetration,
+                "points": c.points.iter().map(|(p, f)| [p[0], p[1], p[2], *f]).collect::<Vec<_>>(),
+            }),
+        )?;
     }
     for b in &s.poses {
         w.frame_transform(t, "world", b.name, b.translation, b.rotation)?;

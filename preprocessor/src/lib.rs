@@ -8,6 +8,7 @@ pub mod elimination;
 pub mod ffr_frame;
 pub mod ffr_tables;
 pub mod frames;
+pub mod ground;
 pub mod input;
 pub mod nurbs;
 pub mod overrides;

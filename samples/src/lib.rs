@@ -108,6 +108,23 @@ pub enum Measure {
     /// Dynamics; max over time and over the nodes whose name starts with `prefix` of
     /// |ρ(t) − ρ(0)| / ρ(0), ρ the distance of the node position from the Z axis.
     RadialDeviation { prefix: &'static str },
+    /// Dynamics; the deepest penetration (m) among the points of contact set `set` at the
+    /// end.
+    ContactPenetration { set: usize },
+    /// Dynamics; body `body`'s acceleration along the unit `direction` from its centre's
+    /// positions x at sample times t₀, t₀ + Δ, t₀ + 2Δ: (x₀ − 2x₁ + x₂)/Δ² (m/s²).
+    SlopeAcceleration {
+        body: usize,
+        direction: [f64; 3],
+        times: [f64; 3],
+    },
+    /// Dynamics; body `body`'s mean speed along the unit `direction` between two sample
+    /// times (m/s).
+    SlopeSpeed {
+        body: usize,
+        direction: [f64; 3],
+        times: [f64; 2],
+    },
 }
 
 /// A validation case.
@@ -624,6 +641,8 @@ fn plate_cantilever_runs() -> Vec<Run> {
 }
 
 /// High-accuracy ODE references for the rigid-body cases (classical RK4, small steps).
+pub mod contact_theory;
+
 pub mod rigid_theory {
     fn rk4<const N: usize>(
         f: impl Fn(&[f64; N]) -> [f64; N],

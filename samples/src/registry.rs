@@ -3,6 +3,24 @@
 
 use crate::*;
 
+/// Down the 30° slope of the contact cases: (cos 30°, 0, −sin 30°).
+const SLOPE_DOWN: [f64; 3] = [0.866_025_403_784_438_6, 0.0, -0.5];
+
+/// A contact case's run: its measure, analytic reference and relative tolerance.
+fn contact_run(
+    sample: &'static str,
+    measure: Measure,
+    reference: f64,
+    tolerance: f64,
+    source: &'static str,
+    quantity: &'static str,
+) -> Run {
+    Run {
+        tolerance: Some(tolerance),
+        ..rigid_run(sample, measure, Some(reference), source, Some(quantity))
+    }
+}
+
 /// All validation cases, in the order `icada validate` runs them.
 pub fn cases() -> Vec<Case> {
     let mut slender = table13();
@@ -48,6 +66,59 @@ pub fn cases() -> Vec<Case> {
                 rigid_run("double_pendulum.toml", Measure::ConstraintViolation { velocity: true }, Some(0.0), "velocity constraints (not enforced by index 3)", Some("max |Φ_q q̇|")),
                 rigid_run("double_pendulum.toml", Measure::Energy { t_end: 2.0, step: 1e-3, statistic: EnergyStatistic::MaxDeviation }, Some(0.0), "energy conservation, HHT α = 0", Some("energy error amplitude")),
             ],
+        },
+        Case {
+            name: "contact-rest",
+            sample: "contact_rest.toml",
+            quantity: "static penetration of each corner after settling (damped run, 1 s)",
+            unit: "m",
+            probe: "",
+            runs: vec![contact_run(
+                "contact_rest.toml",
+                Measure::ContactPenetration { set: 0 },
+                contact_theory::rest_penetration(100.0, 9.81, 1e6, 4),
+                1e-6,
+                "m g / (4 k_p), penalty law eq. 3",
+                "penetration",
+            )],
+        },
+        Case {
+            name: "contact-slide",
+            sample: "contact_slide.toml",
+            quantity: "acceleration along a 30° slope, μ = 0.3 (from t = 0.5, 0.75, 1 s)",
+            unit: "m/s²",
+            probe: "",
+            runs: vec![contact_run(
+                "contact_slide.toml",
+                Measure::SlopeAcceleration {
+                    body: 0,
+                    direction: SLOPE_DOWN,
+                    times: [0.5, 0.75, 1.0],
+                },
+                contact_theory::slide_acceleration(9.81, 30.0, 0.3),
+                1e-3,
+                "g (sin 30° − μ cos 30°), Coulomb sliding",
+                "acceleration",
+            )],
+        },
+        Case {
+            name: "contact-stick",
+            sample: "contact_stick.toml",
+            quantity: "sliding speed along a 30° slope, μ = 0.7 > tan 30° (mean over 0.9–1 s)",
+            unit: "m/s",
+            probe: "",
+            runs: vec![contact_run(
+                "contact_stick.toml",
+                Measure::SlopeSpeed {
+                    body: 0,
+                    direction: SLOPE_DOWN,
+                    times: [0.9, 1.0],
+                },
+                contact_theory::creep_speed(30.0, 0.7, 1e-3),
+                1e-3,
+                "creep of the smoothed law: v_s (2/π) asin(tan 30° / μ) ≤ v_s",
+                "slide_speed",
+            )],
         },
         Case {
             name: "ancf-pendulum",

@@ -78,6 +78,8 @@ pub struct Sample {
     pub velocity_violation: f64,
     /// Structural coordinates p (when `record_coordinates` is set; empty otherwise).
     pub coordinates: Vec<f64>,
+    /// What each contact set carries.
+    pub contacts: Vec<crate::contact::ContactSummary>,
 }
 
 /// Result of a run.

@@ -4,6 +4,7 @@
 
 pub mod assembly;
 pub mod compiled;
+pub mod contact;
 pub mod dynamics;
 pub mod elements;
 pub mod ffr_beam;

@@ -92,7 +92,7 @@ pub enum StaticError {
     },
     #[error("model `{model}` has nothing to solve")]
     NothingToSolve { model: String },
-    #[error("model `{model}`: {bodies}: no chain of joints, springs or clamps reaches the ground, so statics cannot place them (ground contact is not modelled)")]
+    #[error("model `{model}`: {bodies}: no chain of joints, springs or clamps reaches the ground and no contact set touches it, so statics cannot place them")]
     Floating { model: String, bodies: String },
     #[error("model `{model}`: the Newton matrix is singular at load factor {load_factor:.6}: a free rigid-body motion, or a mechanism with no stiffness against its load where it starts (a pendulum released sideways): add joints, springs or clamps, or start it near its rest position")]
     Singular { model: String, load_factor: f64 },
@@ -115,6 +115,7 @@ fn is_structure(system: &MultibodySystem) -> bool {
         && system.joints.is_empty()
         && system.force_elements.is_empty()
         && system.nodal_dampers.is_empty()
+        && system.contacts.is_empty()
         && s.rigidity.is_empty()
         && (s.eliminated || s.linear_rows.is_empty())
 }
@@ -448,8 +449,8 @@ pub fn unconstrained_rigid_modes(model: &StructuralModel) -> Vec<String> {
     free
 }
 
-/// The bodies (and "the ANCF meshes", as one part) that no chain of joints and springs ties
-/// to the ground or to a clamped ANCF coordinate, if any.
+/// The bodies (and "the ANCF meshes", as one part) that no chain of joints, springs and
+/// contact sets ties to the ground or to a clamped ANCF coordinate, if any.
 fn floating_bodies(system: &MultibodySystem) -> Option<String> {
     // Union–find over the bodies, the ANCF structure (one part) and the ground.
     let nb = system.bodies.len();
@@ -480,6 +481,14 @@ fn floating_bodies(system: &MultibodySystem) -> Option<String> {
         .collect();
     if system.structural.fixed.iter().any(|&f| f) {
         links.push((structure, ground));
+    }
+    for set in &system.contacts {
+        for p in &set.points {
+            links.push(match p {
+                crate::contact::ContactPoint::Body { body, .. } => (*body, ground),
+                crate::contact::ContactPoint::Element { .. } => (structure, ground),
+            });
+        }
     }
     for (a, b) in links {
         let (ra, rb) = (find(&mut parent, a), find(&mut parent, b));

@@ -15,6 +15,7 @@ use icada_solver::modes::ModesError;
 use icada_solver::multibody::integrator::solve_system;
 use icada_solver::postprocess::energy_statistics;
 use icada_solver::statics::{solve_static, StaticError, StaticSolution};
+use icada_solver::terms::contact::set_contacts;
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
 
@@ -374,6 +375,50 @@ impl Measurements {
                     .fold(0.0, f64::max);
                 Ok(from_run(worst, &sol, model))
             }
+            Measure::ContactPenetration { set } => {
+                let (built, sol) = run(path, overrides, &RunOptions::default())?;
+                let system = &built.model.system;
+                if set >= system.contacts.len() {
+                    return Err(MeasureError::missing(path, format!("no contact set {set}")));
+                }
+                let deepest = set_contacts(system, set, &sol.q, &sol.v)
+                    .iter()
+                    .flatten()
+                    .map(|c| c.penetration)
+                    .fold(0.0, f64::max);
+                Ok(Measured {
+                    value: deepest,
+                    iterations: Some(sol.newton_iterations),
+                    element: "rigid".into(),
+                })
+            }
+            Measure::SlopeAcceleration {
+                body,
+                direction,
+                times,
+            } => {
+                let (_, sol) = run(path, overrides, &RunOptions::default())?;
+                let x = along(path, &sol, body, direction, &times)?;
+                let dt = times[1] - times[0];
+                Ok(Measured {
+                    value: (x[0] - 2.0 * x[1] + x[2]) / (dt * dt),
+                    iterations: Some(sol.newton_iterations),
+                    element: "rigid".into(),
+                })
+            }
+            Measure::SlopeSpeed {
+                body,
+                direction,
+                times,
+            } => {
+                let (_, sol) = run(path, overrides, &RunOptions::default())?;
+                let x = along(path, &sol, body, direction, &times)?;
+                Ok(Measured {
+                    value: (x[1] - x[0]) / (times[1] - times[0]),
+                    iterations: Some(sol.newton_iterations),
+                    element: "rigid".into(),
+                })
+            }
             Measure::RadialDeviation { prefix } => {
                 let (built, sol) = run_recording(path, overrides)?;
                 let model = &built.model.system.structural;
@@ -521,6 +566,31 @@ impl Measurements {
             }
         }
     }
+}
+
+/// Body `body`'s centre position along `direction` at each of the sample `times`.
+fn along(
+    path: &Path,
+    sol: &DynamicSolution,
+    body: usize,
+    direction: [f64; 3],
+    times: &[f64],
+) -> Result<Vec<f64>, MeasureError> {
+    times
+        .iter()
+        .map(|&t| {
+            let sample = sol
+                .samples
+                .iter()
+                .find(|s| (s.t - t).abs() < 1e-9)
+                .ok_or_else(|| MeasureError::missing(path, format!("no sample at t = {t} s")))?;
+            let q = sample
+                .bodies
+                .get(body)
+                .ok_or_else(|| MeasureError::missing(path, format!("no body {body}")))?;
+            Ok((0..3).map(|k| q[k] * direction[k]).sum())
+        })
+        .collect()
 }
 
 /// Index of the structural probe named `probe`.

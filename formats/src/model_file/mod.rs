@@ -65,7 +65,9 @@ use crate::diagnostic::{InputError, KeyPath, Source};
 use serde::{Deserialize, Serialize};
 use std::path::Path;
 
+mod contact;
 mod tires;
+pub use contact::*;
 pub use tires::*;
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -111,6 +113,10 @@ pub struct ModelFile {
     pub reference_nodes: Vec<ReferenceNodeInput>,
     #[serde(default, rename = "connection")]
     pub connections: Vec<ConnectionInput>,
+    #[serde(default, rename = "ground")]
+    pub grounds: Vec<GroundInput>,
+    #[serde(default, rename = "contact")]
+    pub contacts: Vec<ContactInput>,
     /// A URDF whose links and joints join this assembly (path relative to this file); links
     /// named by a tire's `wheel` become ANCF reference nodes carrying the tire.
     #[serde(default)]

@@ -3,7 +3,8 @@
 //! `tires` (with pressures), `reference_nodes`, `loads` (clamps, nodal loads, gravity,
 //! initial motion, probes), `connections` (reference-node ties, mesh connectivity and the
 //! elimination of constant linear rows), `bodies` (rigid bodies and their loads), `ffr`
-//! (FFR frames, reference conditions and reduction), `joints`, `springs` and `settings`.
+//! (FFR frames, reference conditions and reduction), `joints`, `springs`, `contacts` (grounds
+//! and contact sets) and `settings`.
 //! Every input is checked where it is read, and errors name the file, line and key.
 
 use crate::beam_mesh::empty_model;
@@ -24,6 +25,7 @@ use std::collections::HashMap;
 mod beams;
 mod bodies;
 mod connections;
+mod contacts;
 mod ffr;
 mod joints;
 mod loads;
@@ -236,6 +238,7 @@ fn compile_merged(loaded: &LoadedModel) -> Result<Compiled, InputError> {
     joints::add_joints(loaded, &structure, &names, &mut system)?;
     springs::add_springs(loaded, &structure, &names, &mut system)?;
     bodies::add_body_loads(loaded, &names, &mut system)?;
+    contacts::add_contacts(loaded, &structure, &names, &mut system)?;
     joints::check_joint_set(&system).map_err(|msg| loaded.error(&root("joint"), msg))?;
     Ok(Compiled {
         record: Record {

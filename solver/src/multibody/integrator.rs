@@ -202,6 +202,7 @@ pub fn solve_system_with_progress(
             } else {
                 Vec::new()
             },
+            contacts: crate::terms::contact::summaries(system, q, v_full),
         }
     };
     let violations = |q: &[f64], v_full: &[f64], t: f64| {

@@ -66,6 +66,12 @@ pub struct MultibodySystem {
     pub nodal_dampers: Vec<super::forces::NodalDamper>,
     /// Gravity on rigid bodies (m/s²); ANCF gravity is the structural model's.
     pub gravity: Vector3<f64>,
+    /// Ground surfaces.
+    #[serde(default)]
+    pub grounds: Vec<crate::contact::Ground>,
+    /// Contact sets against the grounds.
+    #[serde(default)]
+    pub contacts: Vec<crate::contact::ContactSet>,
 }
 
 impl MultibodySystem {
@@ -79,6 +85,8 @@ impl MultibodySystem {
             force_elements: vec![],
             nodal_dampers: vec![],
             gravity: Vector3::zeros(),
+            grounds: vec![],
+            contacts: vec![],
         }
     }
 

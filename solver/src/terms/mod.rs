@@ -22,6 +22,7 @@ use crate::multibody::pattern::SystemPattern;
 use crate::multibody::system::{Loading, MultibodySystem};
 
 pub mod bodies;
+pub mod contact;
 pub mod elastic;
 pub mod loads;
 pub mod nodal_dampers;
@@ -46,6 +47,7 @@ pub const TERMS: &[&dyn ForceTerm] = &[
     &bodies::BodyForces,
     &springs::Springs,
     &nodal_dampers::NodalDampers,
+    &contact::Contacts,
 ];
 
 /// The configuration a term is evaluated at: system coordinates q, rates q̇, the loading.

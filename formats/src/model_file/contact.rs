@@ -1,0 +1,112 @@
+//! Ground and contact input (`[[ground]]`, `[[contact]]`):
+//!
+//! ```toml
+//! [[ground]]
+//! name = "floor"
+//! point = [0.0, 0.0, 0.0]        # a point of the plane (m)
+//! normal = [0.0, 0.0, 1.0]       # outward normal (normalized on input)
+//! # or height_map = { file = "road.csv", origin = [x0, y0], spacing = [dx, dy] }
+//! # or bump_track = { count, height, width, spacing, rounding, start, half_width }
+//! [[contact]]
+//! name = "box-on-floor"
+//! ground = "floor"
+//! stiffness = 1.0e6              # k_p (N/m)
+//! damping = 2.0e3                # c_p (N s/m)
+//! friction = 0.5                 # μ
+//! slip_velocity = 1.0e-3         # v_s (m/s)
+//! body = "box"                   # body-fixed points ū (m) ...
+//! points = [[0.5, 0.5, -0.1], [-0.5, 0.5, -0.1]]
+//! # ... or plate = "tread" (a plate or tire mesh) with grid = 3: n × n Gauss points per
+//! # element on its outer surface (z = +t/2; surface = "inner" for z = −t/2)
+//! ```
+
+use serde::{Deserialize, Serialize};
+
+/// A ground: an infinite plane (`point`, `normal`), a height map or a bump track.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct GroundInput {
+    pub name: String,
+    #[serde(default)]
+    pub point: Option<[f64; 3]>,
+    #[serde(default)]
+    pub normal: Option<[f64; 3]>,
+    #[serde(default)]
+    pub height_map: Option<HeightMapInput>,
+    #[serde(default)]
+    pub bump_track: Option<BumpTrackInput>,
+}
+
+/// A CSV grid of heights z (m): one row per y = y₀ + j Δy, one column per x = x₀ + i Δx.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct HeightMapInput {
+    /// Path relative to the assembly file.
+    pub file: String,
+    /// (x₀, y₀) (m).
+    #[serde(default)]
+    pub origin: [f64; 2],
+    /// (Δx, Δy) (m).
+    pub spacing: [f64; 2],
+}
+
+/// Curb-like bumps across a flat track along x (thesis §5.4.2.3).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct BumpTrackInput {
+    pub count: usize,
+    /// Bump height (m).
+    pub height: f64,
+    /// Flat top length along x (m).
+    pub width: f64,
+    /// Distance between bump fronts (m).
+    pub spacing: f64,
+    /// Length of each quarter-cosine flank (m); 0 makes steps.
+    #[serde(default)]
+    pub rounding: f64,
+    /// x of the first bump's front (m).
+    pub start: f64,
+    /// Flat track before the first and after the last bump (m).
+    #[serde(default = "default_lead")]
+    pub lead: f64,
+    /// Half the track width across y (m).
+    pub half_width: f64,
+    /// Sampling step along x (m).
+    #[serde(default = "default_resolution")]
+    pub resolution: f64,
+}
+
+fn default_lead() -> f64 {
+    2.0
+}
+
+fn default_resolution() -> f64 {
+    0.01
+}
+
+/// A contact set: a law and its points, on a body or on a plate mesh's outer surface.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ContactInput {
+    pub name: String,
+    pub ground: String,
+    pub stiffness: f64,
+    #[serde(default)]
+    pub damping: f64,
+    #[serde(default)]
+    pub friction: f64,
+    #[serde(default)]
+    pub slip_velocity: Option<f64>,
+    #[serde(default)]
+    pub body: Option<String>,
+    #[serde(default)]
+    pub points: Vec<[f64; 3]>,
+    #[serde(default)]
+    pub plate: Option<String>,
+    #[serde(default)]
+    pub grid: Option<usize>,
+    /// The plate face the points lie on: `outer` / `top` (z = +t/2, default), `inner` /
+    /// `bottom` (z = −t/2) or `mid`.
+    #[serde(default)]
+    pub surface: Option<String>,
+}

@@ -1,0 +1,257 @@
+//! `[[ground]]` and `[[contact]]` → the system's grounds and contact sets (thesis §2.2.2):
+//! planes, height maps and bump tracks (meshed by [`crate::ground`]), and points on rigid bodies (given in world coordinates at the initial pose) or an
+//! n × n Gauss grid per element on a face of a plate or tire mesh (the outer one, z = +t/2,
+//! unless `surface` says otherwise).
+
+use super::bodies::BodyNames;
+use super::*;
+use crate::ground::{height_map, BumpTrack};
+use icada_solver::contact::{ContactLaw, ContactPoint, ContactSet, Ground, GroundMesh};
+use icada_solver::multibody::body::BodyKind;
+use icada_solver::pressure::PressureSurface;
+use icada_solver::quadrature::gauss_legendre;
+use nalgebra::Vector3;
+
+fn finite(v: &[f64]) -> bool {
+    v.iter().all(|x| x.is_finite())
+}
+
+/// A mesh ground, or why its mesh is unusable.
+fn mesh_ground(vertices: Vec<[f64; 3]>, triangles: Vec<[u32; 3]>) -> Result<Ground, String> {
+    GroundMesh::new(vertices, triangles)
+        .map(|m| Ground::Mesh(Box::new(m)))
+        .map_err(|e| e.to_string())
+}
+
+/// Adds every `[[ground]]` and `[[contact]]`.
+pub(super) fn add_contacts(
+    loaded: &LoadedModel,
+    structure: &Structure,
+    names: &BodyNames,
+    system: &mut MultibodySystem,
+) -> Result<(), InputError> {
+    let m = &loaded.model;
+    let err = |path: KeyPath, msg: String| loaded.error(&path, msg);
+    let mut grounds: Vec<&str> = Vec::new();
+    for (i, g) in m.grounds.iter().enumerate() {
+        let at = |k: &str| root("ground").index(i).key(k);
+        if grounds.contains(&g.name.as_str()) {
+            return Err(err(
+                at("name"),
+                format!("ground `{}` is defined twice", g.name),
+            ));
+        }
+        let shape = match (&g.point, &g.normal, &g.height_map, &g.bump_track) {
+            (Some(point), Some(normal), None, None) => {
+                let n = Vector3::from(*normal);
+                if !finite(point) {
+                    return Err(err(at("point"), "must be finite".to_string()));
+                }
+                if !finite(normal) || n.norm() < 1e-12 {
+                    return Err(err(
+                        at("normal"),
+                        "must be a finite, non-zero vector".to_string(),
+                    ));
+                }
+                Ground::Plane {
+                    point: Vector3::from(*point),
+                    normal: n.normalize(),
+                }
+            }
+            (None, None, Some(h), None) => {
+                if !(h.spacing.iter().all(|d| *d > 0.0 && d.is_finite()) && finite(&h.origin)) {
+                    return Err(err(
+                        at("height_map"),
+                        "needs a finite origin and positive spacing".to_string(),
+                    ));
+                }
+                let file = crate::input::relative_to(&loaded.path, &h.file);
+                let text = std::fs::read_to_string(&file).map_err(|e| {
+                    err(
+                        at("height_map").key("file"),
+                        format!("{}: {e}", file.display()),
+                    )
+                })?;
+                let (v, t) = height_map(&file, &text, h.origin, h.spacing)
+                    .map_err(|e| err(at("height_map").key("file"), e.to_string()))?;
+                mesh_ground(v, t).map_err(|e| err(at("height_map"), e))?
+            }
+            (None, None, None, Some(b)) => {
+                let track = BumpTrack {
+                    count: b.count,
+                    height: b.height,
+                    width: b.width,
+                    spacing: b.spacing,
+                    rounding: b.rounding,
+                    start: b.start,
+                    lead: b.lead,
+                    half_width: b.half_width,
+                    resolution: b.resolution,
+                };
+                let lengths = [b.width, b.spacing, b.half_width, b.resolution, b.lead];
+                if b.count == 0
+                    || !lengths.iter().all(|x| *x > 0.0 && x.is_finite())
+                    || !(b.rounding >= 0.0 && b.height.is_finite() && b.start.is_finite())
+                    || b.spacing < b.width + 2.0 * b.rounding
+                {
+                    return Err(err(
+                        at("bump_track"),
+                        "needs count ≥ 1, positive width, spacing, half_width, resolution and lead, rounding ≥ 0, and spacing ≥ width + 2 rounding".to_string(),
+                    ));
+                }
+                let (v, t) = track.mesh();
+                mesh_ground(v, t).map_err(|e| err(at("bump_track"), e))?
+            }
+            _ => {
+                return Err(err(
+                    root("ground").index(i),
+                    "give exactly one of `point` with `normal`, `height_map` or `bump_track`"
+                        .to_string(),
+                ))
+            }
+        };
+        grounds.push(&g.name);
+        system.grounds.push(shape);
+    }
+    for (i, c) in m.contacts.iter().enumerate() {
+        let at = |k: &str| root("contact").index(i).key(k);
+        let ground = grounds.iter().position(|g| *g == c.ground).ok_or_else(|| {
+            err(
+                at("ground"),
+                format!(
+                    "no [[ground]] named `{}` (known: {})",
+                    c.ground,
+                    grounds.join(", ")
+                ),
+            )
+        })?;
+        for (key, value) in [
+            ("stiffness", c.stiffness),
+            ("damping", c.damping),
+            ("friction", c.friction),
+        ] {
+            if !(value >= 0.0 && value.is_finite()) {
+                return Err(err(at(key), format!("must be non-negative, got {value}")));
+            }
+        }
+        if c.stiffness == 0.0 {
+            return Err(err(at("stiffness"), "must be positive".to_string()));
+        }
+        let slip_velocity = match c.slip_velocity {
+            Some(v) if v > 0.0 && v.is_finite() => v,
+            Some(v) => {
+                return Err(err(
+                    at("slip_velocity"),
+                    format!("must be positive, got {v}"),
+                ))
+            }
+            None if c.friction > 0.0 => {
+                return Err(err(
+                    at("slip_velocity"),
+                    "a contact with friction needs its slip velocity v_s (m/s)".to_string(),
+                ))
+            }
+            None => 1.0,
+        };
+        let points = match (&c.body, &c.plate) {
+            (Some(body), None) => {
+                let b = *names
+                    .get(body)
+                    .ok_or_else(|| err(at("body"), format!("no body named `{body}`")))?;
+                let owner = &system.bodies[b];
+                if !matches!(owner.kind, BodyKind::Rigid(_)) {
+                    return Err(err(
+                        at("body"),
+                        format!("`{body}` is an FFR body; contact points go on rigid bodies"),
+                    ));
+                }
+                if c.points.is_empty() {
+                    return Err(err(at("points"), "lists no points".to_string()));
+                }
+                if c.grid.is_some() || c.surface.is_some() {
+                    return Err(err(
+                        at("grid"),
+                        "`grid` and `surface` are for plate contacts; give `points` on a body"
+                            .to_string(),
+                    ));
+                }
+                let mut out = Vec::new();
+                for (j, p) in c.points.iter().enumerate() {
+                    if !finite(p) {
+                        return Err(err(at("points").index(j), "must be finite".to_string()));
+                    }
+                    let local =
+                        owner.orientation.transpose() * (Vector3::from(*p) - owner.position);
+                    out.push(ContactPoint::Body {
+                        body: b,
+                        point: local,
+                    });
+                }
+                out
+            }
+            (None, Some(plate)) => {
+                let Some(MeshInfo::Plate(mesh)) = structure.meshes.get(plate) else {
+                    return Err(err(
+                        at("plate"),
+                        format!("no plate or tire mesh named `{plate}`"),
+                    ));
+                };
+                if !c.points.is_empty() {
+                    return Err(err(
+                        at("points"),
+                        "plate contacts take a `grid`, not points".to_string(),
+                    ));
+                }
+                let n = c.grid.unwrap_or(3);
+                if !(1..=10).contains(&n) {
+                    return Err(err(
+                        at("grid"),
+                        format!("must be 1 to 10 points per direction, got {n}"),
+                    ));
+                }
+                let surface = match c.surface.as_deref() {
+                    None => PressureSurface::Top,
+                    Some(name) => PressureSurface::parse(name).ok_or_else(|| {
+                        err(
+                            at("surface"),
+                            format!("unknown surface `{name}` (expected outer, inner or mid)"),
+                        )
+                    })?,
+                };
+                let mut out = Vec::new();
+                for &e in mesh.elements.iter().flatten() {
+                    let element = &system.structural.elements[e].element;
+                    let (l, w) = element.extents();
+                    let z = surface.z(element.thickness());
+                    for &(x, _) in &gauss_legendre(n, 0.0, l) {
+                        for &(y, _) in &gauss_legendre(n, 0.0, w) {
+                            out.push(ContactPoint::Element {
+                                element: e,
+                                local: [x, y, z],
+                            });
+                        }
+                    }
+                }
+                out
+            }
+            _ => {
+                return Err(err(
+                    root("contact").index(i),
+                    "give either `body` with `points` or `plate` with `grid`".to_string(),
+                ))
+            }
+        };
+        system.contacts.push(ContactSet {
+            name: c.name.clone(),
+            ground,
+            law: ContactLaw {
+                stiffness: c.stiffness,
+                damping: c.damping,
+                friction: c.friction,
+                slip_velocity,
+            },
+            points,
+        });
+    }
+    Ok(())
+}

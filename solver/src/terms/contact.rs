@@ -1,0 +1,270 @@
+//! Ground contact ([`crate::contact`], thesis eq. 3) as a force term: every contact set's
+//! points, grouped by what carries them (an ANCF element, p = S(x) e, or a rigid body,
+//! p = R + A(θ)ū). Generalized force Sᵀf, or [f; J_θᵀ f] with J_θ = ∂(Aū)/∂θ. Tangent, with
+//! ∂f/∂p and ∂f/∂ṗ from the point law:
+//! - element point: K = −Sᵀ (∂f/∂p) S, D = −Sᵀ (∂f/∂ṗ) S;
+//! - body point (J = [I, J_θ], ṗ = J q̇): D = −Jᵀ (∂f/∂ṗ) J and
+//!   K = −Jᵀ (∂f/∂p) J − Jᵀ (∂f/∂ṗ) ∂(J q̇)/∂q − Σ_c f_c ∂²p_c/∂q², with
+//!   ∂(J q̇)/∂θ_k = 2B(e_k, θ̇)ū and ∂²p/∂θ_a∂θ_b = 2B(e_a, e_b)ū (A = B(θ, θ)).
+
+use super::{Block, Context, ForceTerm, State};
+use crate::contact::{point_contact, ContactPoint, ContactSummary, PointContact};
+use crate::multibody::rotation::{bilinear, point_jacobian};
+use crate::multibody::system::MultibodySystem;
+use nalgebra::{DMatrix, Vector3, Vector4};
+
+/// What carries a group of contact points.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Carrier {
+    Element(usize),
+    Body(usize),
+}
+
+fn carrier(p: &ContactPoint) -> Carrier {
+    match p {
+        ContactPoint::Element { element, .. } => Carrier::Element(*element),
+        ContactPoint::Body { body, .. } => Carrier::Body(*body),
+    }
+}
+
+/// The groups of every set: (set, carrier, point indices), in first-appearance order.
+fn groups(system: &MultibodySystem) -> Vec<(usize, Carrier, Vec<usize>)> {
+    let mut out: Vec<(usize, Carrier, Vec<usize>)> = Vec::new();
+    for (s, set) in system.contacts.iter().enumerate() {
+        let first = out.len();
+        for (i, p) in set.points.iter().enumerate() {
+            let c = carrier(p);
+            match out[first..].iter_mut().find(|(_, k, _)| *k == c) {
+                Some((_, _, pts)) => pts.push(i),
+                None => out.push((s, c, vec![i])),
+            }
+        }
+    }
+    out
+}
+
+/// System coordinates of a carrier.
+fn coordinates(system: &MultibodySystem, c: Carrier) -> Vec<usize> {
+    match c {
+        Carrier::Element(e) => system.structural.elements[e].coordinates.clone(),
+        Carrier::Body(b) => {
+            let first = system.body_first(b);
+            (first..first + 7).collect()
+        }
+    }
+}
+
+/// A contact point's position, velocity and ∂p/∂q (3 × n over the carrier's coordinates),
+/// with, for body points, the body-frame point ū and θ̇.
+struct PointKinematics {
+    p: Vector3<f64>,
+    v: Vector3<f64>,
+    jacobian: DMatrix<f64>,
+    body: Option<(Vector3<f64>, Vector4<f64>)>,
+}
+
+fn kinematics(
+    system: &MultibodySystem,
+    point: &ContactPoint,
+    q: &[f64],
+    v: &[f64],
+) -> PointKinematics {
+    match point {
+        ContactPoint::Element { element, local } => {
+            let rec = &system.structural.elements[*element];
+            let (s, _) = rec.element.shape_at(*local);
+            let n = rec.coordinates.len();
+            let mut jacobian = DMatrix::zeros(3, n);
+            let (mut p, mut pv) = (Vector3::zeros(), Vector3::zeros());
+            for (k, sk) in s.iter().enumerate() {
+                for a in 0..3 {
+                    let c = rec.coordinates[3 * k + a];
+                    p[a] += sk * q[c];
+                    pv[a] += sk * v[c];
+                    jacobian[(a, 3 * k + a)] = *sk;
+                }
+            }
+            PointKinematics {
+                p,
+                v: pv,
+                jacobian,
+                body: None,
+            }
+        }
+        ContactPoint::Body { body, point } => {
+            let f = system.body_first(*body);
+            let t = Vector4::from_column_slice(&q[f + 3..f + 7]);
+            let td = Vector4::from_column_slice(&v[f + 3..f + 7]);
+            let jt = point_jacobian(&t, point);
+            let mut jacobian = DMatrix::zeros(3, 7);
+            for a in 0..3 {
+                jacobian[(a, a)] = 1.0;
+            }
+            jacobian.view_mut((0, 3), (3, 4)).copy_from(&jt);
+            let p = Vector3::from_column_slice(&q[f..f + 3]) + bilinear(&t, &t) * point;
+            let pv = Vector3::from_column_slice(&v[f..f + 3]) + jt * td;
+            PointKinematics {
+                p,
+                v: pv,
+                jacobian,
+                body: Some((*point, td)),
+            }
+        }
+    }
+}
+
+/// The points of set `set` among `points` that touch the ground at (q, q̇), with their
+/// kinematics and contact.
+fn touching<'a>(
+    system: &'a MultibodySystem,
+    set: usize,
+    points: impl IntoIterator<Item = &'a ContactPoint> + 'a,
+    q: &'a [f64],
+    v: &'a [f64],
+) -> impl Iterator<Item = (PointKinematics, PointContact)> + 'a {
+    let contact_set = &system.contacts[set];
+    let ground = &system.grounds[contact_set.ground];
+    points.into_iter().filter_map(move |p| {
+        let k = kinematics(system, p, q, v);
+        point_contact(&contact_set.law, ground, &k.p, &k.v).map(|c| (k, c))
+    })
+}
+
+/// The contact at every point of set `s` now (None where the point is clear).
+pub fn set_contacts(
+    system: &MultibodySystem,
+    s: usize,
+    q: &[f64],
+    v: &[f64],
+) -> Vec<Option<PointContact>> {
+    let set = &system.contacts[s];
+    let ground = &system.grounds[set.ground];
+    set.points
+        .iter()
+        .map(|p| {
+            let k = kinematics(system, p, q, v);
+            point_contact(&set.law, ground, &k.p, &k.v)
+        })
+        .collect()
+}
+
+/// What every contact set carries at (q, q̇).
+pub fn summaries(system: &MultibodySystem, q: &[f64], v: &[f64]) -> Vec<ContactSummary> {
+    system
+        .contacts
+        .iter()
+        .enumerate()
+        .map(|(index, set)| {
+            let ground = &system.grounds[set.ground];
+            let mut out = ContactSummary {
+                name: set.name.clone(),
+                points_in_contact: 0,
+                normal_force: 0.0,
+                friction_force: 0.0,
+                total_force: [0.0; 3],
+                patch_centre: None,
+                max_point_force: 0.0,
+                max_penetration: 0.0,
+                points: Vec::new(),
+            };
+            let (mut total, mut friction, mut centre) =
+                (Vector3::zeros(), Vector3::zeros(), Vector3::zeros());
+            for (k, c) in touching(system, index, &set.points, q, v) {
+                let n = ground.closest(&k.p).normal;
+                out.points_in_contact += 1;
+                out.normal_force += c.normal_force;
+                out.max_point_force = out.max_point_force.max(c.normal_force);
+                out.max_penetration = out.max_penetration.max(c.penetration);
+                total += c.force;
+                friction += c.force - c.normal_force * n;
+                centre += c.normal_force * k.p;
+                out.points.push(([k.p[0], k.p[1], k.p[2]], c.normal_force));
+            }
+            out.total_force = [total[0], total[1], total[2]];
+            out.friction_force = friction.norm();
+            if out.normal_force > 0.0 {
+                let c = centre / out.normal_force;
+                out.patch_centre = Some([c[0], c[1], c[2]]);
+            }
+            out
+        })
+        .collect()
+}
+
+/// The contacts with the ground.
+#[derive(Debug)]
+pub struct Contacts;
+
+impl ForceTerm for Contacts {
+    fn name(&self) -> &'static str {
+        "contacts"
+    }
+
+    fn coupled_groups(&self, system: &MultibodySystem, _q: &[f64], _v: &[f64]) -> Vec<Vec<usize>> {
+        groups(system)
+            .into_iter()
+            .map(|(_, c, _)| coordinates(system, c))
+            .collect()
+    }
+
+    fn add_residual(
+        &self,
+        cx: &Context,
+        s: &State,
+        out: &mut [f64],
+        _stiffness: Option<&mut [f64]>,
+    ) {
+        let system = cx.system;
+        for (set, c, points) in groups(system) {
+            let coords = coordinates(system, c);
+            let selected = points.iter().map(|&i| &system.contacts[set].points[i]);
+            for (k, contact) in touching(system, set, selected, s.q, s.v) {
+                let f = nalgebra::DVector::from_column_slice(contact.force.as_slice());
+                for (&coord, x) in coords.iter().zip(k.jacobian.tr_mul(&f).iter()) {
+                    cx.add_force(coord, *x, out);
+                }
+            }
+        }
+    }
+
+    fn add_tangent(
+        &self,
+        cx: &Context,
+        s: &State,
+        blocks: &[Block],
+        c_k: f64,
+        c_d: f64,
+        values: &mut [f64],
+    ) {
+        let system = cx.system;
+        for ((set, _, points), block) in groups(system).into_iter().zip(blocks) {
+            let n = block.coordinates.len();
+            let (mut k_mat, mut d_mat) = (DMatrix::<f64>::zeros(n, n), DMatrix::<f64>::zeros(n, n));
+            let selected = points.iter().map(|&i| &system.contacts[set].points[i]);
+            for (k, contact) in touching(system, set, selected, s.q, s.v) {
+                let dp = nalgebra::DMatrix::from_column_slice(3, 3, contact.d_position.as_slice());
+                let dv = nalgebra::DMatrix::from_column_slice(3, 3, contact.d_velocity.as_slice());
+                let jt = k.jacobian.transpose();
+                k_mat -= &jt * &dp * &k.jacobian;
+                d_mat -= &jt * &dv * &k.jacobian;
+                if let Some((u, td)) = k.body {
+                    // ∂ṗ/∂θ and Σ f_c ∂²p_c/∂θ².
+                    let mut rate = DMatrix::zeros(3, 7);
+                    for a in 0..4 {
+                        let ea = Vector4::ith(a, 1.0);
+                        let col = 2.0 * bilinear(&ea, &td) * u;
+                        rate.view_mut((0, 3 + a), (3, 1)).copy_from(&col);
+                        for b in 0..4 {
+                            let second = 2.0 * bilinear(&ea, &Vector4::ith(b, 1.0)) * u;
+                            k_mat[(3 + a, 3 + b)] -= contact.force.dot(&second);
+                        }
+                    }
+                    k_mat -= &jt * &dv * rate;
+                }
+            }
+            let row_major =
+                |m: &DMatrix<f64>| (0..n * n).map(|i| m[(i / n, i % n)]).collect::<Vec<f64>>();
+            block.add(&row_major(&k_mat), &row_major(&d_mat), c_k, c_d, values);
+        }
+    }
+}

@@ -1,0 +1,347 @@
+//! Ground contact (thesis §2.2.2, eq. 3): the three box cases against their closed forms
+//! through the `icada validate` runner, the contact term's tangent against central
+//! differences (rigid body and plate, with and without friction, sliding and sticking), and
+//! bad contact input.
+
+mod common;
+
+use icada_samples::{cases, Case};
+use icada_solver::contact::{ContactLaw, ContactPoint, ContactSet, Ground};
+use icada_solver::multibody::system::{Loading, MultibodySystem};
+use icada_solver::terms::{check_tangent, compile_pattern, Context, TERMS};
+use icada_validation::run_one;
+use nalgebra::Vector3;
+
+fn case(name: &str) -> Case {
+    cases()
+        .into_iter()
+        .find(|c| c.name == name)
+        .expect("case exists")
+}
+
+/// Runs every run of `name` and checks it against its reference within its tolerance;
+/// returns the values.
+fn check_case(name: &str) -> Vec<f64> {
+    let c = case(name);
+    c.runs
+        .iter()
+        .map(|run| {
+            let r = run_one(&c, run);
+            let value = r.value.unwrap_or_else(|| panic!("{name}: {:?}", r.error));
+            let (reference, tol) = (run.reference.unwrap(), run.tolerance.unwrap());
+            let rel = ((value - reference) / reference).abs();
+            assert!(
+                rel <= tol,
+                "{name}: {value} vs {reference} (rel {rel:.2e} > {tol:.0e})"
+            );
+            value
+        })
+        .collect()
+}
+
+/// m g / (4 k_p) = 2.4525e-4 m (tolerance 1e-6, measured 1e-14).
+#[test]
+fn box_at_rest_penetrates_m_g_over_4_k() {
+    check_case("contact-rest");
+}
+
+/// g (sin 30° − 0.3 cos 30°) = 2.35629 m/s² (tolerance 1e-3, measured 1e-12).
+#[test]
+fn box_slides_down_a_30_degree_slope_with_coulomb_friction() {
+    check_case("contact-slide");
+}
+
+/// μ = 0.7 > tan 30°: the box creeps at v_s (2/π) asin(tan 30°/μ) = 6.174e-4 m/s, at or
+/// below the slip velocity v_s = 1e-3 m/s (tolerance 1e-3, measured 3e-11).
+#[test]
+fn box_sticks_on_the_slope_below_the_slip_velocity() {
+    let speed = check_case("contact-stick")[0];
+    assert!(speed > 0.0 && speed <= 1e-3, "creep speed {speed}");
+}
+
+/// The contact term's tangent deviation from central differences at state (q, v).
+fn contact_deviation(system: &MultibodySystem, q: &[f64], v: &[f64]) -> f64 {
+    let pat = compile_pattern(system);
+    let cx = Context {
+        system,
+        pattern: &pat,
+    };
+    let term = TERMS.iter().find(|t| t.name() == "contacts").unwrap();
+    let mut f = vec![0.0; pat.n_q];
+    let s = icada_solver::terms::State {
+        q,
+        v,
+        loading: Loading::At(0.0),
+    };
+    term.add_residual(&cx, &s, &mut f, None);
+    assert!(
+        f.iter().any(|x| *x != 0.0),
+        "no contact force at the test state"
+    );
+    let deviation = check_tangent(&cx, *term, q, v, Loading::At(0.0));
+    eprintln!(
+        "{}: contact tangent deviation {deviation:.2e}",
+        system.structural.name
+    );
+    deviation
+}
+
+fn law(friction: f64, slip_velocity: f64) -> ContactLaw {
+    ContactLaw {
+        stiffness: 1e4,
+        damping: 30.0,
+        friction,
+        slip_velocity,
+    }
+}
+
+/// A tilted box pressed 3 mm into a tilted plane, tumbling and sliding (‖v_t‖ ≫ v_s), creeping
+/// (‖v_t‖ < v_s) and without friction. Central differences with h = 1e-6 (1 + |x|):
+/// measured deviations ≤ 1.2e-11 of the largest entry; tolerance 1e-7.
+#[test]
+fn rigid_body_contact_tangent_matches_finite_differences() {
+    let mut b = common::build_sample("contact_rest.toml");
+    let system = &mut b.model.system;
+    system.grounds[0] = Ground::Plane {
+        point: Vector3::new(0.0, 0.0, 0.003),
+        normal: Vector3::new(0.1, -0.05, 1.0).normalize(),
+    };
+    let (mut q, _) = system.initial_state();
+    let tilt = nalgebra::Vector4::new(1.0, 0.02, -0.03, 0.01).normalize();
+    q[3..7].copy_from_slice(tilt.as_slice());
+    for (friction, slip, speed) in [(0.5, 1e-3, 0.3), (0.5, 0.5, 0.05), (0.0, 1.0, 0.3)] {
+        system.contacts[0].law = law(friction, slip);
+        let v = [
+            speed,
+            -0.5 * speed,
+            0.01,
+            0.1 * speed,
+            -0.2 * speed,
+            0.05 * speed,
+            0.3 * speed,
+        ];
+        let deviation = contact_deviation(system, &q, &v);
+        assert!(deviation < 1e-7, "μ {friction}, v {speed}: {deviation:.2e}");
+    }
+}
+
+/// The cantilever plate's outer surface (3 × 3 points per element) pressed against a tilted
+/// ceiling, moving: the same three regimes. Measured ≤ 3.8e-10 of the largest entry;
+/// tolerance 1e-7.
+#[test]
+fn plate_contact_tangent_matches_finite_differences() {
+    let mut b = common::build_sample("plate_cantilever.toml");
+    let system = &mut b.model.system;
+    system.grounds.push(Ground::Plane {
+        point: Vector3::new(0.0, 0.0, -0.05),
+        normal: Vector3::new(0.05, 0.1, -1.0).normalize(),
+    });
+    let elements: Vec<usize> = (0..system.structural.elements.len()).collect();
+    let mut points = Vec::new();
+    for &e in &elements {
+        let el = &system.structural.elements[e].element;
+        let (l, w) = el.extents();
+        for (x, y) in [(0.2, 0.3), (0.7, 0.6), (0.5, 0.9)] {
+            points.push(ContactPoint::Element {
+                element: e,
+                local: [x * l, y * w, 0.5 * el.thickness()],
+            });
+        }
+    }
+    system.contacts.push(ContactSet {
+        name: "ceiling".into(),
+        ground: 0,
+        law: law(0.5, 1e-3),
+        points,
+    });
+    let (q, v0) = system.initial_state();
+    for (friction, slip, speed) in [(0.5, 1e-3, 0.3), (0.5, 0.5, 0.02), (0.0, 1.0, 0.3)] {
+        system.contacts[0].law = law(friction, slip);
+        let mut v = v0.clone();
+        for (i, x) in v.iter_mut().enumerate() {
+            *x = speed * ((0.37 * i as f64).sin());
+        }
+        system.structural.reduction.fill_dependent_rates(&mut v);
+        let deviation = contact_deviation(system, &q, &v);
+        assert!(deviation < 1e-7, "μ {friction}, v {speed}: {deviation:.2e}");
+    }
+}
+
+/// Bad contact input is one error naming the key.
+#[test]
+fn bad_contact_input_names_the_key() {
+    let base = std::fs::read_to_string(common::sample("contact_rest.toml")).unwrap();
+    for (from, to, expected) in [
+        (
+            "stiffness = 1.0e6",
+            "stiffness = -1.0e6",
+            "contact[0].stiffness",
+        ),
+        ("friction = 0.5", "friction = -0.5", "contact[0].friction"),
+        (
+            "ground = \"floor\"",
+            "ground = \"road\"",
+            "no [[ground]] named `road`",
+        ),
+        (
+            "normal = [0.0, 0.0, 1.0]",
+            "normal = [0.0, 0.0, 0.0]",
+            "ground[0].normal",
+        ),
+        ("slip_velocity = 1.0e-3\n", "", "needs its slip velocity"),
+        (
+            "body = \"box\"",
+            "body = \"crate\"",
+            "no body named `crate`",
+        ),
+    ] {
+        assert!(base.contains(from), "{from}");
+        let text = base.replace(from, to);
+        let path = common::sample("contact_rest.toml");
+        let loaded = icada_formats::model_file::parse_model(&path, text).unwrap();
+        let message = icada_preprocessor::package::Package::compile(&loaded)
+            .expect_err("refused")
+            .to_string();
+        assert!(message.contains(expected), "{expected}: {message}");
+        assert_eq!(message.lines().count(), 1, "{message}");
+    }
+}
+
+/// The plate of `plate_drop.toml` (50 kg) dropped from 5 cm rests on its nine lower-face
+/// points after 1 s: Σ f_n = m g = 490.5 N within 1e-6 (measured 1e-12), every point in
+/// contact, and the results file carries the set's `/contact/lower-face` channel.
+#[test]
+fn dropped_plate_rests_on_its_contact_points() {
+    use icada::run_dynamic::{run_file, write_mcap, RunOptions};
+    let path = common::sample("plate_drop.toml");
+    let overrides = icada_preprocessor::overrides::Overrides::default();
+    let (built, settings, sol, _) = run_file(&path, &overrides, &RunOptions::default()).unwrap();
+    let last = sol.samples.last().unwrap();
+    let set = &last.contacts[0];
+    let weight = built.model.system.total_mass() * 9.81;
+    assert!((weight - 490.5).abs() < 1e-9, "mass {weight}");
+    assert!(
+        (set.normal_force - weight).abs() < 1e-6 * weight,
+        "Σ f_n {} vs m g {weight}",
+        set.normal_force
+    );
+    assert_eq!(set.points_in_contact, 9);
+    assert!(set.friction_force < 1e-6 * weight);
+    let dir = common::temp_dir();
+    let out = dir.path().join("drop.mcap");
+    write_mcap(&out, &built, &settings, &sol, &[]).unwrap();
+    let bytes = std::fs::read(&out).unwrap();
+    let summary = mcap::Summary::read(&bytes).unwrap().expect("a summary");
+    let topics: Vec<&str> = summary
+        .channels
+        .values()
+        .map(|c| c.topic.as_str())
+        .collect();
+    assert!(topics.contains(&"/contact/lower-face"), "{topics:?}");
+}
+
+/// The rest and slide cases on mesh grounds: the floor as a 5 × 5 height map, the 30° slope
+/// as a height map of the same plane, and the box resting on a bump top (height 0.1 m). Each
+/// triangle is flat, so the mesh ground reproduces the plane's closed forms: rest
+/// penetration m g/(4 k_p) within 1e-6 and the slope acceleration within 1e-3.
+#[test]
+fn mesh_grounds_reproduce_the_plane_cases() {
+    use icada::run_dynamic::{run_file, RunOptions};
+    let dir = common::temp_dir();
+    let overrides = icada_preprocessor::overrides::Overrides::default();
+    let plane = "[[ground]]\nname = \"floor\"\npoint = [0.0, 0.0, 0.0]\nnormal = [0.0, 0.0, 1.0]\n";
+    let rest = std::fs::read_to_string(common::sample("contact_rest.toml")).unwrap();
+    assert!(rest.contains(plane));
+    let flat: String = (0..5).map(|_| "0, 0, 0, 0, 0\n").collect();
+    std::fs::write(dir.path().join("flat.csv"), flat).unwrap();
+    let penetration = |text: String, floor: f64| {
+        let path = dir.path().join("case.toml");
+        std::fs::write(&path, text).unwrap();
+        let (_, _, sol, _) = run_file(&path, &overrides, &RunOptions::default()).unwrap();
+        let z = sol.samples.last().unwrap().bodies[0][2];
+        floor + 0.1 - z
+    };
+    let expected = icada_samples::contact_theory::rest_penetration(100.0, 9.81, 1e6, 4);
+    let on_map = rest.replace(
+        plane,
+        "[[ground]]\nname = \"floor\"\nheight_map = { file = \"flat.csv\", origin = [-2.0, -2.0], spacing = [1.0, 1.0] }\n",
+    );
+    let d = penetration(on_map, 0.0);
+    assert!(
+        (d - expected).abs() < 1e-6 * expected,
+        "height map: {d} vs {expected}"
+    );
+    let on_bump = rest
+        .replace(
+            plane,
+            "[[ground]]\nname = \"floor\"\nbump_track = { count = 1, height = 0.1, width = 1.6, spacing = 3.0, rounding = 0.1, start = -0.9, half_width = 1.0 }\n",
+        )
+        .replace("position = [0.0, 0.0, 0.1]", "position = [0.0, 0.0, 0.2]")
+        .replace(", 0.0], [", ", 0.1], [")
+        .replace("[0.5, -0.5, 0.0]]", "[0.5, -0.5, 0.1]]");
+    let d = penetration(on_bump, 0.1);
+    assert!(
+        (d - expected).abs() < 1e-6 * expected,
+        "bump top: {d} vs {expected}"
+    );
+
+    // The 30° slope z = −x tan 30° as a height map over x, y ∈ [−2, 4] × [−2, 2].
+    let slide = std::fs::read_to_string(common::sample("contact_slide.toml")).unwrap();
+    let tan = 30f64.to_radians().tan();
+    let rows: String = (0..5)
+        .map(|_| {
+            (0..7)
+                .map(|i| format!("{}", -(-2.0 + i as f64) * tan))
+                .collect::<Vec<_>>()
+                .join(", ")
+                + "\n"
+        })
+        .collect();
+    std::fs::write(dir.path().join("slope.csv"), rows).unwrap();
+    let start = slide.find("[[ground]]").unwrap();
+    let end = slide.find("[[contact]]").unwrap();
+    let text = format!(
+        "{}[[ground]]\nname = \"slope\"\nheight_map = {{ file = \"slope.csv\", origin = [-2.0, -2.0], spacing = [1.0, 1.0] }}\n\n{}",
+        &slide[..start],
+        &slide[end..]
+    );
+    let path = dir.path().join("slope.toml");
+    std::fs::write(&path, text).unwrap();
+    let (_, _, sol, _) = run_file(&path, &overrides, &RunOptions::default()).unwrap();
+    let along = |t: f64| {
+        let s = sol.samples.iter().find(|s| (s.t - t).abs() < 1e-9).unwrap();
+        let q = &s.bodies[0];
+        q[0] * 30f64.to_radians().cos() - q[2] * 0.5
+    };
+    let a = (along(0.5) - 2.0 * along(0.75) + along(1.0)) / 0.0625;
+    let expected = icada_samples::contact_theory::slide_acceleration(9.81, 30.0, 0.3);
+    assert!(
+        (a - expected).abs() < 1e-3 * expected,
+        "slope mesh: {a} vs {expected}"
+    );
+}
+
+/// Bad ground input is one error naming the key: a missing height-map file, a ragged map, and
+/// a ground with two shapes.
+#[test]
+fn bad_ground_input_names_the_key_and_file() {
+    let dir = common::temp_dir();
+    let rest = std::fs::read_to_string(common::sample("contact_rest.toml")).unwrap();
+    let plane = "point = [0.0, 0.0, 0.0]\nnormal = [0.0, 0.0, 1.0]\n";
+    std::fs::write(dir.path().join("ragged.csv"), "0, 0, 0\n0, 0\n").unwrap();
+    for (ground, expected) in [
+        ("height_map = { file = \"missing.csv\", spacing = [1.0, 1.0] }\n", "missing.csv"),
+        ("height_map = { file = \"ragged.csv\", spacing = [1.0, 1.0] }\n", "ragged.csv:2: 2 heights, but the first row has 3"),
+        ("height_map = { file = \"ragged.csv\", spacing = [1.0, 1.0] }\npoint = [0.0, 0.0, 0.0]\nnormal = [0.0, 0.0, 1.0]\n", "give exactly one of"),
+        ("bump_track = { count = 0, height = 0.1, width = 0.3, spacing = 1.0, start = 0.0, half_width = 1.0 }\n", "ground[0].bump_track"),
+    ] {
+        let path = dir.path().join("case.toml");
+        std::fs::write(&path, rest.replace(plane, ground)).unwrap();
+        let loaded = icada_formats::model_file::read_model(&path).unwrap();
+        let message = icada_preprocessor::package::Package::compile(&loaded)
+            .expect_err("refused")
+            .to_string();
+        assert!(message.contains(expected), "{expected}: {message}");
+        assert_eq!(message.lines().count(), 1, "{message}");
+    }
+}
