@@ -14,7 +14,7 @@ use crate::multibody::system::MultibodySystem;
 use nalgebra::{DMatrix, Vector3, Vector4};
 
 /// What carries a group of contact points.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 enum Carrier {
     Element(usize),
     Body(usize),
@@ -27,17 +27,19 @@ fn carrier(p: &ContactPoint) -> Carrier {
     }
 }
 
-/// The groups of every set: (set, carrier, point indices), in first-appearance order.
+/// The groups of every set: (set, carrier, point indices), in first-appearance order. Linear
+/// in the number of points (a tire set has thousands of carriers).
 fn groups(system: &MultibodySystem) -> Vec<(usize, Carrier, Vec<usize>)> {
     let mut out: Vec<(usize, Carrier, Vec<usize>)> = Vec::new();
     for (s, set) in system.contacts.iter().enumerate() {
-        let first = out.len();
+        let mut slot: std::collections::HashMap<Carrier, usize> = std::collections::HashMap::new();
         for (i, p) in set.points.iter().enumerate() {
             let c = carrier(p);
-            match out[first..].iter_mut().find(|(_, k, _)| *k == c) {
-                Some((_, _, pts)) => pts.push(i),
-                None => out.push((s, c, vec![i])),
-            }
+            let k = *slot.entry(c).or_insert_with(|| {
+                out.push((s, c, Vec::new()));
+                out.len() - 1
+            });
+            out[k].2.push(i);
         }
     }
     out
