@@ -28,6 +28,9 @@ enum Command {
         /// Print one JSON document on stdout.
         #[arg(long)]
         json: bool,
+        /// Write the equilibrium state (JSON) for `icada run --initial`.
+        #[arg(short = 'o', long = "output")]
+        output: Option<PathBuf>,
     },
     /// Integrate a model in time (implicit HHT-α) and report its probes.
     Run {
@@ -48,6 +51,10 @@ enum Command {
         /// Write results as MCAP (probes, energies, constraint residuals, solver statistics, body poses, FFR probes).
         #[arg(short = 'o', long = "output")]
         output: Option<PathBuf>,
+        /// Start at rest from this state (written by `icada static -o`) instead of the
+        /// model's initial configuration.
+        #[arg(long)]
+        initial: Option<PathBuf>,
         /// Low-pass the FFR probe series (deformation, axial stress) at this cut-off (Hz):
         /// zero-phase Butterworth, written beside the raw series in the CSV and MCAP.
         #[arg(long)]
@@ -145,8 +152,12 @@ fn main() -> ExitCode {
 
 fn run(cli: Cli) -> anyhow::Result<()> {
     match cli.command {
-        Command::Static { model, json } => {
-            let report = run_static::solve_and_report(&model)?;
+        Command::Static {
+            model,
+            json,
+            output,
+        } => {
+            let report = run_static::solve_and_report(&model, output.as_deref())?;
             if json {
                 print_json(&report)?;
             } else {
@@ -181,6 +192,12 @@ fn run(cli: Cli) -> anyhow::Result<()> {
                 for sp in &report.springs {
                     println!("  spring {:<11} load {:.9e}", sp.name, sp.load);
                 }
+                for c in &report.contacts {
+                    println!(
+                        "  contact {:<10} {} points, normal force {:.6e} N, friction {:.3e} N, deepest {:.3e} m",
+                        c.name, c.points_in_contact, c.normal_force, c.friction_force, c.max_penetration
+                    );
+                }
                 for p in &report.ffr_probes {
                     let stresses: Vec<String> = p
                         .reading
@@ -206,9 +223,10 @@ fn run(cli: Cli) -> anyhow::Result<()> {
             json,
             csv,
             output,
+            initial,
             lowpass,
         } => {
-            let (built, settings, solution, wall) = run_dynamic::run_file(
+            let (built, settings, solution, wall) = run_dynamic::run_file_from(
                 &model,
                 &Overrides::default(),
                 &run_dynamic::RunOptions {
@@ -216,6 +234,7 @@ fn run(cli: Cli) -> anyhow::Result<()> {
                     dt,
                     ..Default::default()
                 },
+                initial.as_deref(),
             )?;
             let ffr = run_dynamic::ffr_probe_series(&built.model.system, &solution, lowpass)?;
             if let Some(path) = csv {

@@ -60,7 +60,24 @@ pub fn run_file(
     overrides: &Overrides,
     options: &RunOptions,
 ) -> anyhow::Result<(Package, DynamicSettings, DynamicSolution, f64)> {
-    let built = crate::package_io::open(path, overrides)?;
+    run_file_from(path, overrides, options, None)
+}
+
+/// As [`run_file`], starting at rest from the state file `initial` (`icada static -o`) when
+/// one is given.
+pub fn run_file_from(
+    path: &Path,
+    overrides: &Overrides,
+    options: &RunOptions,
+    initial: Option<&Path>,
+) -> anyhow::Result<(Package, DynamicSettings, DynamicSolution, f64)> {
+    let mut built = crate::package_io::open(path, overrides)?;
+    if let Some(state) = initial {
+        let system = &mut built.model.system;
+        let count = system.initial_state().0.len();
+        let read = icada_formats::state::StateFile::read(state, &system.structural.name, count)?;
+        system.start = Some(read.q);
+    }
     let settings = built
         .model
         .dynamic_settings(options)

@@ -43,6 +43,9 @@ pub struct StaticReport {
     /// Multibody statics: the FFR probes' position, deformation, axial and bending stresses.
     #[serde(skip_serializing_if = "Vec::is_empty")]
     pub ffr_probes: Vec<FfrProbeReport>,
+    /// What each contact set carries at equilibrium.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub contacts: Vec<icada_solver::contact::ContactSummary>,
 }
 
 /// A spring's load at equilibrium.
@@ -118,12 +121,22 @@ pub fn report(built: &Package, solution: &StaticSolution) -> StaticReport {
         joints: Vec::new(),
         springs: Vec::new(),
         ffr_probes: Vec::new(),
+        contacts: Vec::new(),
     }
 }
 
-/// Solves a package or assembly file's static equilibrium and reports it.
-pub fn solve_and_report(path: &Path) -> anyhow::Result<StaticReport> {
+/// Solves a package or assembly file's static equilibrium and reports it; with `state`,
+/// also writes the solution there for `icada run --initial`.
+pub fn solve_and_report(path: &Path, state: Option<&Path>) -> anyhow::Result<StaticReport> {
     let (built, solution) = solve_file(path, &Overrides::default())?;
+    if let Some(out) = state {
+        icada_formats::state::StateFile::new(
+            &built.model.system.structural.name,
+            "static",
+            solution.q.clone(),
+        )
+        .write(out)?;
+    }
     let mut out = report(&built, &solution);
     out.bodies = crate::run_dynamic::final_bodies(&built.model.system, &solution.q);
     out.joints = built
@@ -142,6 +155,12 @@ pub fn solve_and_report(path: &Path) -> anyhow::Result<StaticReport> {
         })
         .collect();
     let at_rest = vec![0.0; solution.q.len()];
+    out.contacts = icada_solver::terms::contact::summaries_under(
+        &built.model.system,
+        &solution.q,
+        &at_rest,
+        icada_solver::multibody::system::Loading::Static(1.0),
+    );
     out.springs = built
         .model
         .system

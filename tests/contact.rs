@@ -39,7 +39,9 @@ fn check_case(name: &str) -> Vec<f64> {
         .collect()
 }
 
-/// m g / (4 k_p) = 2.4525e-4 m (tolerance 1e-6, measured 1e-14).
+/// m g / (4 k_p) = 2.4525e-4 m by `icada static` (tolerance 1e-9, measured 1e-14; the box
+/// starts touching, so the relaxed Newton lets it down) and after a damped run (tolerance
+/// 1e-6, measured 1e-14).
 #[test]
 fn box_at_rest_penetrates_m_g_over_4_k() {
     check_case("contact-rest");
@@ -60,7 +62,7 @@ fn box_sticks_on_the_slope_below_the_slip_velocity() {
 }
 
 /// The contact term's tangent deviation from central differences at state (q, v).
-fn contact_deviation(system: &MultibodySystem, q: &[f64], v: &[f64]) -> f64 {
+fn contact_deviation(system: &MultibodySystem, q: &[f64], v: &[f64], loading: Loading) -> f64 {
     let pat = compile_pattern(system);
     let cx = Context {
         system,
@@ -68,17 +70,13 @@ fn contact_deviation(system: &MultibodySystem, q: &[f64], v: &[f64]) -> f64 {
     };
     let term = TERMS.iter().find(|t| t.name() == "contacts").unwrap();
     let mut f = vec![0.0; pat.n_q];
-    let s = icada_solver::terms::State {
-        q,
-        v,
-        loading: Loading::At(0.0),
-    };
+    let s = icada_solver::terms::State { q, v, loading };
     term.add_residual(&cx, &s, &mut f, None);
     assert!(
         f.iter().any(|x| *x != 0.0),
         "no contact force at the test state"
     );
-    let deviation = check_tangent(&cx, *term, q, v, Loading::At(0.0));
+    let deviation = check_tangent(&cx, *term, q, v, loading);
     eprintln!(
         "{}: contact tangent deviation {deviation:.2e}",
         system.structural.name
@@ -92,6 +90,7 @@ fn law(friction: f64, slip_velocity: f64) -> ContactLaw {
         damping: 30.0,
         friction,
         slip_velocity,
+        stick_length: 1e-3,
     }
 }
 
@@ -120,8 +119,35 @@ fn rigid_body_contact_tangent_matches_finite_differences() {
             0.05 * speed,
             0.3 * speed,
         ];
-        let deviation = contact_deviation(system, &q, &v);
+        let deviation = contact_deviation(system, &q, &v, Loading::At(0.0));
         assert!(deviation < 1e-7, "μ {friction}, v {speed}: {deviation:.2e}");
+    }
+}
+
+/// The static stick law (friction from the displacement since the start) on the tilted,
+/// shifted box against central differences, inside and beyond the stick length: measured
+/// ≤ 1e-10; tolerance 1e-7.
+#[test]
+fn static_contact_tangent_matches_finite_differences() {
+    let mut b = common::build_sample("contact_rest.toml");
+    let system = &mut b.model.system;
+    system.grounds[0] = Ground::Plane {
+        point: Vector3::new(0.0, 0.0, 0.003),
+        normal: Vector3::new(0.1, -0.05, 1.0).normalize(),
+    };
+    let (q0, v) = system.initial_state();
+    for (shift, stick) in [(2e-4, 1e-3), (5e-3, 1e-3)] {
+        system.contacts[0].law = ContactLaw {
+            stick_length: stick,
+            ..law(0.5, 1e-3)
+        };
+        let mut q = q0.clone();
+        q[0] += shift;
+        q[1] -= 0.5 * shift;
+        let tilt = nalgebra::Vector4::new(1.0, 0.002, -0.003, 0.01).normalize();
+        q[3..7].copy_from_slice(tilt.as_slice());
+        let deviation = contact_deviation(system, &q, &v, Loading::Static(1.0));
+        assert!(deviation < 1e-7, "shift {shift}: {deviation:.2e}");
     }
 }
 
@@ -162,7 +188,7 @@ fn plate_contact_tangent_matches_finite_differences() {
             *x = speed * ((0.37 * i as f64).sin());
         }
         system.structural.reduction.fill_dependent_rates(&mut v);
-        let deviation = contact_deviation(system, &q, &v);
+        let deviation = contact_deviation(system, &q, &v, Loading::At(0.0));
         assert!(deviation < 1e-7, "μ {friction}, v {speed}: {deviation:.2e}");
     }
 }

@@ -82,6 +82,27 @@ fn ffr_bodies_and_springs_on_their_nodes_tangents_match_finite_differences() {
     assert_eq!(checked, ["body-forces", "springs"]);
 }
 
+/// A drive torque between two rigid bodies (the wheel of `wheel_drive.toml` on a free
+/// carrier) and on an ANCF reference node's frame (the pendulum of
+/// `rigid_pendulum_reference_node.toml` driven about its pin): −τ ∂²φ/∂q² against central
+/// differences.
+#[test]
+fn drive_tangents_match_finite_differences() {
+    let text = std::fs::read_to_string(common::sample("wheel_drive.toml"))
+        .unwrap()
+        .replace("parent = \"ground\"", "parent = \"carrier\"")
+        + "[[body]]\nname = \"carrier\"\nmass = 5.0\ninertia = [0.3, 0.2, 0.4, 0.0, 0.0, 0.0]\nposition = [0.1, 0.0, 0.4]\n";
+    let b = common::build_text(&common::sample("wheel_drive.toml"), &text);
+    let checked = check_all(&b.model.system, Loading::At(0.7));
+    assert_eq!(checked, ["body-forces", "drives"]);
+    let text = std::fs::read_to_string(common::sample("rigid_pendulum_reference_node.toml"))
+        .unwrap()
+        + "[[drive]]\nname = \"spin\"\njoint = \"pin\"\ntorque = 3.0\n";
+    let b = common::build_text(&common::sample("rigid_pendulum_reference_node.toml"), &text);
+    let checked = check_all(&b.model.system, Loading::At(0.7));
+    assert!(checked.contains(&"drives"), "{checked:?}");
+}
+
 #[test]
 fn elastic_pressure_and_load_tangents_match_finite_differences() {
     let b = common::build_sample_with(

@@ -7,5 +7,6 @@ pub mod model_file;
 pub mod package;
 pub mod results;
 pub mod run_channels;
+pub mod state;
 
 pub use diagnostic::{InputError, KeyPath};

@@ -400,7 +400,9 @@ pub fn read_urdf(path: &Path) -> Result<(LoadedModel, UrdfReport), InputError> {
 /// from its inertial; its joints attach to the node's frame), the tire is centred on the
 /// link origin about its joint axis, and both bead edges are tied rigidly to the node
 /// (eq. 7), so those constraints are eliminated at preprocessing. Gravity is the URDF's
-/// unless the assembly gives one. Returns the assembly unchanged when it names no URDF.
+/// unless the assembly gives one. An assembly `[[joint]]` with a URDF joint's name replaces
+/// it (its position and axis default to the URDF joint's). Returns the assembly unchanged
+/// when it names no URDF.
 pub fn merge_urdf(loaded: LoadedModel) -> Result<(LoadedModel, Option<UrdfReport>), InputError> {
     use icada_formats::model_file::{ConnectionInput, NodeRef, ReferenceNodeInput};
     use icada_formats::KeyPath;
@@ -462,7 +464,7 @@ pub fn merge_urdf(loaded: LoadedModel) -> Result<(LoadedModel, Option<UrdfReport
             center_of_mass: [c[0], c[1], c[2]],
             inertia: body.inertia,
         });
-        for j in joints.iter_mut() {
+        for j in joints.iter_mut().chain(model.joints.iter_mut()) {
             for end in [&mut j.parent, &mut j.child] {
                 if matches!(end, JointEnd::Named(n) if n == link) {
                     *end = JointEnd::Node {
@@ -488,6 +490,19 @@ pub fn merge_urdf(loaded: LoadedModel) -> Result<(LoadedModel, Option<UrdfReport
         }
     }
     model.bodies.extend(bodies);
+    // An assembly joint named like a URDF joint replaces it; where and about what axis
+    // default to the URDF's.
+    for own in model.joints.iter_mut() {
+        if let Some(k) = joints.iter().position(|u| u.name == own.name) {
+            let urdf_joint = joints.remove(k);
+            if own.position.is_none() {
+                own.position = urdf_joint.position;
+            }
+            if own.axis.is_none() {
+                own.axis = urdf_joint.axis;
+            }
+        }
+    }
     model.joints.extend(joints);
     if model.gravity.is_none() {
         model.gravity = robot.model.gravity;

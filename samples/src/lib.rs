@@ -111,6 +111,9 @@ pub enum Measure {
     /// Dynamics; the deepest penetration (m) among the points of contact set `set` at the
     /// end.
     ContactPenetration { set: usize },
+    /// Statics (`icada static`); the deepest penetration (m) among the points of contact set
+    /// `set` at equilibrium.
+    StaticPenetration { set: usize },
     /// Dynamics; body `body`'s acceleration along the unit `direction` from its centre's
     /// positions x at sample times t₀, t₀ + Δ, t₀ + 2Δ: (x₀ − 2x₁ + x₂)/Δ² (m/s²).
     SlopeAcceleration {
@@ -669,6 +672,14 @@ pub mod rigid_theory {
             }
         }
         y
+    }
+
+    /// Angle (rad) at time t ≥ ramp of a wheel of axle inertia `inertia` from rest under a
+    /// torque ramped linearly over `ramp` to `torque` and then held:
+    /// θ = (τ₀/J)(T²/6 + T(t − T)/2 + (t − T)²/2).
+    pub fn ramped_drive_angle(torque: f64, inertia: f64, ramp: f64, t: f64) -> f64 {
+        let (a, after) = (torque / inertia, t - ramp);
+        a * (ramp * ramp / 6.0 + 0.5 * ramp * after + 0.5 * after * after)
     }
 
     /// Angle below the horizontal of a thin rod (L = 1 m) pinned at one end, released

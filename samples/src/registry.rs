@@ -70,17 +70,27 @@ pub fn cases() -> Vec<Case> {
         Case {
             name: "contact-rest",
             sample: "contact_rest.toml",
-            quantity: "static penetration of each corner after settling (damped run, 1 s)",
+            quantity: "static penetration of each corner: icada static, and after settling (damped run, 1 s)",
             unit: "m",
             probe: "",
-            runs: vec![contact_run(
-                "contact_rest.toml",
-                Measure::ContactPenetration { set: 0 },
-                contact_theory::rest_penetration(100.0, 9.81, 1e6, 4),
-                1e-6,
-                "m g / (4 k_p), penalty law eq. 3",
-                "penetration",
-            )],
+            runs: vec![
+                contact_run(
+                    "contact_rest.toml",
+                    Measure::StaticPenetration { set: 0 },
+                    contact_theory::rest_penetration(100.0, 9.81, 1e6, 4),
+                    1e-9,
+                    "m g / (4 k_p), penalty law eq. 3 (statics)",
+                    "penetration",
+                ),
+                contact_run(
+                    "contact_rest.toml",
+                    Measure::ContactPenetration { set: 0 },
+                    contact_theory::rest_penetration(100.0, 9.81, 1e6, 4),
+                    1e-6,
+                    "m g / (4 k_p), penalty law eq. 3",
+                    "penetration",
+                ),
+            ],
         },
         Case {
             name: "contact-slide",
@@ -118,6 +128,25 @@ pub fn cases() -> Vec<Case> {
                 1e-3,
                 "creep of the smoothed law: v_s (2/π) asin(tan 30° / μ) ≤ v_s",
                 "slide_speed",
+            )],
+        },
+        Case {
+            name: "wheel-drive",
+            sample: "wheel_drive.toml",
+            quantity: "wheel angle at t = 1 s under a drive torque ramped over 0.5 s",
+            unit: "rad",
+            probe: "",
+            runs: vec![contact_run(
+                "wheel_drive.toml",
+                Measure::BodyAngle {
+                    t: 1.0,
+                    body: 0,
+                    axis: 2,
+                },
+                rigid_theory::ramped_drive_angle(0.1, 0.04, 0.5, 1.0),
+                1e-6,
+                "(τ₀/J)(T²/6 + T(t − T)/2 + (t − T)²/2), rigid rotation",
+                "angle",
             )],
         },
         Case {

@@ -14,6 +14,14 @@
 //!   ∂f/∂p = −k_p n nᵀ + μ k_p φ nᵀ,
 //!   ∂f/∂ṗ = −c_p n nᵀ + μ c_p φ nᵀ − μ f_n (∂φ/∂v) P,
 //!   ∂φ/∂v = g'(s) t tᵀ + (g(s)/s)(I − t tᵀ), t = v/s, which tends to π/(2 v_s) I as s → 0.
+//!
+//! Statics has no velocities, so friction there is a stick law in the tangential
+//! displacement u_t = P (p − p₀) from the point's start p₀: f_t = −μ f_n φ(u_t) with the
+//! same smoothing over the stick length u_s in place of v_s, and f_n = k_p d. It holds a
+//! resting point where it started (tangential stiffness μ f_n π/(2u_s) at u_t = 0) and caps
+//! the tangential force at μ f_n, so a load beyond the friction limit has no static solution.
+//! Its derivative is ∂f/∂p = −k_p n nᵀ + μ k_p φ nᵀ − μ f_n (∂φ/∂u) P.
+//!
 //! The normal is that of the plane or of the ground-mesh triangle nearest to p (closest
 //! point by parry3d-f64 over the mesh's BVH), held fixed in the derivatives: they are exact
 //! for a plane and inside a triangle, and miss only the turn of n across mesh edges.
@@ -32,6 +40,17 @@ pub struct ContactLaw {
     pub friction: f64,
     /// v_s (m/s).
     pub slip_velocity: f64,
+    /// u_s (m): in statics, the tangential displacement from where a point started at which
+    /// its friction reaches μ f_n (the stick law below).
+    #[serde(default = "default_stick_length")]
+    pub stick_length: f64,
+}
+
+/// The default stick length u_s (m).
+pub const DEFAULT_STICK_LENGTH: f64 = 1e-3;
+
+fn default_stick_length() -> f64 {
+    DEFAULT_STICK_LENGTH
 }
 
 /// A point that can touch the ground.
@@ -239,6 +258,13 @@ fn friction_direction(v: &Vector3<f64>, slip: f64) -> (Vector3<f64>, Matrix3<f64
     (g * t, dg * tt + (g / s) * (Matrix3::identity() - tt))
 }
 
+/// The ground normal n and the penetration d > 0 of `p`; None while it is clear.
+fn penetration(ground: &Ground, p: &Vector3<f64>) -> Option<(Vector3<f64>, f64)> {
+    let g = ground.closest(p);
+    let d = (g.point - p).dot(&g.normal);
+    (d > 0.0).then_some((g.normal, d))
+}
+
 /// The contact force at a point `p` moving at `pv` against `ground` under `law`; None while
 /// the point is clear of the ground or the normal force would pull.
 pub fn point_contact(
@@ -247,12 +273,7 @@ pub fn point_contact(
     p: &Vector3<f64>,
     pv: &Vector3<f64>,
 ) -> Option<PointContact> {
-    let g = ground.closest(p);
-    let n = g.normal;
-    let d = (g.point - p).dot(&n);
-    if d <= 0.0 {
-        return None;
-    }
+    let (n, d) = penetration(ground, p)?;
     let d_rate = -pv.dot(&n);
     let f_n = law.stiffness * d + law.damping * d_rate;
     if f_n <= 0.0 {
@@ -280,6 +301,35 @@ pub fn point_contact(
     })
 }
 
+/// The static contact force at `p` for a point that started at `start` (the stick law of
+/// the module doc); None while the point is clear of the ground.
+pub fn point_contact_static(
+    law: &ContactLaw,
+    ground: &Ground,
+    p: &Vector3<f64>,
+    start: &Vector3<f64>,
+) -> Option<PointContact> {
+    let (n, d) = penetration(ground, p)?;
+    let f_n = law.stiffness * d;
+    let nn = n * n.transpose();
+    let mut force = f_n * n;
+    let mut d_position = -law.stiffness * nn;
+    if law.friction > 0.0 {
+        let projector = Matrix3::identity() - nn;
+        let (phi, d_phi) = friction_direction(&(projector * (p - start)), law.stick_length);
+        let mu = law.friction;
+        force -= mu * f_n * phi;
+        d_position += mu * law.stiffness * phi * n.transpose() - mu * f_n * d_phi * projector;
+    }
+    Some(PointContact {
+        penetration: d,
+        normal_force: f_n,
+        force,
+        d_position,
+        d_velocity: Matrix3::zeros(),
+    })
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -290,6 +340,7 @@ mod tests {
             damping: 2e3,
             friction: 0.5,
             slip_velocity: 1e-3,
+            stick_length: 1e-4,
         }
     }
 
@@ -337,6 +388,40 @@ mod tests {
         ] {
             check(below, v);
         }
+    }
+
+    /// The static stick law's ∂f/∂p against central differences, at rest where it started,
+    /// inside the stick length and beyond it.
+    #[test]
+    fn static_derivative_matches_finite_differences() {
+        let (law, ground) = (law(), slope());
+        let n = Vector3::new(0.2, -0.3, 1.0).normalize();
+        let start = Vector3::new(0.1, -0.2, 0.3) - 0.002 * n;
+        let f = |p: Vector3<f64>| point_contact_static(&law, &ground, &p, &start).unwrap();
+        for shift in [
+            Vector3::zeros(),
+            Vector3::new(3e-5, -2e-5, 1e-5),
+            Vector3::new(4e-4, 1e-4, 0.0),
+        ] {
+            let p = start + shift;
+            let c = f(p);
+            let h = 1e-9;
+            let scale = c.d_position.amax();
+            for k in 0..3 {
+                let e = Vector3::ith(k, h);
+                let dp = (f(p + e).force - f(p - e).force) / (2.0 * h);
+                assert!(
+                    (c.d_position.column(k) - dp).amax() < 1e-6 * scale,
+                    "col {k}"
+                );
+            }
+        }
+        // Beyond u_s the friction is μ f_n against the displacement.
+        let shift = Vector3::new(1e-3, 0.0, 0.0);
+        let u_t = shift - n * shift.dot(&n);
+        let c = f(start + shift);
+        let f_t = c.force - n * c.force.dot(&n);
+        assert!((f_t + 0.5 * c.normal_force * u_t.normalize()).amax() < 1e-9);
     }
 
     #[test]

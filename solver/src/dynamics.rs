@@ -71,7 +71,8 @@ pub struct Sample {
     pub strain_energy: Option<f64>,
     /// Gravitational potential energy of the rigid bodies (J).
     pub potential_energy: f64,
-    /// Work of the external ANCF loads since t = 0 (J), trapezoidal in time.
+    /// Work of the applied loads (ANCF loads, pressures, joint drives) since t = 0 (J),
+    /// trapezoidal in time.
     pub external_work: f64,
     /// max |Φ| and max |Φ_q q̇| of the constraints at this sample.
     pub position_violation: f64,

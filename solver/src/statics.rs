@@ -21,6 +21,13 @@
 //! the load factor, iteration and residual history. Before solving, a structure's free
 //! rigid-body motions and bodies that nothing ties to the ground are reported; a Newton
 //! matrix singular where a step starts is a free motion or an unrestrained mechanism.
+//!
+//! Contact (penalty, with the stick law for friction, [`crate::contact`]) carries no
+//! stiffness while its points are clear of the ground, so a body placed on it leaves the
+//! Newton matrix singular. Then the step is relaxed by pseudo-transient continuation
+//! (Kelley & Keyes 1998): the matrix gets a pseudo-inertia c_m M with c_m falling as the
+//! square of the residual, so the first iterations let the system fall onto the ground and
+//! the last ones are plain Newton on the unchanged residual.
 
 use crate::model::StructuralModel;
 use crate::multibody::system::{Loading, MultibodySystem};
@@ -116,6 +123,7 @@ fn is_structure(system: &MultibodySystem) -> bool {
         && system.force_elements.is_empty()
         && system.nodal_dampers.is_empty()
         && system.contacts.is_empty()
+        && system.drives.is_empty()
         && s.rigidity.is_empty()
         && (s.eliminated || s.linear_rows.is_empty())
 }
@@ -291,7 +299,13 @@ fn newton(
     // accepted (small increment, residual near the tolerance): there the residual is taken
     // alone first, and the tangent only if Newton has to go on.
     let mut with_tangent = true;
-    for it in 0..settings.max_iterations {
+    let mut relaxation: Option<Relaxation> = None;
+    let max_iterations = if system.contacts.is_empty() {
+        settings.max_iterations
+    } else {
+        settings.max_iterations.max(RELAXED_ITERATIONS)
+    };
+    for it in 0..max_iterations {
         let st = State { q, v, loading };
         let f = terms::residual(cx, &st, with_tangent.then_some(&mut stiffness));
         let rows = system.constraint_rows(q, v, 0.0);
@@ -322,32 +336,50 @@ fn newton(
         if !with_tangent {
             terms::residual(cx, &st, Some(&mut stiffness));
         }
-        let mut values = newton_values(
-            cx,
-            &st,
-            0.0,
-            lambda,
-            &zeros,
-            None,
-            &stiffness,
-            &rows,
-            Coefficients {
-                c_m: 0.0,
-                c_k: 1.0,
-                c_d: 0.0,
-            },
-        );
-        let Some(factor) = pat.factor(&mut values) else {
-            return Attempt::broken_down(it, history);
+        let values_with = |c_m: f64, mass: Option<&[f64]>| {
+            newton_values(
+                cx,
+                &st,
+                0.0,
+                lambda,
+                &zeros,
+                mass,
+                &stiffness,
+                &rows,
+                Coefficients {
+                    c_m,
+                    c_k: 1.0,
+                    c_d: 0.0,
+                },
+            )
         };
+        if let Some(relax) = &mut relaxation {
+            relax.update(rel);
+        }
         r.extend(rows.iter().map(|row| row.value));
-        let d = factor.solve(r);
         // A step far beyond the model's size is a null direction of the Newton matrix that
         // round-off kept from being exactly singular.
         let size = q.iter().fold(1.0_f64, |m, x| m.max(x.abs()));
-        if d.iter().any(|x| !x.is_finite()) || d[..n_q].iter().any(|x| x.abs() > 1e6 * size) {
-            return Attempt::broken_down(it, history);
+        let solve = |mut values: Vec<f64>| {
+            let d = pat.factor(&mut values)?.solve(r.clone());
+            let usable =
+                d.iter().all(|x| x.is_finite()) && d[..n_q].iter().all(|x| x.abs() <= 1e6 * size);
+            usable.then_some(d)
+        };
+        let mut step = match &relaxation {
+            Some(relax) => solve(values_with(relax.c_m, Some(&relax.mass))),
+            None => solve(values_with(0.0, None)),
+        };
+        if step.is_none() && relaxation.is_none() && !system.contacts.is_empty() {
+            // Points not yet touching leave the bodies they carry free: relax towards the
+            // ground (pseudo-transient continuation, module doc).
+            let relax = Relaxation::new(system, pat, norm2(&r[..n_q]), rel);
+            step = solve(values_with(relax.c_m, Some(&relax.mass)));
+            relaxation = Some(relax);
         }
+        let Some(d) = step else {
+            return Attempt::broken_down(it, history);
+        };
         let mut inc: f64 = 0.0;
         for j in 0..n_q {
             let c = pat.coordinate_of[j];
@@ -364,8 +396,47 @@ fn newton(
             !(inc <= settings.increment_tolerance && rel <= settings.residual_tolerance.sqrt());
     }
     Attempt::Failed {
-        iterations: settings.max_iterations,
+        iterations: max_iterations,
         history,
+    }
+}
+
+/// Iterations allowed in a load step of a system with contact (relaxed steps take more).
+const RELAXED_ITERATIONS: usize = 60;
+
+/// The first relaxed step moves the system about this far (m).
+const RELAXATION_LENGTH: f64 = 1e-3;
+
+/// The pseudo-inertia c_m M added to a statics Newton matrix that is singular because
+/// contact points do not touch yet: c_m = c₀ (r/r₀)² (switched evolution relaxation), with
+/// c₀ = ‖R₀‖/(m ℓ) so that the first step moves the system's mass m about ℓ under its
+/// residual. It vanishes as the residual does, so Newton converges quadratically at the end
+/// and the equilibrium is unchanged (the residual is never altered).
+struct Relaxation {
+    mass: Vec<f64>,
+    c0: f64,
+    r0: f64,
+    c_m: f64,
+}
+
+impl Relaxation {
+    fn new(
+        system: &MultibodySystem,
+        pat: &crate::multibody::pattern::SystemPattern,
+        residual: f64,
+        rel: f64,
+    ) -> Self {
+        let c0 = residual / (system.total_mass().max(f64::MIN_POSITIVE) * RELAXATION_LENGTH);
+        Relaxation {
+            mass: pat.asm.mass_values(&system.structural),
+            c0,
+            r0: rel.max(f64::MIN_POSITIVE),
+            c_m: c0,
+        }
+    }
+
+    fn update(&mut self, rel: f64) {
+        self.c_m = self.c0 * (rel / self.r0).min(1.0).powi(2);
     }
 }
 

@@ -15,7 +15,7 @@ use icada_solver::modes::ModesError;
 use icada_solver::multibody::integrator::solve_system;
 use icada_solver::postprocess::energy_statistics;
 use icada_solver::statics::{solve_static, StaticError, StaticSolution};
-use icada_solver::terms::contact::set_contacts;
+use icada_solver::terms::contact::{set_contacts, summaries_under};
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
 
@@ -389,6 +389,24 @@ impl Measurements {
                 Ok(Measured {
                     value: deepest,
                     iterations: Some(sol.newton_iterations),
+                    element: "rigid".into(),
+                })
+            }
+            Measure::StaticPenetration { set } => {
+                let (built, solution) = solve_file(path, overrides)?;
+                let system = &built.model.system;
+                let summary = summaries_under(
+                    system,
+                    &solution.q,
+                    &vec![0.0; solution.q.len()],
+                    icada_solver::multibody::system::Loading::Static(1.0),
+                );
+                let Some(found) = summary.get(set) else {
+                    return Err(MeasureError::missing(path, format!("no contact set {set}")));
+                };
+                Ok(Measured {
+                    value: found.max_penetration,
+                    iterations: Some(solution.iterations),
                     element: "rigid".into(),
                 })
             }

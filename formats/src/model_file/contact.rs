@@ -14,6 +14,7 @@
 //! damping = 2.0e3                # c_p (N s/m)
 //! friction = 0.5                 # μ
 //! slip_velocity = 1.0e-3         # v_s (m/s)
+//! stick_length = 1.0e-3          # statics: u_s (m), friction μ f_n beyond it (default 1 mm)
 //! body = "box"                   # body-fixed points ū (m) ...
 //! points = [[0.5, 0.5, -0.1], [-0.5, 0.5, -0.1]]
 //! # ... or plate = "tread" (a plate or tire mesh) with grid = 3: n × n Gauss points per
@@ -97,6 +98,9 @@ pub struct ContactInput {
     pub friction: f64,
     #[serde(default)]
     pub slip_velocity: Option<f64>,
+    /// Statics: the tangential displacement u_s (m) at which friction reaches μ f_n.
+    #[serde(default)]
+    pub stick_length: Option<f64>,
     #[serde(default)]
     pub body: Option<String>,
     #[serde(default)]

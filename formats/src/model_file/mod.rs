@@ -66,8 +66,10 @@ use serde::{Deserialize, Serialize};
 use std::path::Path;
 
 mod contact;
+mod joints;
 mod tires;
 pub use contact::*;
+pub use joints::*;
 pub use tires::*;
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -109,6 +111,8 @@ pub struct ModelFile {
     pub springs: Vec<SpringInput>,
     #[serde(default, rename = "body_load")]
     pub body_loads: Vec<BodyLoadInput>,
+    #[serde(default, rename = "drive")]
+    pub drives: Vec<DriveInput>,
     #[serde(default, rename = "reference_node")]
     pub reference_nodes: Vec<ReferenceNodeInput>,
     #[serde(default, rename = "connection")]
@@ -667,82 +671,6 @@ pub struct FfrProbeInput {
 
 fn default_per_table_element() -> usize {
     2
-}
-
-/// A motor's prescribed angle: a smooth spin-up to `rate` (rad/s) over `duration` (s).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct MotorInput {
-    pub rate: f64,
-    #[serde(default)]
-    pub duration: f64,
-}
-
-/// A joint; its frame is given in the world at the initial configuration.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct JointInput {
-    pub name: String,
-    /// fixed | spherical | revolute | cylindrical | prismatic | node-to-body | motor
-    pub kind: String,
-    pub parent: JointEnd,
-    pub child: JointEnd,
-    /// Joint location (m), world frame; defaults to the ANCF node's position.
-    #[serde(default)]
-    pub position: Option<[f64; 3]>,
-    /// Joint axis (revolute, cylindrical, prismatic), world frame.
-    #[serde(default)]
-    pub axis: Option<[f64; 3]>,
-    /// Node-to-body: also fix the node's gradients in the body frame.
-    #[serde(default)]
-    pub gradients: bool,
-    /// Motor: the prescribed rotation about `axis`.
-    #[serde(default)]
-    pub motor: Option<MotorInput>,
-}
-
-/// A spring–damper: `linear` between two points, or `torsional` about a joint axis.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct SpringInput {
-    pub name: String,
-    /// linear | torsional
-    pub kind: String,
-    pub parent: JointEnd,
-    pub child: JointEnd,
-    /// Linear: attachment points (world, initial; default the body centre or node).
-    #[serde(default)]
-    pub parent_point: Option<[f64; 3]>,
-    #[serde(default)]
-    pub child_point: Option<[f64; 3]>,
-    /// Torsional: frame location and axis (world, initial).
-    #[serde(default)]
-    pub position: Option<[f64; 3]>,
-    #[serde(default)]
-    pub axis: Option<[f64; 3]>,
-    /// N/m or N m/rad.
-    pub stiffness: f64,
-    /// N s/m or N m s/rad.
-    #[serde(default)]
-    pub damping: f64,
-    /// Linear: free length (m), default the initial length. Torsional: free angle (rad).
-    #[serde(default)]
-    pub free_length: Option<f64>,
-    #[serde(default)]
-    pub free_angle: f64,
-}
-
-/// A force (world, at the centre of mass) and torque (world) on a body, with a time history.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct BodyLoadInput {
-    pub body: String,
-    #[serde(default)]
-    pub force: [f64; 3],
-    #[serde(default)]
-    pub torque: [f64; 3],
-    #[serde(default)]
-    pub time: Option<TimeFunctionInput>,
 }
 
 /// Implicit dynamics settings (`icada run`).

@@ -153,6 +153,16 @@ pub(super) fn add_contacts(
             }
             None => 1.0,
         };
+        let stick_length = match c.stick_length {
+            None => icada_solver::contact::DEFAULT_STICK_LENGTH,
+            Some(u) if u > 0.0 && u.is_finite() => u,
+            Some(u) => {
+                return Err(err(
+                    at("stick_length"),
+                    format!("must be positive, got {u}"),
+                ))
+            }
+        };
         let points = match (&c.body, &c.plate) {
             (Some(body), None) => {
                 let b = *names
@@ -249,6 +259,7 @@ pub(super) fn add_contacts(
                 damping: c.damping,
                 friction: c.friction,
                 slip_velocity,
+                stick_length,
             },
             points,
         });

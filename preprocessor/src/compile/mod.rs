@@ -4,7 +4,7 @@
 //! initial motion, probes), `connections` (reference-node ties, mesh connectivity and the
 //! elimination of constant linear rows), `bodies` (rigid bodies and their loads), `ffr`
 //! (FFR frames, reference conditions and reduction), `joints`, `springs`, `contacts` (grounds
-//! and contact sets) and `settings`.
+//! and contact sets), `drives` (joint torques) and `settings`.
 //! Every input is checked where it is read, and errors name the file, line and key.
 
 use crate::beam_mesh::empty_model;
@@ -26,6 +26,7 @@ mod beams;
 mod bodies;
 mod connections;
 mod contacts;
+mod drives;
 mod ffr;
 mod joints;
 mod loads;
@@ -239,6 +240,7 @@ fn compile_merged(loaded: &LoadedModel) -> Result<Compiled, InputError> {
     springs::add_springs(loaded, &structure, &names, &mut system)?;
     bodies::add_body_loads(loaded, &names, &mut system)?;
     contacts::add_contacts(loaded, &structure, &names, &mut system)?;
+    drives::add_drives(loaded, &mut system)?;
     joints::check_joint_set(&system).map_err(|msg| loaded.error(&root("joint"), msg))?;
     Ok(Compiled {
         record: Record {

@@ -59,7 +59,12 @@ pub struct NodalDamper {
 /// (sparse, system coordinates) from the axes' Jacobians:
 /// dφ = (c ds − s dc)/(s² + c²), ds = dx_i·(x_j × z_i) + dx_j·(z_i × x_i) + dz_i·(x_i × x_j),
 /// dc = dx_i·x_j + dx_j·x_i.
-fn torsion_angle(i: &Endpoint, j: &Endpoint, q: &[f64], v: &[f64]) -> (f64, Vec<(usize, f64)>) {
+pub(crate) fn torsion_angle(
+    i: &Endpoint,
+    j: &Endpoint,
+    q: &[f64],
+    v: &[f64],
+) -> (f64, Vec<(usize, f64)>) {
     let (xi, zi, xj) = (
         endpoint_axis(i, q, v, 0),
         endpoint_axis(i, q, v, 2),
@@ -84,6 +89,87 @@ fn torsion_angle(i: &Endpoint, j: &Endpoint, q: &[f64], v: &[f64]) -> (f64, Vec<
     add(&xj, zi.value.cross(&xi.value), xi.value);
     add(&zi, xi.value.cross(&xj.value), Vector3::zeros());
     (s.atan2(c), gradient)
+}
+
+/// The relative rotation φ of endpoint j about z_i (as [`torsion_angle`]) with its gradient
+/// g = ∂φ/∂q and Hessian H = ∂²φ/∂q² (row-major) on `coordinates` (sorted): s = (x_i × x_j)·z_i,
+/// c = x_i·x_j, φ = atan2(s, c), g = (c ∇s − s ∇c)/(s² + c²), H from the second derivatives
+/// of s (a triple product) and c (a dot product) of the three axes.
+pub(crate) fn torsion_hessian(
+    i: &Endpoint,
+    j: &Endpoint,
+    q: &[f64],
+    v: &[f64],
+    coordinates: &[usize],
+) -> (f64, Vec<f64>, Vec<f64>) {
+    let n = coordinates.len();
+    let index = |c: usize| coordinates.binary_search(&c).ok();
+    // x_i, z_i, x_j: values, dense Jacobian columns and second derivatives on the block.
+    let axis = |e: &Endpoint, k: usize| {
+        let kin = endpoint_axis(e, q, v, k);
+        let mut jac = vec![Vector3::zeros(); n];
+        for (c, col) in &kin.jac {
+            if let Some(a) = index(*c) {
+                jac[a] += col;
+            }
+        }
+        let mut second = vec![Vector3::zeros(); n * n];
+        for (a, b, t) in endpoint_axis_hessian(e, q, k) {
+            if let (Some(ia), Some(ib)) = (index(a), index(b)) {
+                second[ia * n + ib] += t;
+            }
+        }
+        (kin.value, jac, second)
+    };
+    let (x, jx, hx) = axis(i, 0);
+    let (z, jz, hz) = axis(i, 2);
+    let (y, jy, hy) = axis(j, 0);
+    let (s, c) = (x.cross(&y).dot(&z), x.dot(&y));
+    let r2 = s * s + c * c;
+    let (yz, zx, xy) = (y.cross(&z), z.cross(&x), x.cross(&y));
+    let ds: Vec<f64> = (0..n)
+        .map(|a| jx[a].dot(&yz) + jy[a].dot(&zx) + jz[a].dot(&xy))
+        .collect();
+    let dc: Vec<f64> = (0..n).map(|a| jx[a].dot(&y) + jy[a].dot(&x)).collect();
+    let g: Vec<f64> = (0..n).map(|a| (c * ds[a] - s * dc[a]) / r2).collect();
+    let mut h = vec![0.0; n * n];
+    for a in 0..n {
+        for b in 0..n {
+            let ab = a * n + b;
+            let d2c = jx[a].dot(&jy[b]) + jy[a].dot(&jx[b]) + y.dot(&hx[ab]) + x.dot(&hy[ab]);
+            let d2s = (jx[a].cross(&jy[b]) + jx[b].cross(&jy[a])).dot(&z)
+                + jx[a].cross(&y).dot(&jz[b])
+                + jx[b].cross(&y).dot(&jz[a])
+                + x.cross(&jy[a]).dot(&jz[b])
+                + x.cross(&jy[b]).dot(&jz[a])
+                + hx[ab].dot(&yz)
+                + hy[ab].dot(&zx)
+                + hz[ab].dot(&xy);
+            h[ab] = (dc[b] * ds[a] + c * d2s - ds[b] * dc[a] - s * d2c) / r2
+                - g[a] * 2.0 * (s * ds[b] + c * dc[b]) / r2;
+        }
+    }
+    (s.atan2(c), g, h)
+}
+
+/// The system coordinates the relative rotation of j about z_i depends on (sorted).
+pub(crate) fn torsion_coordinates(i: &Endpoint, j: &Endpoint, q: &[f64], v: &[f64]) -> Vec<usize> {
+    coordinates_of(&[
+        endpoint_axis(i, q, v, 0),
+        endpoint_axis(i, q, v, 2),
+        endpoint_axis(j, q, v, 0),
+    ])
+}
+
+/// The sorted distinct coordinates the vectors `kins` depend on.
+fn coordinates_of(kins: &[Kin]) -> Vec<usize> {
+    let mut out: Vec<usize> = kins
+        .iter()
+        .flat_map(|k| k.jac.iter().map(|&(c, _)| c))
+        .collect();
+    out.sort_unstable();
+    out.dedup();
+    out
 }
 
 impl ForceElement {
@@ -176,21 +262,10 @@ impl ForceElement {
 
     /// The system coordinates the element's forces depend on (its endpoints' coordinates).
     pub fn coordinates(&self, q: &[f64], v: &[f64]) -> Vec<usize> {
-        let mut kins = vec![endpoint_point(&self.i, q, v), endpoint_point(&self.j, q, v)];
         if matches!(self.kind, ForceKind::Torsional { .. }) {
-            kins = vec![
-                endpoint_axis(&self.i, q, v, 0),
-                endpoint_axis(&self.i, q, v, 2),
-                endpoint_axis(&self.j, q, v, 0),
-            ];
+            return torsion_coordinates(&self.i, &self.j, q, v);
         }
-        let mut out: Vec<usize> = kins
-            .iter()
-            .flat_map(|k| k.jac.iter().map(|&(c, _)| c))
-            .collect();
-        out.sort_unstable();
-        out.dedup();
-        out
+        coordinates_of(&[endpoint_point(&self.i, q, v), endpoint_point(&self.j, q, v)])
     }
 
     /// −∂Q/∂q and −∂Q/∂q̇ on `coordinates` (sorted; row-major, n × n), analytic (module
@@ -211,9 +286,8 @@ impl ForceElement {
         }
     }
 
-    /// The analytic tangent of a torsional spring–damper: s = (x_i × x_j)·z_i, c = x_i·x_j,
-    /// φ = atan2(s, c), g = (c ∇s − s ∇c)/(s² + c²) and H = ∂g/∂q from the second derivatives
-    /// of s (a triple product) and c (a dot product) of the three axes.
+    /// The analytic tangent of a torsional spring–damper from the angle's gradient g and
+    /// Hessian H ([`torsion_hessian`]).
     fn torsional_tangent(
         &self,
         q: &[f64],
@@ -224,53 +298,7 @@ impl ForceElement {
         angle0: f64,
     ) -> (Vec<f64>, Vec<f64>) {
         let n = coordinates.len();
-        let index = |c: usize| coordinates.binary_search(&c).ok();
-        // x_i, z_i, x_j: values, dense Jacobian columns and second derivatives on the block.
-        let axis = |e: &Endpoint, k: usize| {
-            let kin = endpoint_axis(e, q, v, k);
-            let mut jac = vec![Vector3::zeros(); n];
-            for (c, col) in &kin.jac {
-                if let Some(a) = index(*c) {
-                    jac[a] += col;
-                }
-            }
-            let mut second = vec![Vector3::zeros(); n * n];
-            for (a, b, t) in endpoint_axis_hessian(e, q, k) {
-                if let (Some(ia), Some(ib)) = (index(a), index(b)) {
-                    second[ia * n + ib] += t;
-                }
-            }
-            (kin.value, jac, second)
-        };
-        let (x, jx, hx) = axis(&self.i, 0);
-        let (z, jz, hz) = axis(&self.i, 2);
-        let (y, jy, hy) = axis(&self.j, 0);
-        let (s, c) = (x.cross(&y).dot(&z), x.dot(&y));
-        let r2 = s * s + c * c;
-        let (yz, zx, xy) = (y.cross(&z), z.cross(&x), x.cross(&y));
-        let ds: Vec<f64> = (0..n)
-            .map(|a| jx[a].dot(&yz) + jy[a].dot(&zx) + jz[a].dot(&xy))
-            .collect();
-        let dc: Vec<f64> = (0..n).map(|a| jx[a].dot(&y) + jy[a].dot(&x)).collect();
-        let g: Vec<f64> = (0..n).map(|a| (c * ds[a] - s * dc[a]) / r2).collect();
-        let mut h = vec![0.0; n * n];
-        for a in 0..n {
-            for b in 0..n {
-                let ab = a * n + b;
-                let d2c = jx[a].dot(&jy[b]) + jy[a].dot(&jx[b]) + y.dot(&hx[ab]) + x.dot(&hy[ab]);
-                let d2s = (jx[a].cross(&jy[b]) + jx[b].cross(&jy[a])).dot(&z)
-                    + jx[a].cross(&y).dot(&jz[b])
-                    + jx[b].cross(&y).dot(&jz[a])
-                    + x.cross(&jy[a]).dot(&jz[b])
-                    + x.cross(&jy[b]).dot(&jz[a])
-                    + hx[ab].dot(&yz)
-                    + hy[ab].dot(&zx)
-                    + hz[ab].dot(&xy);
-                h[ab] = (dc[b] * ds[a] + c * d2s - ds[b] * dc[a] - s * d2c) / r2
-                    - g[a] * 2.0 * (s * ds[b] + c * dc[b]) / r2;
-            }
-        }
-        let phi = s.atan2(c);
+        let (phi, g, h) = torsion_hessian(&self.i, &self.j, q, v, coordinates);
         let rate: f64 = (0..n).map(|a| g[a] * v[coordinates[a]]).sum();
         let tau = -stiffness * (phi - angle0) - damping * rate;
         let (mut k, mut d) = (vec![0.0; n * n], vec![0.0; n * n]);

@@ -51,19 +51,17 @@ struct StepFactor {
     h: f64,
 }
 
-/// The ANCF loads that do work, at time t and configuration q, on the free structural
-/// coordinates.
+/// The applied loads that do work (ANCF loads, pressures, joint drives), at time t and
+/// configuration q, on the coordinate unknowns.
 fn free_external(cx: &Context, t: f64, q: &[f64], v: &[f64]) -> Vec<f64> {
-    let mut f = terms::working_loads(
+    terms::working_loads(
         cx,
         &State {
             q,
             v,
             loading: Loading::At(t),
         },
-    );
-    f.truncate(cx.pattern.asm.free_count());
-    f
+    )
 }
 
 /// Integrates the system from its initial state.
@@ -418,9 +416,9 @@ pub fn solve_system_with_progress(
                     .fill_dependent_rates(&mut v1_full);
             }
         }
-        // Work of the ANCF applied loads (trapezoidal); gravity on bodies is a potential.
+        // Work of the applied loads (trapezoidal); gravity on bodies is a potential.
         let fe1 = free_external(&cx, t1, &q1, &v1_full);
-        for (j, &c) in pat.asm.free.iter().enumerate() {
+        for (j, &c) in pat.coordinate_of.iter().enumerate() {
             work += 0.5 * (fe0[j] + fe1[j]) * (q1[c] - q[c]);
         }
         fe0 = fe1;

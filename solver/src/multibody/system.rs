@@ -72,6 +72,13 @@ pub struct MultibodySystem {
     /// Contact sets against the grounds.
     #[serde(default)]
     pub contacts: Vec<crate::contact::ContactSet>,
+    /// Driving torques on joints.
+    #[serde(default)]
+    pub drives: Vec<super::drives::Drive>,
+    /// A start configuration q (a static solution) in place of the described one, at rest;
+    /// set for a run, not stored.
+    #[serde(skip)]
+    pub start: Option<Vec<f64>>,
 }
 
 impl MultibodySystem {
@@ -87,6 +94,8 @@ impl MultibodySystem {
             gravity: Vector3::zeros(),
             grounds: vec![],
             contacts: vec![],
+            drives: vec![],
+            start: None,
         }
     }
 
@@ -113,8 +122,12 @@ impl MultibodySystem {
         self.structural.mass() + self.bodies.iter().map(|b| b.mass()).sum::<f64>()
     }
 
-    /// Initial q and q̇.
+    /// Initial q and q̇: the described configuration and motion, or the start
+    /// configuration at rest when one is set.
     pub fn initial_state(&self) -> (Vec<f64>, Vec<f64>) {
+        if let Some(q) = &self.start {
+            return (q.clone(), vec![0.0; q.len()]);
+        }
         let s = &self.structural;
         let mut q = s.reference.clone();
         for (i, fixed) in s.fixed.iter().enumerate() {

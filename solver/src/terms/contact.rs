@@ -6,10 +6,16 @@
 //! - body point (J = [I, J_θ], ṗ = J q̇): D = −Jᵀ (∂f/∂ṗ) J and
 //!   K = −Jᵀ (∂f/∂p) J − Jᵀ (∂f/∂ṗ) ∂(J q̇)/∂q − Σ_c f_c ∂²p_c/∂q², with
 //!   ∂(J q̇)/∂θ_k = 2B(e_k, θ̇)ū and ∂²p/∂θ_a∂θ_b = 2B(e_a, e_b)ū (A = B(θ, θ)).
+//!
+//! In statics the law is the stick law in the displacement from the points' start (the
+//! system's initial coordinates), whose ∂f/∂ṗ is zero.
 
 use super::{Block, Context, ForceTerm, State};
-use crate::contact::{point_contact, ContactPoint, ContactSummary, PointContact};
+use crate::contact::{
+    point_contact, point_contact_static, ContactPoint, ContactSummary, PointContact,
+};
 use crate::multibody::rotation::{bilinear, point_jacobian};
+use crate::multibody::system::Loading;
 use crate::multibody::system::MultibodySystem;
 use nalgebra::{DMatrix, Vector3, Vector4};
 
@@ -115,21 +121,58 @@ fn kinematics(
     }
 }
 
+/// Where the contact law is evaluated: in time, or in statics with the points' start
+/// positions from the initial coordinates q₀ (the stick law, [`crate::contact`]).
+#[derive(Clone, Copy)]
+enum Regime<'a> {
+    Dynamic,
+    Static { start: &'a [f64] },
+}
+
+/// The contact of one point now.
+fn contact_at(
+    system: &MultibodySystem,
+    set: usize,
+    point: &ContactPoint,
+    k: &PointKinematics,
+    regime: Regime,
+) -> Option<PointContact> {
+    let contact_set = &system.contacts[set];
+    let ground = &system.grounds[contact_set.ground];
+    match regime {
+        Regime::Dynamic => point_contact(&contact_set.law, ground, &k.p, &k.v),
+        Regime::Static { start } => {
+            let p0 = kinematics(system, point, start, start).p;
+            point_contact_static(&contact_set.law, ground, &k.p, &p0)
+        }
+    }
+}
+
 /// The points of set `set` among `points` that touch the ground at (q, q̇), with their
 /// kinematics and contact.
 fn touching<'a>(
     system: &'a MultibodySystem,
     set: usize,
     points: impl IntoIterator<Item = &'a ContactPoint> + 'a,
-    q: &'a [f64],
-    v: &'a [f64],
+    s: &'a State<'a>,
+    regime: Regime<'a>,
 ) -> impl Iterator<Item = (PointKinematics, PointContact)> + 'a {
-    let contact_set = &system.contacts[set];
-    let ground = &system.grounds[contact_set.ground];
     points.into_iter().filter_map(move |p| {
-        let k = kinematics(system, p, q, v);
-        point_contact(&contact_set.law, ground, &k.p, &k.v).map(|c| (k, c))
+        let k = kinematics(system, p, s.q, s.v);
+        contact_at(system, set, p, &k, regime).map(|c| (k, c))
     })
+}
+
+/// The start coordinates for the static stick law (None in time).
+fn static_start(system: &MultibodySystem, s: &State) -> Option<Vec<f64>> {
+    matches!(s.loading, Loading::Static(_)).then(|| system.initial_state().0)
+}
+
+fn regime(start: &Option<Vec<f64>>) -> Regime<'_> {
+    match start {
+        None => Regime::Dynamic,
+        Some(q0) => Regime::Static { start: q0 },
+    }
 }
 
 /// The contact at every point of set `s` now (None where the point is clear).
@@ -140,18 +183,29 @@ pub fn set_contacts(
     v: &[f64],
 ) -> Vec<Option<PointContact>> {
     let set = &system.contacts[s];
-    let ground = &system.grounds[set.ground];
     set.points
         .iter()
         .map(|p| {
             let k = kinematics(system, p, q, v);
-            point_contact(&set.law, ground, &k.p, &k.v)
+            contact_at(system, s, p, &k, Regime::Dynamic)
         })
         .collect()
 }
 
-/// What every contact set carries at (q, q̇).
+/// What every contact set carries at (q, q̇) in time.
 pub fn summaries(system: &MultibodySystem, q: &[f64], v: &[f64]) -> Vec<ContactSummary> {
+    summaries_under(system, q, v, Loading::At(0.0))
+}
+
+/// What every contact set carries at (q, q̇) under `loading` (statics: the stick law).
+pub fn summaries_under(
+    system: &MultibodySystem,
+    q: &[f64],
+    v: &[f64],
+    loading: Loading,
+) -> Vec<ContactSummary> {
+    let s = State { q, v, loading };
+    let start = static_start(system, &s);
     system
         .contacts
         .iter()
@@ -171,7 +225,7 @@ pub fn summaries(system: &MultibodySystem, q: &[f64], v: &[f64]) -> Vec<ContactS
             };
             let (mut total, mut friction, mut centre) =
                 (Vector3::zeros(), Vector3::zeros(), Vector3::zeros());
-            for (k, c) in touching(system, index, &set.points, q, v) {
+            for (k, c) in touching(system, index, &set.points, &s, regime(&start)) {
                 let n = ground.closest(&k.p).normal;
                 out.points_in_contact += 1;
                 out.normal_force += c.normal_force;
@@ -217,10 +271,11 @@ impl ForceTerm for Contacts {
         _stiffness: Option<&mut [f64]>,
     ) {
         let system = cx.system;
+        let start = static_start(system, s);
         for (set, c, points) in groups(system) {
             let coords = coordinates(system, c);
             let selected = points.iter().map(|&i| &system.contacts[set].points[i]);
-            for (k, contact) in touching(system, set, selected, s.q, s.v) {
+            for (k, contact) in touching(system, set, selected, s, regime(&start)) {
                 let f = nalgebra::DVector::from_column_slice(contact.force.as_slice());
                 for (&coord, x) in coords.iter().zip(k.jacobian.tr_mul(&f).iter()) {
                     cx.add_force(coord, *x, out);
@@ -239,11 +294,12 @@ impl ForceTerm for Contacts {
         values: &mut [f64],
     ) {
         let system = cx.system;
+        let start = static_start(system, s);
         for ((set, _, points), block) in groups(system).into_iter().zip(blocks) {
             let n = block.coordinates.len();
             let (mut k_mat, mut d_mat) = (DMatrix::<f64>::zeros(n, n), DMatrix::<f64>::zeros(n, n));
             let selected = points.iter().map(|&i| &system.contacts[set].points[i]);
-            for (k, contact) in touching(system, set, selected, s.q, s.v) {
+            for (k, contact) in touching(system, set, selected, s, regime(&start)) {
                 let dp = nalgebra::DMatrix::from_column_slice(3, 3, contact.d_position.as_slice());
                 let dv = nalgebra::DMatrix::from_column_slice(3, 3, contact.d_velocity.as_slice());
                 let jt = k.jacobian.transpose();

@@ -23,6 +23,7 @@ use crate::multibody::system::{Loading, MultibodySystem};
 
 pub mod bodies;
 pub mod contact;
+pub mod drives;
 pub mod elastic;
 pub mod loads;
 pub mod nodal_dampers;
@@ -48,6 +49,7 @@ pub const TERMS: &[&dyn ForceTerm] = &[
     &springs::Springs,
     &nodal_dampers::NodalDampers,
     &contact::Contacts,
+    &drives::Drives,
 ];
 
 /// The configuration a term is evaluated at: system coordinates q, rates q̇, the loading.

@@ -1,0 +1,105 @@
+//! Joint, spring, body-load and drive input (`[[joint]]`, `[[spring]]`, `[[body_load]]`,
+//! `[[drive]]`):
+//!
+//! ```toml
+//! [[drive]]
+//! name = "front-left"
+//! joint = "front_left_wheel"         # a revolute, cylindrical or motor joint, also a URDF one
+//! torque = 2.5                       # τ₀ (N m) about the joint axis, on the child
+//! time = { kind = "step", time = 0.5 }   # τ(t) = τ₀ f(t)
+//! ```
+//!
+//! A `[[joint]]` named like a joint of the assembly's URDF replaces it (a motor in place of
+//! a continuous wheel joint, say); its `position` and `axis` default to the URDF joint's.
+
+use super::{JointEnd, TimeFunctionInput};
+use serde::{Deserialize, Serialize};
+
+/// A motor's prescribed angle: a smooth spin-up to `rate` (rad/s) over `duration` (s).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct MotorInput {
+    pub rate: f64,
+    #[serde(default)]
+    pub duration: f64,
+}
+
+/// A joint; its frame is given in the world at the initial configuration.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct JointInput {
+    pub name: String,
+    /// fixed | spherical | revolute | cylindrical | prismatic | node-to-body | motor
+    pub kind: String,
+    pub parent: JointEnd,
+    pub child: JointEnd,
+    /// Joint location (m), world frame; defaults to the ANCF node's position.
+    #[serde(default)]
+    pub position: Option<[f64; 3]>,
+    /// Joint axis (revolute, cylindrical, prismatic), world frame.
+    #[serde(default)]
+    pub axis: Option<[f64; 3]>,
+    /// Node-to-body: also fix the node's gradients in the body frame.
+    #[serde(default)]
+    pub gradients: bool,
+    /// Motor: the prescribed rotation about `axis`.
+    #[serde(default)]
+    pub motor: Option<MotorInput>,
+}
+
+/// A spring–damper: `linear` between two points, or `torsional` about a joint axis.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SpringInput {
+    pub name: String,
+    /// linear | torsional
+    pub kind: String,
+    pub parent: JointEnd,
+    pub child: JointEnd,
+    /// Linear: attachment points (world, initial; default the body centre or node).
+    #[serde(default)]
+    pub parent_point: Option<[f64; 3]>,
+    #[serde(default)]
+    pub child_point: Option<[f64; 3]>,
+    /// Torsional: frame location and axis (world, initial).
+    #[serde(default)]
+    pub position: Option<[f64; 3]>,
+    #[serde(default)]
+    pub axis: Option<[f64; 3]>,
+    /// N/m or N m/rad.
+    pub stiffness: f64,
+    /// N s/m or N m s/rad.
+    #[serde(default)]
+    pub damping: f64,
+    /// Linear: free length (m), default the initial length. Torsional: free angle (rad).
+    #[serde(default)]
+    pub free_length: Option<f64>,
+    #[serde(default)]
+    pub free_angle: f64,
+}
+
+/// A force (world, at the centre of mass) and torque (world) on a body, with a time history.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct BodyLoadInput {
+    pub body: String,
+    #[serde(default)]
+    pub force: [f64; 3],
+    #[serde(default)]
+    pub torque: [f64; 3],
+    #[serde(default)]
+    pub time: Option<TimeFunctionInput>,
+}
+
+/// A time-profiled torque about a joint's axis, on its child relative to its parent.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct DriveInput {
+    pub name: String,
+    /// The joint it acts through.
+    pub joint: String,
+    /// τ₀ (N m).
+    pub torque: f64,
+    #[serde(default)]
+    pub time: Option<TimeFunctionInput>,
+}
