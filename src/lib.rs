@@ -1,6 +1,7 @@
 //! The `icada` command-line tool's library half: running models and
 //! shaping their reports. Numerics live in the member crates.
 
+pub mod contact_plot;
 pub mod package_io;
 pub mod run_dynamic;
 pub mod run_static;

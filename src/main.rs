@@ -31,6 +31,9 @@ enum Command {
         /// Write the equilibrium state (JSON) for `icada run --initial`.
         #[arg(short = 'o', long = "output")]
         output: Option<PathBuf>,
+        /// Draw each contact set's patch (point normal forces) to PREFIX-SET.png.
+        #[arg(long, value_name = "PREFIX")]
+        contact_png: Option<PathBuf>,
     },
     /// Integrate a model in time (implicit HHT-α) and report its probes.
     Run {
@@ -51,6 +54,9 @@ enum Command {
         /// Write results as MCAP (probes, energies, constraint residuals, solver statistics, body poses, FFR probes).
         #[arg(short = 'o', long = "output")]
         output: Option<PathBuf>,
+        /// Draw each contact set's patch at the end time to PREFIX-SET.png.
+        #[arg(long, value_name = "PREFIX")]
+        contact_png: Option<PathBuf>,
         /// Start at rest from this state (written by `icada static -o`) instead of the
         /// model's initial configuration.
         #[arg(long)]
@@ -131,6 +137,32 @@ enum Command {
     },
 }
 
+/// Writes one contact-patch PNG per set with points in contact and names each file.
+fn write_patches(
+    prefix: &std::path::Path,
+    contacts: &[icada_solver::contact::ContactSummary],
+    system: &icada_solver::multibody::system::MultibodySystem,
+    time: Option<f64>,
+) -> anyhow::Result<()> {
+    anyhow::ensure!(
+        !contacts.is_empty(),
+        "--contact-png: the model has no contact set"
+    );
+    for (c, set) in contacts.iter().zip(&system.contacts) {
+        if c.points_in_contact == 0 {
+            eprintln!(
+                "note: contact set `{}` touches nothing: no patch drawn",
+                c.name
+            );
+            continue;
+        }
+        let path = icada::contact_plot::patch_path(prefix, &c.name);
+        icada::contact_plot::write_patch(&path, c, &system.grounds[set.ground], time)?;
+        eprintln!("wrote {}", path.display());
+    }
+    Ok(())
+}
+
 /// `icada modes --solver`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
 enum EigenSolver {
@@ -156,8 +188,12 @@ fn run(cli: Cli) -> anyhow::Result<()> {
             model,
             json,
             output,
+            contact_png,
         } => {
-            let report = run_static::solve_and_report(&model, output.as_deref())?;
+            let (report, built) = run_static::solve_and_report(&model, output.as_deref())?;
+            if let Some(prefix) = &contact_png {
+                write_patches(prefix, &report.contacts, &built.model.system, None)?;
+            }
             if json {
                 print_json(&report)?;
             } else {
@@ -224,6 +260,7 @@ fn run(cli: Cli) -> anyhow::Result<()> {
             csv,
             output,
             initial,
+            contact_png,
             lowpass,
         } => {
             let (built, settings, solution, wall) = run_dynamic::run_file_from(
@@ -245,6 +282,14 @@ fn run(cli: Cli) -> anyhow::Result<()> {
                 run_dynamic::write_mcap(path, &built, &settings, &solution, &ffr)?;
             }
             let report = run_dynamic::report(&built, &settings, &solution, wall);
+            if let Some(prefix) = &contact_png {
+                write_patches(
+                    prefix,
+                    &report.final_contacts,
+                    &built.model.system,
+                    Some(report.t_end),
+                )?;
+            }
             if json {
                 print_json(&report)?;
             } else {
@@ -557,6 +602,12 @@ fn print_inspection(s: &package_io::Inspection) {
             c.law.damping,
             c.law.friction,
             c.law.slip_velocity
+        );
+    }
+    for d in &s.drives {
+        println!(
+            "  drive {:<19} torque {:.4e} N m about joint {}",
+            d.name, d.torque, d.joint
         );
     }
     for (k, n) in &s.elements {

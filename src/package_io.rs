@@ -107,6 +107,14 @@ pub struct DiscontinuityEntry {
     pub interior: bool,
 }
 
+/// A joint drive: its joint and peak torque τ₀ (N m).
+#[derive(Debug, Clone, Serialize)]
+pub struct DriveEntry {
+    pub name: String,
+    pub joint: String,
+    pub torque: f64,
+}
+
 /// `icada inspect --json`.
 #[derive(Debug, Clone, Serialize)]
 pub struct Inspection {
@@ -117,6 +125,7 @@ pub struct Inspection {
     pub joints: Vec<JointEntry>,
     pub springs: Vec<SpringEntry>,
     pub contacts: Vec<ContactEntry>,
+    pub drives: Vec<DriveEntry>,
     pub elements: BTreeMap<String, usize>,
     pub reference_nodes: Vec<String>,
     pub coordinates: Coordinates,
@@ -246,6 +255,15 @@ pub fn inspect(pkg: &Package, hash: &str) -> Inspection {
                 },
                 points: c.points.len(),
                 law: c.law,
+            })
+            .collect(),
+        drives: sys
+            .drives
+            .iter()
+            .map(|d| DriveEntry {
+                name: d.name.clone(),
+                joint: d.joint.clone(),
+                torque: d.torque,
             })
             .collect(),
         elements,

@@ -76,7 +76,16 @@ pub fn run_file_from(
         let system = &mut built.model.system;
         let count = system.initial_state().0.len();
         let read = icada_formats::state::StateFile::read(state, &system.structural.name, count)?;
-        system.start = Some(read.q);
+        system.start = Some(icada_solver::multibody::system::StartState {
+            q: read.q,
+            lambda: read.lambda,
+        });
+        for name in loads_not_at_full_value(system) {
+            eprintln!(
+                "warning: {}: {name} is not at its full value at t = 0, where statics applied all of it: the run starts out of equilibrium",
+                state.display()
+            );
+        }
     }
     let settings = built
         .model
@@ -109,6 +118,35 @@ pub fn run_file_from(
         b.finish_and_clear();
     }
     Ok((built, settings, solution, start.elapsed().as_secs_f64()))
+}
+
+/// The loads whose time history is not 1 at t = 0 (statics applied them in full).
+fn loads_not_at_full_value(
+    system: &icada_solver::multibody::system::MultibodySystem,
+) -> Vec<String> {
+    let s = &system.structural;
+    let off = |f: &icada_solver::time_function::TimeFunction| (f.value(0.0) - 1.0).abs() > 1e-12;
+    let mut out: Vec<String> = s
+        .pressures
+        .iter()
+        .filter(|p| off(&p.function))
+        .map(|p| format!("pressure `{}`", p.name))
+        .collect();
+    out.extend(
+        s.load_sets
+            .iter()
+            .enumerate()
+            .filter(|(_, l)| off(&l.function))
+            .map(|(k, _)| format!("load set {k}")),
+    );
+    out.extend(
+        system
+            .body_loads
+            .iter()
+            .filter(|l| off(&l.function))
+            .map(|l| format!("the load on body `{}`", system.bodies[l.body].name)),
+    );
+    out
 }
 
 pub fn report(

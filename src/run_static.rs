@@ -125,15 +125,19 @@ pub fn report(built: &Package, solution: &StaticSolution) -> StaticReport {
     }
 }
 
-/// Solves a package or assembly file's static equilibrium and reports it; with `state`,
-/// also writes the solution there for `icada run --initial`.
-pub fn solve_and_report(path: &Path, state: Option<&Path>) -> anyhow::Result<StaticReport> {
+/// Solves a package or assembly file's static equilibrium and reports it (with the built
+/// model); with `state`, also writes the solution there for `icada run --initial`.
+pub fn solve_and_report(
+    path: &Path,
+    state: Option<&Path>,
+) -> anyhow::Result<(StaticReport, Package)> {
     let (built, solution) = solve_file(path, &Overrides::default())?;
     if let Some(out) = state {
         icada_formats::state::StateFile::new(
             &built.model.system.structural.name,
             "static",
             solution.q.clone(),
+            solution.lambda.clone(),
         )
         .write(out)?;
     }
@@ -185,5 +189,5 @@ pub fn solve_and_report(path: &Path, state: Option<&Path>) -> anyhow::Result<Sta
             });
         }
     }
-    Ok(out)
+    Ok((out, built))
 }

@@ -310,6 +310,35 @@ fn mesh_grounds_reproduce_the_plane_cases() {
         (d - expected).abs() < 1e-6 * expected,
         "bump top: {d} vs {expected}"
     );
+    // The floor as an OBJ file (a quad, triangulated on reading) and as an ASCII STL.
+    std::fs::write(
+        dir.path().join("floor.obj"),
+        "v -2 -2 0\nv 2 -2 0\nv 2 2 0\nv -2 2 0\nf 1 2 3 4\n",
+    )
+    .unwrap();
+    let facet = |a: [f64; 3], b: [f64; 3], c: [f64; 3]| {
+        format!(
+            "facet normal 0 0 1\nouter loop\nvertex {} {} {}\nvertex {} {} {}\nvertex {} {} {}\nendloop\nendfacet\n",
+            a[0], a[1], a[2], b[0], b[1], b[2], c[0], c[1], c[2]
+        )
+    };
+    let stl = format!(
+        "solid floor\n{}{}endsolid floor\n",
+        facet([-2.0, -2.0, 0.0], [2.0, -2.0, 0.0], [2.0, 2.0, 0.0]),
+        facet([-2.0, -2.0, 0.0], [2.0, 2.0, 0.0], [-2.0, 2.0, 0.0])
+    );
+    std::fs::write(dir.path().join("floor.stl"), stl).unwrap();
+    for file in ["floor.obj", "floor.stl"] {
+        let on_file = rest.replace(
+            plane,
+            &format!("[[ground]]\nname = \"floor\"\nmesh = \"{file}\"\n"),
+        );
+        let d = penetration(on_file, 0.0);
+        assert!(
+            (d - expected).abs() < 1e-6 * expected,
+            "{file}: {d} vs {expected}"
+        );
+    }
 
     // The 30° slope z = −x tan 30° as a height map over x, y ∈ [−2, 4] × [−2, 2].
     let slide = std::fs::read_to_string(common::sample("contact_slide.toml")).unwrap();
@@ -355,11 +384,28 @@ fn bad_ground_input_names_the_key_and_file() {
     let rest = std::fs::read_to_string(common::sample("contact_rest.toml")).unwrap();
     let plane = "point = [0.0, 0.0, 0.0]\nnormal = [0.0, 0.0, 1.0]\n";
     std::fs::write(dir.path().join("ragged.csv"), "0, 0, 0\n0, 0\n").unwrap();
+    std::fs::write(dir.path().join("empty.obj"), "# nothing\n").unwrap();
+    std::fs::write(
+        dir.path().join("down.obj"),
+        "v 0 0 0\nv 0 1 0\nv 1 0 0\nf 1 2 3\n",
+    )
+    .unwrap();
+    std::fs::write(
+        dir.path().join("broken.stl"),
+        "solid x\nfacet normal 0 0 1\n",
+    )
+    .unwrap();
     for (ground, expected) in [
         ("height_map = { file = \"missing.csv\", spacing = [1.0, 1.0] }\n", "missing.csv"),
         ("height_map = { file = \"ragged.csv\", spacing = [1.0, 1.0] }\n", "ragged.csv:2: 2 heights, but the first row has 3"),
         ("height_map = { file = \"ragged.csv\", spacing = [1.0, 1.0] }\npoint = [0.0, 0.0, 0.0]\nnormal = [0.0, 0.0, 1.0]\n", "give exactly one of"),
         ("bump_track = { count = 0, height = 0.1, width = 0.3, spacing = 1.0, start = 0.0, half_width = 1.0 }\n", "ground[0].bump_track"),
+        ("mesh = \"missing.obj\"\n", "missing.obj"),
+        ("mesh = \"empty.obj\"\n", "empty.obj: cannot read the ground: the file has no triangles"),
+        ("mesh = \"down.obj\"\n", "down.obj: its triangles face down"),
+        ("mesh = \"broken.stl\"\n", "broken.stl"),
+        ("mesh = \"road.ply\"\n", "unknown mesh format `.ply`"),
+        ("mesh = \"down.obj\"\npoint = [0.0, 0.0, 0.0]\nnormal = [0.0, 0.0, 1.0]\n", "give exactly one of"),
     ] {
         let path = dir.path().join("case.toml");
         std::fs::write(&path, rest.replace(plane, ground)).unwrap();

@@ -104,22 +104,27 @@ fn bad_drive_input_names_the_key() {
     }
 }
 
-/// `icada static -o STATE` writes the box's equilibrium and `icada run --initial STATE`
-/// starts there at rest: it stays (kinetic energy below 1e-20 J over 0.1 s, penetration
+/// `icada static -o STATE --contact-png P` writes the box's equilibrium and the patch map
+/// `P-corners.png`, and `icada run --initial STATE` starts there at rest: it stays (kinetic energy below 1e-20 J over 0.1 s, penetration
 /// m g / (4 k_p) to 1e-9); a state of another model is refused in one line.
 #[test]
 fn run_starts_from_a_static_state() {
     let dir = common::temp_dir();
     let state = dir.path().join("rest.json");
     let model = common::sample("contact_rest.toml");
+    let patch = dir.path().join("patch.png");
     let (code, out, err) = common::icada(&[
         "static",
         model.to_str().unwrap(),
         "-o",
         state.to_str().unwrap(),
+        "--contact-png",
+        patch.to_str().unwrap(),
     ]);
     assert_eq!(code, 0, "{err}");
     assert!(out.contains("contact corners"), "{out}");
+    let png = std::fs::read(dir.path().join("patch-corners.png")).expect("patch map written");
+    assert_eq!(&png[..8], b"\x89PNG\r\n\x1a\n");
     let (code, out, err) = common::icada(&[
         "run",
         model.to_str().unwrap(),

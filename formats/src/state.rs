@@ -1,5 +1,6 @@
 //! A solved state (`icada static -o STATE`, read by `icada run --initial STATE`): the model's
-//! name and its system coordinates q, as JSON. A run starts from it at rest.
+//! name, its system coordinates q and the constraint multipliers λ, as JSON. A run starts
+//! from it at rest.
 
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
@@ -16,6 +17,9 @@ pub struct StateFile {
     pub source: String,
     /// System coordinates q (ANCF coordinates, then each body's).
     pub q: Vec<f64>,
+    /// The constraint multipliers λ that hold it (empty when unknown).
+    #[serde(default)]
+    pub lambda: Vec<f64>,
 }
 
 /// Why a state file cannot be read or used.
@@ -30,7 +34,7 @@ pub enum StateError {
     Parse { path: PathBuf, message: String },
     #[error("{path}: format `{found}`, expected `{STATE_FORMAT}`")]
     Format { path: PathBuf, found: String },
-    #[error("{path}: coordinate {index} is not finite")]
+    #[error("{path}: value {index} (coordinates, then multipliers) is not finite")]
     NotFinite { path: PathBuf, index: usize },
     #[error("{path}: the state is of model `{found}` with {count} coordinates; this model is `{expected}` with {expected_count}")]
     Mismatch {
@@ -43,12 +47,13 @@ pub enum StateError {
 }
 
 impl StateFile {
-    pub fn new(model: &str, source: &str, q: Vec<f64>) -> Self {
+    pub fn new(model: &str, source: &str, q: Vec<f64>, lambda: Vec<f64>) -> Self {
         StateFile {
             format: STATE_FORMAT.to_string(),
             model: model.to_string(),
             source: source.to_string(),
             q,
+            lambda,
         }
     }
 
@@ -85,7 +90,12 @@ impl StateFile {
                 expected_count: coordinates,
             });
         }
-        if let Some(index) = state.q.iter().position(|x| !x.is_finite()) {
+        if let Some(index) = state
+            .q
+            .iter()
+            .chain(&state.lambda)
+            .position(|x| !x.is_finite())
+        {
             return Err(StateError::NotFinite {
                 path: path.to_path_buf(),
                 index,

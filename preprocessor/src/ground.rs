@@ -1,7 +1,9 @@
 //! Ground surfaces as triangle meshes: a height map read from a CSV grid (measured road
-//! profiles come as grids) and a generated curb-like bump track (the durability track of
-//! thesis §5.4.2.3, Fig. 58). Triangles are wound so that their normals point up (+z), the
-//! ground's outward side. Written here by hand.
+//! profiles come as grids), a generated curb-like bump track (the durability track of
+//! thesis §5.4.2.3, Fig. 58), and a mesh file (OBJ through tobj, STL through stl_io).
+//! Triangles are wound so that their normals point up (+z), the ground's outward side; a
+//! mesh file whose triangles face down on average is refused. The grid and track meshers
+//! are written here by hand.
 
 use std::path::{Path, PathBuf};
 
@@ -11,7 +13,7 @@ pub type TriangleMesh = (Vec<[f64; 3]>, Vec<[u32; 3]>);
 /// Ground-mesh input errors, naming the file and line.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum GroundError {
-    #[error("{path}: cannot read the height map: {detail}")]
+    #[error("{path}: cannot read the ground: {detail}")]
     Read { path: PathBuf, detail: String },
     #[error("{path}:{line}: {detail}")]
     Row {
@@ -112,6 +114,8 @@ pub struct BumpTrack {
     pub lead: f64,
     pub half_width: f64,
     pub resolution: f64,
+    /// z of the flat track (m).
+    pub base: f64,
 }
 
 impl BumpTrack {
@@ -162,11 +166,89 @@ impl BumpTrack {
         let mut vertices = Vec::with_capacity(2 * xs.len());
         for y in ys {
             for &x in &xs {
-                vertices.push([x, y, self.height_at(x)]);
+                vertices.push([x, y, self.base + self.height_at(x)]);
             }
         }
         (vertices, grid_triangles(xs.len(), 2))
     }
+}
+
+/// Reads a triangle mesh file: `.obj` (every object, polygons triangulated) or `.stl`
+/// (ASCII or binary).
+pub fn read_mesh_file(path: &Path) -> Result<TriangleMesh, GroundError> {
+    let fail = |detail: String| GroundError::Read {
+        path: path.to_path_buf(),
+        detail,
+    };
+    let ext = path
+        .extension()
+        .map(|e| e.to_string_lossy().to_lowercase())
+        .unwrap_or_default();
+    let (vertices, triangles): TriangleMesh = match ext.as_str() {
+        "obj" => {
+            let options = tobj::LoadOptions {
+                triangulate: true,
+                single_index: true,
+                ..Default::default()
+            };
+            let (models, _) = tobj::load_obj(path, &options).map_err(|e| fail(e.to_string()))?;
+            let mut vertices: Vec<[f64; 3]> = Vec::new();
+            let mut triangles = Vec::new();
+            for m in models {
+                let offset = vertices.len() as u32;
+                vertices.extend(m.mesh.positions.chunks_exact(3).map(|c| [c[0], c[1], c[2]]));
+                triangles.extend(
+                    m.mesh
+                        .indices
+                        .chunks_exact(3)
+                        .map(|t| [t[0] + offset, t[1] + offset, t[2] + offset]),
+                );
+            }
+            (vertices, triangles)
+        }
+        "stl" => {
+            let mut file = std::fs::File::open(path).map_err(|e| fail(e.to_string()))?;
+            let mesh = stl_io::read_stl(&mut file).map_err(|e| fail(e.to_string()))?;
+            let vertices = mesh
+                .vertices
+                .iter()
+                .map(|v| [f64::from(v[0]), f64::from(v[1]), f64::from(v[2])])
+                .collect();
+            let triangles = mesh
+                .faces
+                .iter()
+                .map(|f| f.vertices.map(|i| i as u32))
+                .collect();
+            (vertices, triangles)
+        }
+        other => {
+            return Err(fail(format!(
+                "unknown mesh format `.{other}` (give an .obj or .stl file)"
+            )))
+        }
+    };
+    if triangles.is_empty() {
+        return Err(fail("the file has no triangles".to_string()));
+    }
+    let mut up = 0.0;
+    for t in &triangles {
+        let Some([a, b, c]) = t
+            .iter()
+            .map(|&i| vertices.get(i as usize).copied())
+            .collect::<Option<Vec<_>>>()
+            .map(|v| [v[0], v[1], v[2]])
+        else {
+            continue;
+        };
+        up += (b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0]);
+    }
+    if up < 0.0 {
+        return Err(GroundError::Grid {
+            path: path.to_path_buf(),
+            detail: "its triangles face down (−z) on average: the ground's outward side must be up; reverse their winding".to_string(),
+        });
+    }
+    Ok((vertices, triangles))
 }
 
 #[cfg(test)]
@@ -218,6 +300,7 @@ mod tests {
             lead: 1.0,
             half_width: 2.0,
             resolution: 0.02,
+            base: 0.0,
         };
         assert_eq!(track.height_at(0.5), 0.0);
         assert!((track.height_at(1.025) - 0.05).abs() < 1e-12);

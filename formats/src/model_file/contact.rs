@@ -6,7 +6,8 @@
 //! point = [0.0, 0.0, 0.0]        # a point of the plane (m)
 //! normal = [0.0, 0.0, 1.0]       # outward normal (normalized on input)
 //! # or height_map = { file = "road.csv", origin = [x0, y0], spacing = [dx, dy] }
-//! # or bump_track = { count, height, width, spacing, rounding, start, half_width }
+//! # or bump_track = { count, height, width, spacing, rounding, start, half_width, base }
+//! # or mesh = "road.obj" (or .stl: a triangle mesh file)
 //! [[contact]]
 //! name = "box-on-floor"
 //! ground = "floor"
@@ -36,6 +37,10 @@ pub struct GroundInput {
     pub height_map: Option<HeightMapInput>,
     #[serde(default)]
     pub bump_track: Option<BumpTrackInput>,
+    /// A triangle mesh file (`.obj` or `.stl`), relative to the assembly; triangles wound
+    /// counter-clockwise seen from above (normals out of the ground).
+    #[serde(default)]
+    pub mesh: Option<String>,
 }
 
 /// A CSV grid of heights z (m): one row per y = y₀ + j Δy, one column per x = x₀ + i Δx.
@@ -75,6 +80,9 @@ pub struct BumpTrackInput {
     /// Sampling step along x (m).
     #[serde(default = "default_resolution")]
     pub resolution: f64,
+    /// z of the flat track (m).
+    #[serde(default)]
+    pub base: f64,
 }
 
 fn default_lead() -> f64 {

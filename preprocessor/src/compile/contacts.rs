@@ -1,11 +1,11 @@
 //! `[[ground]]` and `[[contact]]` → the system's grounds and contact sets (thesis §2.2.2):
-//! planes, height maps and bump tracks (meshed by [`crate::ground`]), and points on rigid bodies (given in world coordinates at the initial pose) or an
+//! planes, height maps, bump tracks and OBJ/STL mesh files (meshed or read by [`crate::ground`]), and points on rigid bodies (given in world coordinates at the initial pose) or an
 //! n × n Gauss grid per element on a face of a plate or tire mesh (the outer one, z = +t/2,
 //! unless `surface` says otherwise).
 
 use super::bodies::BodyNames;
 use super::*;
-use crate::ground::{height_map, BumpTrack};
+use crate::ground::{height_map, read_mesh_file, BumpTrack};
 use icada_solver::contact::{ContactLaw, ContactPoint, ContactSet, Ground, GroundMesh};
 use icada_solver::multibody::body::BodyKind;
 use icada_solver::pressure::PressureSurface;
@@ -41,7 +41,25 @@ pub(super) fn add_contacts(
                 format!("ground `{}` is defined twice", g.name),
             ));
         }
-        let shape = match (&g.point, &g.normal, &g.height_map, &g.bump_track) {
+        let others = g.point.is_some()
+            || g.normal.is_some()
+            || g.height_map.is_some()
+            || g.bump_track.is_some();
+        let shape = match (&g.mesh, others) {
+            (Some(_), true) => {
+                return Err(err(
+                    root("ground").index(i),
+                    "give exactly one of `point` with `normal`, `height_map`, `bump_track` or `mesh`"
+                        .to_string(),
+                ))
+            }
+            (Some(rel), false) => {
+                let file = crate::input::relative_to(&loaded.path, rel);
+                let (v, t) =
+                    read_mesh_file(&file).map_err(|e| err(at("mesh"), e.to_string()))?;
+                mesh_ground(v, t).map_err(|e| err(at("mesh"), format!("{}: {e}", file.display())))?
+            }
+            (None, _) => match (&g.point, &g.normal, &g.height_map, &g.bump_track) {
             (Some(point), Some(normal), None, None) => {
                 let n = Vector3::from(*normal);
                 if !finite(point) {
@@ -87,11 +105,15 @@ pub(super) fn add_contacts(
                     lead: b.lead,
                     half_width: b.half_width,
                     resolution: b.resolution,
+                    base: b.base,
                 };
                 let lengths = [b.width, b.spacing, b.half_width, b.resolution, b.lead];
                 if b.count == 0
                     || !lengths.iter().all(|x| *x > 0.0 && x.is_finite())
-                    || !(b.rounding >= 0.0 && b.height.is_finite() && b.start.is_finite())
+                    || !(b.rounding >= 0.0
+                        && b.height.is_finite()
+                        && b.start.is_finite()
+                        && b.base.is_finite())
                     || b.spacing < b.width + 2.0 * b.rounding
                 {
                     return Err(err(
@@ -105,10 +127,11 @@ pub(super) fn add_contacts(
             _ => {
                 return Err(err(
                     root("ground").index(i),
-                    "give exactly one of `point` with `normal`, `height_map` or `bump_track`"
+                    "give exactly one of `point` with `normal`, `height_map`, `bump_track` or `mesh`"
                         .to_string(),
                 ))
             }
+            },
         };
         grounds.push(&g.name);
         system.grounds.push(shape);

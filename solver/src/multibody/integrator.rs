@@ -131,6 +131,11 @@ pub fn solve_system_with_progress(
     let mut qdd = sol[..n_q].to_vec();
     let mut a = qdd.clone();
     let mut lambda = sol[n_q..].to_vec();
+    if let Some(start) = system.start.as_ref().filter(|s| s.lambda.len() == n_c) {
+        qdd.iter_mut().for_each(|x| *x = 0.0);
+        a.iter_mut().for_each(|x| *x = 0.0);
+        lambda.clone_from(&start.lambda);
+    }
 
     let sample = |t: f64,
                   q: &[f64],

@@ -52,6 +52,17 @@ impl Loading {
     }
 }
 
+/// An equilibrium to start a run from: coordinates q and the constraint multipliers λ that
+/// hold it ([`MultibodySystem::constraint_rows`] order; empty when unknown). A run from it
+/// starts at rest with zero accelerations: the statics residual left in the stiff
+/// directions of small mass (ANCF thickness gradients) would otherwise become large
+/// spurious initial accelerations.
+#[derive(Debug, Clone, PartialEq)]
+pub struct StartState {
+    pub q: Vec<f64>,
+    pub lambda: Vec<f64>,
+}
+
 /// The described system.
 #[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct MultibodySystem {
@@ -75,10 +86,10 @@ pub struct MultibodySystem {
     /// Driving torques on joints.
     #[serde(default)]
     pub drives: Vec<super::drives::Drive>,
-    /// A start configuration q (a static solution) in place of the described one, at rest;
-    /// set for a run, not stored.
+    /// A start state (a static solution) in place of the described one, at rest; set for a
+    /// run, not stored.
     #[serde(skip)]
-    pub start: Option<Vec<f64>>,
+    pub start: Option<StartState>,
 }
 
 impl MultibodySystem {
@@ -125,8 +136,8 @@ impl MultibodySystem {
     /// Initial q and q̇: the described configuration and motion, or the start
     /// configuration at rest when one is set.
     pub fn initial_state(&self) -> (Vec<f64>, Vec<f64>) {
-        if let Some(q) = &self.start {
-            return (q.clone(), vec![0.0; q.len()]);
+        if let Some(start) = &self.start {
+            return (start.q.clone(), vec![0.0; start.q.len()]);
         }
         let s = &self.structural;
         let mut q = s.reference.clone();
