@@ -59,6 +59,13 @@ pub fn write_patch(
         .patch_centre
         .map(Vector3::from)
         .ok_or_else(|| anyhow::anyhow!("contact set `{}` has no point in contact", summary.name))?;
+    anyhow::ensure!(
+        summary.points.len() == summary.points_in_contact,
+        "contact set `{}`: {} points in contact but {} given to draw",
+        summary.name,
+        summary.points_in_contact,
+        summary.points.len()
+    );
     let n = ground.closest(&centre).normal;
     let project = |w: Vector3<f64>| w - n * w.dot(&n);
     let along = [Vector3::x(), Vector3::y()]

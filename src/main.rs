@@ -283,9 +283,11 @@ fn run(cli: Cli) -> anyhow::Result<()> {
             }
             let report = run_dynamic::report(&built, &settings, &solution, wall);
             if let Some(prefix) = &contact_png {
+                // The last sample's sets carry their points (the report's do not).
+                let last = solution.samples.last().map(|s| s.contacts.as_slice());
                 write_patches(
                     prefix,
-                    &report.final_contacts,
+                    last.unwrap_or_default(),
                     &built.model.system,
                     Some(report.t_end),
                 )?;
@@ -608,6 +610,18 @@ fn print_inspection(s: &package_io::Inspection) {
         println!(
             "  drive {:<19} torque {:.4e} N m about joint {}",
             d.name, d.torque, d.joint
+        );
+    }
+    for t in &s.brush_tires {
+        println!(
+            "  brush tire {:<14} on {} r {} m, k {:.4e} N/m, μ {}, C {:.4e} N",
+            t.name, t.body, t.radius, t.radial_stiffness, t.friction, t.slip_stiffness
+        );
+    }
+    for d in &s.radial_dampers {
+        println!(
+            "  radial damping {:<10} {} elements against rim {}, c {:.4e} N s/m³",
+            d.name, d.elements, d.rim, d.damping
         );
     }
     for (k, n) in &s.elements {

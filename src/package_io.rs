@@ -115,6 +115,26 @@ pub struct DriveEntry {
     pub torque: f64,
 }
 
+/// A tire's radial damping against its rim: elements, rim node, c (N s/m³).
+#[derive(Debug, Clone, Serialize)]
+pub struct RadialDamperEntry {
+    pub name: String,
+    pub elements: usize,
+    pub rim: String,
+    pub damping: f64,
+}
+
+/// A brush tire: its wheel body, radius (m), radial stiffness (N/m), μ and slip stiffness (N).
+#[derive(Debug, Clone, Serialize)]
+pub struct BrushTireEntry {
+    pub name: String,
+    pub body: String,
+    pub radius: f64,
+    pub radial_stiffness: f64,
+    pub friction: f64,
+    pub slip_stiffness: f64,
+}
+
 /// `icada inspect --json`.
 #[derive(Debug, Clone, Serialize)]
 pub struct Inspection {
@@ -126,6 +146,8 @@ pub struct Inspection {
     pub springs: Vec<SpringEntry>,
     pub contacts: Vec<ContactEntry>,
     pub drives: Vec<DriveEntry>,
+    pub radial_dampers: Vec<RadialDamperEntry>,
+    pub brush_tires: Vec<BrushTireEntry>,
     pub elements: BTreeMap<String, usize>,
     pub reference_nodes: Vec<String>,
     pub coordinates: Coordinates,
@@ -264,6 +286,28 @@ pub fn inspect(pkg: &Package, hash: &str) -> Inspection {
                 name: d.name.clone(),
                 joint: d.joint.clone(),
                 torque: d.torque,
+            })
+            .collect(),
+        radial_dampers: sys
+            .radial_dampers
+            .iter()
+            .map(|d| RadialDamperEntry {
+                name: d.name.clone(),
+                elements: d.elements.len(),
+                rim: sys.structural.elements[d.rim].name.clone(),
+                damping: d.damping,
+            })
+            .collect(),
+        brush_tires: sys
+            .brush_tires
+            .iter()
+            .map(|t| BrushTireEntry {
+                name: t.name.clone(),
+                body: sys.bodies[t.body].name.clone(),
+                radius: t.radius,
+                radial_stiffness: t.radial_stiffness,
+                friction: t.friction,
+                slip_stiffness: t.slip_stiffness,
             })
             .collect(),
         elements,

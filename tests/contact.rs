@@ -417,3 +417,36 @@ fn bad_ground_input_names_the_key_and_file() {
         assert_eq!(message.lines().count(), 1, "{message}");
     }
 }
+
+/// The broad phase skips the elements whose box (nodal Bézier hull grown by a tenth of its
+/// diagonal) cannot reach the ground and never a point that touches: the tire–rim ring of
+/// `tire_rim_ring.toml` (24 plates, outer surface at r = 0.305 m) against a floor raised
+/// through the tread from 1 cm clear to 2.5 cm deep.
+#[test]
+fn broad_phase_skips_far_elements_and_never_a_touching_point() {
+    use icada_solver::terms::contact::broad_phase;
+    let path = common::sample("tire_rim_ring.toml");
+    let base = std::fs::read_to_string(&path).unwrap();
+    let mut touched = 0;
+    for depth in [-0.01, 0.0005, 0.002, 0.007, 0.025] {
+        let text = format!(
+            "{base}\n[[ground]]\nname = \"floor\"\npoint = [0.0, {}, 0.0]\nnormal = [0.0, 1.0, 0.0]\n\n[[contact]]\nname = \"tread\"\nground = \"floor\"\nstiffness = 1.0e5\nplate = \"ring\"\ngrid = 4\n",
+            -0.305 + depth
+        );
+        let b = common::build_text(&path, &text);
+        let system = &b.model.system;
+        let (q, v) = system.initial_state();
+        let v = vec![0.0; v.len()];
+        let report = broad_phase(system, &q, &v);
+        let touching = icada_solver::terms::contact::set_contacts(system, 0, &q, &v)
+            .iter()
+            .flatten()
+            .count();
+        eprintln!("depth {depth}: {report:?}, {touching} points touch");
+        assert_eq!(report.groups, 24);
+        assert_eq!(report.missed, 0, "depth {depth}: {report:?}");
+        assert!(report.skipped >= 16, "depth {depth}: {report:?}");
+        touched += touching;
+    }
+    assert!(touched > 0);
+}

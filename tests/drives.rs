@@ -105,7 +105,8 @@ fn bad_drive_input_names_the_key() {
 }
 
 /// `icada static -o STATE --contact-png P` writes the box's equilibrium and the patch map
-/// `P-corners.png`, and `icada run --initial STATE` starts there at rest: it stays (kinetic energy below 1e-20 J over 0.1 s, penetration
+/// `P-corners.png`, and `icada run --initial STATE --contact-png E` starts there at rest and
+/// draws `E-corners.png` at its end: it stays (kinetic energy below 1e-20 J over 0.1 s, penetration
 /// m g / (4 k_p) to 1e-9); a state of another model is refused in one line.
 #[test]
 fn run_starts_from_a_static_state() {
@@ -133,8 +134,13 @@ fn run_starts_from_a_static_state() {
         "--t-end",
         "0.1",
         "--json",
+        "--contact-png",
+        dir.path().join("end.png").to_str().unwrap(),
     ]);
     assert_eq!(code, 0, "{err}");
+    // The run's patch map is drawn from the last sample's points (all four corners).
+    let png = std::fs::read(dir.path().join("end-corners.png")).expect("end patch map written");
+    assert_eq!(&png[..8], b"\x89PNG\r\n\x1a\n");
     let report: serde_json::Value = serde_json::from_str(&out).unwrap();
     let ke = report["max_kinetic_energy"].as_f64().unwrap();
     assert!(ke < 1e-20, "{ke}");

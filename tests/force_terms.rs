@@ -103,6 +103,18 @@ fn drive_tangents_match_finite_differences() {
     assert!(checked.contains(&"drives"), "{checked:?}");
 }
 
+/// Radial damping of the tire–rim ring against its rim (the normal's turn with the tire
+/// coordinates in K, c Gᵀ n nᵀ G in D), at a moving, deformed state.
+#[test]
+fn radial_damping_tangents_match_finite_differences() {
+    let path = common::sample("tire_rim_ring.toml");
+    let text = std::fs::read_to_string(&path).unwrap()
+        + "[[radial_damping]]\ntire = \"ring\"\ndamping = 2.0e4\n";
+    let b = common::build_text(&path, &text);
+    let checked = check_all(&b.model.system, Loading::At(0.0));
+    assert!(checked.contains(&"radial-dampers"), "{checked:?}");
+}
+
 #[test]
 fn elastic_pressure_and_load_tangents_match_finite_differences() {
     let b = common::build_sample_with(

@@ -53,6 +53,13 @@ fn jackal_stands_on_its_four_tires_and_stays_at_rest() {
             .sum()
     };
     assert!(axle("front") > axle("rear"));
+    // The broad phase tests only the elements near the track (bump-track mesh, parry BVH)
+    // and drops no touching point: measured 128 of 576 elements tested (448 skipped).
+    let bp = icada_solver::terms::contact::broad_phase(system, &sol.q, &at_rest);
+    eprintln!("jackal broad phase: {bp:?}");
+    assert_eq!(bp.groups, 576);
+    assert_eq!(bp.missed, 0, "{bp:?}");
+    assert!(bp.skipped >= 3 * bp.groups / 4, "{bp:?}");
 
     let mut started = system.clone();
     started.start = Some(StartState {

@@ -217,6 +217,41 @@ impl Ground {
             Ground::Mesh(mesh) => mesh.closest(p),
         }
     }
+
+    /// Broad phase: whether anything in the box [lo, hi] can touch the ground. A plane: the
+    /// box's lowest corner along −n is not above it. A mesh (a ground facing +z): the box,
+    /// extended down to the mesh's bottom so that a box sunk under the surface still counts,
+    /// meets the box of a triangle (parry3d-f64's BVH).
+    pub fn reaches(&self, lo: &Vector3<f64>, hi: &Vector3<f64>) -> bool {
+        match self {
+            Ground::Plane { point, normal } => {
+                let centre = 0.5 * (lo + hi);
+                let half = 0.5 * (hi - lo);
+                (centre - point).dot(normal) - half.dot(&normal.abs()) <= 0.0
+            }
+            Ground::Mesh(mesh) => mesh.reaches(lo, hi),
+        }
+    }
+}
+
+impl GroundMesh {
+    fn reaches(&self, lo: &Vector3<f64>, hi: &Vector3<f64>) -> bool {
+        use parry3d_f64::bounding_volume::Aabb;
+        use parry3d_f64::math::Vector;
+        let mesh = self.query();
+        let bounds = mesh.local_aabb();
+        let inside = (0..3).all(|a| lo[a] <= bounds.maxs[a] && hi[a] >= bounds.mins[a]);
+        if !inside {
+            return false;
+        }
+        let bottom = lo[2].min(bounds.mins[2]);
+        let query = Aabb::new(
+            Vector::new(lo[0], lo[1], bottom),
+            Vector::new(hi[0], hi[1], hi[2]),
+        );
+        let hit = mesh.bvh().intersect_aabb(&query).next().is_some();
+        hit
+    }
 }
 
 /// The force at one contact point and its derivatives.

@@ -3,6 +3,7 @@
 //! system without bodies). It never reads input files.
 
 pub mod assembly;
+pub mod brush;
 pub mod compiled;
 pub mod contact;
 pub mod dynamics;
@@ -18,6 +19,7 @@ pub mod multibody;
 pub mod postprocess;
 pub mod pressure;
 pub mod quadrature;
+pub mod radial_damping;
 pub mod reduction;
 pub mod statics;
 pub mod terms;

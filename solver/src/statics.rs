@@ -122,8 +122,9 @@ fn is_structure(system: &MultibodySystem) -> bool {
         && system.joints.is_empty()
         && system.force_elements.is_empty()
         && system.nodal_dampers.is_empty()
-        && system.contacts.is_empty()
+        && !system.has_ground_contact()
         && system.drives.is_empty()
+        && system.radial_dampers.is_empty()
         && s.rigidity.is_empty()
         && (s.eliminated || s.linear_rows.is_empty())
 }
@@ -300,7 +301,7 @@ fn newton(
     // alone first, and the tangent only if Newton has to go on.
     let mut with_tangent = true;
     let mut relaxation: Option<Relaxation> = None;
-    let max_iterations = if system.contacts.is_empty() {
+    let max_iterations = if !system.has_ground_contact() {
         settings.max_iterations
     } else {
         settings.max_iterations.max(RELAXED_ITERATIONS)
@@ -370,7 +371,7 @@ fn newton(
             Some(relax) => solve(values_with(relax.c_m, Some(&relax.mass))),
             None => solve(values_with(0.0, None)),
         };
-        if step.is_none() && relaxation.is_none() && !system.contacts.is_empty() {
+        if step.is_none() && relaxation.is_none() && system.has_ground_contact() {
             // Points not yet touching leave the bodies they carry free: relax towards the
             // ground (pseudo-transient continuation, module doc).
             let relax = Relaxation::new(system, pat, norm2(&r[..n_q]), rel);
@@ -561,6 +562,7 @@ fn floating_bodies(system: &MultibodySystem) -> Option<String> {
             });
         }
     }
+    links.extend(system.brush_tires.iter().map(|t| (t.body, ground)));
     for (a, b) in links {
         let (ra, rb) = (find(&mut parent, a), find(&mut parent, b));
         parent[ra] = rb;

@@ -122,3 +122,37 @@ pub struct ContactInput {
     #[serde(default)]
     pub surface: Option<String>,
 }
+
+/// A brush-type rigid tire on a wheel body (thesis §5.4.2; the classic isotropic brush model).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct BrushTireInput {
+    pub name: String,
+    /// The wheel: a rigid body (a URDF link or a `[[body]]`).
+    pub body: String,
+    pub ground: String,
+    /// Unloaded radius (m).
+    pub radius: f64,
+    /// Wheel centre (world, initial pose; default the body's position).
+    #[serde(default)]
+    pub center: Option<[f64; 3]>,
+    /// Spin axis (world, initial pose; default the axis of the wheel's joint).
+    #[serde(default)]
+    pub axis: Option<[f64; 3]>,
+    /// k (N/m).
+    pub radial_stiffness: f64,
+    /// c (N s/m).
+    #[serde(default)]
+    pub radial_damping: f64,
+    /// μ.
+    pub friction: f64,
+    /// C: force per unit theoretical slip at small slip (N).
+    pub slip_stiffness: f64,
+    /// v_ε: the speed below which the slip is taken over v_ε instead of the rolling speed
+    /// (m/s, default 0.05).
+    #[serde(default)]
+    pub low_speed: Option<f64>,
+    /// Statics: the displacement u_s (m) at which the stick law reaches full slip.
+    #[serde(default)]
+    pub stick_length: Option<f64>,
+}

@@ -103,3 +103,22 @@ pub struct DriveInput {
     #[serde(default)]
     pub time: Option<TimeFunctionInput>,
 }
+
+/// Radial damping of a tire against the rim its beads are tied to (thesis §5.4.2.2).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RadialDampingInput {
+    /// Name in reports (default: the tire's).
+    #[serde(default)]
+    pub name: Option<String>,
+    /// The tire or plate mesh.
+    pub tire: String,
+    /// The reference node of the rim (default: the one the mesh is rigidly connected to).
+    #[serde(default)]
+    pub rim: Option<String>,
+    /// c (N s/m³: force per unit reference area per unit normal relative velocity).
+    pub damping: f64,
+    /// Gauss points per in-plane direction (default 3).
+    #[serde(default)]
+    pub points: Option<usize>,
+}

@@ -113,6 +113,8 @@ pub struct ModelFile {
     pub body_loads: Vec<BodyLoadInput>,
     #[serde(default, rename = "drive")]
     pub drives: Vec<DriveInput>,
+    #[serde(default, rename = "radial_damping")]
+    pub radial_dampings: Vec<RadialDampingInput>,
     #[serde(default, rename = "reference_node")]
     pub reference_nodes: Vec<ReferenceNodeInput>,
     #[serde(default, rename = "connection")]
@@ -121,6 +123,8 @@ pub struct ModelFile {
     pub grounds: Vec<GroundInput>,
     #[serde(default, rename = "contact")]
     pub contacts: Vec<ContactInput>,
+    #[serde(default, rename = "brush_tire")]
+    pub brush_tires: Vec<BrushTireInput>,
     /// A URDF whose links and joints join this assembly (path relative to this file); links
     /// named by a tire's `wheel` become ANCF reference nodes carrying the tire.
     #[serde(default)]

@@ -23,13 +23,13 @@ fn mesh_ground(vertices: Vec<[f64; 3]>, triangles: Vec<[u32; 3]>) -> Result<Grou
         .map_err(|e| e.to_string())
 }
 
-/// Adds every `[[ground]]` and `[[contact]]`.
+/// Adds every `[[ground]]` and `[[contact]]`; returns the ground names in order.
 pub(super) fn add_contacts(
     loaded: &LoadedModel,
     structure: &Structure,
     names: &BodyNames,
     system: &mut MultibodySystem,
-) -> Result<(), InputError> {
+) -> Result<Vec<String>, InputError> {
     let m = &loaded.model;
     let err = |path: KeyPath, msg: String| loaded.error(&path, msg);
     let mut grounds: Vec<&str> = Vec::new();
@@ -287,5 +287,5 @@ pub(super) fn add_contacts(
             points,
         });
     }
-    Ok(())
+    Ok(grounds.into_iter().map(String::from).collect())
 }

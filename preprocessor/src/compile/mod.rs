@@ -24,8 +24,10 @@ use std::collections::HashMap;
 
 mod beams;
 mod bodies;
+mod brush;
 mod connections;
 mod contacts;
+mod dampers;
 mod drives;
 mod ffr;
 mod joints;
@@ -239,8 +241,10 @@ fn compile_merged(loaded: &LoadedModel) -> Result<Compiled, InputError> {
     joints::add_joints(loaded, &structure, &names, &mut system)?;
     springs::add_springs(loaded, &structure, &names, &mut system)?;
     bodies::add_body_loads(loaded, &names, &mut system)?;
-    contacts::add_contacts(loaded, &structure, &names, &mut system)?;
+    let grounds = contacts::add_contacts(loaded, &structure, &names, &mut system)?;
+    brush::add_brush_tires(loaded, &names, &grounds, &mut system)?;
     drives::add_drives(loaded, &mut system)?;
+    dampers::add_radial_dampers(loaded, &structure, &mut system)?;
     joints::check_joint_set(&system).map_err(|msg| loaded.error(&root("joint"), msg))?;
     Ok(Compiled {
         record: Record {

@@ -60,6 +60,24 @@ impl Block {
         }
     }
 
+    /// [`Block::add`] of dense n × n matrices.
+    pub fn add_matrices(
+        &self,
+        k: &nalgebra::DMatrix<f64>,
+        d: &nalgebra::DMatrix<f64>,
+        c_k: f64,
+        c_d: f64,
+        values: &mut [f64],
+    ) {
+        self.add(
+            k.transpose().as_slice(),
+            d.transpose().as_slice(),
+            c_k,
+            c_d,
+            values,
+        );
+    }
+
     /// Adds c_k K + c_d D (row-major on the block's coordinates) mapped over B onto `values`.
     pub fn add(&self, k: &[f64], d: &[f64], c_k: f64, c_d: f64, values: &mut [f64]) {
         let n = self.coordinates.len();

@@ -16,22 +16,27 @@ pub fn g_bar(t: &Vector4<f64>) -> Matrix3x4<f64> {
 /// Symmetric bilinear form B(a, b) with A(θ) = B(θ, θ): the rotation matrix written as a
 /// homogeneous quadratic in θ, equal to the rotation for unit θ. Derivatives of A ū are
 /// then exact: ∂(Aū)/∂θ_k = 2B(θ, e_k)ū and (Φ_q q̇)_q q̇ = 2B(θ̇, θ̇)ū.
-pub fn bilinear(a: &Vector4<f64>, b: &Vector4<f64>) -> Matrix3<f64> {
-    let p = |i: usize, j: usize| 0.5 * (a[i] * b[j] + a[j] * b[i]);
+pub fn bilinear<T: nalgebra::Scalar + num_traits::Float>(
+    a: &Vector4<T>,
+    b: &Vector4<T>,
+) -> Matrix3<T> {
+    let half = T::from(0.5).expect("a float");
+    let two = half + half + half + half;
+    let p = |i: usize, j: usize| half * (a[i] * b[j] + a[j] * b[i]);
     Matrix3::new(
         p(0, 0) + p(1, 1) - p(2, 2) - p(3, 3),
-        2.0 * (p(1, 2) - p(0, 3)),
-        2.0 * (p(1, 3) + p(0, 2)),
-        2.0 * (p(1, 2) + p(0, 3)),
+        two * (p(1, 2) - p(0, 3)),
+        two * (p(1, 3) + p(0, 2)),
+        two * (p(1, 2) + p(0, 3)),
         p(0, 0) - p(1, 1) + p(2, 2) - p(3, 3),
-        2.0 * (p(2, 3) - p(0, 1)),
-        2.0 * (p(1, 3) - p(0, 2)),
-        2.0 * (p(2, 3) + p(0, 1)),
+        two * (p(2, 3) - p(0, 1)),
+        two * (p(1, 3) - p(0, 2)),
+        two * (p(2, 3) + p(0, 1)),
         p(0, 0) - p(1, 1) - p(2, 2) + p(3, 3),
     )
 }
 
-/// Rotation matrix A(θ) = B(θ, θ) (body → world) for unit Euler parameters.
+/// The rotation matrix A(θ) = B(θ, θ).
 pub fn rotation(t: &Vector4<f64>) -> Matrix3<f64> {
     bilinear(t, t)
 }

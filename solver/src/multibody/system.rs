@@ -86,6 +86,12 @@ pub struct MultibodySystem {
     /// Driving torques on joints.
     #[serde(default)]
     pub drives: Vec<super::drives::Drive>,
+    /// Radial damping of tires against their rims.
+    #[serde(default)]
+    pub radial_dampers: Vec<crate::radial_damping::RadialDamper>,
+    /// Brush-type rigid tires on wheel bodies.
+    #[serde(default)]
+    pub brush_tires: Vec<crate::brush::BrushTire>,
     /// A start state (a static solution) in place of the described one, at rest; set for a
     /// run, not stored.
     #[serde(skip)]
@@ -106,8 +112,15 @@ impl MultibodySystem {
             grounds: vec![],
             contacts: vec![],
             drives: vec![],
+            radial_dampers: vec![],
+            brush_tires: vec![],
             start: None,
         }
+    }
+
+    /// Whether anything can touch a ground (contact sets or brush tires).
+    pub fn has_ground_contact(&self) -> bool {
+        !self.contacts.is_empty() || !self.brush_tires.is_empty()
     }
 
     /// Number of structural coordinates (offset of the first body).

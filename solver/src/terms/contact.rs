@@ -51,6 +51,66 @@ fn groups(system: &MultibodySystem) -> Vec<(usize, Carrier, Vec<usize>)> {
     out
 }
 
+/// Broad phase: a box holding every point of a carrier's group at coordinates q, or None to
+/// test the points always. A plate-3443 element: its nodes' Bézier hull
+/// r ± |r_x| l/3 ± |r_y| w/3 ± |r_z| t/2 (per component), grown by a tenth of its diagonal
+/// as the incomplete bicubic is not a Bézier patch; a rigid body: the cube about R through
+/// the group's farthest point.
+fn carrier_box(
+    system: &MultibodySystem,
+    set: usize,
+    c: Carrier,
+    points: &[usize],
+    q: &[f64],
+) -> Option<(Vector3<f64>, Vector3<f64>)> {
+    match c {
+        Carrier::Element(e) => {
+            let rec = &system.structural.elements[e];
+            if rec.element.kind() != crate::elements::ElementKind::Plate3443 {
+                return None;
+            }
+            let (l, w) = rec.element.extents();
+            let scale = [1.0, l / 3.0, w / 3.0, 0.5 * rec.element.thickness()];
+            let (mut lo, mut hi) = (Vector3::repeat(f64::MAX), Vector3::repeat(f64::MIN));
+            for node in rec.coordinates.chunks(12) {
+                let vector =
+                    |k: usize| Vector3::new(q[node[3 * k]], q[node[3 * k + 1]], q[node[3 * k + 2]]);
+                let r = vector(0);
+                let reach: Vector3<f64> = (1..4).map(|k| vector(k).abs() * scale[k]).sum();
+                lo = lo.inf(&(r - reach));
+                hi = hi.sup(&(r + reach));
+            }
+            let grow = Vector3::repeat(0.1 * (hi - lo).norm());
+            Some((lo - grow, hi + grow))
+        }
+        Carrier::Body(b) => {
+            let f = system.body_first(b);
+            let centre = Vector3::from_column_slice(&q[f..f + 3]);
+            let radius = points
+                .iter()
+                .map(|&i| match &system.contacts[set].points[i] {
+                    ContactPoint::Body { point, .. } => point.norm(),
+                    ContactPoint::Element { .. } => 0.0,
+                })
+                .fold(0.0, f64::max);
+            let reach = Vector3::repeat(radius);
+            Some((centre - reach, centre + reach))
+        }
+    }
+}
+
+/// Whether a group's points can touch their set's ground now (the broad phase).
+fn may_touch(
+    system: &MultibodySystem,
+    set: usize,
+    c: Carrier,
+    points: &[usize],
+    q: &[f64],
+) -> bool {
+    let ground = &system.grounds[system.contacts[set].ground];
+    carrier_box(system, set, c, points, q).is_none_or(|(lo, hi)| ground.reaches(&lo, &hi))
+}
+
 /// System coordinates of a carrier.
 fn coordinates(system: &MultibodySystem, c: Carrier) -> Vec<usize> {
     match c {
@@ -192,12 +252,46 @@ pub fn set_contacts(
         .collect()
 }
 
+/// What the broad phase did at (q, q̇) in time: point groups, groups it skipped, and points
+/// of skipped groups that touch the ground all the same (zero when it is conservative).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct BroadPhase {
+    pub groups: usize,
+    pub skipped: usize,
+    pub missed: usize,
+}
+
+/// Runs the broad phase at (q, q̇) and checks every point of the groups it skips.
+pub fn broad_phase(system: &MultibodySystem, q: &[f64], v: &[f64]) -> BroadPhase {
+    let mut out = BroadPhase {
+        groups: 0,
+        skipped: 0,
+        missed: 0,
+    };
+    let s = State {
+        q,
+        v,
+        loading: Loading::At(0.0),
+    };
+    for (set, c, points) in groups(system) {
+        out.groups += 1;
+        if may_touch(system, set, c, &points, q) {
+            continue;
+        }
+        out.skipped += 1;
+        let selected = points.iter().map(|&i| &system.contacts[set].points[i]);
+        out.missed += touching(system, set, selected, &s, Regime::Dynamic).count();
+    }
+    out
+}
+
 /// What every contact set carries at (q, q̇) in time.
 pub fn summaries(system: &MultibodySystem, q: &[f64], v: &[f64]) -> Vec<ContactSummary> {
     summaries_under(system, q, v, Loading::At(0.0))
 }
 
-/// What every contact set carries at (q, q̇) under `loading` (statics: the stick law).
+/// What every contact set carries at (q, q̇) under `loading` (statics: the stick law), then
+/// every brush tire as a one-point set.
 pub fn summaries_under(
     system: &MultibodySystem,
     q: &[f64],
@@ -244,6 +338,7 @@ pub fn summaries_under(
             }
             out
         })
+        .chain(super::brush::summaries(system, q, v, loading))
         .collect()
 }
 
@@ -273,6 +368,9 @@ impl ForceTerm for Contacts {
         let system = cx.system;
         let start = static_start(system, s);
         for (set, c, points) in groups(system) {
+            if !may_touch(system, set, c, &points, s.q) {
+                continue;
+            }
             let coords = coordinates(system, c);
             let selected = points.iter().map(|&i| &system.contacts[set].points[i]);
             for (k, contact) in touching(system, set, selected, s, regime(&start)) {
@@ -295,7 +393,10 @@ impl ForceTerm for Contacts {
     ) {
         let system = cx.system;
         let start = static_start(system, s);
-        for ((set, _, points), block) in groups(system).into_iter().zip(blocks) {
+        for ((set, c, points), block) in groups(system).into_iter().zip(blocks) {
+            if !may_touch(system, set, c, &points, s.q) {
+                continue;
+            }
             let n = block.coordinates.len();
             let (mut k_mat, mut d_mat) = (DMatrix::<f64>::zeros(n, n), DMatrix::<f64>::zeros(n, n));
             let selected = points.iter().map(|&i| &system.contacts[set].points[i]);
@@ -320,9 +421,7 @@ impl ForceTerm for Contacts {
                     k_mat -= &jt * &dv * rate;
                 }
             }
-            let row_major =
-                |m: &DMatrix<f64>| (0..n * n).map(|i| m[(i / n, i % n)]).collect::<Vec<f64>>();
-            block.add(&row_major(&k_mat), &row_major(&d_mat), c_k, c_d, values);
+            block.add_matrices(&k_mat, &d_mat, c_k, c_d, values);
         }
     }
 }

@@ -22,12 +22,14 @@ use crate::multibody::pattern::SystemPattern;
 use crate::multibody::system::{Loading, MultibodySystem};
 
 pub mod bodies;
+pub mod brush;
 pub mod contact;
 pub mod drives;
 pub mod elastic;
 pub mod loads;
 pub mod nodal_dampers;
 pub mod pressure;
+pub mod radial_damping;
 pub mod springs;
 
 /// The compiled pattern of `system` with a block for every group each term couples.
@@ -50,6 +52,8 @@ pub const TERMS: &[&dyn ForceTerm] = &[
     &nodal_dampers::NodalDampers,
     &contact::Contacts,
     &drives::Drives,
+    &radial_damping::RadialDampers,
+    &brush::BrushTires,
 ];
 
 /// The configuration a term is evaluated at: system coordinates q, rates q̇, the loading.
