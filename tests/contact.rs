@@ -450,3 +450,93 @@ fn broad_phase_skips_far_elements_and_never_a_touching_point() {
     }
     assert!(touched > 0);
 }
+
+/// `rule = "quadrature"` puts a tire's contact points at its elements' own in-plane Gauss
+/// points, and on grooved elements (`tire_tread_grooves.toml`: four trimmed grooves 40 mm
+/// deep in a 100 mm carcass) at the subdomain rule's points on the material's surface: on
+/// the outer face either the tread top z = t/2 or a groove floor down to t/2 − 40 mm, on the
+/// inner face (intact under top grooves) z = −t/2 everywhere.
+#[test]
+fn quadrature_rule_points_follow_the_grooved_surface() {
+    use icada_solver::contact::ContactPoint;
+    let path = common::sample("tire_tread_grooves.toml");
+    let base = std::fs::read_to_string(&path).unwrap();
+    let points = |surface: &str| {
+        let text = format!(
+            "{base}\n[[ground]]\nname = \"floor\"\npoint = [0.0, 0.0, -2.0]\nnormal = [0.0, 0.0, 1.0]\n\n[[contact]]\nname = \"tread\"\nground = \"floor\"\nstiffness = 1.0e5\nplate = \"tire\"\nrule = \"quadrature\"\nsurface = \"{surface}\"\n"
+        );
+        let b = common::build_text(&path, &text);
+        let system = b.model.system.clone();
+        let set = system.contacts[0].points.clone();
+        (system, set)
+    };
+    let (system, outer) = points("outer");
+    let (t, depth) = (0.1, 0.04);
+    let (mut plain, mut tread, mut floor) = (0, 0, 0);
+    let mut per_element = std::collections::HashMap::new();
+    for p in &outer {
+        let ContactPoint::Element { element, local } = p else {
+            panic!("plate points")
+        };
+        *per_element.entry(*element).or_insert(0usize) += 1;
+        let grooved = system.structural.elements[*element]
+            .element
+            .plate_spec()
+            .unwrap()
+            .rule
+            .is_some();
+        let z = local[2];
+        assert!(
+            z <= 0.5 * t + 1e-12 && z >= 0.5 * t - depth - 1e-12,
+            "z {z}"
+        );
+        match (grooved, (z - 0.5 * t).abs() < 1e-12) {
+            (false, true) => plain += 1,
+            (false, false) => panic!("an ungrooved element's point at z = {z}"),
+            (true, true) => tread += 1,
+            (true, false) => floor += 1,
+        }
+    }
+    eprintln!("quadrature rule: {plain} plain points, {tread} on grooved treads, {floor} on groove floors");
+    assert!(plain > 0 && tread > 0 && floor > 0);
+    let plain_element = per_element
+        .iter()
+        .find(|(e, _)| {
+            system.structural.elements[**e]
+                .element
+                .plate_spec()
+                .unwrap()
+                .rule
+                .is_none()
+        })
+        .unwrap();
+    let [nx, ny] = system.structural.elements[*plain_element.0]
+        .element
+        .plate_spec()
+        .unwrap()
+        .quadrature
+        .in_plane;
+    assert_eq!(*plain_element.1, nx * ny);
+    for (tail, expected) in [
+        ("rule = \"pressure\"", "contact[0].rule"),
+        ("rule = \"quadrature\"\ngrid = 3", "contact[0].grid"),
+    ] {
+        let text = format!(
+            "{base}\n[[ground]]\nname = \"floor\"\npoint = [0.0, 0.0, -2.0]\nnormal = [0.0, 0.0, 1.0]\n\n[[contact]]\nname = \"tread\"\nground = \"floor\"\nstiffness = 1.0e5\nplate = \"tire\"\n{tail}\n"
+        );
+        let loaded = icada_formats::model_file::parse_model(&path, text).unwrap();
+        let message = icada_preprocessor::package::Package::compile(&loaded)
+            .expect_err("refused")
+            .to_string();
+        assert!(message.contains(expected), "{expected}: {message}");
+        assert_eq!(message.lines().count(), 1, "{message}");
+    }
+    let (_, inner) = points("inner");
+    assert_eq!(inner.len(), outer.len());
+    for p in &inner {
+        let ContactPoint::Element { local, .. } = p else {
+            unreachable!()
+        };
+        assert!((local[2] + 0.5 * t).abs() < 1e-12, "inner z {}", local[2]);
+    }
+}

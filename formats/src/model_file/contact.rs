@@ -117,6 +117,12 @@ pub struct ContactInput {
     pub plate: Option<String>,
     #[serde(default)]
     pub grid: Option<usize>,
+    /// The plate points: `grid` (an n × n Gauss grid per element, the default) or
+    /// `quadrature` (each element's own in-plane Gauss points; on a grooved element its
+    /// subdomain rule's points, each on the material's surface over it, so that a groove
+    /// floor that does not reach the ground carries nothing).
+    #[serde(default)]
+    pub rule: Option<String>,
     /// The plate face the points lie on: `outer` / `top` (z = +t/2, default), `inner` /
     /// `bottom` (z = −t/2) or `mid`.
     #[serde(default)]

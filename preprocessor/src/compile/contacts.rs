@@ -1,7 +1,8 @@
 //! `[[ground]]` and `[[contact]]` → the system's grounds and contact sets (thesis §2.2.2):
 //! planes, height maps, bump tracks and OBJ/STL mesh files (meshed or read by [`crate::ground`]), and points on rigid bodies (given in world coordinates at the initial pose) or an
 //! n × n Gauss grid per element on a face of a plate or tire mesh (the outer one, z = +t/2,
-//! unless `surface` says otherwise).
+//! unless `surface` says otherwise), or with `rule = "quadrature"` the elements' own in-plane
+//! Gauss points, on a grooved element those of its subdomain rule on the material's surface.
 
 use super::bodies::BodyNames;
 use super::*;
@@ -201,10 +202,10 @@ pub(super) fn add_contacts(
                 if c.points.is_empty() {
                     return Err(err(at("points"), "lists no points".to_string()));
                 }
-                if c.grid.is_some() || c.surface.is_some() {
+                if c.grid.is_some() || c.surface.is_some() || c.rule.is_some() {
                     return Err(err(
                         at("grid"),
-                        "`grid` and `surface` are for plate contacts; give `points` on a body"
+                        "`grid`, `rule` and `surface` are for plate contacts; give `points` on a body"
                             .to_string(),
                     ));
                 }
@@ -235,6 +236,23 @@ pub(super) fn add_contacts(
                         "plate contacts take a `grid`, not points".to_string(),
                     ));
                 }
+                let by_quadrature = match c.rule.as_deref() {
+                    None | Some("grid") => false,
+                    Some("quadrature") if c.grid.is_none() => true,
+                    Some("quadrature") => {
+                        return Err(err(
+                            at("grid"),
+                            "`grid` is for the grid rule; drop it with rule = \"quadrature\""
+                                .to_string(),
+                        ))
+                    }
+                    Some(other) => {
+                        return Err(err(
+                            at("rule"),
+                            format!("unknown rule `{other}` (expected grid or quadrature)"),
+                        ))
+                    }
+                };
                 let n = c.grid.unwrap_or(3);
                 if !(1..=10).contains(&n) {
                     return Err(err(
@@ -254,16 +272,17 @@ pub(super) fn add_contacts(
                 let mut out = Vec::new();
                 for &e in mesh.elements.iter().flatten() {
                     let element = &system.structural.elements[e].element;
-                    let (l, w) = element.extents();
-                    let z = surface.z(element.thickness());
-                    for &(x, _) in &gauss_legendre(n, 0.0, l) {
-                        for &(y, _) in &gauss_legendre(n, 0.0, w) {
-                            out.push(ContactPoint::Element {
-                                element: e,
-                                local: [x, y, z],
-                            });
-                        }
-                    }
+                    let locals = if by_quadrature {
+                        quadrature_points(element, surface)
+                    } else {
+                        let [l, w] = element.extents().into();
+                        gauss_grid(n, n, l, w, surface.z(element.thickness()))
+                    };
+                    out.extend(
+                        locals
+                            .into_iter()
+                            .map(|local| ContactPoint::Element { element: e, local }),
+                    );
                 }
                 out
             }
@@ -288,4 +307,66 @@ pub(super) fn add_contacts(
         });
     }
     Ok(grounds.into_iter().map(String::from).collect())
+}
+
+/// An nx × ny Gauss grid over [0, l] × [0, w] at height z (physical local coordinates).
+fn gauss_grid(nx: usize, ny: usize, l: f64, w: f64, z: f64) -> Vec<[f64; 3]> {
+    let mut out = Vec::new();
+    for &(x, _) in &gauss_legendre(nx, 0.0, l) {
+        for &(y, _) in &gauss_legendre(ny, 0.0, w) {
+            out.push([x, y, z]);
+        }
+    }
+    out
+}
+
+/// A plate element's own in-plane quadrature points on `surface`: its Gauss grid, or on an
+/// element with an explicit rule (a grooved or ribbed tread, ch. 3) the rule's distinct
+/// in-plane points, each on the surface of the material over it. A rule column holds n
+/// Gauss points on its material interval [ζ_a, ζ_b]; with the n-point nodes g_1 < … < g_n on
+/// [0, 1], ζ_b − ζ_a = (ζ_n − ζ_1)/(g_n − g_1) and ζ_a = ζ_1 − (ζ_b − ζ_a) g_1 recover it.
+fn quadrature_points(
+    element: &icada_solver::elements::Element,
+    surface: PressureSurface,
+) -> Vec<[f64; 3]> {
+    let spec = element.plate_spec().expect("plate meshes hold plates");
+    let t = spec.thickness;
+    let Some(rule) = &spec.rule else {
+        let [nx, ny] = spec.quadrature.in_plane;
+        return gauss_grid(nx, ny, spec.length, spec.width, surface.z(t));
+    };
+    let mut columns: Vec<([f64; 2], Vec<f64>)> = Vec::new();
+    for ([xi, eta, zeta], _) in rule {
+        let same = |p: &[f64; 2]| (p[0] - xi).abs() < 1e-12 && (p[1] - eta).abs() < 1e-12;
+        match columns.iter_mut().find(|(p, _)| same(p)) {
+            Some((_, zs)) => zs.push(*zeta),
+            None => columns.push(([*xi, *eta], vec![*zeta])),
+        }
+    }
+    columns
+        .into_iter()
+        .map(|([xi, eta], zs)| {
+            let (first, last) = zs
+                .iter()
+                .fold((f64::MAX, f64::MIN), |(a, b), z| (a.min(*z), b.max(*z)));
+            let (g1, gn) = gauss_legendre(zs.len(), 0.0, 1.0)
+                .iter()
+                .fold((f64::MAX, f64::MIN), |(a, b), (g, _)| {
+                    (a.min(*g), b.max(*g))
+                });
+            let (bottom, top) = if zs.len() > 1 {
+                let width = (last - first) / (gn - g1);
+                let bottom = first - width * g1;
+                (bottom, bottom + width)
+            } else {
+                (-0.5, 0.5)
+            };
+            let z = match surface {
+                PressureSurface::Top => top,
+                PressureSurface::Bottom => bottom,
+                PressureSurface::Mid => 0.5 * (bottom + top),
+            };
+            [xi * spec.length, eta * spec.width, z * t]
+        })
+        .collect()
 }
