@@ -196,11 +196,7 @@ fn bad_brush_tire_input_names_the_key() {
     ] {
         assert!(base.contains(from), "{from}");
         let text = base.replacen(from, to, 1);
-        let loaded = icada_formats::model_file::parse_model(&path, text).unwrap();
-        let message = icada_preprocessor::package::Package::compile(&loaded)
-            .expect_err("refused")
-            .to_string();
+        let message = common::refusal(&path, text);
         assert!(message.contains(expected), "{expected}: {message}");
-        assert_eq!(message.lines().count(), 1, "{message}");
     }
 }

@@ -224,12 +224,8 @@ fn bad_contact_input_names_the_key() {
         assert!(base.contains(from), "{from}");
         let text = base.replace(from, to);
         let path = common::sample("contact_rest.toml");
-        let loaded = icada_formats::model_file::parse_model(&path, text).unwrap();
-        let message = icada_preprocessor::package::Package::compile(&loaded)
-            .expect_err("refused")
-            .to_string();
+        let message = common::refusal(&path, text);
         assert!(message.contains(expected), "{expected}: {message}");
-        assert_eq!(message.lines().count(), 1, "{message}");
     }
 }
 
@@ -524,12 +520,8 @@ fn quadrature_rule_points_follow_the_grooved_surface() {
         let text = format!(
             "{base}\n[[ground]]\nname = \"floor\"\npoint = [0.0, 0.0, -2.0]\nnormal = [0.0, 0.0, 1.0]\n\n[[contact]]\nname = \"tread\"\nground = \"floor\"\nstiffness = 1.0e5\nplate = \"tire\"\n{tail}\n"
         );
-        let loaded = icada_formats::model_file::parse_model(&path, text).unwrap();
-        let message = icada_preprocessor::package::Package::compile(&loaded)
-            .expect_err("refused")
-            .to_string();
+        let message = common::refusal(&path, text);
         assert!(message.contains(expected), "{expected}: {message}");
-        assert_eq!(message.lines().count(), 1, "{message}");
     }
     let (_, inner) = points("inner");
     assert_eq!(inner.len(), outer.len());

@@ -200,11 +200,7 @@ fn bad_radial_damping_input_names_the_key() {
         ),
     ] {
         let text = format!("{base}\n[[radial_damping]]\n{block}\n");
-        let loaded = icada_formats::model_file::parse_model(&path, text).unwrap();
-        let message = icada_preprocessor::package::Package::compile(&loaded)
-            .expect_err("refused")
-            .to_string();
+        let message = common::refusal(&path, text);
         assert!(message.contains(expected), "{expected}: {message}");
-        assert_eq!(message.lines().count(), 1, "{message}");
     }
 }

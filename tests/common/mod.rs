@@ -96,3 +96,15 @@ pub fn payloads(path: &Path) -> Vec<(String, Vec<u8>)> {
         })
         .collect()
 }
+
+/// The one-line message with which `text` (an assembly at `path`) is refused; panics if it
+/// builds or the message spans lines.
+#[allow(dead_code)]
+pub fn refusal(path: &Path, text: String) -> String {
+    let message = match icada_formats::model_file::parse_model(path, text) {
+        Err(e) => e.to_string(),
+        Ok(loaded) => Package::compile(&loaded).expect_err("refused").to_string(),
+    };
+    assert_eq!(message.lines().count(), 1, "{message}");
+    message
+}
