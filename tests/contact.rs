@@ -218,7 +218,17 @@ fn bad_contact_input_names_the_key() {
         (
             "body = \"box\"",
             "body = \"crate\"",
-            "no body named `crate`",
+            "no rigid body or reference node named `crate`",
+        ),
+        (
+            "body = \"box\"",
+            "body = \"box\"\ncylinder = { radius = -0.1, axis = [0.0, 1.0, 0.0] }",
+            "contact[0].cylinder.radius",
+        ),
+        (
+            "body = \"box\"",
+            "body = \"box\"\ncylinder = { radius = 0.1, axis = [0.0, 0.0, 0.0] }",
+            "contact[0].cylinder.axis",
         ),
     ] {
         assert!(base.contains(from), "{from}");
@@ -530,5 +540,73 @@ fn quadrature_rule_points_follow_the_grooved_surface() {
             unreachable!()
         };
         assert!((local[2] + 0.5 * t).abs() < 1e-12, "inner z {}", local[2]);
+    }
+}
+
+/// A wheel cylinder of body-fixed contact points (`rolling_cylinder.toml`: 360 × 3 points on
+/// a solid cylinder, 10 kg, r = 0.2 m) rolls down a 10° slope without slipping: the centre
+/// accelerates at (2/3) g sin 10° = 1.13566 m/s² (J = m r²/2). The penalty contact's
+/// damping is a rolling resistance that lowers it in proportion to c_p (module doc of the
+/// sample): within 2e-3 at c_p = 20 N s/m (measured −8.8e-4), lower at c_p = 200.
+#[test]
+fn wheel_cylinder_rolls_down_a_slope_at_two_thirds_g_sin_alpha() {
+    let path = common::sample("rolling_cylinder.toml");
+    let text = std::fs::read_to_string(&path).unwrap();
+    let acceleration = |text: &str| {
+        let b = common::build_text(&path, text);
+        let settings = b.model.dynamics.clone().unwrap();
+        let sol =
+            icada_solver::multibody::integrator::solve_system(&b.model.system, &settings).unwrap();
+        let alpha = 10f64.to_radians();
+        let along = |s: &icada_solver::dynamics::Sample| {
+            s.bodies[0][0] * alpha.cos() - s.bodies[0][2] * alpha.sin()
+        };
+        let (first, last) = (&sol.samples[0], sol.samples.last().unwrap());
+        2.0 * (along(last) - along(first)) / (last.t - first.t).powi(2)
+    };
+    let expected = 2.0 / 3.0 * 9.81 * 10f64.to_radians().sin();
+    let light = acceleration(&text);
+    let heavy = acceleration(&text.replace("damping = 20.0", "damping = 200.0"));
+    eprintln!(
+        "rolling cylinder: a {light:.6} m/s² (c_p 20), {heavy:.6} (c_p 200) vs (2/3) g sin α = {expected:.6}: {:.2e}, {:.2e}",
+        light / expected - 1.0,
+        heavy / expected - 1.0
+    );
+    assert!(
+        (light / expected - 1.0).abs() < 2e-3,
+        "{light} vs {expected}"
+    );
+    assert!(
+        heavy < light,
+        "rolling resistance grows with c_p: {heavy} vs {light}"
+    );
+}
+
+/// Contact points on an ANCF reference node (its body frame: p = R + x R_x + y R_y + z R_z)
+/// and a wheel cylinder on it: the pendulum rod of `rigid_pendulum_reference_node.toml`
+/// carries a wheel (r = 0.1 m about its centre) pressed 2 cm into a floor; the tangent
+/// against central differences, moving and in statics (with a 50 mm stick length: at 1 mm the
+/// differences' own O(h² f‴) error is ~1e-6 of the stiffness).
+#[test]
+fn reference_node_contact_points_and_cylinder_tangent_matches_finite_differences() {
+    let path = common::sample("rigid_pendulum_reference_node.toml");
+    let text = std::fs::read_to_string(&path).unwrap()
+        + "\n[[ground]]\nname = \"floor\"\npoint = [0.0, 0.0, -0.08]\nnormal = [0.0, 0.0, 1.0]\n\n[[contact]]\nname = \"wheel\"\nground = \"floor\"\nstiffness = 1.0e4\ndamping = 30.0\nfriction = 0.4\nslip_velocity = 0.05\nstick_length = 0.05\nbody = \"rod\"\npoints = [[1.0, 0.0, -0.1]]\ncylinder = { radius = 0.1, axis = [0.0, 1.0, 0.0], around = 36 }\n";
+    let b = common::build_text(&path, &text);
+    let system = &b.model.system;
+    let set = &system.contacts[0];
+    assert_eq!(set.points.len(), 37);
+    assert!(set
+        .points
+        .iter()
+        .all(|p| matches!(p, ContactPoint::Element { .. })));
+    let (q, v0) = system.initial_state();
+    let mut v = v0.clone();
+    for (i, x) in v.iter_mut().enumerate() {
+        *x = 0.3 * (0.37 * i as f64 + 0.2).sin();
+    }
+    for loading in [Loading::At(0.0), Loading::Static(1.0)] {
+        let deviation = contact_deviation(system, &q, &v, loading);
+        assert!(deviation < 1e-7, "{loading:?}: {deviation:.2e}");
     }
 }

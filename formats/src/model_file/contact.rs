@@ -109,10 +109,15 @@ pub struct ContactInput {
     /// Statics: the tangential displacement u_s (m) at which friction reaches μ f_n.
     #[serde(default)]
     pub stick_length: Option<f64>,
+    /// A rigid body or an ANCF reference node carrying the points.
     #[serde(default)]
     pub body: Option<String>,
+    /// Points on the body (world, initial pose).
     #[serde(default)]
     pub points: Vec<[f64; 3]>,
+    /// A wheel cylinder on the body, as points on its surface.
+    #[serde(default)]
+    pub cylinder: Option<WheelCylinderInput>,
     #[serde(default)]
     pub plate: Option<String>,
     #[serde(default)]
@@ -161,4 +166,25 @@ pub struct BrushTireInput {
     /// Statics: the displacement u_s (m) at which the stick law reaches full slip.
     #[serde(default)]
     pub stick_length: Option<f64>,
+}
+
+/// A wheel cylinder of contact points on a body: `around` points per circle on `across`
+/// circles spread over the width (world, initial pose).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct WheelCylinderInput {
+    pub radius: f64,
+    #[serde(default)]
+    pub width: f64,
+    /// Axis (world).
+    pub axis: [f64; 3],
+    /// Centre (default the body's position).
+    #[serde(default)]
+    pub center: Option<[f64; 3]>,
+    /// Points per circle (default 72: the polygon's sag is r (1 − cos(π/72)) = 9.5e-4 r).
+    #[serde(default)]
+    pub around: Option<usize>,
+    /// Circles across the width (default 1 when the width is zero, else 3).
+    #[serde(default)]
+    pub across: Option<usize>,
 }

@@ -189,36 +189,77 @@ pub(super) fn add_contacts(
         };
         let points = match (&c.body, &c.plate) {
             (Some(body), None) => {
-                let b = *names
-                    .get(body)
-                    .ok_or_else(|| err(at("body"), format!("no body named `{body}`")))?;
-                let owner = &system.bodies[b];
-                if !matches!(owner.kind, BodyKind::Rigid(_)) {
-                    return Err(err(
-                        at("body"),
-                        format!("`{body}` is an FFR body; contact points go on rigid bodies"),
-                    ));
-                }
-                if c.points.is_empty() {
-                    return Err(err(at("points"), "lists no points".to_string()));
-                }
                 if c.grid.is_some() || c.surface.is_some() || c.rule.is_some() {
                     return Err(err(
                         at("grid"),
-                        "`grid`, `rule` and `surface` are for plate contacts; give `points` on a body"
+                        "`grid`, `rule` and `surface` are for plate contacts; give `points` or a `cylinder` on a body"
                             .to_string(),
                     ));
                 }
-                let mut out = Vec::new();
-                for (j, p) in c.points.iter().enumerate() {
-                    if !finite(p) {
-                        return Err(err(at("points").index(j), "must be finite".to_string()));
+                // The carrier's pose at the start: position and axes.
+                let (origin, axes, carrier) = if let Some(&b) = names.get(body) {
+                    let owner = &system.bodies[b];
+                    if !matches!(owner.kind, BodyKind::Rigid(_)) {
+                        return Err(err(
+                            at("body"),
+                            format!("`{body}` is an FFR body; contact points go on rigid bodies"),
+                        ));
                     }
-                    let local =
-                        owner.orientation.transpose() * (Vector3::from(*p) - owner.position);
-                    out.push(ContactPoint::Body {
-                        body: b,
-                        point: local,
+                    (owner.position, owner.orientation, Carrier::Body(b))
+                } else if let Some(MeshInfo::Reference { element, .. }) = structure.meshes.get(body)
+                {
+                    let e0 = system.structural.elements[*element].element.reference();
+                    let axes = nalgebra::Matrix3::from_column_slice(&e0[3..12]);
+                    (
+                        Vector3::new(e0[0], e0[1], e0[2]),
+                        axes,
+                        Carrier::Node(*element),
+                    )
+                } else {
+                    return Err(err(
+                        at("body"),
+                        format!("no rigid body or reference node named `{body}`"),
+                    ));
+                };
+                let mut world: Vec<(KeyPath, Vector3<f64>)> = c
+                    .points
+                    .iter()
+                    .enumerate()
+                    .map(|(j, p)| (at("points").index(j), Vector3::from(*p)))
+                    .collect();
+                if let Some(cyl) = &c.cylinder {
+                    let cat = |k: &str| at("cylinder").key(k);
+                    world.extend(
+                        cylinder_points(cyl, origin)
+                            .map_err(|(k, msg)| err(cat(k), msg))?
+                            .into_iter()
+                            .map(|p| (at("cylinder"), p)),
+                    );
+                }
+                if world.is_empty() {
+                    return Err(err(
+                        at("points"),
+                        "lists no points and no cylinder".to_string(),
+                    ));
+                }
+                let inverse = axes
+                    .try_inverse()
+                    .ok_or_else(|| err(at("body"), format!("`{body}` has a singular frame")))?;
+                let mut out = Vec::new();
+                for (key, p) in world {
+                    if !p.iter().all(|x| x.is_finite()) {
+                        return Err(err(key, "must be finite".to_string()));
+                    }
+                    let local = inverse * (p - origin);
+                    out.push(match carrier {
+                        Carrier::Body(b) => ContactPoint::Body {
+                            body: b,
+                            point: local,
+                        },
+                        Carrier::Node(e) => ContactPoint::Element {
+                            element: e,
+                            local: [local[0], local[1], local[2]],
+                        },
                     });
                 }
                 out
@@ -369,4 +410,65 @@ fn quadrature_points(
             [xi * spec.length, eta * spec.width, z * t]
         })
         .collect()
+}
+
+/// What carries body points: a rigid body or an ANCF reference-node element.
+#[derive(Clone, Copy)]
+enum Carrier {
+    Body(usize),
+    Node(usize),
+}
+
+/// The world points of a wheel cylinder (initial pose), or the key and reason it is refused.
+fn cylinder_points(
+    cyl: &icada_formats::model_file::WheelCylinderInput,
+    origin: Vector3<f64>,
+) -> Result<Vec<Vector3<f64>>, (&'static str, String)> {
+    if !(cyl.radius > 0.0 && cyl.radius.is_finite()) {
+        return Err(("radius", format!("must be positive, got {}", cyl.radius)));
+    }
+    if !(cyl.width >= 0.0 && cyl.width.is_finite()) {
+        return Err(("width", format!("must be non-negative, got {}", cyl.width)));
+    }
+    let axis = Vector3::from(cyl.axis);
+    if !(finite(&cyl.axis) && axis.norm() > 1e-12) {
+        return Err(("axis", "must be a finite, non-zero vector".to_string()));
+    }
+    let axis = axis.normalize();
+    let centre = match cyl.center {
+        Some(c) if finite(&c) => Vector3::from(c),
+        Some(_) => return Err(("center", "must be finite".to_string())),
+        None => origin,
+    };
+    let around = cyl.around.unwrap_or(72);
+    if !(8..=720).contains(&around) {
+        return Err(("around", format!("must be 8 to 720 points, got {around}")));
+    }
+    let across = cyl.across.unwrap_or(if cyl.width > 0.0 { 3 } else { 1 });
+    if !(1..=20).contains(&across) || (across > 1 && cyl.width == 0.0) {
+        return Err((
+            "across",
+            format!("must be 1 to 20 circles (1 for a zero width), got {across}"),
+        ));
+    }
+    let first = if axis.x.abs() < 0.9 {
+        Vector3::x()
+    } else {
+        Vector3::y()
+    };
+    let e1 = (first - axis * axis.dot(&first)).normalize();
+    let e2 = axis.cross(&e1);
+    let mut out = Vec::new();
+    for j in 0..across {
+        let s = if across == 1 {
+            0.0
+        } else {
+            cyl.width * (j as f64 / (across - 1) as f64 - 0.5)
+        };
+        for i in 0..around {
+            let phi = std::f64::consts::TAU * i as f64 / around as f64;
+            out.push(centre + axis * s + cyl.radius * (phi.cos() * e1 + phi.sin() * e2));
+        }
+    }
+    Ok(out)
 }
