@@ -20,10 +20,12 @@
 //!
 //! The force f = F_z n + F_t acts on the wheel's material point at P: Q = [f; (∂(Aū)/∂θ)ᵀ f]
 //! at ū = ū_P. In statics (no velocities) the tire neither slides nor rolls (a parked
-//! vehicle: a free-rolling one would have a neutral rolling mode and no unique
-//! equilibrium): the slip is the stick law of [`crate::contact`] on the mean ground-plane
-//! displacement of the wheel centre and of the material point ū₀ that started at the
-//! contact point P₀, σ = (I − n nᵀ)((C − C₀) + (R + A ū₀ − P₀))/(2 u_s), and F_z = k δ.
+//! vehicle: a free-rolling one on one-point tires has a neutral rolling mode and no unique
+//! equilibrium, and one point force cannot hold both the wheel's spin and its travel). So
+//! the brush is split in two halves, each with half of C and half of F_z (the same θ_b), on
+//! the stick law of [`crate::contact`]: one on the material point ū₀ that started at the
+//! contact point P₀, σ₁ = (I − n nᵀ)(R + A ū₀ − P₀)/u_s, acting there, one on the wheel
+//! centre, σ₂ = (I − n nᵀ)(C − C₀)/u_s, acting at ū_c; and F_z = k δ.
 //!
 //! The tangent K = −∂Q/∂q, D = −∂Q/∂q̇ is exact: Q is evaluated once more on forward-mode
 //! dual numbers (the `hyperdual` crate) over the wheel's 7 coordinates and 7 rates.
