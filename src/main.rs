@@ -148,6 +148,13 @@ fn write_patches(
         !contacts.is_empty(),
         "--contact-png: the model has no contact set"
     );
+    // The summaries list the contact sets, then the brush tires (one point each: no patch).
+    for c in contacts.iter().skip(system.contacts.len()) {
+        eprintln!(
+            "note: brush tire `{}` has one contact point: no patch drawn",
+            c.name
+        );
+    }
     for (c, set) in contacts.iter().zip(&system.contacts) {
         if c.points_in_contact == 0 {
             eprintln!(

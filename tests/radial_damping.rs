@@ -39,6 +39,7 @@ fn damping_power(system: &MultibodySystem, q: &[f64], v: &[f64]) -> (f64, f64) {
             &pick(c, q),
             &pick(c, v),
             &pick(rim, v),
+            false,
         );
         let rates: Vec<f64> = pick(c, v).into_iter().chain(pick(rim, v)).collect();
         power += d.force.iter().zip(&rates).map(|(f, r)| f * r).sum::<f64>();

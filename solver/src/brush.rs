@@ -129,24 +129,9 @@ fn lift<T: Real>(v: &Vector3<f64>) -> Vector3<T> {
     Vector3::new(c(v[0]), c(v[1]), c(v[2]))
 }
 
-fn dot<T: Real>(a: &Vector3<T>, b: &Vector3<T>) -> T {
-    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
-}
-
-fn cross<T: Real>(a: &Vector3<T>, b: &Vector3<T>) -> Vector3<T> {
-    Vector3::new(
-        a[1] * b[2] - a[2] * b[1],
-        a[2] * b[0] - a[0] * b[2],
-        a[0] * b[1] - a[1] * b[0],
-    )
-}
-
-fn scale<T: Real>(s: T, v: &Vector3<T>) -> Vector3<T> {
-    Vector3::new(s * v[0], s * v[1], s * v[2])
-}
-
+/// ‖v‖ (nalgebra's needs a complex field, which dual numbers are not).
 fn norm<T: Real>(v: &Vector3<T>) -> T {
-    dot(v, v).sqrt()
+    v.dot(v).sqrt()
 }
 
 /// Q and the contact data, over f64 or dual numbers.
@@ -173,14 +158,14 @@ impl BrushTire {
         let centre = r + a_mat * lift::<T>(&self.centre);
         let axis = a_mat * lift::<T>(&self.axis);
         let n = lift::<T>(&ground.normal);
-        let n_perp = n - scale(dot(&n, &axis), &axis);
+        let n_perp = n - axis * n.dot(&axis);
         let s_perp = norm(&n_perp);
         if re(s_perp) < 1e-9 {
             return None; // The wheel lies flat on the ground.
         }
         let radius: T = c(self.radius);
-        let point = centre - scale(radius / s_perp, &n_perp);
-        let deflection = dot(&(lift::<T>(&ground.point) - centre), &n) + radius * s_perp;
+        let point = centre - n_perp * (radius / s_perp);
+        let deflection = (lift::<T>(&ground.point) - centre).dot(&n) + radius * s_perp;
         Some(Geometry { point, deflection })
     }
 
@@ -204,7 +189,7 @@ impl BrushTire {
         let a_rate = bilinear(&t, &td) * c::<T>(2.0);
         let n = lift::<T>(&ground.normal);
         let body_point = a_mat.transpose() * (geo.point - r);
-        let tangential = |u: Vector3<T>| u - scale(dot(&u, &n), &n);
+        let tangential = |u: Vector3<T>| u - n * u.dot(&n);
         let centre_body = lift::<T>(&self.centre);
         // The brush's share, its slip and the body point it acts at.
         let (normal_force, brushes) = match regime {
@@ -213,19 +198,19 @@ impl BrushTire {
                 let axis = a_mat * lift::<T>(&self.axis);
                 let axis_rate = a_rate * lift::<T>(&self.axis);
                 let centre_rate = rd + a_rate * centre_body;
-                let n_perp = n - scale(dot(&n, &axis), &axis);
+                let n_perp = n - axis * n.dot(&axis);
                 let s_perp = norm(&n_perp);
-                let rate = -dot(&centre_rate, &n)
-                    - c::<T>(self.radius) * dot(&n, &axis) * dot(&n, &axis_rate) / s_perp;
+                let rate = -centre_rate.dot(&n)
+                    - c::<T>(self.radius) * n.dot(&axis) * n.dot(&axis_rate) / s_perp;
                 let f_n = c::<T>(self.radial_stiffness) * geo.deflection
                     + c::<T>(self.radial_damping) * rate;
                 let v_point = rd + a_rate * body_point;
-                let heading = cross(&axis, &n);
-                let heading = scale(norm(&heading).recip(), &heading);
-                let rolling = dot(&(centre_rate - v_point), &heading);
+                let heading = axis.cross(&n);
+                let heading = heading * norm(&heading).recip();
+                let rolling = (centre_rate - v_point).dot(&heading);
                 let low: T = c(self.low_speed);
                 let denom = (rolling * rolling + low * low).sqrt();
-                let slip = scale(denom.recip(), &tangential(v_point));
+                let slip = tangential(v_point) * denom.recip();
                 (f_n, vec![(c::<T>(1.0), slip, body_point)])
             }
             BrushRegime::Static { start } => {
@@ -247,8 +232,8 @@ impl BrushTire {
                 (
                     f_n,
                     vec![
-                        (half, scale(us.recip(), &tangential(material)), u0),
-                        (half, scale(us.recip(), &tangential(centre)), centre_body),
+                        (half, tangential(material) * us.recip(), u0),
+                        (half, tangential(centre) * us.recip(), centre_body),
                     ],
                 )
             }
@@ -266,10 +251,10 @@ impl BrushTire {
                 let mut e = Vector4::repeat(c::<T>(0.0));
                 e[k] = c(1.0);
                 let column = bilinear(&t, &e) * *u * c::<T>(2.0);
-                out[3 + k] += dot(&column, f);
+                out[3 + k] += column.dot(f);
             }
         };
-        let normal = scale(normal_force, &n);
+        let normal = n * normal_force;
         apply(&normal, &body_point);
         let mut f = normal;
         let mut largest_slip = c::<T>(0.0);
@@ -292,7 +277,7 @@ impl BrushTire {
             } else {
                 s.recip()
             };
-            let ft = scale(-(mu * load * h), &slip);
+            let ft = slip * -(mu * load * h);
             apply(&ft, &u);
             f += ft;
         }

@@ -119,7 +119,7 @@ impl RadialDamper {
     }
 
     /// The damping of tire element `element` at its coordinates `e`, rates `ed` and the rim's
-    /// `rim_e`, `rim_ed`.
+    /// rates `rim_ed`; K and D only `with_tangent` (zero matrices otherwise).
     pub fn element(
         &self,
         model: &StructuralModel,
@@ -127,14 +127,16 @@ impl RadialDamper {
         e: &[f64],
         ed: &[f64],
         rim_ed: &[f64],
+        with_tangent: bool,
     ) -> ElementDamping {
         let el = &model.elements[element].element;
         let (l, w) = el.extents();
         let (nt, nr) = (e.len(), rim_ed.len());
         let n = nt + nr;
         let mut force = DVector::zeros(n);
-        let mut stiffness = DMatrix::zeros(n, n);
-        let mut damping = DMatrix::zeros(n, n);
+        let size = if with_tangent { n } else { 0 };
+        let mut stiffness = DMatrix::zeros(size, size);
+        let mut damping = DMatrix::zeros(size, size);
         for st in self.stations(model, element) {
             let (s, g) = plate_3443::shape(l, w, st.x, st.y, 0.0);
             let (_, rx, ry) = surface_vectors(&s, &g, e);
@@ -163,6 +165,9 @@ impl RadialDamper {
             let vn = normal.dot(&vr);
             let f = -st.weight * vn * normal;
             force += jac.tr_mul(&DVector::from_column_slice(f.as_slice()));
+            if !with_tangent {
+                continue;
+            }
             let nnt = normal * normal.transpose();
             let gn = jac.tr_mul(&DMatrix::from_column_slice(3, 1, normal.as_slice()));
             damping += st.weight * &gn * gn.transpose();

@@ -12,21 +12,46 @@ fn wheel(system: &MultibodySystem, tire: &BrushTire) -> std::ops::Range<usize> {
     first..first + 7
 }
 
-/// The wheel's start coordinates in statics (None in time).
-fn start(system: &MultibodySystem, tire: &BrushTire, loading: Loading) -> Option<[f64; 7]> {
+/// Every tire's wheel start coordinates in statics (None in time), from one evaluation of
+/// the system's initial state.
+fn starts(system: &MultibodySystem, loading: Loading) -> Option<Vec<[f64; 7]>> {
     matches!(loading, Loading::Static(_)).then(|| {
         let q0 = system.initial_state().0;
-        let mut s = [0.0; 7];
-        s.copy_from_slice(&q0[wheel(system, tire)]);
-        s
+        system
+            .brush_tires
+            .iter()
+            .map(|tire| {
+                let mut s = [0.0; 7];
+                s.copy_from_slice(&q0[wheel(system, tire)]);
+                s
+            })
+            .collect()
     })
 }
 
-fn regime(start: &Option<[f64; 7]>) -> BrushRegime<'_> {
-    match start {
+fn regime(starts: &Option<Vec<[f64; 7]>>, k: usize) -> BrushRegime<'_> {
+    match starts {
         None => BrushRegime::Dynamic,
-        Some(s) => BrushRegime::Static { start: s },
+        Some(s) => BrushRegime::Static { start: &s[k] },
     }
+}
+
+/// The contact of tire `k` at (q, q̇) with the statics starts `starts`.
+fn contact_of(
+    system: &MultibodySystem,
+    k: usize,
+    q: &[f64],
+    v: &[f64],
+    starts: &Option<Vec<[f64; 7]>>,
+) -> Option<BrushContact> {
+    let tire = &system.brush_tires[k];
+    let range = wheel(system, tire);
+    tire.contact(
+        &system.grounds[tire.ground],
+        &q[range.clone()],
+        &v[range],
+        regime(starts, k),
+    )
 }
 
 /// The contact of tire `k` at (q, q̇) under `loading`.
@@ -37,15 +62,7 @@ pub fn tire_contact(
     v: &[f64],
     loading: Loading,
 ) -> Option<BrushContact> {
-    let tire = &system.brush_tires[k];
-    let range = wheel(system, tire);
-    let s = start(system, tire, loading);
-    tire.contact(
-        &system.grounds[tire.ground],
-        &q[range.clone()],
-        &v[range],
-        regime(&s),
-    )
+    contact_of(system, k, q, v, &starts(system, loading))
 }
 
 /// What each brush tire carries, as a one-point contact set.
@@ -55,9 +72,10 @@ pub fn summaries(
     v: &[f64],
     loading: Loading,
 ) -> Vec<ContactSummary> {
+    let starts = starts(system, loading);
     (0..system.brush_tires.len())
         .map(|k| {
-            let contact = tire_contact(system, k, q, v, loading);
+            let contact = contact_of(system, k, q, v, &starts);
             let mut out = ContactSummary {
                 name: system.brush_tires[k].name.clone(),
                 points_in_contact: 0,
@@ -111,8 +129,9 @@ impl ForceTerm for BrushTires {
         out: &mut [f64],
         _stiffness: Option<&mut [f64]>,
     ) {
+        let starts = starts(cx.system, s.loading);
         for (k, tire) in cx.system.brush_tires.iter().enumerate() {
-            if let Some(c) = tire_contact(cx.system, k, s.q, s.v, s.loading) {
+            if let Some(c) = contact_of(cx.system, k, s.q, s.v, &starts) {
                 for (coord, f) in wheel(cx.system, tire).zip(c.force) {
                     cx.add_force(coord, f, out);
                 }
@@ -130,14 +149,14 @@ impl ForceTerm for BrushTires {
         values: &mut [f64],
     ) {
         let system = cx.system;
-        for (tire, block) in system.brush_tires.iter().zip(blocks) {
+        let starts = starts(system, s.loading);
+        for (k, (tire, block)) in system.brush_tires.iter().zip(blocks).enumerate() {
             let range = wheel(system, tire);
-            let st = start(system, tire, s.loading);
             let t = tire.tangent(
                 &system.grounds[tire.ground],
                 &s.q[range.clone()],
                 &s.v[range],
-                regime(&st),
+                regime(&starts, k),
             );
             block.add(&t.stiffness, &t.damping, c_k, c_d, values);
         }

@@ -30,6 +30,7 @@ fn element_damping(
     d: usize,
     e: usize,
     s: &State,
+    with_tangent: bool,
 ) -> crate::radial_damping::ElementDamping {
     let damper = &system.radial_dampers[d];
     let elements = &system.structural.elements;
@@ -42,6 +43,7 @@ fn element_damping(
         &pick(coords, s.q),
         &pick(coords, s.v),
         &pick(rim, s.v),
+        with_tangent,
     )
 }
 
@@ -66,7 +68,7 @@ impl ForceTerm for RadialDampers {
         _stiffness: Option<&mut [f64]>,
     ) {
         for (d, e, coords) in groups(cx.system) {
-            let damping = element_damping(cx.system, d, e, s);
+            let damping = element_damping(cx.system, d, e, s, false);
             for (&c, f) in coords.iter().zip(damping.force.iter()) {
                 cx.add_force(c, *f, out);
             }
@@ -83,7 +85,7 @@ impl ForceTerm for RadialDampers {
         values: &mut [f64],
     ) {
         for ((d, e, _), block) in groups(cx.system).zip(blocks) {
-            let damping = element_damping(cx.system, d, e, s);
+            let damping = element_damping(cx.system, d, e, s, true);
             block.add_matrices(&damping.stiffness, &damping.damping, c_k, c_d, values);
         }
     }
