@@ -23,7 +23,7 @@ const FONT_PATHS: &[&str] = &[
 ];
 
 /// Registers the first usable font once; whether text can be drawn.
-fn font_ready() -> bool {
+pub fn font_ready() -> bool {
     static READY: OnceLock<bool> = OnceLock::new();
     *READY.get_or_init(|| {
         let from_env = std::env::var_os("ICADA_FONT").map(PathBuf::from);

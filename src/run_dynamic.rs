@@ -25,6 +25,11 @@ pub struct RunReport {
     pub jacobian_evaluations: usize,
     pub step_halvings: usize,
     pub wall_time_s: f64,
+    /// Where the integration's time went.
+    pub profile: icada_solver::dynamics::RunProfile,
+    /// Peak resident memory of the process (MB; Linux `VmHWM`, absent elsewhere).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub peak_memory_mb: Option<f64>,
     /// Final probe positions (m).
     pub final_probes: Vec<FinalProbe>,
     /// Final rigid-body poses: position (m) and Euler parameters.
@@ -149,6 +154,14 @@ fn loads_not_at_full_value(
     out
 }
 
+/// The process's peak resident set (MB) from `/proc/self/status`, where there is one.
+pub fn peak_memory_mb() -> Option<f64> {
+    let status = std::fs::read_to_string("/proc/self/status").ok()?;
+    let line = status.lines().find(|l| l.starts_with("VmHWM:"))?;
+    let kb: f64 = line.split_whitespace().nth(1)?.parse().ok()?;
+    Some(kb / 1024.0)
+}
+
 pub fn report(
     built: &Package,
     settings: &DynamicSettings,
@@ -169,6 +182,8 @@ pub fn report(
         jacobian_evaluations: sol.jacobian_evaluations,
         step_halvings: sol.step_halvings,
         wall_time_s: wall,
+        profile: sol.profile.clone(),
+        peak_memory_mb: peak_memory_mb(),
         final_probes: model
             .probes
             .iter()

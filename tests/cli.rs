@@ -340,6 +340,8 @@ fn run_writes_mcap_readable_by_the_python_reader_and_deterministic() {
             "energy_error_max",
             "max_position_violation",
             "max_velocity_violation",
+            "profile",
+            "peak_memory_mb",
         ] {
             assert!(v.get(key).is_some(), "summary lacks {key}");
         }
@@ -733,4 +735,23 @@ fn connection_errors_name_the_entities() {
         err.contains("inconsistent") && err.contains("arm/1"),
         "{err}"
     );
+}
+
+/// Issue 18: `icada inspect jackal.urdf | head -1` panicked with exit 101 ("failed printing
+/// to stdout: Broken pipe"). A reader that closes the pipe before the report is written
+/// (here: at once) ends the program quietly.
+#[test]
+fn a_closed_stdout_ends_the_program_quietly() {
+    let urdf = common::shared_data("clearpath_jackal/jackal.urdf");
+    let mut child = std::process::Command::new(env!("CARGO_BIN_EXE_icada"))
+        .args(["inspect", urdf.to_str().unwrap()])
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .expect("icada starts");
+    drop(child.stdout.take());
+    let out = child.wait_with_output().expect("icada ends");
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(0), "{stderr}");
+    assert!(stderr.is_empty(), "{stderr}");
 }

@@ -6,15 +6,22 @@ clamped (x, y and slope y of the first node), gravity -9.81 m/s^2 along y, from 
 1 s at h = 1e-3 s with generalized-alpha (rho_inf = 0.905, the spectral radius of
 HHT alpha = -0.05). Prints the tip position at t = 1 s.
 
-    python3 solver/benches/exudyn_cable_cantilever.py
+    python3 solver/benches/exudyn_cable_cantilever.py [N]   # N elements (default 30)
     icada run samples/cases/cable_cantilever_gen_alpha.toml --json   # the same scheme in icada
+
+Exudyn's sparse solver (EigenSparse) is used; the script prints the tip position, the
+in-process solve time (SolveDynamic only) and Exudyn's own statistics (Newton iterations).
+For N != 30 change `elements = 30` in the icada sample to compare.
 """
+import sys
+import time
 import exudyn as exu
 from exudyn.itemInterface import (NodePointGround, NodePoint2DSlope1, ObjectANCFCable2D,
                                   MarkerNodeCoordinate, ObjectConnectorCoordinate,
                                   MarkerBodyMass, LoadMassProportional)
 
-n, L, E, rho, h, w = 30, 1.0, 2.0e11, 7800.0, 0.01, 0.01
+n = int(sys.argv[1]) if len(sys.argv) > 1 else 30
+L, E, rho, h, w = 1.0, 2.0e11, 7800.0, 0.01, 0.01
 A, I = h * w, w * h**3 / 12.0
 l = L / n
 SC = exu.SystemContainer()
@@ -37,8 +44,12 @@ s.timeIntegration.endTime = 1.0
 s.timeIntegration.numberOfSteps = 1000
 s.timeIntegration.generalizedAlpha.spectralRadius = 0.905
 s.timeIntegration.newton.relativeTolerance = 1e-6
-s.timeIntegration.verboseMode = 0
+s.timeIntegration.verboseMode = 1
+s.linearSolverType = exu.LinearSolverType.EigenSparse
 s.solutionSettings.writeSolutionToFile = False
 s.displayComputationTime = False
+start = time.perf_counter()
 exu.SolveDynamic(mbs, s)
+solve_s = time.perf_counter() - start
 print(list(mbs.GetNodeOutput(nodes[-1], exu.OutputVariableType.Position)))
+print(f"solve time {solve_s:.4f} s")

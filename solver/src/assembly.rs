@@ -7,9 +7,8 @@
 use crate::model::StructuralModel;
 use rayon::prelude::*;
 
-/// Element count from which element loops run on the rayon pool.
-const PARALLEL_ELEMENTS: usize = 64;
-/// Or total Σ ndof² (a proxy for the tangent work) from which they do: 16 plates.
+/// Total Σ ndof² (a proxy for an element loop's work) from which element loops run on the
+/// rayon pool: 16 plates, or 576 two-node cables (below that the hand-off costs more).
 const PARALLEL_WORK: usize = 16 * 48 * 48;
 
 /// Element block in the reduced coordinates: its q columns and the local rows of B.
@@ -21,6 +20,30 @@ struct BlockMap {
     columns: Vec<usize>,
     /// Per local coordinate: (position in `columns`, coefficient).
     rows: Vec<Vec<(usize, f64)>>,
+}
+
+/// A sparse matrix by rows (compressed; see [`Assembler::compress`]).
+#[derive(Debug, Clone, Default)]
+pub struct SparseRows {
+    row_start: Vec<usize>,
+    columns: Vec<usize>,
+    coefficients: Vec<f64>,
+}
+
+impl SparseRows {
+    /// y = A x.
+    pub fn multiply(&self, x: &[f64]) -> Vec<f64> {
+        self.row_start
+            .windows(2)
+            .map(|w| {
+                self.columns[w[0]..w[1]]
+                    .iter()
+                    .zip(&self.coefficients[w[0]..w[1]])
+                    .map(|(&c, v)| v * x[c])
+                    .sum()
+            })
+            .collect()
+    }
 }
 
 /// Independent-coordinate numbering and the fixed sparsity pattern of the tangent.
@@ -36,6 +59,8 @@ pub struct Assembler {
     /// (row, column) of every value slot, in pattern order.
     slots: Vec<(usize, usize)>,
     value_count: usize,
+    /// Per pressure load: its elements' quadrature, formed at the first evaluation.
+    pressure_rules: Vec<std::sync::OnceLock<Vec<crate::pressure::PressureRule>>>,
 }
 
 impl Assembler {
@@ -104,6 +129,11 @@ impl Assembler {
             layout,
             slots,
             value_count,
+            pressure_rules: model
+                .pressures
+                .iter()
+                .map(|_| std::sync::OnceLock::new())
+                .collect(),
         }
     }
 
@@ -181,7 +211,7 @@ impl Assembler {
             .iter()
             .map(|r| r.coordinates.len().pow(2))
             .sum();
-        let parallel = model.elements.len() >= PARALLEL_ELEMENTS || work >= PARALLEL_WORK;
+        let parallel = work >= PARALLEL_WORK;
         let locals: Vec<(Vec<f64>, Vec<f64>)> = if parallel {
             model.elements.par_iter().map(local).collect()
         } else {
@@ -214,28 +244,36 @@ impl Assembler {
         mut values: Option<&mut [f64]>,
     ) -> Vec<f64> {
         let mut force = vec![0.0; self.free.len()];
-        for load in &model.pressures {
+        for (load, rules) in model.pressures.iter().zip(&self.pressure_rules) {
             let pressure = scale(load);
             if pressure == 0.0 {
                 continue;
             }
+            let rules = rules.get_or_init(|| {
+                load.elements
+                    .par_iter()
+                    .map(|&e| {
+                        let element = &model.elements[e].element;
+                        let z = load.surface.z(element.thickness());
+                        crate::pressure::pressure_rule(element, z, load.points)
+                    })
+                    .collect()
+            });
             let want_k = values.is_some();
             let blocks: Vec<(usize, Vec<f64>, Vec<f64>)> = load
                 .elements
                 .par_iter()
-                .map(|&e| {
+                .zip(rules)
+                .map(|(&e, rule)| {
                     let rec = &model.elements[e];
                     let n = rec.coordinates.len();
                     let local: Vec<f64> = rec.coordinates.iter().map(|&i| p[i]).collect();
                     let mut q = vec![0.0; n];
                     let mut k = if want_k { vec![0.0; n * n] } else { Vec::new() };
-                    let z = load.surface.z(rec.element.thickness());
-                    crate::pressure::add_plate_pressure(
-                        &rec.element,
+                    crate::pressure::add_rule_pressure(
+                        rule,
                         &local,
                         pressure,
-                        z,
-                        load.points,
                         &mut q,
                         want_k.then_some(k.as_mut_slice()),
                     );
@@ -277,12 +315,39 @@ impl Assembler {
         values
     }
 
-    /// y = A x for a matrix given by values in pattern order (free coordinates).
-    pub fn multiply(&self, values: &[f64], x: &[f64]) -> Vec<f64> {
-        let mut y = vec![0.0; self.free.len()];
-        for (&(r, c), v) in self.slots.iter().zip(values) {
-            y[r] += v * x[c];
+    /// The nonzero entries of a matrix given by values in pattern order, duplicates summed,
+    /// by rows: the constant mass multiplied at every residual without its zero blocks.
+    pub fn compress(&self, values: &[f64]) -> SparseRows {
+        let n = self.free.len();
+        let mut entries: Vec<(usize, usize, f64)> = self
+            .slots
+            .iter()
+            .zip(values)
+            .filter(|(_, v)| **v != 0.0)
+            .map(|(&(r, c), &v)| (r, c, v))
+            .collect();
+        entries.sort_by_key(|&(r, c, _)| (r, c));
+        let mut row_start = vec![0; n + 1];
+        let mut columns = Vec::new();
+        let mut coefficients: Vec<f64> = Vec::new();
+        let mut last = None;
+        for (r, c, v) in entries {
+            if last == Some((r, c)) {
+                *coefficients.last_mut().expect("an entry") += v;
+            } else {
+                columns.push(c);
+                coefficients.push(v);
+                row_start[r + 1] = columns.len();
+                last = Some((r, c));
+            }
         }
-        y
+        for r in 0..n {
+            row_start[r + 1] = row_start[r + 1].max(row_start[r]);
+        }
+        SparseRows {
+            row_start,
+            columns,
+            coefficients,
+        }
     }
 }

@@ -97,6 +97,33 @@ pub struct DynamicSolution {
     /// Largest |Φ| and |Φ_q q̇| over the run.
     pub max_position_violation: f64,
     pub max_velocity_violation: f64,
+    /// Where the run's time went.
+    pub profile: RunProfile,
+}
+
+/// Wall time (s) of a run's parts and the linear solver's work.
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+pub struct RunProfile {
+    /// Residual evaluations without a tangent.
+    pub residual_s: f64,
+    /// Residual evaluations that also formed the force terms' tangent, and the assembly of
+    /// the Newton matrix.
+    pub tangent_s: f64,
+    /// Numeric factorizations (Newton and projection matrices).
+    pub factor_s: f64,
+    /// Linear solves.
+    pub solve_s: f64,
+    /// Velocity projections (their factorizations and solves included).
+    pub projection_s: f64,
+    /// Recorded samples (energies, probes, contact summaries).
+    pub sample_s: f64,
+    pub residuals: usize,
+    pub tangents: usize,
+    pub factorizations: usize,
+    pub solves: usize,
+    /// BiCGStab iterations and sparse-LU fallbacks of the solves ([`crate::linear`]).
+    pub krylov_iterations: usize,
+    pub lu_fallbacks: usize,
 }
 
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]

@@ -2,87 +2,449 @@
 //!
 //! A matrix is given by its values on a fixed list of `(row, column)` slots (duplicates
 //! summed), the pattern that a system compiles once. It is equilibrated symmetrically,
-//! Ã = D A D with d_i = 1/√|A_ii| (1 where A_ii = 0), and Ã is factored by faer's sparse LU:
-//! the symbolic analysis is done once per pattern (at its first factorization), a numeric factorization per call. A solve
-//! returns x = D ỹ for Ã ỹ = D b. This is the site where orderings, LDLᵀ/Cholesky for the
-//! symmetric cases and factor reuse are to be tried.
+//! Ã = D A D with d_i = 1/√|A_ii| (1 where A_ii = 0), and a solve returns x = D ỹ for
+//! Ã ỹ = D b.
+//!
+//! Newton matrices of mechanical systems are symmetric up to a small part (follower
+//! pressure, damping and friction, gyroscopic terms), and their pattern is symmetric. So
+//! the factorization is the LDLᵀ of the symmetric part S = (Ã + Ãᵀ)/2 on a minimum-degree
+//! (AMD) ordering of the symmetric pattern (faer's supernodal Cholesky), and a solve is
+//!   ỹ₀ = S⁻¹ b̃,  then, when ‖b̃ − Ã ỹ₀‖ > τ ‖b̃‖, BiCGStab on Ã ỹ = b̃ preconditioned by S⁻¹
+//! (van der Vorst 1992; faer's implementation) to τ = 1e-12. Pivots of the wrong sign or
+//! below 1e-13 (the zero block of constraint multipliers eliminated before their
+//! coordinates) are replaced by ±1e-8 (dynamic regularization), which only the
+//! preconditioner sees: the Krylov iteration solves the true matrix. When the iteration
+//! does not reach τ, checked on the true residual (an indefinite or strongly unsymmetric
+//! matrix), the solve falls back to faer's sparse LU with partial pivoting (COLAMD
+//! ordering) of Ã, computed once per factor. Inexact solves (Newton's, η ≥ 1e-8,
+//! [`Factor::solve_within`]) instead keep the Krylov iterate when it reduced the residual
+//! (the Newton matrix is an approximation anyway, and the integrator's contraction monitor
+//! decides), and for an iterate known to diverge skip the LU and report failure.
+//! Both symbolic analyses are done once per pattern; the numeric storage of a factor is
+//! reused by [`SparseSolver::refactor`].
+//!
+//! Why not LU first: faer's LU bounds its fill by the column elimination tree of ÃᵀÃ; on
+//! the tire meshes that is 3–4× the fill of the symmetric ordering (issue 17's measurement).
 
+use faer::dyn_stack::{MemBuffer, MemStack, StackReq};
+use faer::linalg::cholesky::ldlt::factor::LdltRegularization;
 use faer::linalg::solvers::SolveCore;
+use faer::matrix_free::bicgstab::{bicgstab, bicgstab_scratch, BicgParams};
+use faer::matrix_free::{InitialGuessStatus, LinOp, Precond};
+use faer::sparse::linalg::cholesky::{
+    factorize_symbolic_cholesky, CholeskySymbolicParams, LdltRef, SymbolicCholesky,
+    SymmetricOrdering,
+};
+use faer::sparse::linalg::matmul::sparse_dense_matmul;
 use faer::sparse::linalg::solvers::{Lu, SymbolicLu};
-use faer::sparse::{Argsort, Pair, SparseColMat, SymbolicSparseColMat};
-use faer::{Conj, MatMut};
-use std::sync::OnceLock;
+use faer::sparse::{Pair, SparseColMatRef, SymbolicSparseColMat};
+use faer::{Accum, Conj, MatMut, MatRef, Par, Side};
+use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::{Arc, OnceLock};
 
-/// A fixed sparsity pattern and its symbolic LU.
+/// Relative residual to which a solve is iterated.
+const SOLVE_TOLERANCE: f64 = 1e-12;
+/// Solves asked for this tolerance or a looser one are inexact (Newton's): they never fall
+/// back to LU.
+const INEXACT: f64 = 1e-8;
+/// True relative residual a converged BiCGStab solve must meet.
+const CHECK_TOLERANCE: f64 = 1e-10;
+/// BiCGStab iterations before a solve falls back to LU.
+const MAX_KRYLOV_ITERATIONS: usize = 40;
+/// Dynamic regularization of the LDLᵀ pivots (equilibrated scale, diagonal ≈ ±1).
+const PIVOT_THRESHOLD: f64 = 1e-13;
+const PIVOT_REPLACEMENT: f64 = 1e-8;
+
+/// Counters of the work done on one pattern (all factors and solves).
+#[derive(Debug, Default)]
+pub struct SolverStats {
+    pub factorizations: AtomicUsize,
+    pub solves: AtomicUsize,
+    pub krylov_iterations: AtomicUsize,
+    pub lu_fallbacks: AtomicUsize,
+}
+
+/// A fixed sparsity pattern and its symbolic analyses.
 #[derive(Debug)]
-pub struct SparseSolver {
+struct Structure {
     n: usize,
     slots: Vec<(usize, usize)>,
-    symbolic: SymbolicSparseColMat<usize>,
-    argsort: Argsort<usize>,
-    /// The symbolic LU, analysed at the first factorization.
-    symbolic_lu: OnceLock<SymbolicLu<usize>>,
+    /// Compressed columns of A, and each slot's position in them.
+    csc: SymbolicSparseColMat<usize>,
+    csc_position: Vec<usize>,
+    /// Lower triangle of A + Aᵀ, each slot's position in it and its weight (½ off the diagonal).
+    lower: SymbolicSparseColMat<usize>,
+    lower_position: Vec<usize>,
+    /// Symbolic LDLᵀ (AMD), None when faer refuses the pattern.
+    cholesky: OnceLock<Option<SymbolicCholesky<usize>>>,
+    lu: OnceLock<SymbolicLu<usize>>,
+    stats: SolverStats,
+}
+
+/// A fixed sparsity pattern and its symbolic analyses.
+#[derive(Debug)]
+pub struct SparseSolver {
+    s: Arc<Structure>,
 }
 
 /// A numeric factorization of one matrix on the pattern.
 #[derive(Debug)]
 pub struct Factor {
-    lu: Lu<usize, f64>,
+    s: Arc<Structure>,
     scale: Vec<f64>,
+    /// Ã on the compressed columns.
+    values: Vec<f64>,
+    /// L and D of S (empty when the pattern has no symbolic LDLᵀ).
+    ldlt: Vec<f64>,
+    ldlt_ok: bool,
+    lu: OnceLock<Option<Lu<usize, f64>>>,
+}
+
+/// Positions of `slots` in the compressed columns of `pattern` (which holds them all).
+fn positions(
+    pattern: &SymbolicSparseColMat<usize>,
+    slots: impl Iterator<Item = (usize, usize)>,
+) -> Vec<usize> {
+    let (col_ptr, row_idx) = (pattern.col_ptr(), pattern.row_idx());
+    slots
+        .map(|(r, c)| {
+            let (a, b) = (col_ptr[c], col_ptr[c + 1]);
+            a + row_idx[a..b]
+                .binary_search(&r)
+                .expect("the slot is in the pattern")
+        })
+        .collect()
 }
 
 impl SparseSolver {
     /// The pattern of an n × n matrix with values on `slots` (indices below n).
     pub fn new(n: usize, slots: Vec<(usize, usize)>) -> Self {
-        let pairs: Vec<Pair<usize, usize>> =
-            slots.iter().map(|&(row, col)| Pair { row, col }).collect();
-        let (symbolic, argsort) = SymbolicSparseColMat::try_new_from_indices(n, n, &pairs)
-            .expect("pattern indices are within the matrix");
+        let pattern_of = |pairs: Vec<Pair<usize, usize>>| {
+            SymbolicSparseColMat::try_new_from_indices(n, n, &pairs)
+                .expect("pattern indices are within the matrix")
+                .0
+        };
+        let csc = pattern_of(slots.iter().map(|&(row, col)| Pair { row, col }).collect());
+        let lower_slot = |&(r, c): &(usize, usize)| (r.max(c), r.min(c));
+        let lower = pattern_of(
+            slots
+                .iter()
+                .map(lower_slot)
+                .map(|(row, col)| Pair { row, col })
+                .collect(),
+        );
+        let csc_position = positions(&csc, slots.iter().copied());
+        let lower_position = positions(&lower, slots.iter().map(lower_slot));
         SparseSolver {
-            n,
-            slots,
-            symbolic,
-            argsort,
-            symbolic_lu: OnceLock::new(),
+            s: Arc::new(Structure {
+                n,
+                slots,
+                csc,
+                csc_position,
+                lower,
+                lower_position,
+                cholesky: OnceLock::new(),
+                lu: OnceLock::new(),
+                stats: SolverStats::default(),
+            }),
         }
     }
 
     pub fn size(&self) -> usize {
-        self.n
+        self.s.n
     }
 
     /// `(row, column)` of every value slot.
     pub fn slots(&self) -> &[(usize, usize)] {
-        &self.slots
+        &self.s.slots
     }
 
-    /// The sparse matrix of values on the slots (duplicates summed).
-    pub fn matrix(&self, values: &[f64]) -> SparseColMat<usize, f64> {
-        SparseColMat::new_from_argsort(self.symbolic.clone(), &self.argsort, values)
-            .expect("values match the pattern")
+    /// What the factors and solves on this pattern have done so far.
+    pub fn stats(&self) -> &SolverStats {
+        &self.s.stats
     }
 
     /// Equilibrates `values` in place and factors them; None when the matrix is singular.
     pub fn factor(&self, values: &mut [f64]) -> Option<Factor> {
-        let scale = equilibrate(&self.slots, self.n, values);
-        let symbolic_lu = self.symbolic_lu.get_or_init(|| {
-            SymbolicLu::try_new(self.symbolic.as_ref()).expect("symbolic LU of a valid pattern")
-        });
-        Lu::try_new_with_symbolic(symbolic_lu.clone(), self.matrix(values).as_ref())
+        self.factor_with(values, None, true)
+    }
+
+    /// As [`SparseSolver::factor`], reusing the storage of a factor no longer needed; when
+    /// the LDLᵀ fails the LU is left to the first exact solve (an inexact solve then
+    /// reports failure), so None means only non-finite values.
+    pub fn refactor(&self, values: &mut [f64], spare: Option<Factor>) -> Option<Factor> {
+        self.factor_with(values, spare, false)
+    }
+
+    fn factor_with(
+        &self,
+        values: &mut [f64],
+        spare: Option<Factor>,
+        eager_lu: bool,
+    ) -> Option<Factor> {
+        let s = &self.s;
+        s.stats.factorizations.fetch_add(1, Ordering::Relaxed);
+        let (mut csc_values, mut ldlt) = match spare {
+            Some(f) if Arc::ptr_eq(&f.s, s) => (f.values, f.ldlt),
+            _ => (Vec::new(), Vec::new()),
+        };
+        let scale = equilibrate(&s.slots, s.n, values);
+        csc_values.clear();
+        csc_values.resize(s.csc.row_idx().len(), 0.0);
+        for (&p, v) in s.csc_position.iter().zip(values.iter()) {
+            csc_values[p] += v;
+        }
+        if csc_values.iter().any(|v| !v.is_finite()) {
+            return None;
+        }
+        let cholesky = s.cholesky.get_or_init(|| {
+            factorize_symbolic_cholesky(
+                s.lower.as_ref(),
+                Side::Lower,
+                SymmetricOrdering::Amd,
+                CholeskySymbolicParams::default(),
+            )
             .ok()
-            .map(|lu| Factor { lu, scale })
+        });
+        let mut ldlt_ok = false;
+        if let Some(symbolic) = cholesky {
+            let mut lower_values = vec![0.0; s.lower.row_idx().len()];
+            for ((&p, &(r, c)), v) in s.lower_position.iter().zip(&s.slots).zip(values.iter()) {
+                lower_values[p] += if r == c { *v } else { 0.5 * v };
+            }
+            let mut signs = vec![-1i8; s.n];
+            for (&(r, c), v) in s.slots.iter().zip(values.iter()) {
+                if r == c && *v > 0.0 {
+                    signs[r] = 1;
+                }
+            }
+            ldlt.clear();
+            ldlt.resize(symbolic.len_val(), 0.0);
+            let par = faer::get_global_parallelism();
+            let mut mem = MemBuffer::new(
+                symbolic.factorize_numeric_ldlt_scratch::<f64>(par, Default::default()),
+            );
+            let a = SparseColMatRef::new(s.lower.as_ref(), &lower_values);
+            ldlt_ok = symbolic
+                .factorize_numeric_ldlt(
+                    &mut ldlt,
+                    a,
+                    Side::Lower,
+                    LdltRegularization {
+                        dynamic_regularization_signs: Some(&signs),
+                        dynamic_regularization_delta: PIVOT_REPLACEMENT,
+                        dynamic_regularization_epsilon: PIVOT_THRESHOLD,
+                    },
+                    par,
+                    MemStack::new(&mut mem),
+                    Default::default(),
+                )
+                .is_ok()
+                && ldlt.iter().all(|x| x.is_finite());
+        }
+        let factor = Factor {
+            s: s.clone(),
+            scale,
+            values: csc_values,
+            ldlt,
+            ldlt_ok,
+            lu: OnceLock::new(),
+        };
+        if !ldlt_ok && eager_lu && factor.lu().is_none() {
+            return None;
+        }
+        Some(factor)
     }
 }
 
+/// Ã as an operator (sequential, so results do not depend on the thread count).
+#[derive(Debug)]
+struct Operator<'a>(SparseColMatRef<'a, usize, f64>);
+
+impl LinOp<f64> for Operator<'_> {
+    fn apply_scratch(&self, _: usize, _: Par) -> StackReq {
+        StackReq::EMPTY
+    }
+    fn nrows(&self) -> usize {
+        self.0.nrows()
+    }
+    fn ncols(&self) -> usize {
+        self.0.ncols()
+    }
+    fn apply(&self, out: MatMut<'_, f64>, rhs: MatRef<'_, f64>, _: Par, _: &mut MemStack) {
+        sparse_dense_matmul(out, Accum::Replace, self.0, rhs, 1.0, Par::Seq);
+    }
+    fn conj_apply(&self, out: MatMut<'_, f64>, rhs: MatRef<'_, f64>, par: Par, st: &mut MemStack) {
+        self.apply(out, rhs, par, st);
+    }
+}
+
+/// S⁻¹ from its LDLᵀ.
+#[derive(Debug)]
+struct Preconditioner<'a> {
+    ldlt: LdltRef<'a, usize, f64>,
+    par: Par,
+}
+
+impl LinOp<f64> for Preconditioner<'_> {
+    fn apply_scratch(&self, rhs_ncols: usize, _: Par) -> StackReq {
+        self.ldlt
+            .symbolic()
+            .solve_in_place_scratch::<f64>(rhs_ncols, self.par)
+    }
+    fn nrows(&self) -> usize {
+        self.ldlt.symbolic().nrows()
+    }
+    fn ncols(&self) -> usize {
+        self.ldlt.symbolic().ncols()
+    }
+    fn apply(&self, mut out: MatMut<'_, f64>, rhs: MatRef<'_, f64>, _: Par, st: &mut MemStack) {
+        out.copy_from(rhs);
+        self.ldlt
+            .solve_in_place_with_conj(Conj::No, out, self.par, st);
+    }
+    fn conj_apply(&self, out: MatMut<'_, f64>, rhs: MatRef<'_, f64>, par: Par, st: &mut MemStack) {
+        self.apply(out, rhs, par, st);
+    }
+}
+
+impl Precond<f64> for Preconditioner<'_> {}
+
+fn norm2(v: &[f64]) -> f64 {
+    v.iter().map(|x| x * x).sum::<f64>().sqrt()
+}
+
 impl Factor {
-    /// x with A x = b.
-    pub fn solve(&self, mut b: Vec<f64>) -> Vec<f64> {
-        let n = b.len();
-        b.iter_mut().zip(&self.scale).for_each(|(x, d)| *x *= d);
+    fn matrix(&self) -> SparseColMatRef<'_, usize, f64> {
+        SparseColMatRef::new(self.s.csc.as_ref(), &self.values)
+    }
+
+    /// The LU of Ã, formed at the first need; None when it is singular.
+    fn lu(&self) -> Option<&Lu<usize, f64>> {
         self.lu
-            .solve_in_place_with_conj(Conj::No, MatMut::from_column_major_slice_mut(&mut b, n, 1));
+            .get_or_init(|| {
+                self.s.stats.lu_fallbacks.fetch_add(1, Ordering::Relaxed);
+                let symbolic = self.s.lu.get_or_init(|| {
+                    SymbolicLu::try_new(self.s.csc.as_ref())
+                        .expect("symbolic LU of a valid pattern")
+                });
+                Lu::try_new_with_symbolic(symbolic.clone(), self.matrix()).ok()
+            })
+            .as_ref()
+    }
+
+    /// x with A x = b (to a relative residual of 1e-12 of the equilibrated system).
+    pub fn solve(&self, b: Vec<f64>) -> Vec<f64> {
+        self.solve_within(b, SOLVE_TOLERANCE, true)
+    }
+
+    /// x with ‖D(b − A x)‖ ≤ η ‖D b‖ (η ≥ 1e-12): the inexact solve of a Newton iteration
+    /// whose matrix is itself an approximation (modified Newton). Without `allow_lu` an
+    /// inexact solve that the preconditioned iteration cannot reduce is reported as failed
+    /// (non-finite) instead of falling back to LU: for a Newton iterate already known to
+    /// diverge, whose matrix is not worth the LU's time and memory.
+    pub fn solve_within(&self, mut b: Vec<f64>, eta: f64, allow_lu: bool) -> Vec<f64> {
+        let eta = eta.max(SOLVE_TOLERANCE);
+        let n = b.len();
+        self.s.stats.solves.fetch_add(1, Ordering::Relaxed);
         b.iter_mut().zip(&self.scale).for_each(|(x, d)| *x *= d);
-        b
+        let mut x = self.ldlt_solve(&b, eta).unwrap_or_else(|| {
+            let mut x = b.clone();
+            let lu = if eta >= INEXACT && !allow_lu {
+                None
+            } else {
+                self.lu()
+            };
+            if let Some(lu) = lu {
+                lu.solve_in_place_with_conj(
+                    Conj::No,
+                    MatMut::from_column_major_slice_mut(&mut x, n, 1),
+                );
+            } else {
+                x.iter_mut().for_each(|v| *v = f64::NAN);
+            }
+            x
+        });
+        x.iter_mut().zip(&self.scale).for_each(|(x, d)| *x *= d);
+        x
+    }
+
+    /// ỹ of Ã ỹ = b̃ from the LDLᵀ of S and BiCGStab; None when that does not converge.
+    fn ldlt_solve(&self, b: &[f64], eta: f64) -> Option<Vec<f64>> {
+        if !self.ldlt_ok {
+            return None;
+        }
+        let n = b.len();
+        let symbolic = self.s.cholesky.get()?.as_ref()?;
+        let precond = Preconditioner {
+            ldlt: LdltRef::new(symbolic, &self.ldlt),
+            par: faer::get_global_parallelism(),
+        };
+        let a = Operator(self.matrix());
+        let mut x = vec![0.0; n];
+        let mut mem = MemBuffer::new(StackReq::any_of(&[
+            precond.apply_scratch(1, Par::Seq),
+            bicgstab_scratch(
+                &precond,
+                faer::matrix_free::IdentityPrecond { dim: n },
+                &a,
+                1,
+                Par::Seq,
+            ),
+        ]));
+        let stack = MemStack::new(&mut mem);
+        precond.apply(
+            MatMut::from_column_major_slice_mut(&mut x, n, 1),
+            MatRef::from_column_major_slice(b, n, 1),
+            Par::Seq,
+            stack,
+        );
+        let b_norm = norm2(b);
+        let residual_of = |x: &[f64], stack: &mut MemStack| {
+            let mut r = vec![0.0; n];
+            a.apply(
+                MatMut::from_column_major_slice_mut(&mut r, n, 1),
+                MatRef::from_column_major_slice(x, n, 1),
+                Par::Seq,
+                stack,
+            );
+            norm2(&r.iter().zip(b).map(|(ax, b)| b - ax).collect::<Vec<_>>())
+        };
+        let residual = residual_of(&x, stack);
+        if residual.is_finite() && residual <= eta * b_norm {
+            return Some(x);
+        }
+        let info = bicgstab(
+            MatMut::from_column_major_slice_mut(&mut x, n, 1),
+            faer::matrix_free::IdentityPrecond { dim: n },
+            &precond,
+            &a,
+            MatRef::from_column_major_slice(b, n, 1),
+            BicgParams {
+                initial_guess: InitialGuessStatus::MaybeNonZero,
+                abs_tolerance: 0.0,
+                rel_tolerance: eta,
+                max_iters: MAX_KRYLOV_ITERATIONS,
+                ..Default::default()
+            },
+            |_| {},
+            Par::Seq,
+            stack,
+        );
+        let iterations = info.map_or(MAX_KRYLOV_ITERATIONS, |i| i.iter_count);
+        self.s
+            .stats
+            .krylov_iterations
+            .fetch_add(iterations, Ordering::Relaxed);
+        // BiCGStab's recursive residual can drift from the true one: check the latter.
+        let residual = residual_of(&x, stack);
+        let check = CHECK_TOLERANCE.max(10.0 * eta);
+        if info.is_ok() && residual.is_finite() && residual <= check * b_norm {
+            return Some(x);
+        }
+        // An inexact (Newton) solve keeps a direction that reduced the residual: Newton's
+        // contraction monitor judges it, without the LU's cost.
+        (eta >= INEXACT && residual.is_finite() && residual < b_norm).then_some(x)
     }
 }
 
@@ -128,6 +490,79 @@ mod tests {
         let r0 = (1e8 * x[0] + 2.0 * x[1] - 1.0) / (1e8 * x[0].abs() + 2.0 * x[1].abs());
         let r1 = (3.0 * x[0] + 1e-4 * x[1] - 2.0) / (3.0 * x[0].abs() + 1e-4 * x[1].abs());
         assert!(r0.abs() < 1e-14 && r1.abs() < 1e-14, "{r0} {r1}");
+    }
+
+    /// Dense row-major matrix as all-slot values.
+    fn dense(n: usize, a: &[f64]) -> (SparseSolver, Vec<f64>) {
+        let slots = (0..n).flat_map(|r| (0..n).map(move |c| (r, c))).collect();
+        (SparseSolver::new(n, slots), a.to_vec())
+    }
+
+    fn residual(n: usize, a: &[f64], x: &[f64], b: &[f64]) -> f64 {
+        (0..n)
+            .map(|r| (0..n).map(|c| a[r * n + c] * x[c]).sum::<f64>() - b[r])
+            .fold(0.0, |m: f64, v| m.max(v.abs()))
+    }
+
+    #[test]
+    fn solves_a_saddle_point_system_through_the_regularized_ldlt() {
+        // [[M, Φᵀ], [Φ, 0]] with M = diag(2, 3, 4), Φ = [1, 1, 0; 0, 1, −1]: the zero block's
+        // pivots are regularized and the Krylov iteration restores the exact solution.
+        let a = [
+            2.0, 0.0, 0.0, 1.0, 0.0, //
+            0.0, 3.0, 0.0, 1.0, 1.0, //
+            0.0, 0.0, 4.0, 0.0, -1.0, //
+            1.0, 1.0, 0.0, 0.0, 0.0, //
+            0.0, 1.0, -1.0, 0.0, 0.0,
+        ];
+        let (solver, mut values) = dense(5, &a);
+        let b = [1.0, -2.0, 0.5, 0.3, -0.7];
+        let x = solver
+            .factor(&mut values)
+            .expect("regular")
+            .solve(b.to_vec());
+        assert!(residual(5, &a, &x, &b) < 1e-12, "{x:?}");
+        assert_eq!(solver.stats().lu_fallbacks.load(Ordering::Relaxed), 0);
+    }
+
+    #[test]
+    fn an_unsymmetric_part_is_iterated_away_and_storage_is_reused() {
+        // A symmetric positive definite tridiagonal matrix plus a skew part of 20 %.
+        let n = 30;
+        let mut a = vec![0.0; n * n];
+        for i in 0..n {
+            a[i * n + i] = 4.0 + i as f64 * 0.1;
+            if i + 1 < n {
+                a[i * n + i + 1] = -1.0 + 0.2;
+                a[(i + 1) * n + i] = -1.0 - 0.2;
+            }
+        }
+        let (solver, mut values) = dense(n, &a);
+        let b: Vec<f64> = (0..n).map(|i| (i as f64 * 0.7).sin()).collect();
+        let first = solver.factor(&mut values).expect("regular");
+        let x = first.solve(b.clone());
+        assert!(residual(n, &a, &x, &b) < 1e-11);
+        let stats = solver.stats();
+        assert!(stats.krylov_iterations.load(Ordering::Relaxed) > 0);
+        assert_eq!(stats.lu_fallbacks.load(Ordering::Relaxed), 0);
+        // The same matrix refactored into the first factor's storage solves identically.
+        let mut values = a.clone();
+        let second = solver.refactor(&mut values, Some(first)).expect("regular");
+        assert_eq!(second.solve(b.clone()), x);
+    }
+
+    #[test]
+    fn a_strongly_unsymmetric_matrix_falls_back_to_lu() {
+        // Its symmetric part is singular ([[0, 0], [0, 1]] after scaling): the LDLᵀ is
+        // regularized into a useless preconditioner and partial pivoting takes over.
+        let a = [1e-30, 1.0, -1.0, 1.0];
+        let (solver, mut values) = dense(2, &a);
+        let b = [1.0, 2.0];
+        let x = solver
+            .factor(&mut values)
+            .expect("regular")
+            .solve(b.to_vec());
+        assert!(residual(2, &a, &x, &b) < 1e-12, "{x:?}");
     }
 
     #[test]

@@ -69,6 +69,42 @@ pub struct PressureLoad {
     pub function: TimeFunction,
 }
 
+/// A plate's pressure quadrature on the surface at z: per Gauss point its weights and the
+/// shape functions with their in-plane derivatives, formed once per element and load.
+#[derive(Debug, Clone)]
+pub struct PressureRule {
+    points: Vec<RulePoint>,
+}
+
+#[derive(Debug, Clone)]
+struct RulePoint {
+    wx: f64,
+    wy: f64,
+    s: [f64; 16],
+    g: [[f64; 2]; 16],
+}
+
+/// The `points` × `points` Gauss rule of a plate element on its surface at `z`.
+pub fn pressure_rule(element: &Element, z: f64, points: usize) -> PressureRule {
+    debug_assert_eq!(element.kind(), ElementKind::Plate3443);
+    let (l, w) = element.extents();
+    let xs = gauss_legendre(points, 0.0, l);
+    let ys = gauss_legendre(points, 0.0, w);
+    let mut rule = Vec::with_capacity(points * points);
+    for &(x, wx) in &xs {
+        for &(y, wy) in &ys {
+            let (s, g) = plate_3443::shape(l, w, x, y, z);
+            rule.push(RulePoint {
+                wx,
+                wy,
+                s,
+                g: std::array::from_fn(|k| [g[k][0], g[k][1]]),
+            });
+        }
+    }
+    PressureRule { points: rule }
+}
+
 /// Adds the generalized pressure force of `pressure` (Pa) on the surface at `z` of a plate
 /// element at coordinates `e` to `q`, and its derivative ∂Q_p/∂e to `k` (row-major n × n).
 pub fn add_plate_pressure(
@@ -78,46 +114,50 @@ pub fn add_plate_pressure(
     z: f64,
     points: usize,
     q: &mut [f64],
+    k: Option<&mut [f64]>,
+) {
+    add_rule_pressure(&pressure_rule(element, z, points), e, pressure, q, k);
+}
+
+/// [`add_plate_pressure`] on a rule formed beforehand.
+pub fn add_rule_pressure(
+    rule: &PressureRule,
+    e: &[f64],
+    pressure: f64,
+    q: &mut [f64],
     mut k: Option<&mut [f64]>,
 ) {
-    debug_assert_eq!(element.kind(), ElementKind::Plate3443);
-    let (l, w) = element.extents();
     let n = e.len();
-    let xs = gauss_legendre(points, 0.0, l);
-    let ys = gauss_legendre(points, 0.0, w);
-    let nodal: Vec<Vector3<f64>> = (0..16)
-        .map(|k| Vector3::new(e[3 * k], e[3 * k + 1], e[3 * k + 2]))
-        .collect();
-    for &(x, wx) in &xs {
-        for &(y, wy) in &ys {
-            let (s, g) = plate_3443::shape(l, w, x, y, z);
-            let mut rx = Vector3::zeros();
-            let mut ry = Vector3::zeros();
-            for (gk, ek) in g.iter().zip(&nodal) {
-                rx += gk[0] * ek;
-                ry += gk[1] * ek;
+    let nodal: [Vector3<f64>; 16] =
+        std::array::from_fn(|k| Vector3::new(e[3 * k], e[3 * k + 1], e[3 * k + 2]));
+    for p in &rule.points {
+        let (s, g) = (&p.s, &p.g);
+        let mut rx = Vector3::zeros();
+        let mut ry = Vector3::zeros();
+        for (gk, ek) in g.iter().zip(&nodal) {
+            rx += gk[0] * ek;
+            ry += gk[1] * ek;
+        }
+        let pw = pressure * p.wx * p.wy;
+        let area = rx.cross(&ry) * pw;
+        for (kk, sk) in s.iter().enumerate() {
+            for a in 0..3 {
+                q[3 * kk + a] += sk * area[a];
             }
-            let pw = pressure * wx * wy;
-            let area = rx.cross(&ry) * pw;
-            for (kk, sk) in s.iter().enumerate() {
-                for a in 0..3 {
-                    q[3 * kk + a] += sk * area[a];
-                }
-            }
-            if let Some(k) = k.as_deref_mut() {
-                // ∂(r_x × r_y)/∂e_m = g_m,y [r_x]× − g_m,x [r_y]× (a 3 × 3 block per m).
-                let (cx, cy) = (rx.cross_matrix(), ry.cross_matrix());
-                for (m, gm) in g.iter().enumerate() {
-                    let block = (cx * gm[1] - cy * gm[0]) * pw;
-                    for (kk, sk) in s.iter().enumerate() {
-                        if *sk == 0.0 {
-                            continue;
-                        }
-                        for a in 0..3 {
-                            let row = (3 * kk + a) * n + 3 * m;
-                            for d in 0..3 {
-                                k[row + d] += sk * block[(a, d)];
-                            }
+        }
+        if let Some(k) = k.as_deref_mut() {
+            // ∂(r_x × r_y)/∂e_m = g_m,y [r_x]× − g_m,x [r_y]× (a 3 × 3 block per m).
+            let (cx, cy) = (rx.cross_matrix(), ry.cross_matrix());
+            for (m, gm) in g.iter().enumerate() {
+                let block = (cx * gm[1] - cy * gm[0]) * pw;
+                for (kk, sk) in s.iter().enumerate() {
+                    if *sk == 0.0 {
+                        continue;
+                    }
+                    for a in 0..3 {
+                        let row = (3 * kk + a) * n + 3 * m;
+                        for d in 0..3 {
+                            k[row + d] += sk * block[(a, d)];
                         }
                     }
                 }

@@ -5,11 +5,32 @@
 //! Exact for polynomials of degree ≤ 2n − 1. Written here because it is twenty lines and
 //! keeps the rule reproducible to the last bit.
 
+/// Rules on [−1, 1] computed once per point count (up to this many points).
+const CACHED_RULES: usize = 64;
+
 /// Gauss–Legendre points and weights on `[a, b]` with `n ≥ 1` points.
 pub fn gauss_legendre(n: usize, a: f64, b: f64) -> Vec<(f64, f64)> {
     assert!(n >= 1, "a Gauss rule needs at least one point");
+    static RULES: [std::sync::OnceLock<Vec<(f64, f64)>>; CACHED_RULES + 1] =
+        [const { std::sync::OnceLock::new() }; CACHED_RULES + 1];
     let half = 0.5 * (b - a);
     let mid = 0.5 * (a + b);
+    let map = |reference: &[(f64, f64)]| {
+        let mut rule: Vec<(f64, f64)> = reference
+            .iter()
+            .map(|&(x, w)| (mid - half * x, half * w))
+            .collect();
+        rule.sort_by(|p, q| p.0.total_cmp(&q.0));
+        rule
+    };
+    match RULES.get(n) {
+        Some(cell) => map(cell.get_or_init(|| reference_rule(n))),
+        None => map(&reference_rule(n)),
+    }
+}
+
+/// Nodes x_i (roots of P_n, by Newton from the Chebyshev estimate) and weights on [−1, 1].
+fn reference_rule(n: usize) -> Vec<(f64, f64)> {
     let mut rule = Vec::with_capacity(n);
     for i in 0..n {
         let mut x = (std::f64::consts::PI * (i as f64 + 0.75) / (n as f64 + 0.5)).cos();
@@ -27,10 +48,8 @@ pub fn gauss_legendre(n: usize, a: f64, b: f64) -> Vec<(f64, f64)> {
         if d != 0.0 {
             dp = d;
         }
-        let w = 2.0 / ((1.0 - x * x) * dp * dp);
-        rule.push((mid - half * x, half * w));
+        rule.push((x, 2.0 / ((1.0 - x * x) * dp * dp)));
     }
-    rule.sort_by(|p, q| p.0.total_cmp(&q.0));
     rule
 }
 

@@ -65,7 +65,8 @@ fn gather(e: &[f64], s: &[f64; 4]) -> Vector2<f64> {
 
 /// κ = (a × b)/|a|³ with a = r_x, b = r_xx.
 pub fn curvature(a: &Vector2<f64>, b: &Vector2<f64>) -> f64 {
-    (a[0] * b[1] - a[1] * b[0]) / a.norm_squared().powf(1.5)
+    let n = a.norm_squared();
+    (a[0] * b[1] - a[1] * b[0]) / (n * n.sqrt())
 }
 
 impl CableLaw {
@@ -79,13 +80,15 @@ impl CableLaw {
             let n = a.norm_squared();
             let eps = (p.a0.dot(&da) + 0.5 * da.norm_squared()) / p.n0;
             let c = a[0] * b[1] - a[1] * b[0];
-            let f = n.powf(-1.5);
+            // n^(−3/2), n^(−5/2), n^(−7/2) without powf.
+            let f = 1.0 / (n * n.sqrt());
+            let f5 = f / n;
             let kappa = c * f;
             let dk = kappa - p.kappa0;
             // ∂c/∂a = P b, ∂c/∂b = Pᵀ a; ∂f/∂a = −3 n^(−5/2) a.
             let dca = P * b;
             let dcb = P.transpose() * a;
-            let dfa = -3.0 * n.powf(-2.5) * a;
+            let dfa = -3.0 * f5 * a;
             let dka = f * dca + c * dfa;
             let dkb = f * dcb;
             // Generalized gradients per shape function: d/de_k = s'_k ∂/∂a + s''_k ∂/∂b.
@@ -97,8 +100,7 @@ impl CableLaw {
                 }
             }
             if let Some(kmat) = k.as_deref_mut() {
-                let d2f = -3.0 * n.powf(-2.5) * Matrix2::identity()
-                    + 15.0 * n.powf(-3.5) * a * a.transpose();
+                let d2f = -3.0 * f5 * Matrix2::identity() + 15.0 * (f5 / n) * a * a.transpose();
                 let kaa = dca * dfa.transpose() + dfa * dca.transpose() + c * d2f;
                 let kab = f * P + dfa * dcb.transpose();
                 for r in 0..4 {

@@ -14,33 +14,62 @@
 //! matrix [[M + c βh² K + c γh D, Φ_qᵀ], [Φ_q, 0]], c = (1−α_f)/(1−α_m), assembled by
 //! [`super::tangent`] from the force terms ([`crate::terms`]), the body inertia and the
 //! constraints on the fixed pattern of [`SystemPattern`] and factored by [`crate::linear`]
-//! (one symbolic LU per run); modified Newton keeps the
-//! factorization while the increments contract by at least half and refreshes it otherwise.
+//! (one symbolic analysis per run, the numeric storage reused). Modified Newton keeps the
+//! factorization, across steps, while the increments contract at a rate θ ≤ ½ and the
+//! predicted iterations to the tolerance, ln(tol/r)/ln θ, fit in `max_iterations` less a
+//! reserve; it refreshes it otherwise. Its linear solves are inexact to 1e-4 (the matrix
+//! is an approximation already); the consistent start and the projection solve exactly.
 //! A step converges when the residual, relative to the largest of |F − Q|, |M q̈| and
 //! |Φ_qᵀλ|, is below the tolerance with |Φ| below the constraint tolerance, or when Newton
-//! has reached the arithmetic's floor: a fresh tangent's position increment below the
-//! coordinates' resolution while the residual no longer falls (round-off of stiff elastic
-//! forces, which a tight tolerance on small net forces can sit below).
+//! has reached the arithmetic's floor: the residual no longer falls while it is within 10×
+//! ‖ε |q_j| |A_jj| / (c β h²)‖ (the force one unit of round-off in every coordinate makes
+//! through the Newton matrix's stiffness), or a fresh tangent's position increment is below
+//! the coordinates' resolution (round-off of stiff elastic forces, which a tight tolerance on
+//! small net forces can sit below).
 //! A step that fails is halved down to `min_step`, then reported with time, step and
-//! residual history. The initial accelerations are consistent:
+//! residual history; the steps after it are cut to land on the output times again. The initial accelerations are consistent:
 //! [[M, Φ_qᵀ], [Φ_q, 0]][q̈₀; λ₀] = [F − Q; γ], and a₀ = q̈₀.
 //! Index-3 constraints leave the velocities free to drift (and the trapezoidal rule does
 //! not damp that drift); with `project_velocities` each step ends with the mass-orthogonal
-//! projection of q̇ onto Φ_q q̇ = 0.
+//! projection of q̇ onto Φ_q q̇ = 0 when |Φ_q q̇ + Φ_t| exceeds a tenth of the constraint
+//! tolerance (per second).
 
 use super::system::{Loading, MultibodySystem};
 use super::tangent::{newton_values, Coefficients};
-use crate::dynamics::{DynamicError, DynamicSettings, DynamicSolution, Sample};
+use crate::dynamics::{DynamicError, DynamicSettings, DynamicSolution, RunProfile, Sample};
 use crate::linear::Factor;
 use crate::terms::{self, Context, State};
+use std::time::Instant;
+
+/// Seconds since `start`.
+fn since(start: Instant) -> f64 {
+    start.elapsed().as_secs_f64()
+}
 
 fn norm2(v: &[f64]) -> f64 {
     v.iter().map(|x| x * x).sum::<f64>().sqrt()
 }
 
+/// Φ_q q̇ + Φ_t of each constraint row.
+fn constraint_rates(rows: &[super::joints::Row], v: &[f64]) -> Vec<f64> {
+    rows.iter()
+        .map(|r| r.jacobian.iter().map(|&(c, x)| x * v[c]).sum::<f64>() + r.time_rate)
+        .collect()
+}
+
 fn max_abs(v: impl IntoIterator<Item = f64>) -> f64 {
     v.into_iter().fold(0.0, |m, x| m.max(x.abs()))
 }
+
+/// Relative residual of the linear solves inside Newton ([`crate::linear::Factor::solve_within`]):
+/// the matrix of modified Newton is an approximation already.
+const NEWTON_SOLVE_TOLERANCE: f64 = 1e-4;
+/// Iterations kept in reserve below `max_iterations` when a kept Newton matrix is predicted
+/// to converge.
+const STALE_MARGIN: usize = 6;
+
+/// Multiple of the estimated round-off floor ([`StepFactor::floor`]) a residual may sit at.
+const FLOOR_MARGIN: f64 = 10.0;
 
 /// Position increments (m, scaled coordinates) below which Newton has nothing left to do.
 const ROUND_OFF_INCREMENT: f64 = 1e-14;
@@ -49,6 +78,10 @@ const ROUND_OFF_INCREMENT: f64 = 1e-14;
 struct StepFactor {
     factor: Factor,
     h: f64,
+    /// The residual's round-off floor at the configuration it was formed at (N):
+    /// ‖ε |q_j| |A_jj| / (c β h²)‖, the force that one unit of round-off in each coordinate
+    /// makes through the stiffness the Newton matrix carries.
+    floor: f64,
 }
 
 /// The applied loads that do work (ANCF loads, pressures, joint drives), at time t and
@@ -87,8 +120,18 @@ pub fn solve_system_with_progress(
         system,
         pattern: &pat,
     };
-    let factor_of = |values: &mut Vec<f64>, h: f64| -> Option<StepFactor> {
-        pat.factor(values).map(|factor| StepFactor { factor, h })
+    let mut prof = RunProfile::default();
+    let factor_of = |values: &mut Vec<f64>, h: f64, spare: Option<StepFactor>, time: &mut f64| {
+        let start = Instant::now();
+        let f = pat
+            .refactor(values, spare.map(|s| s.factor))
+            .map(|factor| StepFactor {
+                factor,
+                h,
+                floor: 0.0,
+            });
+        *time += since(start);
+        f
     };
     let applied_minus_internal =
         |q: &[f64], v: &[f64], t: f64, stiffness: Option<&mut Vec<f64>>| {
@@ -103,6 +146,7 @@ pub fn solve_system_with_progress(
             )
         };
     let smass = pat.asm.mass_values(&system.structural);
+    let smass_rows = pat.asm.compress(&smass);
     let h0 = settings.step;
     let (alpha_m, alpha_f) = (settings.alpha_m, -settings.alpha);
     let gamma = 0.5 + alpha_f - alpha_m;
@@ -118,9 +162,10 @@ pub fn solve_system_with_progress(
     let rows0 = system.constraint_rows(&q, &v_full, 0.0);
     let mut f0 = applied_minus_internal(&q, &v_full, 0.0, None);
     let mut kkt = pat.values(system, &q, &smass, None, &rows0, None, 1.0, 0.0, 1.0);
-    let fct = factor_of(&mut kkt, 0.0).ok_or(DynamicError::SingularMass {
-        model: name.clone(),
-    })?;
+    let fct =
+        factor_of(&mut kkt, 0.0, None, &mut prof.factor_s).ok_or(DynamicError::SingularMass {
+            model: name.clone(),
+        })?;
     let mut rhs = f0.clone();
     rhs.extend(rows0.iter().map(|r| r.gamma));
     let sol = fct.factor.solve(rhs);
@@ -147,7 +192,7 @@ pub fn solve_system_with_progress(
                   counts: (usize, usize)| {
         let s = &system.structural;
         let ns = system.structural_count();
-        let mv = pat.asm.multiply(&smass, &v[..pat.asm.free_count()]);
+        let mv = smass_rows.multiply(&v[..pat.asm.free_count()]);
         let ke_s = 0.5
             * v[..pat.asm.free_count()]
                 .iter()
@@ -211,10 +256,7 @@ pub fn solve_system_with_progress(
     let violations = |q: &[f64], v_full: &[f64], t: f64| {
         let rows = system.constraint_rows(q, v_full, t);
         let phi = max_abs(rows.iter().map(|r| r.value));
-        let phid =
-            max_abs(rows.iter().map(|r| {
-                r.jacobian.iter().map(|&(c, x)| x * v_full[c]).sum::<f64>() + r.time_rate
-            }));
+        let phid = max_abs(constraint_rates(&rows, v_full));
         (phi, phid)
     };
     let (phi0, phid0) = violations(&q, &v_full, 0.0);
@@ -224,6 +266,9 @@ pub fn solve_system_with_progress(
     let mut t = 0.0;
     let mut h = h0;
     let mut factor: Option<StepFactor> = None;
+    // A factor no longer current, whose storage the next factorization reuses.
+    let mut spare: Option<StepFactor> = None;
+    let mut projection: Option<StepFactor> = None;
     let mut k_values = Vec::new();
     let (mut steps, mut iterations, mut jacobians, mut halvings) = (0, 0, 0, 0);
     let mut work = 0.0;
@@ -233,7 +278,14 @@ pub fn solve_system_with_progress(
     let total_mass = system.total_mass();
     let force_floor = (1e-6 * total_mass).max(f64::MIN_POSITIVE);
     while t < settings.t_end - 1e-12 * settings.t_end {
-        let ht = h.min(settings.t_end - t);
+        let mut ht = h.min(settings.t_end - t);
+        // After a halving the steps land on the output times again.
+        if let Some(dt) = settings.output_interval {
+            let gap = next_output - t;
+            if gap > 1e-9 * dt && gap < ht {
+                ht = gap;
+            }
+        }
         let t1 = t + ht;
         let q_pred: Vec<f64> = (0..n_q)
             .map(|j| q[pat.coordinate_of[j]] + ht * v[j] + ht * ht * (0.5 - beta) * a[j])
@@ -250,6 +302,8 @@ pub fn solve_system_with_progress(
         let mut last_inc = f64::INFINITY;
         let mut fresh = false;
         let mut last_inc_fresh = false;
+        // Fresh Newton matrices after which a large residual did not fall (a diverged iterate).
+        let mut fresh_stalls = 0;
         let mut f1 = f0.clone();
         let mut rows1 = Vec::new();
         for it in 0..settings.max_iterations {
@@ -267,20 +321,49 @@ pub fn solve_system_with_progress(
             let need_k = factor
                 .as_ref()
                 .is_none_or(|f| (f.h - ht).abs() > 1e-14 * ht);
+            let start = Instant::now();
             f1 = applied_minus_internal(&q1, &v1_full, t1, need_k.then_some(&mut k_values));
             rows1 = system.constraint_rows(&q1, &v1_full, t1);
+            if need_k {
+                prof.tangent_s += since(start);
+                prof.tangents += 1;
+            } else {
+                prof.residual_s += since(start);
+                prof.residuals += 1;
+            }
             iterations += 1;
-            let ma = pat.mass_times(system, &q1, &smass, &qdd1);
+            let ma = pat.mass_times(system, &q1, &smass_rows, &qdd1);
             let cf = pat.constraint_force(&rows1, &l1);
             let mut r: Vec<f64> = (0..n_q).map(|j| ma[j] - f1[j] + cf[j]).collect();
             let scale = norm2(&f1).max(norm2(&ma)).max(norm2(&cf)).max(force_floor);
             let phi = max_abs(rows1.iter().map(|r| r.value));
             let rel = norm2(&r) / scale;
-            history.push(rel.max(phi));
+            // (A non-finite residual stays visible in the history; f64::max would drop it.)
+            history.push(if rel.is_finite() { rel.max(phi) } else { rel });
             if !rel.is_finite() {
                 break;
             }
+            // A fresh matrix that leaves the residual at the size of the forces themselves
+            // (rel > 1e-2) without reducing it: the iterate has left the region where Newton
+            // converges. The second such matrix halves the step.
+            if it > 0 && last_inc_fresh && rel > 1e-2 && rel > 0.9 * history[history.len() - 2] {
+                fresh_stalls += 1;
+                if fresh_stalls >= 2 {
+                    break;
+                }
+            }
             if it > 0 && rel <= fixed_tol && phi <= settings.constraint_tolerance {
+                converged = true;
+                break;
+            }
+            // At the arithmetic's floor: the residual has stopped falling at the size of the
+            // round-off of the stiffness acting on the coordinates' last bits.
+            let floor = factor.as_ref().map_or(0.0, |f| f.floor);
+            if it > 1
+                && norm2(&r) <= FLOOR_MARGIN * floor
+                && rel > 0.5 * history[history.len() - 2]
+                && phi <= settings.constraint_tolerance
+            {
                 converged = true;
                 break;
             }
@@ -317,6 +400,7 @@ pub fn solve_system_with_progress(
                 break;
             }
             if need_k {
+                let start = Instant::now();
                 let state = State {
                     q: &q1,
                     v: &v1_full,
@@ -337,8 +421,23 @@ pub fn solve_system_with_progress(
                         c_d: c_acc * gamma * ht,
                     },
                 );
-                match factor_of(&mut vals, ht) {
-                    Some(f) => factor = Some(f),
+                prof.tangent_s += since(start);
+                let mut diagonal = vec![0.0; n_q];
+                for (&(r, c), x) in pat.pairs.iter().zip(&vals) {
+                    if r == c && r < n_q {
+                        diagonal[r] += x;
+                    }
+                }
+                let c_k = c_acc * beta * ht * ht;
+                let floor = norm2(
+                    &(0..n_q)
+                        .map(|j| {
+                            f64::EPSILON * q1[pat.coordinate_of[j]].abs() * diagonal[j].abs() / c_k
+                        })
+                        .collect::<Vec<_>>(),
+                );
+                match factor_of(&mut vals, ht, spare.take(), &mut prof.factor_s) {
+                    Some(f) => factor = Some(StepFactor { floor, ..f }),
                     None => break,
                 }
                 jacobians += 1;
@@ -346,7 +445,12 @@ pub fn solve_system_with_progress(
             }
             r.extend(rows1.iter().map(|row| row.value / (beta * ht * ht)));
             let fct = factor.as_ref().expect("formed above");
-            let d = fct.factor.solve(r);
+            let start = Instant::now();
+            // Once a fresh matrix has failed to reduce the residual, no LU for this step.
+            let d = fct
+                .factor
+                .solve_within(r, NEWTON_SOLVE_TOLERANCE, fresh_stalls == 0);
+            prof.solve_s += since(start);
             let mut inc: f64 = 0.0;
             for j in 0..n_q {
                 qdd1[j] -= d[j];
@@ -364,15 +468,24 @@ pub fn solve_system_with_progress(
             if !inc.is_finite() {
                 break;
             }
-            if (inc > 0.5 * last_inc || it >= 5) && !fresh {
-                factor = None;
+            // Keep the matrix while it contracts by half and is predicted to reach the
+            // tolerance within the iteration budget at its rate θ; refresh it otherwise.
+            let theta = inc / last_inc;
+            let remaining = if theta > 0.0 && theta < 1.0 {
+                (fixed_tol / rel).ln() / theta.ln()
+            } else {
+                0.0
+            };
+            let budget = settings.max_iterations.saturating_sub(STALE_MARGIN) as f64;
+            if !fresh && (theta > 0.5 || (it + 1) as f64 + remaining > budget) {
+                spare = factor.take();
             }
             last_inc_fresh = fresh;
             fresh = false;
             last_inc = inc;
         }
         if !converged || steps + halvings > 50 * ((settings.t_end / h0).ceil() as usize + 1) {
-            factor = None;
+            spare = factor.take().or(spare);
             if converged {
                 return Err(DynamicError::NoConvergence {
                     time: t,
@@ -396,30 +509,29 @@ pub fn solve_system_with_progress(
         let a1: Vec<f64> = (0..n_q).map(|j| c_acc * qdd1[j] + a_off[j]).collect();
         let mut v1: Vec<f64> = (0..n_q).map(|j| v_pred[j] + gamma * ht * a1[j]).collect();
         if settings.project_velocities && n_c > 0 {
+            let start = Instant::now();
             // Mass-orthogonal projection onto Φ_q q̇ + Φ_t = 0:
-            // [[M, Φ_qᵀ], [Φ_q, 0]][Δv; μ] = [0; −Φ_q v − Φ_t].
-            let mut kkt = pat.values(system, &q1, &smass, None, &rows1, None, 1.0, 0.0, 1.0);
-            if let Some(f) = factor_of(&mut kkt, 0.0) {
-                let mut rhs = vec![0.0; n_q];
-                for (row, _) in rows1.iter().zip(0..) {
-                    rhs.push(
-                        -row.jacobian
-                            .iter()
-                            .map(|&(c, x)| x * v1_full[c])
-                            .sum::<f64>()
-                            - row.time_rate,
-                    );
+            // [[M, Φ_qᵀ], [Φ_q, 0]][Δv; μ] = [0; −Φ_q v − Φ_t], skipped while the
+            // violation is within a tenth of the constraint tolerance (per second).
+            let violation = constraint_rates(&rows1, &v1_full);
+            if max_abs(violation.iter().copied()) > 0.1 * settings.constraint_tolerance {
+                let mut kkt = pat.values(system, &q1, &smass, None, &rows1, None, 1.0, 0.0, 1.0);
+                projection = factor_of(&mut kkt, 0.0, projection.take(), &mut prof.factor_s);
+                if let Some(f) = &projection {
+                    let mut rhs = vec![0.0; n_q];
+                    rhs.extend(violation.iter().map(|x| -x));
+                    let dv = f.factor.solve(rhs);
+                    for j in 0..n_q {
+                        v1[j] += dv[j];
+                        v1_full[pat.coordinate_of[j]] = v1[j];
+                    }
+                    system
+                        .structural
+                        .reduction
+                        .fill_dependent_rates(&mut v1_full);
                 }
-                let dv = f.factor.solve(rhs);
-                for j in 0..n_q {
-                    v1[j] += dv[j];
-                    v1_full[pat.coordinate_of[j]] = v1[j];
-                }
-                system
-                    .structural
-                    .reduction
-                    .fill_dependent_rates(&mut v1_full);
             }
+            prof.projection_s += since(start);
         }
         // Work of the applied loads (trapezoidal); gravity on bodies is a potential.
         let fe1 = free_external(&cx, t1, &q1, &v1_full);
@@ -452,6 +564,7 @@ pub fn solve_system_with_progress(
                     next_output += dt;
                 }
             }
+            let start = Instant::now();
             samples.push(sample(
                 t,
                 &q,
@@ -462,13 +575,21 @@ pub fn solve_system_with_progress(
                 phid,
                 (iterations, jacobians),
             ));
+            prof.sample_s += since(start);
         }
         if let Some(report) = progress.as_deref_mut() {
             report(t / settings.t_end);
         }
     }
     let _ = (n_c, lambda);
+    let stats = pat.solver_stats();
+    let count = |c: &std::sync::atomic::AtomicUsize| c.load(std::sync::atomic::Ordering::Relaxed);
+    prof.factorizations = count(&stats.factorizations);
+    prof.solves = count(&stats.solves);
+    prof.krylov_iterations = count(&stats.krylov_iterations);
+    prof.lu_fallbacks = count(&stats.lu_fallbacks);
     Ok(DynamicSolution {
+        profile: prof,
         samples,
         q,
         v: v_full,

@@ -269,6 +269,16 @@ impl SystemPattern {
         self.solver.factor(values)
     }
 
+    /// As [`SystemPattern::factor`], reusing the storage of a factor no longer needed.
+    pub fn refactor(&self, values: &mut [f64], spare: Option<Factor>) -> Option<Factor> {
+        self.solver.refactor(values, spare)
+    }
+
+    /// The linear solver's work on this pattern so far.
+    pub fn solver_stats(&self) -> &crate::linear::SolverStats {
+        self.solver.stats()
+    }
+
     pub fn size(&self) -> usize {
         self.n_q + self.n_c
     }
@@ -342,12 +352,12 @@ impl SystemPattern {
         &self,
         system: &MultibodySystem,
         q: &[f64],
-        structural_mass: &[f64],
+        structural_mass: &crate::assembly::SparseRows,
         a: &[f64],
     ) -> Vec<f64> {
         let nf = self.asm.free_count();
         let mut out = vec![0.0; self.n_q];
-        out[..nf].copy_from_slice(&self.asm.multiply(structural_mass, &a[..nf]));
+        out[..nf].copy_from_slice(&structural_mass.multiply(&a[..nf]));
         for (b, body) in system.bodies.iter().enumerate() {
             let f = system.body_first(b);
             let (o, n) = self.blocks[b];

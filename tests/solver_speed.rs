@@ -1,0 +1,50 @@
+//! The speed work of issue 17 must not cost reproducibility: the LDLᵀ-preconditioned
+//! solves ([`icada_solver::linear`]), kept Newton matrices and reused factor storage give
+//! bit-identical results for identical input, and the HMMWV-profile tire runs without the
+//! LU fallback.
+
+mod common;
+
+use icada_solver::dynamics::DynamicSettings;
+use icada_solver::multibody::integrator::solve_system;
+
+#[test]
+fn the_hmmwv_profile_tire_runs_bit_identically_twice() {
+    let path = common::sample("hmmwv_tire.toml");
+    let text = std::fs::read_to_string(&path)
+        .expect("the bundled tire")
+        .replace("mesh = [90, 24]", "mesh = [24, 6]")
+        .replace("node = [0, 12]", "node = [0, 3]");
+    let built = common::build_text(&path, &text);
+    let settings = DynamicSettings {
+        t_end: 6e-4,
+        step: 1e-4,
+        alpha: -0.1,
+        output_interval: Some(1e-4),
+        record_coordinates: true,
+        ..DynamicSettings::default()
+    };
+    let first = solve_system(&built.model.system, &settings).expect("the tire inflates");
+    let second = solve_system(&built.model.system, &settings).expect("the tire inflates");
+    assert_eq!(first.steps, 6);
+    assert_eq!(
+        first.q, second.q,
+        "final coordinates differ between identical runs"
+    );
+    for (a, b) in first.samples.iter().zip(&second.samples) {
+        assert_eq!(
+            a.coordinates, b.coordinates,
+            "sample at t = {} differs",
+            a.t
+        );
+        assert_eq!(a.probes, b.probes);
+    }
+    let p = &first.profile;
+    assert_eq!(p.lu_fallbacks, 0, "{p:?}");
+    // Modified Newton keeps its matrices: fewer factorizations than solves.
+    assert!(p.factorizations < p.solves, "{p:?}");
+    // The crown moves outwards under the 200 kPa ramp.
+    let z0 = first.samples[0].probes[0][2];
+    let z1 = first.samples.last().unwrap().probes[0][2];
+    assert!(z1 > z0, "crown {z0} -> {z1}");
+}
