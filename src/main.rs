@@ -16,6 +16,10 @@ use std::process::ExitCode;
 struct Cli {
     #[command(subcommand)]
     command: Command,
+    /// Refuse meshes estimated to need more memory than SIZE (512M, 8G, 24GiB); the
+    /// default is 80 % of this machine's memory.
+    #[arg(long, global = true, value_name = "SIZE", value_parser = icada_preprocessor::memory::parse_size)]
+    max_memory: Option<u64>,
 }
 
 #[derive(Subcommand, Debug)]
@@ -23,7 +27,7 @@ enum Command {
     /// Solve the static equilibrium of a model (ANCF structure, or bodies, joints and
     /// springs with multipliers) and report its probes and body poses.
     Static {
-        /// Model: a package or an assembly file (TOML).
+        /// Model: a package, an assembly file (TOML) or a URDF.
         model: PathBuf,
         /// Print one JSON document on stdout.
         #[arg(long)]
@@ -37,7 +41,7 @@ enum Command {
     },
     /// Integrate a model in time (implicit HHT-α) and report its probes.
     Run {
-        /// Package or assembly (TOML) with a [dynamics] table, or give --t-end and --dt.
+        /// Package, assembly (TOML) with a [dynamics] table, or URDF; or give --t-end and --dt.
         model: PathBuf,
         /// End time (s), overriding the model's.
         #[arg(long, allow_negative_numbers = true)]
@@ -69,7 +73,7 @@ enum Command {
     /// Preprocess an assembly into a package: meshes, connections, discontinuities and
     /// the elimination of the constant linear constraints.
     Build {
-        /// Assembly file (TOML).
+        /// Assembly file (TOML) or URDF.
         assembly: PathBuf,
         /// Package to write.
         #[arg(short = 'o', long = "output")]
@@ -84,7 +88,7 @@ enum Command {
     /// Summarize a package (or an assembly): bodies, joints, elements, coordinates,
     /// constraints and their elimination, discontinuities.
     Inspect {
-        /// Package or assembly file.
+        /// Package, assembly file (TOML) or URDF.
         model: PathBuf,
         /// Print one JSON document on stdout.
         #[arg(long)]
@@ -92,7 +96,7 @@ enum Command {
     },
     /// Export a package's (or an assembly's) reference mesh or tessellated surfaces.
     Export {
-        /// Package or assembly file.
+        /// Package, assembly file (TOML) or URDF.
         model: PathBuf,
         /// Mesh file to write: .vtu (the finite-element mesh with node and element ids and
         /// discontinuity nodes) or .glb (the tessellated outer surfaces, grooves visible).
@@ -109,11 +113,12 @@ enum Command {
     /// free–free modes of an FFR beam frame given as a directory of node/element/section
     /// tables (nodes.csv, elements.csv, sections*.csv).
     Modes {
-        /// Package, assembly file, or frame-table directory.
+        /// Package, assembly file, URDF, or frame-table directory.
         model: PathBuf,
-        /// Number of modes (elastic modes for frames).
-        #[arg(long, default_value_t = 10)]
-        count: usize,
+        /// Number of modes: elastic modes for frames, the lowest kept modes of FFR bodies
+        /// (default all of them), structural modes (default 10).
+        #[arg(long)]
+        count: Option<usize>,
         /// Print one JSON document on stdout.
         #[arg(long)]
         json: bool,
@@ -129,7 +134,8 @@ enum Command {
     },
     /// Run validation cases against the thesis and analytic solutions.
     Validate {
-        /// Case names (all when none): slender-cantilever, thick-cantilever, curved-cantilever, beam3d-cantilever, beam3d-gravity.
+        /// Case names (all when none).
+        #[arg(value_parser = clap::builder::PossibleValuesParser::new(icada_validation::case_names()))]
         cases: Vec<String>,
         /// Print one JSON document on stdout.
         #[arg(long)]
@@ -200,6 +206,9 @@ fn quiet_on_closed_stdout() {
 fn main() -> ExitCode {
     quiet_on_closed_stdout();
     let cli = Cli::parse();
+    if let Some(bytes) = cli.max_memory {
+        icada_preprocessor::memory::set_limit(bytes);
+    }
     match run(cli) {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
@@ -290,6 +299,7 @@ fn run(cli: Cli) -> anyhow::Result<()> {
             contact_png,
             lowpass,
         } => {
+            run_dynamic::stop_runs_on_interrupt();
             let (built, settings, solution, wall) = run_dynamic::run_file_from(
                 &model,
                 &Overrides::default(),
@@ -301,6 +311,7 @@ fn run(cli: Cli) -> anyhow::Result<()> {
                 initial.as_deref(),
             )?;
             let ffr = run_dynamic::ffr_probe_series(&built.model.system, &solution, lowpass)?;
+            let csv_written = csv.is_some();
             if let Some(path) = csv {
                 std::fs::write(&path, run_dynamic::csv(&built, &solution, &ffr))
                     .with_context(|| format!("writing {}", path.display()))?;
@@ -337,6 +348,21 @@ fn run(cli: Cli) -> anyhow::Result<()> {
                         p.name,
                         fmt(&p.position)
                     );
+                }
+            }
+            let written = if output.is_some() || csv_written {
+                "; the results written hold the steps up to it"
+            } else {
+                ""
+            };
+            match &solution.end {
+                icada_solver::dynamics::RunEnd::Completed => {}
+                icada_solver::dynamics::RunEnd::Interrupted { time } => {
+                    eprintln!("{}: interrupted at t = {time} s{written}", model.display());
+                    std::process::exit(130);
+                }
+                icada_solver::dynamics::RunEnd::Failed(e) => {
+                    anyhow::bail!("{}: {e}{written}", model.display())
                 }
             }
         }
@@ -423,6 +449,7 @@ fn run(cli: Cli) -> anyhow::Result<()> {
             solver,
         } if model.is_dir() => {
             use icada_preprocessor::ffr_frame::EigenMethod;
+            let count = count.unwrap_or(10);
             anyhow::ensure!(count > 0, "--count must be at least 1");
             anyhow::ensure!(
                 (1..=64).contains(&per_member),
@@ -485,6 +512,8 @@ fn run(cli: Cli) -> anyhow::Result<()> {
                 .filter_map(|b| b.modal().map(|f| (b.name.clone(), f)))
                 .collect();
             if !flexible.is_empty() && system.structural.elements.is_empty() {
+                let count = count.unwrap_or(usize::MAX);
+                anyhow::ensure!(count > 0, "--count must be at least 1");
                 // The FFR bodies' kept modes (under their reference conditions).
                 let mut bodies = Vec::new();
                 for (k, (name, f)) in flexible.iter().enumerate() {
@@ -501,17 +530,24 @@ fn run(cli: Cli) -> anyhow::Result<()> {
                         eprintln!("wrote {}", path.display());
                     }
                     let report = pkg.record.ffr.get(k);
+                    let shown = &f.frequencies[..count.min(f.frequencies.len())];
                     bodies.push(serde_json::json!({
                         "body": name,
-                        "modes": f.frequencies.iter().enumerate().map(|(i, h)| serde_json::json!({"mode": i + 1, "frequency_hz": h, "damping_ratio": report.and_then(|r| r.damping.get(i))})).collect::<Vec<_>>(),
+                        "kept_modes": f.modes(),
+                        "modes": shown.iter().enumerate().map(|(i, h)| serde_json::json!({"mode": i + 1, "frequency_hz": h, "damping_ratio": report.and_then(|r| r.damping.get(i))})).collect::<Vec<_>>(),
                     }));
                     if !json {
                         println!(
-                            "{}: FFR body {name}, {} kept modes under its reference conditions",
+                            "{}: FFR body {name}, {} kept modes under its reference conditions{}",
                             system.structural.name,
-                            f.modes()
+                            f.modes(),
+                            if shown.len() < f.modes() {
+                                format!("; the lowest {}", shown.len())
+                            } else {
+                                String::new()
+                            }
                         );
-                        for (i, h) in f.frequencies.iter().enumerate() {
+                        for (i, h) in shown.iter().enumerate() {
                             println!("  mode {:>3}  {:>14.6} Hz", i + 1, h);
                         }
                     }
@@ -530,13 +566,14 @@ fn run(cli: Cli) -> anyhow::Result<()> {
                 "{}: modes of systems with rigid bodies or joints are not supported yet",
                 model.display()
             );
+            let count = count.unwrap_or(10);
             anyhow::ensure!(count > 0, "--count must be at least 1");
             let modes = icada_solver::modes::modes(&system.structural, count)
                 .map_err(|e| anyhow::anyhow!("{}: {e}", model.display()))?;
             let list: Vec<serde_json::Value> = modes
                 .iter()
                 .enumerate()
-                .map(|(i, m)| serde_json::json!({"mode": i + 1, "frequency_hz": m.frequency, "omega": m.omega}))
+                .map(|(i, m)| serde_json::json!({"mode": i + 1, "frequency_hz": m.frequency, "omega": m.omega, "rigid": m.rigid}))
                 .collect();
             if json {
                 print_json(&serde_json::json!({
@@ -544,19 +581,26 @@ fn run(cli: Cli) -> anyhow::Result<()> {
                     "modes": list,
                 }))?;
             } else {
-                println!("{}: {} modes", system.structural.name, modes.len());
+                let rigid = modes.iter().filter(|m| m.rigid).count();
+                println!(
+                    "{}: {} modes ({rigid} rigid-body)",
+                    system.structural.name,
+                    modes.len()
+                );
                 for (i, m) in modes.iter().enumerate() {
                     println!(
-                        "  mode {:>3}  {:>14.6} Hz  ω = {:.6} rad/s",
+                        "  mode {:>3}  {:>14.6} Hz  ω = {:.6} rad/s{}",
                         i + 1,
                         m.frequency,
-                        m.omega
+                        m.omega,
+                        if m.rigid { "  rigid" } else { "" }
                     );
                 }
             }
         }
         Command::Validate { cases, json } => {
             let report = icada_validation::validate(&cases)?;
+            let failures = report.failures();
             if json {
                 print_json(&report)?;
             } else {
@@ -570,9 +614,15 @@ fn run(cli: Cli) -> anyhow::Result<()> {
                         let reference = r
                             .reference
                             .map_or("held out".to_string(), |v| format!("{v:.9}"));
+                        let verdict = match (r.passed, r.tolerance) {
+                            (Some(true), Some(tol)) => format!(" ≤ {tol:.0e} pass"),
+                            (Some(false), Some(tol)) => format!(" > {tol:.0e} FAIL"),
+                            (Some(false), None) => " FAIL".to_string(),
+                            _ => String::new(),
+                        };
                         let extra = match (&r.error, r.relative_error) {
-                            (Some(e), _) => format!("  error: {e}"),
-                            (None, Some(rel)) => format!("  rel.err {rel:.1e}"),
+                            (Some(e), _) => format!("  FAIL error: {e}"),
+                            (None, Some(rel)) => format!("  rel.err {rel:.1e}{verdict}"),
                             _ => String::new(),
                         };
                         println!(
@@ -593,6 +643,10 @@ fn run(cli: Cli) -> anyhow::Result<()> {
                     }
                 }
             }
+            anyhow::ensure!(
+                failures == 0,
+                "{failures} validation result(s) outside their tolerance or failed"
+            );
         }
     }
     Ok(())

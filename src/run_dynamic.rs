@@ -5,8 +5,8 @@ use icada_formats::run_channels::{
 };
 use icada_preprocessor::overrides::Overrides;
 use icada_preprocessor::package::Package;
-use icada_solver::dynamics::{DynamicSettings, DynamicSolution};
-use icada_solver::multibody::integrator::solve_system_with_progress;
+use icada_solver::dynamics::{DynamicSettings, DynamicSolution, RunEnd};
+use icada_solver::multibody::integrator::integrate;
 use serde::Serialize;
 use std::path::Path;
 
@@ -14,6 +14,9 @@ use std::path::Path;
 #[derive(Debug, Clone, Serialize)]
 pub struct RunReport {
     pub model: String,
+    /// `completed`, `interrupted` or `failed`; `reached` is the last sample's time.
+    pub end: String,
+    pub reached: f64,
     pub t_end: f64,
     pub step: f64,
     /// HHT α (= −α_f of the generalized-α scheme).
@@ -59,13 +62,35 @@ pub struct FinalProbe {
 
 pub use icada_solver::compiled::RunOptions;
 
-/// Reads, builds and integrates a model file with `options`.
+static INTERRUPTED: std::sync::atomic::AtomicBool = std::sync::atomic::AtomicBool::new(false);
+
+/// Whether Ctrl-C (SIGINT) or SIGTERM has asked the run to stop.
+fn interrupted() -> bool {
+    INTERRUPTED.load(std::sync::atomic::Ordering::Relaxed)
+}
+
+/// From here on, Ctrl-C (SIGINT) and SIGTERM stop a run after its current step instead of
+/// killing the process, so its results are written up to that step; a second one kills it.
+pub fn stop_runs_on_interrupt() {
+    let _ = ctrlc::set_handler(|| {
+        if INTERRUPTED.swap(true, std::sync::atomic::Ordering::Relaxed) {
+            std::process::exit(130);
+        }
+    });
+}
+
+/// Reads, builds and integrates a model file with `options`: the solution ends
+/// [`RunEnd::Completed`], or interrupted or failed with the results up to the last step.
 pub fn run_file(
     path: &Path,
     overrides: &Overrides,
     options: &RunOptions,
 ) -> anyhow::Result<(Package, DynamicSettings, DynamicSolution, f64)> {
-    run_file_from(path, overrides, options, None)
+    let out = run_file_from(path, overrides, options, None)?;
+    if let RunEnd::Failed(e) = &out.2.end {
+        anyhow::bail!("{}: {e}", path.display());
+    }
+    Ok(out)
 }
 
 /// As [`run_file`], starting at rest from the state file `initial` (`icada static -o`) when
@@ -117,7 +142,11 @@ pub fn run_file_from(
             b.set_position((fraction * 1000.0) as u64);
         }
     };
-    let solution = solve_system_with_progress(&built.model.system, &settings, Some(&mut progress))
+    let mut control = |fraction: f64| {
+        progress(fraction);
+        !interrupted()
+    };
+    let solution = integrate(&built.model.system, &settings, &mut control)
         .map_err(|e| anyhow::anyhow!("{}: {e}", path.display()))?;
     if let Some(b) = bar {
         b.finish_and_clear();
@@ -173,6 +202,8 @@ pub fn report(
     let energy = energy_statistics(sol);
     RunReport {
         model: model.name.clone(),
+        end: end_name(&sol.end).to_string(),
+        reached: last.t,
         t_end: settings.t_end,
         step: settings.step,
         alpha: settings.alpha,
@@ -295,6 +326,15 @@ pub fn csv(built: &Package, sol: &DynamicSolution, ffr: &[FfrProbeSeries]) -> St
     out
 }
 
+/// `completed`, `interrupted` or `failed`.
+pub fn end_name(end: &RunEnd) -> &'static str {
+    match end {
+        RunEnd::Completed => "completed",
+        RunEnd::Interrupted { .. } => "interrupted",
+        RunEnd::Failed(_) => "failed",
+    }
+}
+
 /// Writes the sampled history as MCAP ([`icada_formats::run_channels`] has the layout).
 pub fn write_mcap(
     path: &Path,
@@ -319,6 +359,12 @@ pub fn write_mcap(
         step: settings.step,
         alpha: settings.alpha,
         generator: format!("icada {}", env!("CARGO_PKG_VERSION")),
+        end: end_name(&sol.end).to_string(),
+        reached: sol.samples.last().map_or(0.0, |s| s.t),
+        failure: match &sol.end {
+            RunEnd::Failed(e) => Some(e.to_string()),
+            _ => None,
+        },
     };
     let at = |series: &[Vec<f64>], i: usize| series.iter().map(|v| v[i]).collect::<Vec<_>>();
     let samples = sol.samples.iter().enumerate().map(|(i, s)| SampleRecord {

@@ -40,10 +40,15 @@ fn validate_json_has_the_architecture_shape() {
             "value",
             "reference",
             "source",
+            "tolerance",
+            "passed",
         ] {
             assert!(r.get(key).is_some(), "missing {key} in {r}");
         }
+        // Issue 18: each result says whether it is within the tolerance its case states.
+        assert_ne!(r["passed"], false, "{r}");
     }
+    assert!(results.iter().any(|r| r["passed"] == true));
 }
 
 #[test]
@@ -754,4 +759,183 @@ fn a_closed_stdout_ends_the_program_quietly() {
     let stderr = String::from_utf8_lossy(&out.stderr);
     assert_eq!(out.status.code(), Some(0), "{stderr}");
     assert!(stderr.is_empty(), "{stderr}");
+}
+
+/// Issue 18: a tire `mesh = [10000, 1000]` passed validation and then aborted on a failed
+/// allocation after several GB. The estimate (40 kB per nodal coordinate, 1.2e8 of them)
+/// refuses it at once, naming the key, the estimate and the limit.
+#[test]
+fn a_model_too_large_for_memory_is_refused_before_allocating() {
+    let path = common::sample("hmmwv_tire.toml");
+    let text = std::fs::read_to_string(&path).unwrap();
+    assert!(text.contains("mesh = [90, 24]"));
+    let start = std::time::Instant::now();
+    let message = common::refusal(
+        &path,
+        text.replace("mesh = [90, 24]", "mesh = [10000, 1000]"),
+    );
+    assert!(start.elapsed().as_secs_f64() < 5.0, "{:?}", start.elapsed());
+    assert!(message.contains("tire[0].mesh"), "{message}");
+    assert!(
+        message
+            .contains("a [10000, 1000] tire has 1.201e8 nodal coordinates and needs about 4.8 TB"),
+        "{message}"
+    );
+    assert!(message.contains("above the memory limit of"), "{message}");
+    assert!(message.contains("--max-memory"), "{message}");
+    // `--max-memory` sets the limit: the bundled 90 × 24 tire (27,000 coordinates,
+    // about 1.1 GB) is refused under 100 MB and builds under 4 GiB.
+    let (code, _, err) = icada(&["inspect", path.to_str().unwrap(), "--max-memory", "100M"]);
+    assert_ne!(code, 0);
+    assert!(
+        err.contains("above the memory limit of 100.0 MB (--max-memory)"),
+        "{err}"
+    );
+    assert_eq!(err.trim().lines().count(), 1, "{err}");
+    let (code, _, err) = icada(&["inspect", path.to_str().unwrap(), "--max-memory", "4GiB"]);
+    assert_eq!(code, 0, "{err}");
+    let (code, _, err) = icada(&["inspect", path.to_str().unwrap(), "--max-memory", "4X"]);
+    assert_ne!(code, 0);
+    assert!(err.contains("the unit is one of"), "{err}");
+}
+
+/// Issue 18: `icada validate --help` listed 5 of the cases; `static --help` did not say
+/// that URDFs are accepted.
+#[test]
+fn help_lists_every_validation_case_and_the_urdf_input() {
+    let (code, out, _) = icada(&["validate", "--help"]);
+    assert_eq!(code, 0);
+    let names = icada_validation::case_names();
+    assert!(names.len() > 20, "{names:?}");
+    for name in names {
+        assert!(out.contains(name), "validate --help lacks {name}: {out}");
+    }
+    let (code, _, err) = icada(&["validate", "no-such-case"]);
+    assert_ne!(code, 0);
+    assert!(err.contains("slender-cantilever"), "{err}");
+    for command in ["static", "run", "inspect", "build", "modes"] {
+        let (code, out, _) = icada(&[command, "--help"]);
+        assert_eq!(code, 0);
+        assert!(out.contains("URDF"), "{command} --help: {out}");
+    }
+}
+
+/// Reads an MCAP with the official Python reader (the `.ci/run` virtual environment):
+/// message count, the last message time (s) and the `end` of the model metadata.
+fn python_read(path: &Path) -> (usize, f64, String) {
+    let python = std::env::var("ICADA_PYTHON").unwrap_or_else(|_| "python3".to_string());
+    let script = format!(
+        "from mcap.reader import make_reader\nr = make_reader(open(r'{}', 'rb'))\nn = 0\nt = 0\nfor _, _, m in r.iter_messages():\n    n += 1\n    t = max(t, m.log_time)\nend = [m.metadata['end'] for m in r.iter_metadata() if m.name == 'model']\nprint(n, t / 1e9, end[0])",
+        path.display()
+    );
+    let out = Command::new(&python)
+        .args(["-c", &script])
+        .output()
+        .expect("python");
+    assert!(
+        out.status.success(),
+        "python mcap reader failed on {}: {}",
+        path.display(),
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let text = String::from_utf8_lossy(&out.stdout);
+    let words: Vec<&str> = text.split_whitespace().collect();
+    (
+        words[0].parse().unwrap(),
+        words[1].parse().unwrap(),
+        words[2].to_string(),
+    )
+}
+
+/// Issue 18: a run that fails keeps its results: the MCAP is finalized (the Python reader
+/// opens it) up to the last completed step, its metadata says `failed`, and the one-line
+/// report names the time, the reason and the worst equation's entity. Here a 1e30 N step
+/// load at t = 0.05 s on the cable tip: no step size converges.
+#[test]
+fn a_failed_run_keeps_its_results_to_the_last_step() {
+    let text = std::fs::read_to_string(sample("cable_cantilever.toml")).unwrap()
+        + "\n[[load]]\nbeam = \"cable\"\nnode = \"last\"\nforce = [0.0, 1.0e30]\ntime = { kind = \"step\", time = 0.05 }\n";
+    let model = common::temp_file("cable.toml", &text);
+    let dir = common::temp_dir();
+    let (mcap_path, csv_path) = (dir.path().join("run.mcap"), dir.path().join("run.csv"));
+    let (code, _, err) = icada(&[
+        "run",
+        model.to_str().unwrap(),
+        "--t-end",
+        "0.2",
+        "-o",
+        mcap_path.to_str().unwrap(),
+        "--csv",
+        csv_path.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 1, "{err}");
+    assert_eq!(err.trim().lines().count(), 1, "{err}");
+    let failed_at: f64 = err
+        .split("no convergence at t = ")
+        .nth(1)
+        .and_then(|rest| rest.split(' ').next())
+        .and_then(|t| t.parse().ok())
+        .unwrap_or_else(|| panic!("{err}"));
+    assert!((0.048..=0.05 + 1e-9).contains(&failed_at), "{err}");
+    assert!(err.contains("worst equation:"), "{err}");
+    assert!(
+        err.contains("the results written hold the steps up to it"),
+        "{err}"
+    );
+    let (messages, last, end) = python_read(&mcap_path);
+    assert!(messages > 0);
+    assert_eq!(end, "failed");
+    assert!((last - failed_at).abs() < 1e-6, "last sample at {last} s");
+    let csv = std::fs::read_to_string(&csv_path).unwrap();
+    let last_row = csv.lines().last().unwrap();
+    let t: f64 = last_row.split(',').next().unwrap().parse().unwrap();
+    assert!((t - failed_at).abs() < 1e-6, "{last_row}");
+}
+
+/// Issue 18: Ctrl-C (SIGINT) stops a run after its current step: exit 130, and the MCAP is
+/// finalized to that step (metadata `interrupted`).
+#[test]
+fn an_interrupted_run_keeps_its_results() {
+    let dir = common::temp_dir();
+    let mcap_path = dir.path().join("run.mcap");
+    let model = sample("cable_cantilever.toml");
+    let child = Command::new(env!("CARGO_BIN_EXE_icada"))
+        .args([
+            "run",
+            model.to_str().unwrap(),
+            "--t-end",
+            "10000",
+            "-o",
+            mcap_path.to_str().unwrap(),
+        ])
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .expect("icada starts");
+    std::thread::sleep(std::time::Duration::from_millis(1500));
+    let status = Command::new("kill")
+        .args(["-INT", &child.id().to_string()])
+        .status()
+        .expect("kill");
+    assert!(status.success());
+    let out = child.wait_with_output().expect("icada ends");
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(130), "{err}");
+    assert!(err.contains("interrupted at t = "), "{err}");
+    let (messages, last, end) = python_read(&mcap_path);
+    assert_eq!(end, "interrupted");
+    assert!(
+        messages > 0 && last > 0.0 && last < 10000.0,
+        "{messages} {last}"
+    );
+}
+
+/// Issue 18: a misspelt table (`[[tyre]]`) names the key it resembles, on one line.
+#[test]
+fn a_misspelt_table_suggests_the_known_one() {
+    let text = std::fs::read_to_string(sample("cable_cantilever.toml")).unwrap()
+        + "\n[[tyre]]\nname = \"t\"\n";
+    let err = common::refusal(&sample("cable_cantilever.toml"), text);
+    assert!(err.contains("unknown field `tyre`"), "{err}");
+    assert!(err.ends_with("; did you mean `tire`?"), "{err}");
+    assert!(!err.contains("duplicate"), "{err}");
 }

@@ -108,9 +108,44 @@ fn broken_urdfs_are_reported_with_file_and_line() {
             "to itself",
             true,
         ),
+        // Issue 18: a garbage character in a vector was accepted (urdf-rs reads "0 0 1 }").
         (
             "bad_inputs_urdfdom_2012/fail_pr2_desc_bracket.urdf",
-            "missing parent link",
+            ":9:20: `<origin rpy=\"0 0 1 }\">` of joint `fl_caster_rotation_joint`: `}` is not a finite number",
+            true,
+        ),
+        // Issue 18: refused for its real fault, not for a `${` inside a comment.
+        (
+            "bad_inputs_urdfdom_2012/fail_pr2_desc_no_filename_in_mesh.urdf",
+            "`<mesh>` of link `base_link` lacks its `filename` attribute",
+            true,
+        ),
+        // Issue 18: urdf-rs said "Expected token XmlEvent::EndElement …, found StartElement(material, …)".
+        (
+            "mit_racecar_bullet3/racecar.urdf",
+            "`<material>` inside `<geometry>` of link",
+            true,
+        ),
+        (
+            "mit_racecar_bullet3/racecar_differential.urdf",
+            "holds 4 numbers, not 3",
+            true,
+        ),
+        // Issue 18: urdf-rs said "custom: unknown variant `ball`".
+        (
+            "bad_inputs_drake/joint_parsing_test_tag_mismatch_2.urdf",
+            "joint `ball_joint`: type `ball` is not URDF; use `spherical`",
+            true,
+        ),
+        // urdf-rs read a `<drake:joint>` as a URDF joint.
+        (
+            "bad_inputs_drake/joint_parsing_test_tag_mismatch_1.urdf",
+            "`<drake:joint>` `fixed_joint` (type `fixed`) is an extension, not URDF",
+            true,
+        ),
+        (
+            "bad_inputs_drake/joint_parsing_test.urdf",
+            "is an extension, not URDF",
             true,
         ),
         (
@@ -356,4 +391,64 @@ fn static_solves_multibody_assemblies() {
         "{err}"
     );
     assert_eq!(err.trim().lines().count(), 1, "{err}");
+}
+
+/// Issue 18: `icada modes --count 4` was ignored for FFR bodies (all 15 kept modes printed).
+#[test]
+fn modes_count_applies_to_ffr_bodies() {
+    let model = sample("fsae_frame.toml");
+    let (code, out, err) = icada(&["modes", model.to_str().unwrap(), "--count", "4", "--json"]);
+    assert_eq!(code, 0, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    assert_eq!(v["bodies"][0]["modes"].as_array().unwrap().len(), 4);
+    assert_eq!(v["bodies"][0]["kept_modes"], 15);
+    let (code, out, err) = icada(&["modes", model.to_str().unwrap(), "--count", "4"]);
+    assert_eq!(code, 0, "{err}");
+    assert!(
+        out.contains("15 kept modes under its reference conditions; the lowest 4"),
+        "{out}"
+    );
+    assert_eq!(
+        out.lines()
+            .filter(|l| l.trim_start().starts_with("mode"))
+            .count(),
+        4
+    );
+}
+
+/// Issue 18: the rigid-body modes of a free structure printed as small negative Hz. The
+/// free–free planar cable has three (two translations, one rotation): 0 Hz and "rigid"; its
+/// first elastic mode is the free–free Euler–Bernoulli beam's, (4.7300)² / (2π L²) √(EI/ρA) = 52.06 Hz
+/// (E = 2e11 Pa, ρ = 7800 kg/m³, 0.01 m square, L = 1 m), within 1e-4 at 30 cubic elements.
+#[test]
+fn rigid_body_modes_print_as_zero_and_rigid() {
+    let text = std::fs::read_to_string(sample("cable_cantilever.toml"))
+        .unwrap()
+        .replace(
+            "[[clamp]]\nbeam = \"cable\"\nnode = \"first\"\ncoordinates = [\"all\"]\n",
+            "",
+        );
+    assert!(!text.contains("[[clamp]]"));
+    let file = common::temp_file("free_cable.toml", &text);
+    let (code, out, err) = icada(&["modes", file.to_str().unwrap(), "--count", "4", "--json"]);
+    assert_eq!(code, 0, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    let modes = v["modes"].as_array().unwrap();
+    for m in &modes[..3] {
+        assert_eq!(m["rigid"], true, "{m}");
+        assert_eq!(m["frequency_hz"], 0.0, "{m}");
+    }
+    assert_eq!(modes[3]["rigid"], false);
+    let (e, rho, side, l) = (2e11_f64, 7800.0_f64, 0.01_f64, 1.0_f64);
+    let (area, inertia) = (side * side, side.powi(4) / 12.0);
+    let beta_l = 4.730_040_745_f64;
+    let expected = beta_l * beta_l / (2.0 * std::f64::consts::PI * l * l)
+        * (e * inertia / (rho * area)).sqrt();
+    let f = modes[3]["frequency_hz"].as_f64().unwrap();
+    assert!((f - expected).abs() < 1e-4 * expected, "{f} vs {expected}");
+    let (code, out, err) = icada(&["modes", file.to_str().unwrap(), "--count", "4"]);
+    assert_eq!(code, 0, "{err}");
+    assert!(out.contains("(3 rigid-body)"), "{out}");
+    assert_eq!(out.matches("rigid\n").count(), 3, "{out}");
+    assert!(!out.contains(" -"), "{out}");
 }

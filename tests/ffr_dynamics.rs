@@ -83,6 +83,7 @@ fn ground_revolute(name: &str, j: Endpoint) -> Joint {
         j,
         node_gradients: Matrix3::identity(),
         motor: None,
+        coupling: None,
     }
 }
 

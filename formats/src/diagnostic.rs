@@ -101,12 +101,33 @@ impl Source<'_> {
     pub fn from_toml(&self, err: &toml::de::Error) -> InputError {
         let position = err.span().map(|s| self.line_col(s.start));
         let message = err.message().replace('\n', " ").trim().to_string();
+        let message = with_suggestion(message);
         InputError {
             file: self.file.to_path_buf(),
             position,
             key: String::new(),
             message,
         }
+    }
+}
+
+/// "unknown field `tyre`, expected one of `name`, …, `tire`, …" gains "; did you mean
+/// `tire`?" when one expected key is close (Jaro–Winkler similarity ≥ 0.8).
+fn with_suggestion(message: String) -> String {
+    let Some(rest) = message.strip_prefix("unknown field `") else {
+        return message;
+    };
+    let Some((field, expected)) = rest.split_once("`, expected one of ") else {
+        return message;
+    };
+    let best = expected
+        .split(", ")
+        .map(|k| k.trim_matches('`'))
+        .map(|k| (strsim::jaro_winkler(field, k), k))
+        .max_by(|a, b| a.0.total_cmp(&b.0));
+    match best {
+        Some((score, key)) if score >= 0.8 => format!("{message}; did you mean `{key}`?"),
+        _ => message,
     }
 }
 

@@ -27,6 +27,11 @@ pub struct RunHeader {
     pub alpha: f64,
     /// The program and version that wrote the file.
     pub generator: String,
+    /// `completed`, `interrupted` or `failed`, and the time the samples reach.
+    pub end: String,
+    pub reached: f64,
+    /// The failure report of a failed run (time, step, reason, worst equation, residuals).
+    pub failure: Option<String>,
 }
 
 /// A probe's state in one sample.
@@ -107,7 +112,16 @@ impl RunHeader {
             ("step".to_string(), self.step.to_string()),
             ("alpha".to_string(), self.alpha.to_string()),
             ("generator".to_string(), self.generator.clone()),
+            ("end".to_string(), self.end.clone()),
+            ("reached".to_string(), self.reached.to_string()),
         ])
+        .into_iter()
+        .chain(
+            self.failure
+                .iter()
+                .map(|f| ("failure".to_string(), f.clone())),
+        )
+        .collect()
     }
 }
 

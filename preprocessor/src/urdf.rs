@@ -1,6 +1,7 @@
 //! URDF → rigid multibody model (urdf-rs for the content, roxmltree a second time for line
-//! numbers). urdf-rs accepts many broken files silently, so the tree is checked here:
-//! unexpanded xacro, duplicate link or joint names, joints naming missing links or their own
+//! numbers). urdf-rs accepts many broken files silently, so the XML is checked first
+//! ([`crate::urdf_check`]: xacro, required attributes, joint types, geometry, numbers) and
+//! the tree here: duplicate link or joint names, joints naming missing links or their own
 //! link, links with two parents, kinematic loops, several roots, zero axes, negative mass or
 //! non-positive-definite inertia on moving links, and missing mesh files (a warning: the
 //! geometry is dropped). Each error names the file and line.
@@ -11,9 +12,16 @@
 //! frame is the frame of the group's first link at the zero joint configuration (link poses
 //! chained from the root through the joint origins, rpy as fixed-axis roll–pitch–yaw). A
 //! root link named `world` is the ground. Gravity is −9.81 m/s² along Z (the URDF convention).
+//!
+//! `<mimic joint multiplier offset>` (q_f = m q_l + o) becomes a mimic row Δq_f = m Δq_l
+//! ([`icada_formats::model_file::MimicInput`]); the offset poses the follower: with every
+//! free joint at 0, a follower starts at its own coordinate o + m q_l (down a chain of
+//! mimics), turned about or slid along its axis after the origin. A mimic cycle is refused.
 
 use icada_formats::model_file::LoadedModel;
-use icada_formats::model_file::{parse_model, AxisAngleInput, BodyInput, JointEnd, JointInput};
+use icada_formats::model_file::{
+    parse_model, AxisAngleInput, BodyInput, JointEnd, JointInput, MimicInput,
+};
 use icada_formats::InputError;
 use nalgebra::{Matrix3, Rotation3, Vector3};
 use std::collections::{BTreeMap, HashMap};
@@ -62,20 +70,14 @@ pub fn read_urdf(path: &Path) -> Result<(LoadedModel, UrdfReport), InputError> {
         let col = before.len() - before.rfind('\n').map_or(0, |i| i + 1) + 1;
         (line, col)
     };
-    for token in ["$(", "${"] {
-        if let Some(at) = text.find(token) {
-            return Err(fail(
-                Some(line_of(at)),
-                format!("unexpanded xacro `{token}…`: expand the file with xacro first"),
-            ));
-        }
-    }
     let doc = roxmltree::Document::parse(&text).map_err(|e| {
         fail(
             Some((e.pos().row as usize, e.pos().col as usize)),
             format!("not well-formed XML: {e}"),
         )
     })?;
+    let findings =
+        crate::urdf_check::check_urdf(&doc).map_err(|f| fail(Some(f.position), f.message))?;
     // Positions of <link> and <joint> elements (direct children of <robot>), in order.
     let mut link_at: Vec<(String, (usize, usize))> = Vec::new();
     let mut joint_at: Vec<(String, (usize, usize))> = Vec::new();
@@ -182,6 +184,7 @@ pub fn read_urdf(path: &Path) -> Result<(LoadedModel, UrdfReport), InputError> {
     for j in &robot.joints {
         children.entry(j.parent.link.as_str()).or_default().push(j);
     }
+    let start = mimic_starts(&robot, &jpos, &fail)?;
     let mut pose: HashMap<&str, (Matrix3<f64>, Vector3<f64>)> = HashMap::new();
     pose.insert(root, (Matrix3::identity(), Vector3::zeros()));
     let mut order = vec![root];
@@ -191,8 +194,18 @@ pub fn read_urdf(path: &Path) -> Result<(LoadedModel, UrdfReport), InputError> {
         let (r, x) = pose[l];
         for j in children.get(l).map(|v| v.as_slice()).unwrap_or(&[]) {
             let c = j.child.link.as_str();
-            let rj = rotation(j.origin.rpy.0);
-            pose.insert(c, (r * rj, x + r * Vector3::from(j.origin.xyz.0)));
+            let mut rj = rotation(j.origin.rpy.0);
+            let mut xj = Vector3::from(j.origin.xyz.0);
+            if let Some(&q0) = start.get(j.name.as_str()) {
+                let axis = Vector3::from(j.axis.xyz.0).normalize();
+                if j.joint_type == urdf_rs::JointType::Prismatic {
+                    xj += rj * axis * q0;
+                } else {
+                    rj *= Rotation3::from_axis_angle(&nalgebra::Unit::new_unchecked(axis), q0)
+                        .into_inner();
+                }
+            }
+            pose.insert(c, (r * rj, x + r * xj));
             order.push(c);
         }
         k += 1;
@@ -222,6 +235,15 @@ pub fn read_urdf(path: &Path) -> Result<(LoadedModel, UrdfReport), InputError> {
         joints: robot.joints.len(),
         ..Default::default()
     };
+    report.warnings.extend(findings.into_iter().map(|f| {
+        format!(
+            "{}:{}:{}: {}",
+            path.display(),
+            f.position.0,
+            f.position.1,
+            f.message
+        )
+    }));
     let base = path.parent().unwrap_or(Path::new("."));
     for l in &robot.links {
         for g in l
@@ -390,9 +412,74 @@ pub fn read_urdf(path: &Path) -> Result<(LoadedModel, UrdfReport), InputError> {
             axis: Some([axis[0], axis[1], axis[2]]),
             gradients: false,
             motor: None,
+            mimic: j.mimic.as_ref().map(|m| MimicInput {
+                joint: m.joint.clone(),
+                multiplier: m.multiplier.unwrap_or(1.0),
+            }),
         });
     }
     Ok((model, report))
+}
+
+/// The start coordinate q₀ = o + m q₀(leader) of each mimic follower with a non-zero one
+/// (free joints start at 0); a missing leader or a cycle of mimics is an error.
+fn mimic_starts<'a>(
+    robot: &'a urdf_rs::Robot,
+    jpos: &dyn Fn(&str) -> Option<(usize, usize)>,
+    fail: &dyn Fn(Option<(usize, usize)>, String) -> InputError,
+) -> Result<HashMap<&'a str, f64>, InputError> {
+    let by_name: HashMap<&str, &urdf_rs::Joint> =
+        robot.joints.iter().map(|j| (j.name.as_str(), j)).collect();
+    let mut out = HashMap::new();
+    for j in &robot.joints {
+        let mut chain = vec![j.name.as_str()];
+        let (mut q0, mut gain) = (0.0, 1.0);
+        let mut at = j;
+        while let Some(m) = &at.mimic {
+            let Some(&leader) = by_name.get(m.joint.as_str()) else {
+                return Err(fail(
+                    jpos(&at.name),
+                    format!("joint `{}` mimics a missing joint `{}`", at.name, m.joint),
+                ));
+            };
+            if matches!(
+                leader.joint_type,
+                urdf_rs::JointType::Fixed
+                    | urdf_rs::JointType::Floating
+                    | urdf_rs::JointType::Planar
+                    | urdf_rs::JointType::Spherical
+            ) || matches!(
+                at.joint_type,
+                urdf_rs::JointType::Fixed
+                    | urdf_rs::JointType::Floating
+                    | urdf_rs::JointType::Planar
+                    | urdf_rs::JointType::Spherical
+            ) {
+                return Err(fail(
+                    jpos(&at.name),
+                    format!(
+                        "joint `{}` mimics `{}`: mimic couples revolute, continuous and prismatic joints",
+                        at.name, leader.name
+                    ),
+                ));
+            }
+            if chain.contains(&leader.name.as_str()) {
+                chain.push(&leader.name);
+                return Err(fail(
+                    jpos(&j.name),
+                    format!("the mimic joints form a cycle ({})", chain.join(" → ")),
+                ));
+            }
+            chain.push(&leader.name);
+            q0 += gain * m.offset.unwrap_or(0.0);
+            gain *= m.multiplier.unwrap_or(1.0);
+            at = leader;
+        }
+        if q0 != 0.0 {
+            out.insert(j.name.as_str(), q0);
+        }
+    }
+    Ok(out)
 }
 
 /// An assembly that names a `urdf`: the URDF's bodies and joints join the assembly's own

@@ -99,6 +99,21 @@ pub struct DynamicSolution {
     pub max_velocity_violation: f64,
     /// Where the run's time went.
     pub profile: RunProfile,
+    /// Whether the run reached its end time; the samples and the final state are those of
+    /// the last completed step either way.
+    pub end: RunEnd,
+}
+
+/// How a run ended.
+#[derive(Debug, Clone, PartialEq)]
+pub enum RunEnd {
+    Completed,
+    /// Stopped by the caller (Ctrl-C) after the step that reached this time.
+    Interrupted {
+        time: f64,
+    },
+    /// A step failed after the last completed one.
+    Failed(DynamicError),
 }
 
 /// Wall time (s) of a run's parts and the linear solver's work.
@@ -134,11 +149,24 @@ pub enum DynamicError {
         "the mass matrix of model `{model}` is singular (a free coordinate carries no inertia)"
     )]
     SingularMass { model: String },
-    #[error("no convergence at t = {time:.6} s with step {step:.3e} s (minimum {min_step:.1e} s); residual history {history:?}")]
+    #[error("no convergence at t = {time:.6} s with step {step:.3e} s (minimum {min_step:.1e} s): {reason}; {worst}; residual history {history:?}")]
     NoConvergence {
         time: f64,
         step: f64,
         min_step: f64,
+        /// Why the last Newton iteration stopped.
+        reason: String,
+        /// The equation with the largest residual at the last iterate and its entity.
+        worst: String,
         history: Vec<f64>,
+    },
+    #[error("gave up at t = {time:.6} s with step {step:.3e} s: {halvings} step halvings in {steps} steps exceed the budget of {budget} steps (50 per step of the run); the last step converged (residual {residual:.3e}), so the step size keeps failing elsewhere: a smaller --dt, or a looser tolerance")]
+    StepBudget {
+        time: f64,
+        step: f64,
+        steps: usize,
+        halvings: usize,
+        budget: usize,
+        residual: f64,
     },
 }

@@ -6,7 +6,8 @@
 //! imposed through the null space N of their Jacobian G at p₀ (G N = 0, from the SVD), so the
 //! problem solved is (Nᵀ K N) y = ω² (Nᵀ M N) y, φ = N y. It is reduced to a standard
 //! symmetric one with the Cholesky factor of the mass, Nᵀ M N = L Lᵀ, A = L⁻¹ Nᵀ K N L⁻ᵀ, and
-//! solved densely (faer). Rigid-body modes appear with ω ≈ 0.
+//! solved densely (faer). Rigid-body (zero-frequency) modes appear with |λ| at round-off,
+//! at most [`RIGID_FRACTION`] of the largest |λ|: they are marked `rigid` and given ω = 0.
 
 use crate::assembly::Assembler;
 use crate::model::StructuralModel;
@@ -22,7 +23,13 @@ pub struct Mode {
     pub frequency: f64,
     /// Shape on the full structural coordinates p, mass-normalized (φᵀ M φ = 1).
     pub shape: Vec<f64>,
+    /// A rigid-body (zero-frequency) mode: |λ| within round-off of 0 (ω and f are 0).
+    pub rigid: bool,
 }
+
+/// |λ| ≤ this fraction of the largest |λ| is a zero eigenvalue: dense symmetric eigen
+/// round-off is about ε‖A‖ = 2e-16 λ_max, so 1e-11 leaves a margin of 10⁴–10⁵.
+pub const RIGID_FRACTION: f64 = 1e-11;
 
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum ModesError {
@@ -101,10 +108,16 @@ pub fn modes(model: &StructuralModel, count: usize) -> Result<Vec<Mode>, ModesEr
     })?;
     let shapes_q = &basis * vectors;
     let s = values;
+    let largest = s.iter().fold(0.0_f64, |m, x| m.max(x.abs()));
     let mut out = Vec::new();
     for i in 0..count.min(nb) {
         let lambda = s[i];
-        let omega = lambda.signum() * lambda.abs().sqrt();
+        let rigid = lambda.abs() <= RIGID_FRACTION * largest;
+        let omega = if rigid {
+            0.0
+        } else {
+            lambda.signum() * lambda.abs().sqrt()
+        };
         let mut shape = vec![0.0; model.coordinate_count()];
         for (c, exp) in asm.expansion.iter().enumerate() {
             shape[c] = exp.iter().map(|&(j, coef)| coef * shapes_q[(j, i)]).sum();
@@ -113,6 +126,7 @@ pub fn modes(model: &StructuralModel, count: usize) -> Result<Vec<Mode>, ModesEr
             omega,
             frequency: omega / (2.0 * std::f64::consts::PI),
             shape,
+            rigid,
         });
     }
     Ok(out)

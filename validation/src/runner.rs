@@ -35,6 +35,10 @@ pub struct ResultReport {
     pub reference: Option<f64>,
     #[serde(skip_serializing_if = "Option::is_none")]
     pub relative_error: Option<f64>,
+    /// The relative tolerance the case holds the value to, and whether it does (null
+    /// without a reference or a tolerance; false when the solve failed).
+    pub tolerance: Option<f64>,
+    pub passed: Option<bool>,
     pub source: String,
     pub iterations: Option<usize>,
     #[serde(skip_serializing_if = "Option::is_none")]
@@ -53,6 +57,17 @@ pub struct CaseReport {
 #[derive(Debug, Clone, Serialize)]
 pub struct ValidationReport {
     pub cases: Vec<CaseReport>,
+}
+
+impl ValidationReport {
+    /// Results outside their tolerance or whose solve failed.
+    pub fn failures(&self) -> usize {
+        self.cases
+            .iter()
+            .flat_map(|c| &c.results)
+            .filter(|r| r.passed == Some(false))
+            .count()
+    }
 }
 
 /// Names of all cases.
@@ -122,6 +137,12 @@ fn run_with(measurements: &mut Measurements, case: &Case, run: &Run) -> ResultRe
         value,
         reference: run.reference,
         relative_error,
+        tolerance: run.tolerance,
+        passed: match (&error, relative_error, run.tolerance) {
+            (Some(_), _, _) => Some(false),
+            (None, Some(rel), Some(tol)) => Some(rel <= tol),
+            _ => None,
+        },
         source: run.source.to_string(),
         iterations,
         error,

@@ -11,6 +11,10 @@
 //!
 //! A `[[joint]]` named like a joint of the assembly's URDF replaces it (a motor in place of
 //! a continuous wheel joint, say); its `position` and `axis` default to the URDF joint's.
+//!
+//! A revolute or prismatic joint may follow another one (URDF's `<mimic>`): its angle or
+//! slide from the start is `multiplier` times the leader's,
+//! `mimic = { joint = "rocker_L_joint", multiplier = -1.0 }` (multiplier 1 by default).
 
 use super::{JointEnd, TimeFunctionInput};
 use serde::{Deserialize, Serialize};
@@ -22,6 +26,19 @@ pub struct MotorInput {
     pub rate: f64,
     #[serde(default)]
     pub duration: f64,
+}
+
+/// A follower joint's leader and ratio: Δq_follower = multiplier Δq_leader from the start.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct MimicInput {
+    pub joint: String,
+    #[serde(default = "one")]
+    pub multiplier: f64,
+}
+
+fn one() -> f64 {
+    1.0
 }
 
 /// A joint; its frame is given in the world at the initial configuration.
@@ -45,6 +62,9 @@ pub struct JointInput {
     /// Motor: the prescribed rotation about `axis`.
     #[serde(default)]
     pub motor: Option<MotorInput>,
+    /// Follow another joint's coordinate (URDF `<mimic>`).
+    #[serde(default)]
+    pub mimic: Option<MimicInput>,
 }
 
 /// A spring–damper: `linear` between two points, or `torsional` about a joint axis.

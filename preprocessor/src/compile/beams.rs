@@ -109,6 +109,11 @@ pub(super) fn beam(
             format!("must be between 1 and 1000000, got {elements}"),
         ));
     }
+    crate::memory::check_unknowns(
+        &format!("a beam of {elements} elements"),
+        (elements + 1) as f64 * 12.0,
+    )
+    .map_err(|msg| err(at("elements"), msg))?;
     for (key, value) in [("height", b.height), ("width", b.width)] {
         if !(value > 0.0 && value.is_finite()) {
             return Err(err(at(key), format!("must be positive, got {value}")));

@@ -2,6 +2,8 @@
 //! ground (fixed, spherical, revolute, cylindrical, prismatic, node-to-body, motor), each end
 //! resolved by name, and the check of the joint set at q₀: a joint violated at the initial
 //! configuration, or a redundant set (rank-deficient Φ_q, the joints named), is rejected.
+//! A joint with `mimic` adds one row tying its coordinate to its leader's
+//! ([`JointKind::Mimic`]).
 
 use super::bodies::BodyNames;
 use super::selection::mesh_nodes;
@@ -9,7 +11,7 @@ use super::*;
 use crate::frames::frame_with_axis;
 use icada_formats::model_file::JointEnd;
 use icada_solver::multibody::joints::{
-    Endpoint, Joint, JointKind, ModalAttachment, NodeFrame, SpinProfile,
+    joint_coordinate, Coupling, Endpoint, Joint, JointKind, ModalAttachment, NodeFrame, SpinProfile,
 };
 use nalgebra::{DMatrix, Matrix3, Vector3};
 
@@ -102,6 +104,7 @@ pub(super) fn add_joints(
             Vector3::from_column_slice(&r[f + 9..f + 12]),
         ])
     };
+    let mut compiled = Vec::with_capacity(m.joints.len());
     for (i, j) in m.joints.iter().enumerate() {
         let at = |k: &str| root("joint").index(i).key(k);
         let kind = match j.kind.as_str() {
@@ -287,6 +290,7 @@ pub(super) fn add_joints(
                 ));
             }
         }
+        compiled.push(system.joints.len());
         system.joints.push(Joint {
             name: j.name.clone(),
             kind,
@@ -294,8 +298,72 @@ pub(super) fn add_joints(
             j: je,
             node_gradients,
             motor,
+            coupling: None,
         });
     }
+    add_mimics(loaded, &compiled, system)
+}
+
+/// One mimic row per joint with `mimic`: the follower's and the leader's endpoints, the
+/// multiplier and both coordinates at q₀.
+fn add_mimics(
+    loaded: &LoadedModel,
+    compiled: &[usize],
+    system: &mut MultibodySystem,
+) -> Result<(), InputError> {
+    let m = &loaded.model;
+    let (q, v) = system.initial_state();
+    let mut mimics = Vec::new();
+    for (i, j) in m.joints.iter().enumerate() {
+        let Some(mimic) = &j.mimic else { continue };
+        let at = root("joint").index(i).key("mimic");
+        let err = |msg: String| loaded.error(&at, msg);
+        let rotational = |kind: JointKind, role: &str, name: &str| match kind {
+            JointKind::Revolute => Ok(true),
+            JointKind::Prismatic => Ok(false),
+            other => Err(err(format!(
+                "the {role} `{name}` is a {} joint; mimic couples revolute and prismatic joints",
+                other.name()
+            ))),
+        };
+        let Some(l) = m.joints.iter().position(|x| x.name == mimic.joint) else {
+            return Err(err(format!("no joint named `{}` to follow", mimic.joint)));
+        };
+        if l == i {
+            return Err(err("a joint cannot follow itself".to_string()));
+        }
+        if !mimic.multiplier.is_finite() {
+            return Err(err(format!(
+                "multiplier {} is not a finite number",
+                mimic.multiplier
+            )));
+        }
+        let (follower, leader) = (&system.joints[compiled[i]], &system.joints[compiled[l]]);
+        let follower_rotational = rotational(follower.kind, "follower", &follower.name)?;
+        let leader_rotational = rotational(leader.kind, "leader", &leader.name)?;
+        let start = |joint: &Joint, rotational: bool| {
+            joint_coordinate(&joint.i, &joint.j, &q, &v, rotational).value
+        };
+        mimics.push(Joint {
+            name: format!("{}-mimic", j.name),
+            kind: JointKind::Mimic,
+            i: follower.i.clone(),
+            j: follower.j.clone(),
+            node_gradients: Matrix3::identity(),
+            motor: None,
+            coupling: Some(Box::new(Coupling {
+                leader: leader.name.clone(),
+                leader_i: leader.i.clone(),
+                leader_j: leader.j.clone(),
+                multiplier: mimic.multiplier,
+                follower_rotational,
+                leader_rotational,
+                follower_start: start(follower, follower_rotational),
+                leader_start: start(leader, leader_rotational),
+            })),
+        });
+    }
+    system.joints.extend(mimics);
     Ok(())
 }
 

@@ -55,6 +55,11 @@ pub(super) fn add_plates(
                 format!("needs 1 to 10000 elements each way, got [{n}, {mm}]"),
             ));
         }
+        crate::memory::check_unknowns(
+            &format!("a [{n}, {mm}] plate"),
+            ((n + 1) * (mm + 1)) as f64 * 12.0,
+        )
+        .map_err(|msg| err(at("mesh"), msg))?;
         let shear_correction = pl.shear_correction.unwrap_or(1.0);
         if !(shear_correction > 0.0 && shear_correction.is_finite()) {
             return Err(err(

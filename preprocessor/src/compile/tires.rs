@@ -359,6 +359,8 @@ fn pneumatic_input(
             format!("needs 3 to 10000 around and 1 to 10000 across, got [{n}, {m}]"),
         ));
     }
+    crate::memory::check_unknowns(&format!("a [{n}, {m}] tire"), (n * (m + 1)) as f64 * 12.0)
+        .map_err(|msg| err(at("mesh"), msg))?;
     let rotation =
         crate::frames::frame_with_axis(&Vector3::from(tin.axis.unwrap_or([0.0, 1.0, 0.0])), 1)
             .ok_or_else(|| err(at("axis"), "must be a non-zero vector".into()))?;

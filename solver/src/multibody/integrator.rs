@@ -36,7 +36,7 @@
 
 use super::system::{Loading, MultibodySystem};
 use super::tangent::{newton_values, Coefficients};
-use crate::dynamics::{DynamicError, DynamicSettings, DynamicSolution, RunProfile, Sample};
+use crate::dynamics::{DynamicError, DynamicSettings, DynamicSolution, RunEnd, RunProfile, Sample};
 use crate::linear::Factor;
 use crate::terms::{self, Context, State};
 use std::time::Instant;
@@ -74,6 +74,95 @@ const FLOOR_MARGIN: f64 = 10.0;
 /// Position increments (m, scaled coordinates) below which Newton has nothing left to do.
 const ROUND_OFF_INCREMENT: f64 = 1e-14;
 
+/// The largest entry of a Newton residual: a force equation (unknown, relative value) or a
+/// constraint row (row, |Φ|).
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Worst {
+    Unknown(usize, f64),
+    Constraint(usize, f64),
+}
+
+/// The worst equation of residual `r` (forces, relative to `scale`) and of the rows' Φ.
+fn worst_equation(r: &[f64], rows: &[super::joints::Row], scale: f64) -> Worst {
+    // The largest magnitude, a non-finite value counting as the largest.
+    let largest = |values: &mut dyn Iterator<Item = f64>| {
+        values
+            .map(|x| {
+                if x.is_finite() {
+                    x.abs()
+                } else {
+                    f64::INFINITY
+                }
+            })
+            .enumerate()
+            .max_by(|a, b| a.1.total_cmp(&b.1))
+            .unwrap_or((0, 0.0))
+    };
+    let (j, x) = largest(&mut r.iter().copied());
+    let (k, phi) = largest(&mut rows.iter().map(|row| row.value));
+    if phi > x / scale {
+        Worst::Constraint(k, phi)
+    } else {
+        Worst::Unknown(j, x / scale)
+    }
+}
+
+/// Names the entity of the worst equation: the node or body coordinate of a force
+/// equation, or the joint (or other owner) of a constraint row.
+fn describe_worst(
+    system: &MultibodySystem,
+    pat: &super::pattern::SystemPattern,
+    worst: &Worst,
+) -> String {
+    match *worst {
+        Worst::Unknown(j, x) => {
+            let c = pat.coordinate_of[j];
+            let s = &system.structural;
+            let ns = system.structural_count();
+            let entity = if c < ns {
+                let d = s.dimension;
+                s.nodes
+                    .iter()
+                    .find(|n| {
+                        (n.first_coordinate..n.first_coordinate + d * n.vectors.len()).contains(&c)
+                    })
+                    .map(|n| {
+                        let local = c - n.first_coordinate;
+                        let vector = n.vectors.get(local / d).map_or("?", String::as_str);
+                        format!("node `{}` {vector}[{}]", n.name, local % d)
+                    })
+                    .unwrap_or_else(|| format!("structural coordinate {c}"))
+            } else {
+                (0..system.bodies.len())
+                    .find(|&b| {
+                        let f = system.body_first(b);
+                        (f..f + system.bodies[b].coordinate_count()).contains(&c)
+                    })
+                    .map(|b| {
+                        let local = c - system.body_first(b);
+                        let part = match local {
+                            0..=2 => format!("R[{local}]"),
+                            3..=6 => format!("θ[{}]", local - 3),
+                            k => format!("q_f[{}]", k - 7),
+                        };
+                        format!("body `{}` {part}", system.bodies[b].name)
+                    })
+                    .unwrap_or_else(|| format!("coordinate {c}"))
+            };
+            format!("worst equation: the force on {entity} (relative residual {x:.3e})")
+        }
+        Worst::Constraint(k, phi) => {
+            let owner = system
+                .constraint_owners()
+                .into_iter()
+                .find(|(_, _, range)| range.contains(&k))
+                .map(|(name, kind, range)| format!("`{name}` ({kind}) row {}", k - range.start))
+                .unwrap_or_else(|| format!("constraint row {k}"));
+            format!("worst equation: {owner} (|Φ| = {phi:.3e})")
+        }
+    }
+}
+
 /// A factorized Newton matrix and the step it was formed for.
 struct StepFactor {
     factor: Factor,
@@ -109,7 +198,30 @@ pub fn solve_system(
 pub fn solve_system_with_progress(
     system: &MultibodySystem,
     settings: &DynamicSettings,
-    mut progress: Option<&mut dyn FnMut(f64)>,
+    progress: Option<&mut dyn FnMut(f64)>,
+) -> Result<DynamicSolution, DynamicError> {
+    let mut report = progress;
+    let mut control = |fraction: f64| {
+        if let Some(r) = report.as_deref_mut() {
+            r(fraction);
+        }
+        true
+    };
+    let solution = integrate(system, settings, &mut control)?;
+    match solution.end {
+        RunEnd::Failed(e) => Err(e),
+        _ => Ok(solution),
+    }
+}
+
+/// Integrates the system, calling `control` with the completed fraction after every step;
+/// it returns false to stop there ([`RunEnd::Interrupted`]). A step that fails ends the run
+/// with [`RunEnd::Failed`] and the results up to the last completed step; only a start that
+/// cannot be solved (no unknowns, a singular mass) is an error.
+pub fn integrate(
+    system: &MultibodySystem,
+    settings: &DynamicSettings,
+    control: &mut dyn FnMut(f64) -> bool,
 ) -> Result<DynamicSolution, DynamicError> {
     let name = system.structural.name.clone();
     let pat = terms::compile_pattern(system);
@@ -277,6 +389,7 @@ pub fn solve_system_with_progress(
     // Residuals below 1e-6 N per kg of the system count as zero (a model at rest, unloaded).
     let total_mass = system.total_mass();
     let force_floor = (1e-6 * total_mass).max(f64::MIN_POSITIVE);
+    let mut end = RunEnd::Completed;
     while t < settings.t_end - 1e-12 * settings.t_end {
         let mut ht = h.min(settings.t_end - t);
         // After a halving the steps land on the output times again.
@@ -299,6 +412,11 @@ pub fn solve_system_with_progress(
         let mut v1_full = v_full.clone();
         let mut history = Vec::new();
         let mut converged = false;
+        let mut worst = Worst::Unknown(0, 0.0);
+        let mut reason = format!(
+            "{} Newton iterations did not reach the tolerance",
+            settings.max_iterations
+        );
         let mut last_inc = f64::INFINITY;
         let mut fresh = false;
         let mut last_inc_fresh = false;
@@ -338,9 +456,11 @@ pub fn solve_system_with_progress(
             let scale = norm2(&f1).max(norm2(&ma)).max(norm2(&cf)).max(force_floor);
             let phi = max_abs(rows1.iter().map(|r| r.value));
             let rel = norm2(&r) / scale;
+            worst = worst_equation(&r, &rows1, scale);
             // (A non-finite residual stays visible in the history; f64::max would drop it.)
             history.push(if rel.is_finite() { rel.max(phi) } else { rel });
             if !rel.is_finite() {
+                reason = "the residual is not finite".to_string();
                 break;
             }
             // A fresh matrix that leaves the residual at the size of the forces themselves
@@ -349,6 +469,8 @@ pub fn solve_system_with_progress(
             if it > 0 && last_inc_fresh && rel > 1e-2 && rel > 0.9 * history[history.len() - 2] {
                 fresh_stalls += 1;
                 if fresh_stalls >= 2 {
+                    reason = "two fresh Newton matrices left the residual growing (diverging)"
+                        .to_string();
                     break;
                 }
             }
@@ -438,7 +560,10 @@ pub fn solve_system_with_progress(
                 );
                 match factor_of(&mut vals, ht, spare.take(), &mut prof.factor_s) {
                     Some(f) => factor = Some(StepFactor { floor, ..f }),
-                    None => break,
+                    None => {
+                        reason = "the Newton matrix is singular".to_string();
+                        break;
+                    }
                 }
                 jacobians += 1;
                 fresh = true;
@@ -466,6 +591,7 @@ pub fn solve_system_with_progress(
                 l1[k] -= d[n_q + k];
             }
             if !inc.is_finite() {
+                reason = "the Newton increment is not finite".to_string();
                 break;
             }
             // Keep the matrix while it contracts by half and is predicted to reach the
@@ -484,23 +610,30 @@ pub fn solve_system_with_progress(
             fresh = false;
             last_inc = inc;
         }
-        if !converged || steps + halvings > 50 * ((settings.t_end / h0).ceil() as usize + 1) {
+        let budget = 50 * ((settings.t_end / h0).ceil() as usize + 1);
+        if !converged || steps + halvings > budget {
             spare = factor.take().or(spare);
             if converged {
-                return Err(DynamicError::NoConvergence {
+                end = RunEnd::Failed(DynamicError::StepBudget {
                     time: t,
                     step: ht,
-                    min_step: settings.min_step,
-                    history,
+                    steps,
+                    halvings,
+                    budget,
+                    residual: history.last().copied().unwrap_or(0.0),
                 });
+                break;
             }
             if ht * 0.5 < settings.min_step {
-                return Err(DynamicError::NoConvergence {
+                end = RunEnd::Failed(DynamicError::NoConvergence {
                     time: t,
                     step: ht,
                     min_step: settings.min_step,
+                    reason,
+                    worst: describe_worst(system, &pat, &worst),
                     history,
                 });
+                break;
             }
             h = 0.5 * ht;
             halvings += 1;
@@ -577,9 +710,24 @@ pub fn solve_system_with_progress(
             ));
             prof.sample_s += since(start);
         }
-        if let Some(report) = progress.as_deref_mut() {
-            report(t / settings.t_end);
+        if !control(t / settings.t_end) && t < settings.t_end - 1e-12 * settings.t_end {
+            end = RunEnd::Interrupted { time: t };
+            break;
         }
+    }
+    // A run cut short keeps its last completed step as its last sample.
+    if end != RunEnd::Completed && samples.last().is_some_and(|s| s.t < t) {
+        let (phi, phid) = violations(&q, &v_full, t);
+        samples.push(sample(
+            t,
+            &q,
+            &v_full,
+            &v,
+            work,
+            phi,
+            phid,
+            (iterations, jacobians),
+        ));
     }
     let _ = (n_c, lambda);
     let stats = pat.solver_stats();
@@ -599,5 +747,6 @@ pub fn solve_system_with_progress(
         step_halvings: halvings,
         max_position_violation: max_phi,
         max_velocity_violation: max_phid,
+        end,
     })
 }

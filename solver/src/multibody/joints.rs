@@ -10,6 +10,12 @@
 //! - prismatic along z: cylindrical + x_i·y_j = 0 (5);
 //! - fixed: spherical + z_i·x_j = z_i·y_j = x_i·y_j = 0 (6);
 //! - node-to-body: r_node − p_body = 0, and with gradients r_α − A ā_α = 0 (3 or 12);
+//! - mimic (URDF `<mimic>`): one row coupling two joints' coordinates from their start,
+//!   Φ = Δ_f − m Δ_l with Δ = φ − φ₀ for a revolute joint (φ the angle of x_j about z_i,
+//!   [`super::forces::torsion_angle`], wrapped to (−π, π]) and Δ = d·z_i − s₀ for a
+//!   prismatic one; its Jacobian and Hessian are those of the two coordinates and
+//!   γ = −q̇ᵀ(∂²Φ/∂q²)q̇. A rotational follower's row is wrapped as a whole, so it holds for
+//!   any number of leader turns when m is an integer, and within half a turn otherwise;
 //! - motor: revolute + the prescribed angle φ(t) of x_j about z_i,
 //!   cos φ (x_j·y_i) − sin φ (x_j·x_i) = 0 (6), a rheonomic row with
 //!   Φ_t = −φ̇ (sin φ D₁ + cos φ D₂) (D₁ = x_j·y_i, D₂ = x_j·x_i) and
@@ -106,6 +112,8 @@ pub enum JointKind {
     },
     /// Revolute about z_i driven to the angle of [`Joint::motor`].
     Motor,
+    /// The follower's coordinate (endpoints i, j) tied to a leader's ([`Joint::coupling`]).
+    Mimic,
 }
 
 /// The prescribed angle of a motor: a smooth spin-up to `rate` over `duration` (Kane, Ryan
@@ -145,12 +153,14 @@ impl JointKind {
             JointKind::Prismatic => "prismatic",
             JointKind::NodeToBody { .. } => "node-to-body",
             JointKind::Motor => "motor",
+            JointKind::Mimic => "mimic",
         }
     }
 
     /// Number of constraint equations.
     pub fn equations(self) -> usize {
         match self {
+            JointKind::Mimic => 1,
             JointKind::Spherical => 3,
             JointKind::Revolute | JointKind::Prismatic => 5,
             JointKind::Cylindrical => 4,
@@ -178,6 +188,143 @@ pub struct Joint {
     /// Motor: the prescribed angle.
     #[serde(default)]
     pub motor: Option<SpinProfile>,
+    /// Mimic: the leader joint and the ratio.
+    #[serde(default)]
+    pub coupling: Option<Box<Coupling>>,
+}
+
+/// A mimic joint's leader (its endpoints), the multiplier m and each joint's coordinate at
+/// the start: Δ_f = m Δ_l.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Coupling {
+    pub leader: String,
+    pub leader_i: Endpoint,
+    pub leader_j: Endpoint,
+    pub multiplier: f64,
+    /// Revolute (angle) or prismatic (slide) coordinate, follower and leader.
+    pub follower_rotational: bool,
+    pub leader_rotational: bool,
+    pub follower_start: f64,
+    pub leader_start: f64,
+}
+
+/// A joint coordinate (the angle of x_j about z_i, or the slide d·z_i) with its sparse
+/// gradient, its Hessian triplets and its velocity-only second derivative q̇ᵀHq̇.
+#[derive(Debug, Clone, PartialEq)]
+pub struct JointCoordinate {
+    pub value: f64,
+    pub gradient: Vec<(usize, f64)>,
+    pub hessian: Vec<(usize, usize, f64)>,
+    pub curvature: f64,
+}
+
+/// The coordinate of the joint between `i` and `j` ([`JointCoordinate`]).
+pub fn joint_coordinate(
+    i: &Endpoint,
+    j: &Endpoint,
+    q: &[f64],
+    v: &[f64],
+    rotational: bool,
+) -> JointCoordinate {
+    if rotational {
+        let coordinates = super::forces::torsion_coordinates(i, j, q, v);
+        let (phi, g, h) = super::forces::torsion_hessian(i, j, q, v, &coordinates);
+        let n = coordinates.len();
+        let mut hessian = Vec::with_capacity(n * n);
+        let mut curvature = 0.0;
+        for (a, &ca) in coordinates.iter().enumerate() {
+            for (b, &cb) in coordinates.iter().enumerate() {
+                let x = 0.5 * (h[a * n + b] + h[b * n + a]);
+                hessian.push((ca, cb, x));
+                curvature += x * v[ca] * v[cb];
+            }
+        }
+        return JointCoordinate {
+            value: phi,
+            gradient: coordinates.iter().copied().zip(g).collect(),
+            hessian,
+            curvature,
+        };
+    }
+    let with_hessian = |e: &Endpoint, kin: Kin, axis: bool| Kin {
+        hess: if axis {
+            endpoint_axis_hessian(e, q, 2)
+        } else {
+            endpoint_point_hessian(e, q)
+        },
+        ..kin
+    };
+    let pi = with_hessian(i, endpoint_point(i, q, v), false);
+    let pj = with_hessian(j, endpoint_point(j, q, v), false);
+    let zi = with_hessian(i, endpoint_axis(i, q, v, 2), true);
+    let row = dot_row(&relative(&pi, &pj), &zi, true);
+    JointCoordinate {
+        value: row.value,
+        gradient: row.jacobian,
+        hessian: row.hessian,
+        curvature: -row.gamma,
+    }
+}
+
+/// Wraps an angle to (−π, π].
+fn wrap(angle: f64) -> f64 {
+    use std::f64::consts::PI;
+    let w = angle - 2.0 * PI * (angle / (2.0 * PI)).round();
+    if w <= -PI {
+        w + 2.0 * PI
+    } else {
+        w
+    }
+}
+
+/// The mimic row Φ = Δ_f − m Δ_l (module doc).
+fn mimic_row(
+    i: &Endpoint,
+    j: &Endpoint,
+    c: &Coupling,
+    q: &[f64],
+    v: &[f64],
+    hessians: bool,
+) -> Row {
+    let f = joint_coordinate(i, j, q, v, c.follower_rotational);
+    let l = joint_coordinate(&c.leader_i, &c.leader_j, q, v, c.leader_rotational);
+    let delta = |x: f64, start: f64, rotational: bool| {
+        if rotational {
+            wrap(x - start)
+        } else {
+            x - start
+        }
+    };
+    let m = c.multiplier;
+    let value = delta(f.value, c.follower_start, c.follower_rotational)
+        - m * delta(l.value, c.leader_start, c.leader_rotational);
+    let value = if c.follower_rotational {
+        wrap(value)
+    } else {
+        value
+    };
+    let mut jacobian = f.gradient;
+    for (k, x) in l.gradient {
+        match jacobian.iter_mut().find(|(c, _)| *c == k) {
+            Some((_, y)) => *y -= m * x,
+            None => jacobian.push((k, -m * x)),
+        }
+    }
+    let hessian = if hessians {
+        f.hessian
+            .into_iter()
+            .chain(l.hessian.into_iter().map(|(a, b, x)| (a, b, -m * x)))
+            .collect()
+    } else {
+        Vec::new()
+    };
+    Row {
+        value,
+        jacobian,
+        gamma: -(f.curvature - m * l.curvature),
+        time_rate: 0.0,
+        hessian,
+    }
 }
 
 /// One constraint row: value, sparse Jacobian (coordinate, value) and γ.
@@ -588,9 +735,17 @@ impl Joint {
             }
             kin
         };
+        if self.kind == JointKind::Mimic {
+            let c = self
+                .coupling
+                .as_deref()
+                .expect("mimic joints are built with their coupling");
+            return vec![mimic_row(&self.i, &self.j, c, q, v, hessians)];
+        }
         let (pi, pj) = (point(&self.i), point(&self.j));
         let mut rows = Vec::new();
         match self.kind {
+            JointKind::Mimic => unreachable!("handled above"),
             JointKind::Spherical => rows.extend(difference_rows(&pi, &pj)),
             JointKind::Revolute | JointKind::Motor => {
                 rows.extend(difference_rows(&pi, &pj));

@@ -117,6 +117,7 @@ fn flexible_node_rows_match_finite_differences() {
                 rate: 1.1,
                 duration: 0.5,
             }),
+            coupling: None,
         };
         check_rows_by_differences(&joint, &q, &v, 0.2);
     }
@@ -153,6 +154,7 @@ fn jacobians_and_gamma_match_finite_differences() {
                 rate: 1.7,
                 duration: 0.8,
             }),
+            coupling: None,
         };
         assert_eq!(joint.rows(&q, &v, 0.3).len(), kind.equations());
         check_rows_by_differences(&joint, &q, &v, 0.3);
@@ -194,7 +196,64 @@ fn node_joints_match_finite_differences() {
             j: b1.clone(),
             node_gradients: gradients,
             motor: None,
+            coupling: None,
         };
         check_rows_by_differences(&joint, &q, &v, 0.1);
     }
+}
+
+/// A mimic row between a follower joint (body 1 to body 2, revolute or prismatic) and a
+/// leader (ground to body 1, revolute): value, Jacobian, γ and Hessian against finite
+/// differences, for a negative non-integer multiplier.
+#[test]
+fn mimic_rows_match_finite_differences() {
+    let (q, v) = two_body_state(&[], &[]);
+    let (b1, _) = body_and_flexible_ends(0);
+    let axes = nalgebra::Rotation3::from_euler_angles(0.2, -0.4, 0.9).into_inner();
+    let b2 = Endpoint::Body {
+        body: 1,
+        first: 7,
+        point: Vector3::new(-0.3, 0.2, 0.1),
+        axes: axes.transpose(),
+    };
+    let ground = Endpoint::Ground {
+        point: Vector3::new(0.1, 0.0, -0.2),
+        axes: nalgebra::Rotation3::from_euler_angles(-0.3, 0.2, 0.4).into_inner(),
+    };
+    for follower_rotational in [true, false] {
+        let start = |i: &Endpoint, j: &Endpoint, rotational: bool| {
+            joint_coordinate(i, j, &q, &v, rotational).value - 0.1
+        };
+        let joint = Joint {
+            name: "m".into(),
+            kind: JointKind::Mimic,
+            i: b1.clone(),
+            j: b2.clone(),
+            node_gradients: Matrix3::identity(),
+            motor: None,
+            coupling: Some(Box::new(Coupling {
+                leader: "l".into(),
+                leader_i: ground.clone(),
+                leader_j: b1.clone(),
+                multiplier: -1.7,
+                follower_rotational,
+                leader_rotational: true,
+                follower_start: start(&b1, &b2, follower_rotational),
+                leader_start: start(&ground, &b1, true),
+            })),
+        };
+        let rows = joint.rows(&q, &v, 0.0);
+        assert_eq!(rows.len(), 1);
+        assert!((rows[0].value - (0.1 + 1.7 * 0.1)).abs() < 1e-12);
+        check_rows_by_differences(&joint, &q, &v, 0.0);
+    }
+}
+
+#[test]
+fn angles_wrap_to_the_half_open_interval() {
+    use std::f64::consts::PI;
+    assert_eq!(wrap(PI), PI);
+    assert!((wrap(-PI) - PI).abs() < 1e-15);
+    assert!((wrap(3.0 * PI / 2.0) + PI / 2.0).abs() < 1e-15);
+    assert!((wrap(0.3 - 4.0 * PI) - 0.3).abs() < 1e-14);
 }
