@@ -3,5 +3,6 @@
 
 pub mod contact_plot;
 pub mod package_io;
+pub mod plot;
 pub mod run_dynamic;
 pub mod run_static;

@@ -132,6 +132,23 @@ enum Command {
         #[arg(long, value_enum, default_value_t = EigenSolver::Auto)]
         solver: EigenSolver,
     },
+    /// Plot time histories of a run's MCAP channels: SERIES is TOPIC.FIELD, a dotted path
+    /// into the channel's JSON with [i] for components (/energy.kinetic,
+    /// /probes.probes.tip.position[2], /ffr/chassis/hoop-top.deformation[2],
+    /// /contact/front.normal_force).
+    Plot {
+        /// Results written by `icada run -o`.
+        results: PathBuf,
+        /// One or more series, drawn on one plot.
+        #[arg(required = true)]
+        series: Vec<String>,
+        /// The figure to write: .png or .svg.
+        #[arg(short = 'o', long = "output")]
+        output: PathBuf,
+        /// Title (default: the results file's name).
+        #[arg(long)]
+        title: Option<String>,
+    },
     /// Run validation cases against the thesis and analytic solutions.
     Validate {
         /// Case names (all when none).
@@ -597,6 +614,30 @@ fn run(cli: Cli) -> anyhow::Result<()> {
                     );
                 }
             }
+        }
+        Command::Plot {
+            results,
+            series,
+            output,
+            title,
+        } => {
+            let data = icada::plot::read_series(&results, &series)?;
+            let title = title.unwrap_or_else(|| {
+                results
+                    .file_name()
+                    .map_or(String::new(), |n| n.to_string_lossy().into_owned())
+            });
+            icada::plot::draw(&data, &output, &title)?;
+            for s in &data {
+                eprintln!(
+                    "{}: {} points, t = {:.6} … {:.6} s",
+                    s.name,
+                    s.points.len(),
+                    s.points.first().map_or(0.0, |p| p.0),
+                    s.points.last().map_or(0.0, |p| p.0)
+                );
+            }
+            eprintln!("wrote {}", output.display());
         }
         Command::Validate { cases, json } => {
             let report = icada_validation::validate(&cases)?;

@@ -939,3 +939,66 @@ fn a_misspelt_table_suggests_the_known_one() {
     assert!(err.ends_with("; did you mean `tire`?"), "{err}");
     assert!(!err.contains("duplicate"), "{err}");
 }
+
+/// Issue 18: `icada plot RUN.mcap TOPIC.FIELD… -o FIG` draws time histories of any channel
+/// field, several on one plot, as PNG or SVG; a wrong field names the ones there are.
+#[test]
+fn plot_draws_mcap_series_to_png_and_svg() {
+    let dir = common::temp_dir();
+    let mcap_path = dir.path().join("run.mcap");
+    let (code, _, err) = icada(&[
+        "run",
+        sample("double_pendulum.toml").to_str().unwrap(),
+        "--t-end",
+        "0.5",
+        "-o",
+        mcap_path.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let png = dir.path().join("energy.png");
+    let (code, _, err) = icada(&[
+        "plot",
+        mcap_path.to_str().unwrap(),
+        "/energy.kinetic",
+        "/energy.potential",
+        "-o",
+        png.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{err}");
+    assert!(
+        err.contains("/energy.kinetic: 51 points, t = 0.000000 … 0.500000 s"),
+        "{err}"
+    );
+    let bytes = std::fs::read(&png).unwrap();
+    assert_eq!(&bytes[1..4], b"PNG");
+    let width = u32::from_be_bytes(bytes[16..20].try_into().unwrap());
+    let height = u32::from_be_bytes(bytes[20..24].try_into().unwrap());
+    assert_eq!((width, height), (1000, 600));
+    let svg = dir.path().join("probe.svg");
+    let (code, _, err) = icada(&[
+        "plot",
+        mcap_path.to_str().unwrap(),
+        "/constraints.position",
+        "-o",
+        svg.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let text = std::fs::read_to_string(&svg).unwrap();
+    assert!(
+        text.contains("<svg") && text.contains("<polyline"),
+        "{text}"
+    );
+    let (code, _, err) = icada(&[
+        "plot",
+        mcap_path.to_str().unwrap(),
+        "/energy.kinetc",
+        "-o",
+        svg.to_str().unwrap(),
+    ]);
+    assert_ne!(code, 0);
+    assert!(
+        err.contains("no field `kinetc` (fields: external_work, kinetic, potential, strain, t)"),
+        "{err}"
+    );
+    assert_eq!(err.trim().lines().count(), 1, "{err}");
+}

@@ -299,8 +299,7 @@ pub fn integrate(
                   v_full: &[f64],
                   v: &[f64],
                   work: f64,
-                  phi: f64,
-                  phid: f64,
+                  (phi, phid): (f64, f64),
                   counts: (usize, usize)| {
         let s = &system.structural;
         let ns = system.structural_count();
@@ -372,7 +371,7 @@ pub fn integrate(
         (phi, phid)
     };
     let (phi0, phid0) = violations(&q, &v_full, 0.0);
-    let mut samples = vec![sample(0.0, &q, &v_full, &v, 0.0, phi0, phid0, (0, 0))];
+    let mut samples = vec![sample(0.0, &q, &v_full, &v, 0.0, (phi0, phid0), (0, 0))];
     let (mut max_phi, mut max_phid) = (phi0, phid0);
     let mut next_output = settings.output_interval.unwrap_or(0.0);
     let mut t = 0.0;
@@ -698,16 +697,8 @@ pub fn integrate(
                 }
             }
             let start = Instant::now();
-            samples.push(sample(
-                t,
-                &q,
-                &v_full,
-                &v,
-                work,
-                phi,
-                phid,
-                (iterations, jacobians),
-            ));
+            let counts = (iterations, jacobians);
+            samples.push(sample(t, &q, &v_full, &v, work, (phi, phid), counts));
             prof.sample_s += since(start);
         }
         if !control(t / settings.t_end) && t < settings.t_end - 1e-12 * settings.t_end {
@@ -717,17 +708,8 @@ pub fn integrate(
     }
     // A run cut short keeps its last completed step as its last sample.
     if end != RunEnd::Completed && samples.last().is_some_and(|s| s.t < t) {
-        let (phi, phid) = violations(&q, &v_full, t);
-        samples.push(sample(
-            t,
-            &q,
-            &v_full,
-            &v,
-            work,
-            phi,
-            phid,
-            (iterations, jacobians),
-        ));
+        let (violation, counts) = (violations(&q, &v_full, t), (iterations, jacobians));
+        samples.push(sample(t, &q, &v_full, &v, work, violation, counts));
     }
     let _ = (n_c, lambda);
     let stats = pat.solver_stats();

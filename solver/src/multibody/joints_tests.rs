@@ -123,19 +123,24 @@ fn flexible_node_rows_match_finite_differences() {
     }
 }
 
+/// A point and tilted axes on the second body of [`two_body_state`].
+fn second_body() -> Endpoint {
+    let axes = nalgebra::Rotation3::from_euler_angles(0.2, -0.4, 0.9).into_inner();
+    Endpoint::Body {
+        body: 1,
+        first: 7,
+        point: Vector3::new(-0.3, 0.2, 0.1),
+        axes: axes.transpose(),
+    }
+}
+
 /// Two bodies (7 coordinates each) in random states: every row's Jacobian matches
 /// finite differences and γ matches −d/dt(Φ_q) q̇ by finite differences along q̇.
 #[test]
 fn jacobians_and_gamma_match_finite_differences() {
     let (q, v) = two_body_state(&[], &[]);
     let (b1, _) = body_and_flexible_ends(0);
-    let axes = nalgebra::Rotation3::from_euler_angles(0.2, -0.4, 0.9).into_inner();
-    let b2 = Endpoint::Body {
-        body: 1,
-        first: 7,
-        point: Vector3::new(-0.3, 0.2, 0.1),
-        axes: axes.transpose(),
-    };
+    let b2 = second_body();
     for kind in [
         JointKind::Motor,
         JointKind::Spherical,
@@ -209,13 +214,7 @@ fn node_joints_match_finite_differences() {
 fn mimic_rows_match_finite_differences() {
     let (q, v) = two_body_state(&[], &[]);
     let (b1, _) = body_and_flexible_ends(0);
-    let axes = nalgebra::Rotation3::from_euler_angles(0.2, -0.4, 0.9).into_inner();
-    let b2 = Endpoint::Body {
-        body: 1,
-        first: 7,
-        point: Vector3::new(-0.3, 0.2, 0.1),
-        axes: axes.transpose(),
-    };
+    let b2 = second_body();
     let ground = Endpoint::Ground {
         point: Vector3::new(0.1, 0.0, -0.2),
         axes: nalgebra::Rotation3::from_euler_angles(-0.3, 0.2, 0.4).into_inner(),
