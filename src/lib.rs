@@ -4,5 +4,7 @@
 pub mod contact_plot;
 pub mod package_io;
 pub mod plot;
+pub mod report_print;
+pub mod results_view;
 pub mod run_dynamic;
 pub mod run_static;

@@ -105,6 +105,13 @@ enum Command {
         /// Tessellated outer surfaces of the plate and tire meshes: .glb or .vtu.
         #[arg(long)]
         surface: Option<PathBuf>,
+        /// Results of `icada run -o` for --vtu-series.
+        #[arg(long, requires = "vtu_series")]
+        results: Option<PathBuf>,
+        /// The deformed surfaces at every recorded time, one .vtu each beside this ParaView
+        /// collection (.pvd), with displacement and Green–Lagrange strain (E_xx, E_yy, E_xy).
+        #[arg(long, requires = "results")]
+        vtu_series: Option<PathBuf>,
         /// Cells per element edge of the tessellation.
         #[arg(long, default_value_t = 6)]
         divisions: usize,
@@ -140,8 +147,18 @@ enum Command {
         /// Results written by `icada run -o`.
         results: PathBuf,
         /// One or more series, drawn on one plot.
-        #[arg(required = true)]
+        #[arg(required_unless_present = "scene")]
         series: Vec<String>,
+        /// Instead of series: the `/scene` surfaces (deformed plates and tires) as a
+        /// wireframe at the recorded time nearest --at.
+        #[arg(long, conflicts_with = "series")]
+        scene: bool,
+        /// --scene: time (s); default the last.
+        #[arg(long, requires = "scene")]
+        at: Option<f64>,
+        /// --scene: the projection plane, xy, xz or yz.
+        #[arg(long, default_value = "xz", requires = "scene")]
+        view: String,
         /// The figure to write: .png or .svg.
         #[arg(short = 'o', long = "output")]
         output: PathBuf,
@@ -323,6 +340,8 @@ fn run(cli: Cli) -> anyhow::Result<()> {
                 &run_dynamic::RunOptions {
                     t_end,
                     dt,
+                    // The MCAP carries the deformed surfaces and the coordinates.
+                    record_coordinates: output.is_some(),
                     ..Default::default()
                 },
                 initial.as_deref(),
@@ -415,21 +434,27 @@ fn run(cli: Cli) -> anyhow::Result<()> {
             if json {
                 print_json(&summary)?;
             } else {
-                print_inspection(&summary);
+                icada::report_print::print_inspection(&summary);
             }
         }
         Command::Export {
             model,
             mesh,
             surface,
+            results,
+            vtu_series,
             divisions,
         } => {
             anyhow::ensure!(
-                mesh.is_some() || surface.is_some(),
-                "give --mesh OUT.vtu|OUT.glb and/or --surface OUT.glb|OUT.vtu"
+                mesh.is_some() || surface.is_some() || vtu_series.is_some(),
+                "give --mesh OUT.vtu|OUT.glb, --surface OUT.glb|OUT.vtu or --results RUN.mcap --vtu-series OUT.pvd"
             );
             anyhow::ensure!((1..=64).contains(&divisions), "--divisions must be 1 to 64");
             let pkg = package_io::open(&model, &Overrides::default())?;
+            if let (Some(results), Some(pvd)) = (&results, &vtu_series) {
+                let n = icada::results_view::export_vtu_series(&pkg, results, pvd, divisions)?;
+                eprintln!("wrote {} ({n} time steps)", pvd.display());
+            }
             let ext = |p: &PathBuf| {
                 p.extension()
                     .and_then(|e| e.to_str())
@@ -617,9 +642,21 @@ fn run(cli: Cli) -> anyhow::Result<()> {
         }
         Command::Plot {
             results,
+            scene: true,
+            at,
+            view,
+            output,
+            ..
+        } => {
+            let t = icada::results_view::draw_scene(&results, at, &view, &output)?;
+            eprintln!("wrote {} (scene at t = {t:.6} s)", output.display());
+        }
+        Command::Plot {
+            results,
             series,
             output,
             title,
+            ..
         } => {
             let data = icada::plot::read_series(&results, &series)?;
             let title = title.unwrap_or_else(|| {
@@ -645,44 +682,7 @@ fn run(cli: Cli) -> anyhow::Result<()> {
             if json {
                 print_json(&report)?;
             } else {
-                for case in &report.cases {
-                    println!(
-                        "{} — {} ({}) — {}",
-                        case.case, case.quantity, case.unit, case.sample
-                    );
-                    for r in &case.results {
-                        let value = r.value.map_or("—".to_string(), |v| format!("{v:.9}"));
-                        let reference = r
-                            .reference
-                            .map_or("held out".to_string(), |v| format!("{v:.9}"));
-                        let verdict = match (r.passed, r.tolerance) {
-                            (Some(true), Some(tol)) => format!(" ≤ {tol:.0e} pass"),
-                            (Some(false), Some(tol)) => format!(" > {tol:.0e} FAIL"),
-                            (Some(false), None) => " FAIL".to_string(),
-                            _ => String::new(),
-                        };
-                        let extra = match (&r.error, r.relative_error) {
-                            (Some(e), _) => format!("  FAIL error: {e}"),
-                            (None, Some(rel)) => format!("  rel.err {rel:.1e}{verdict}"),
-                            _ => String::new(),
-                        };
-                        println!(
-                            "  {:<6} {:<22} {:<7} {:>7}  {:<8} {:>14}  ref {:>14}  [{}]{}",
-                            r.formulation.as_deref().unwrap_or("-"),
-                            r.element,
-                            r.plane.as_deref().unwrap_or("-"),
-                            r.mesh
-                                .clone()
-                                .or(r.elements.map(|n| format!("{n} el")))
-                                .unwrap_or_default(),
-                            r.quantity.as_deref().unwrap_or(""),
-                            value,
-                            reference,
-                            r.source,
-                            extra
-                        );
-                    }
-                }
+                icada::report_print::print_validation(&report);
             }
             anyhow::ensure!(
                 failures == 0,
@@ -691,156 +691,6 @@ fn run(cli: Cli) -> anyhow::Result<()> {
         }
     }
     Ok(())
-}
-
-fn print_inspection(s: &package_io::Inspection) {
-    println!(
-        "{} (package format {}, hash {})",
-        s.model,
-        s.format_version,
-        &s.content_hash[..16]
-    );
-    println!("  total mass {:.6} kg", s.total_mass);
-    for b in &s.bodies {
-        println!("  body {:<20} {:<24} {:.6} kg", b.name, b.kind, b.mass);
-    }
-    for j in &s.joints {
-        println!(
-            "  joint {:<19} {:<12} {} -> {}",
-            j.name, j.kind, j.parent, j.child
-        );
-    }
-    for sp in &s.springs {
-        println!(
-            "  spring {:<18} {:<12} {} -> {}  k {:.4e}, c {:.4e}",
-            sp.name, sp.kind, sp.parent, sp.child, sp.stiffness, sp.damping
-        );
-    }
-    for c in &s.contacts {
-        println!(
-            "  contact {:<17} {} points on a {}  k {:.4e}, c {:.4e}, μ {}, v_s {:.1e}",
-            c.name,
-            c.points,
-            c.ground,
-            c.law.stiffness,
-            c.law.damping,
-            c.law.friction,
-            c.law.slip_velocity
-        );
-    }
-    for d in &s.drives {
-        println!(
-            "  drive {:<19} torque {:.4e} N m about joint {}",
-            d.name, d.torque, d.joint
-        );
-    }
-    for t in &s.brush_tires {
-        println!(
-            "  brush tire {:<14} on {} r {} m, k {:.4e} N/m, μ {}, C {:.4e} N",
-            t.name, t.body, t.radius, t.radial_stiffness, t.friction, t.slip_stiffness
-        );
-    }
-    for d in &s.radial_dampers {
-        println!(
-            "  radial damping {:<10} {} elements against rim {}, c {:.4e} N s/m³",
-            d.name, d.elements, d.rim, d.damping
-        );
-    }
-    for (k, n) in &s.elements {
-        println!("  elements {k}: {n}");
-    }
-    println!(
-        "  coordinates: {} full, {} independent, {} fixed",
-        s.coordinates.full, s.coordinates.independent, s.coordinates.fixed
-    );
-    let l = &s.linear_constraints;
-    println!(
-        "  linear constraints: {} equations, rank {}, {} redundant, |C_p B| {:.1e}, {}",
-        l.equations,
-        l.rank,
-        l.redundant,
-        l.max_cb,
-        if l.eliminated {
-            "eliminated"
-        } else {
-            "kept with multipliers"
-        }
-    );
-    for (k, n) in &l.by_kind {
-        println!("    {k}: {n}");
-    }
-    for (row, owner) in &l.redundant_rows {
-        println!("    redundant row {row} ({owner})");
-    }
-    println!(
-        "  nonlinear constraints: {}",
-        s.nonlinear_constraints.equations
-    );
-    for (k, n) in &s.nonlinear_constraints.by_kind {
-        println!("    {k}: {n}");
-    }
-    for d in &s.discontinuities {
-        println!(
-            "  discontinuity at {:?}: {:.4} rad between {}",
-            d.location,
-            d.angle,
-            d.elements.join(", ")
-        );
-    }
-    for f in &s.ffr_bodies {
-        let axes = ["x", "y", "z", "rx", "ry", "rz"];
-        let conditions: Vec<String> = f
-            .conditions
-            .iter()
-            .map(|&(n, c)| format!("{n}.{}", axes[c]))
-            .collect();
-        println!(
-            "  ffr body {}: {} frame nodes, {} beam elements, {} nodal coordinates -> {} modes, {:.6} kg",
-            f.name,
-            f.frame_nodes,
-            f.beam_elements,
-            f.coordinates,
-            f.frequencies.len(),
-            f.mass
-        );
-        if f.reference_frame == "mean-axis" {
-            println!("    reference frame: mean axes (Tisserand; free-free elastic modes)");
-        } else {
-            println!("    reference conditions: {}", conditions.join(" "));
-        }
-        let freqs: Vec<String> = f
-            .frequencies
-            .iter()
-            .zip(&f.damping)
-            .map(|(h, z)| format!("{h:.3} Hz ({:.0} %)", 100.0 * z))
-            .collect();
-        println!("    modes: {}", freqs.join(", "));
-    }
-    for t in &s.tires {
-        println!(
-            "  tire {} ({}): {} x {} = {} elements, {:.6} kg, {} grooved",
-            t.name, t.kind, t.around, t.across, t.elements, t.mass, t.grooved_elements
-        );
-        if let (Some(max), Some(rms)) = (t.fit_max_error, t.fit_rms_error) {
-            println!("    profile fit: max {max:.3e} m, rms {rms:.3e} m");
-        }
-        if t.max_surface_distance.is_finite() {
-            println!(
-                "    mid-surface vs exact: max {:.3e} m, mean {:.3e} m",
-                t.max_surface_distance, t.mean_surface_distance
-            );
-        }
-        println!(
-            "    volume: ANCF {:.6e} m3, exact {:.6e} m3, error {:+.3e}",
-            t.ancf_volume, t.exact_volume, t.volume_error
-        );
-    }
-    for p in &s.pressures {
-        println!(
-            "  {}: {:.4e} Pa on {} elements",
-            p.name, p.pressure, p.elements
-        );
-    }
 }
 
 /// Prints one JSON document on stdout.

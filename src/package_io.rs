@@ -419,12 +419,7 @@ pub fn export_vtu(pkg: &Package, out: &Path) -> anyhow::Result<()> {
 /// meshes tessellated from the ANCF reference geometry, tread grooves included.
 pub fn export_surfaces(pkg: &Package, out: &Path, divisions: usize) -> anyhow::Result<()> {
     let s = &pkg.model.system.structural;
-    let grooves: Vec<_> = pkg
-        .record
-        .tires
-        .iter()
-        .flat_map(|t| t.grooved_surfaces.iter().cloned())
-        .collect();
+    let grooves = pkg.grooved_surfaces();
     let meshes =
         icada_preprocessor::tessellate::plate_surfaces(s, &s.reference, &grooves, divisions);
     anyhow::ensure!(

@@ -335,6 +335,9 @@ pub fn end_name(end: &RunEnd) -> &'static str {
     }
 }
 
+/// Cells per element edge of the `/scene` surfaces.
+const SCENE_DIVISIONS: usize = 2;
+
 /// Writes the sampled history as MCAP ([`icada_formats::run_channels`] has the layout).
 pub fn write_mcap(
     path: &Path,
@@ -367,8 +370,20 @@ pub fn write_mcap(
         },
     };
     let at = |series: &[Vec<f64>], i: usize| series.iter().map(|v| v[i]).collect::<Vec<_>>();
+    let grooves = built.grooved_surfaces();
     let samples = sol.samples.iter().enumerate().map(|(i, s)| SampleRecord {
         t: s.t,
+        surfaces: if s.coordinates.is_empty() {
+            Vec::new()
+        } else {
+            icada_preprocessor::tessellate::plate_surfaces(
+                model,
+                &s.coordinates,
+                &grooves,
+                SCENE_DIVISIONS,
+            )
+        },
+        state: &s.coordinates,
         probes: model
             .probes
             .iter()

@@ -17,6 +17,16 @@ pub struct SurfaceMesh {
     pub indices: Vec<u32>,
     /// Per triangle: the id of the element it belongs to (VTU cell data).
     pub triangle_elements: Vec<u32>,
+    /// Per-vertex fields (VTU point data; glTF leaves them out).
+    pub fields: Vec<PointField>,
+}
+
+/// A named per-vertex field with `components` values per vertex.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct PointField {
+    pub name: String,
+    pub components: usize,
+    pub values: Vec<f32>,
 }
 
 /// Mesh export failures.
@@ -54,6 +64,19 @@ fn check(mesh: &SurfaceMesh) -> Result<(), MeshExportError> {
     }
     if !mesh.indices.len().is_multiple_of(3) {
         return Err(bad("index count is not a multiple of 3".into()));
+    }
+    if let Some(f) = mesh
+        .fields
+        .iter()
+        .find(|f| f.values.len() != f.components * mesh.positions.len())
+    {
+        return Err(bad(format!(
+            "field `{}` has {} values for {} vertices of {} components",
+            f.name,
+            f.values.len(),
+            mesh.positions.len(),
+            f.components
+        )));
     }
     if let Some(i) = mesh
         .indices
@@ -259,8 +282,32 @@ pub fn write_surface_vtu(path: &Path, meshes: &[SurfaceMesh]) -> Result<(), Mesh
     let mut element = String::new();
     let mut mesh_id = String::new();
     let (mut base, mut cells) = (0usize, 0usize);
+    // Point fields by name (every mesh must carry the same ones).
+    let field_names: Vec<(String, usize)> = meshes
+        .first()
+        .map(|m| {
+            m.fields
+                .iter()
+                .map(|f| (f.name.clone(), f.components))
+                .collect()
+        })
+        .unwrap_or_default();
+    let mut field_text = vec![String::new(); field_names.len()];
     for (k, m) in meshes.iter().enumerate() {
         check(m)?;
+        for (text, (name, components)) in field_text.iter_mut().zip(&field_names) {
+            let f = m
+                .fields
+                .iter()
+                .find(|f| &f.name == name && f.components == *components)
+                .ok_or_else(|| MeshExportError::Mesh {
+                    name: m.name.clone(),
+                    detail: format!("lacks the point field `{name}` the first mesh has"),
+                })?;
+            for v in &f.values {
+                text.push_str(&format!("{v} "));
+            }
+        }
         for (p, n) in m.positions.iter().zip(&m.normals) {
             points.push_str(&format!("{} {} {} ", p[0], p[1], p[2]));
             normals.push_str(&format!("{} {} {} ", n[0], n[1], n[2]));
@@ -280,13 +327,20 @@ pub fn write_surface_vtu(path: &Path, meshes: &[SurfaceMesh]) -> Result<(), Mesh
         base += m.positions.len();
     }
     let types = "5 ".repeat(cells);
+    let fields: String = field_names
+        .iter()
+        .zip(&field_text)
+        .map(|((name, components), values)| {
+            format!(r#"<DataArray type="Float32" Name="{name}" NumberOfComponents="{components}" format="ascii">{values}</DataArray>"#)
+        })
+        .collect();
     let mut f = std::fs::File::create(path).map_err(werr)?;
     write!(
         f,
         r#"<?xml version="1.0"?>
 <VTKFile type="UnstructuredGrid" version="0.1" byte_order="LittleEndian">
 <UnstructuredGrid><Piece NumberOfPoints="{base}" NumberOfCells="{cells}">
-<PointData Normals="normal"><DataArray type="Float32" Name="normal" NumberOfComponents="3" format="ascii">{normals}</DataArray></PointData>
+<PointData Normals="normal"><DataArray type="Float32" Name="normal" NumberOfComponents="3" format="ascii">{normals}</DataArray>{fields}</PointData>
 <CellData><DataArray type="Int32" Name="element" format="ascii">{element}</DataArray><DataArray type="Int32" Name="mesh" format="ascii">{mesh_id}</DataArray></CellData>
 <Points><DataArray type="Float32" NumberOfComponents="3" format="ascii">{points}</DataArray></Points>
 <Cells><DataArray type="Int32" Name="connectivity" format="ascii">{conn}</DataArray><DataArray type="Int32" Name="offsets" format="ascii">{offsets}</DataArray><DataArray type="UInt8" Name="types" format="ascii">{types}</DataArray></Cells>
@@ -438,6 +492,24 @@ pub fn write_line_modes_vtu(
     })
 }
 
+/// A ParaView collection (`.pvd`) of `(time, file)` datasets, the files relative to it.
+pub fn write_pvd(path: &Path, datasets: &[(f64, String)]) -> Result<(), MeshExportError> {
+    let werr = |e: std::io::Error| MeshExportError::Write {
+        path: path.to_path_buf(),
+        detail: e.to_string(),
+    };
+    let mut text = String::from(
+        "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\">\n<Collection>\n",
+    );
+    for (t, file) in datasets {
+        text.push_str(&format!(
+            "<DataSet timestep=\"{t}\" group=\"\" part=\"0\" file=\"{file}\"/>\n"
+        ));
+    }
+    text.push_str("</Collection>\n</VTKFile>\n");
+    std::fs::write(path, text).map_err(werr)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -455,6 +527,7 @@ mod tests {
             normals: vec![[0.0, 0.0, 1.0]; 4],
             indices: vec![0, 1, 2, 0, 2, 3],
             triangle_elements: vec![7, 7],
+            fields: vec![],
         };
         let path = std::env::temp_dir().join(format!("icada-{}.glb", std::process::id()));
         let stats = write_glb(&path, std::slice::from_ref(&quad)).unwrap();

@@ -1,9 +1,15 @@
 //! Simulation results as MCAP (zstd chunks): JSON channels (probes, energies, constraint
 //! residuals, solver statistics) with a permissive JSON schema, rigid-body poses as
-//! Foxglove `foxglove.FrameTransform` (protobuf), and model metadata. Log times are the
+//! Foxglove `foxglove.FrameTransform` (protobuf), deformed surfaces as `foxglove.SceneUpdate`
+//! triangle lists (`/scene`), the structural coordinates as little-endian f64 (`/state`,
+//! encoding [`STATE_ENCODING`], for `icada export --results`), and model metadata. Log times are the
 //! simulation time in nanoseconds, so identical runs give identical payloads.
 
-use foxglove::messages::{FrameTransform, Quaternion, Timestamp, Vector3};
+use crate::mesh_export::SurfaceMesh;
+use foxglove::messages::{
+    Color, FrameTransform, Point3, Pose, Quaternion, SceneEntity, SceneUpdate, Timestamp,
+    TriangleListPrimitive, Vector3,
+};
 use foxglove::Encode;
 use std::collections::{BTreeMap, HashMap};
 use std::fs::File;
@@ -28,8 +34,13 @@ pub struct ResultsWriter {
     json_schema: u16,
     channels: HashMap<String, u16>,
     tf_channel: Option<u16>,
+    scene_channel: Option<u16>,
+    state_channel: Option<u16>,
     sequence: u32,
 }
+
+/// Message encoding of `/state`: the structural coordinates as little-endian f64.
+pub const STATE_ENCODING: &str = "icada.f64le";
 
 impl std::fmt::Debug for ResultsWriter {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
@@ -76,6 +87,8 @@ impl ResultsWriter {
             json_schema,
             channels: HashMap::new(),
             tf_channel: None,
+            scene_channel: None,
+            state_channel: None,
             sequence: 0,
         })
     }
@@ -132,28 +145,7 @@ impl ResultsWriter {
         translation: [f64; 3],
         rotation: [f64; 4],
     ) -> Result<(), ResultsError> {
-        let channel = match self.tf_channel {
-            Some(c) => c,
-            None => {
-                let schema = FrameTransform::get_schema()
-                    .ok_or_else(|| self.err("no FrameTransform schema"))?;
-                let s = self
-                    .writer
-                    .add_schema(&schema.name, &schema.encoding, &schema.data)
-                    .map_err(|e| self.err(e))?;
-                let c = self
-                    .writer
-                    .add_channel(
-                        s,
-                        "/tf",
-                        &FrameTransform::get_message_encoding(),
-                        &BTreeMap::new(),
-                    )
-                    .map_err(|e| self.err(e))?;
-                self.tf_channel = Some(c);
-                c
-            }
-        };
+        let channel = self.foxglove_channel::<FrameTransform>(|w| &mut w.tf_channel, "/tf")?;
         let ns = nanos(t);
         let msg = FrameTransform {
             timestamp: Some(Timestamp::new(
@@ -177,6 +169,102 @@ impl ResultsWriter {
         let mut buf = Vec::new();
         msg.encode(&mut buf).map_err(|e| self.err(e))?;
         self.write(channel, t, &buf)
+    }
+
+    /// The channel of a Foxglove message type on `topic`, created once.
+    fn foxglove_channel<M: Encode>(
+        &mut self,
+        slot: fn(&mut Self) -> &mut Option<u16>,
+        topic: &str,
+    ) -> Result<u16, ResultsError> {
+        if let Some(c) = *slot(self) {
+            return Ok(c);
+        }
+        let schema = M::get_schema().ok_or_else(|| self.err(format!("no schema for {topic}")))?;
+        let s = self
+            .writer
+            .add_schema(&schema.name, &schema.encoding, &schema.data)
+            .map_err(|e| self.err(e))?;
+        let c = self
+            .writer
+            .add_channel(s, topic, &M::get_message_encoding(), &BTreeMap::new())
+            .map_err(|e| self.err(e))?;
+        *slot(self) = Some(c);
+        Ok(c)
+    }
+
+    /// A `foxglove.SceneUpdate` on `/scene`: one entity per surface (id = its name, in
+    /// `world`), a triangle list of its vertices and indices in one colour.
+    pub fn scene_update(&mut self, t: f64, surfaces: &[SurfaceMesh]) -> Result<(), ResultsError> {
+        let channel = self.foxglove_channel::<SceneUpdate>(|w| &mut w.scene_channel, "/scene")?;
+        let ns = nanos(t);
+        let stamp = Timestamp::new((ns / 1_000_000_000) as u32, (ns % 1_000_000_000) as u32);
+        let entities = surfaces
+            .iter()
+            .map(|m| SceneEntity {
+                timestamp: Some(stamp),
+                frame_id: "world".to_string(),
+                id: m.name.clone(),
+                frame_locked: true,
+                triangles: vec![TriangleListPrimitive {
+                    pose: Some(Pose {
+                        position: Some(Vector3 {
+                            x: 0.0,
+                            y: 0.0,
+                            z: 0.0,
+                        }),
+                        orientation: Some(Quaternion {
+                            x: 0.0,
+                            y: 0.0,
+                            z: 0.0,
+                            w: 1.0,
+                        }),
+                    }),
+                    points: m
+                        .positions
+                        .iter()
+                        .map(|p| Point3 {
+                            x: p[0] as f64,
+                            y: p[1] as f64,
+                            z: p[2] as f64,
+                        })
+                        .collect(),
+                    color: Some(Color {
+                        r: 0.25,
+                        g: 0.3,
+                        b: 0.35,
+                        a: 1.0,
+                    }),
+                    colors: Vec::new(),
+                    indices: m.indices.clone(),
+                }],
+                ..Default::default()
+            })
+            .collect();
+        let msg = SceneUpdate {
+            deletions: Vec::new(),
+            entities,
+        };
+        let mut buf = Vec::new();
+        msg.encode(&mut buf).map_err(|e| self.err(e))?;
+        self.write(channel, t, &buf)
+    }
+
+    /// The structural coordinates on `/state` ([`STATE_ENCODING`]).
+    pub fn state(&mut self, t: f64, q: &[f64]) -> Result<(), ResultsError> {
+        let channel = match self.state_channel {
+            Some(c) => c,
+            None => {
+                let c = self
+                    .writer
+                    .add_channel(0, "/state", STATE_ENCODING, &BTreeMap::new())
+                    .map_err(|e| self.err(e))?;
+                self.state_channel = Some(c);
+                c
+            }
+        };
+        let data: Vec<u8> = q.iter().flat_map(|x| x.to_le_bytes()).collect();
+        self.write(channel, t, &data)
     }
 
     /// Writes the summary and closes the file.

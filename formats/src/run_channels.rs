@@ -4,8 +4,9 @@
 //! velocity violation), `/solver` (Newton iterations, Jacobian evaluations), one
 //! `/ffr/{body}/{probe}` per FFR probe (position, deformation, axial and bending stress per
 //! element, and their low-passed values when filtered), one `/contact/{set}` per contact set
-//! (totals, patch centre, and the points in contact with their normal forces), and `/tf`
-//! with every body's pose.
+//! (totals, patch centre, and the points in contact with their normal forces), `/tf`
+//! with every body's pose, and with the structural coordinates kept, `/scene` (the deformed
+//! plate and tire surfaces as `foxglove.SceneUpdate`) and `/state` (the coordinates).
 //! The solver fills these plain records; the layout and names live only here.
 
 use crate::results::{ResultsError, ResultsWriter};
@@ -85,6 +86,10 @@ pub struct BodyPose<'a> {
 #[derive(Debug, Clone, PartialEq)]
 pub struct SampleRecord<'a> {
     pub t: f64,
+    /// The deformed outer surfaces (`/scene`) and the structural coordinates (`/state`),
+    /// when the run keeps them.
+    pub surfaces: Vec<crate::mesh_export::SurfaceMesh>,
+    pub state: &'a [f64],
     pub probes: Vec<ProbeState<'a>>,
     pub kinetic_energy: f64,
     pub strain_energy: Option<f64>,
@@ -200,6 +205,12 @@ fn write_sample(w: &mut ResultsWriter, s: &SampleRecord) -> Result<(), ResultsEr
     }
     for b in &s.poses {
         w.frame_transform(t, "world", b.name, b.translation, b.rotation)?;
+    }
+    if !s.surfaces.is_empty() {
+        w.scene_update(t, &s.surfaces)?;
+    }
+    if !s.state.is_empty() {
+        w.state(t, s.state)?;
     }
     Ok(())
 }

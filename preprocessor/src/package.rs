@@ -65,6 +65,15 @@ impl Package {
         })
     }
 
+    /// The grooved tread surfaces of every tire (for tessellating their outer surfaces).
+    pub fn grooved_surfaces(&self) -> Vec<crate::compile::GroovedSurface> {
+        self.record
+            .tires
+            .iter()
+            .flat_map(|t| t.grooved_surfaces.iter().cloned())
+            .collect()
+    }
+
     /// The ANCF structure of the model.
     pub fn structure(&self) -> &icada_solver::model::StructuralModel {
         &self.model.system.structural
