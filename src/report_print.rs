@@ -193,4 +193,3 @@ pub fn print_inspection(s: &crate::package_io::Inspection) {
         );
     }
 }
-

@@ -56,21 +56,30 @@ fn rotation(rpy: [f64; 3]) -> Matrix3<f64> {
 
 /// Reads a URDF into a model the multibody builder takes, with a report.
 pub fn read_urdf(path: &Path) -> Result<(LoadedModel, UrdfReport), InputError> {
+    let text = std::fs::read_to_string(path).map_err(|e| InputError {
+        file: path.to_path_buf(),
+        position: None,
+        key: String::new(),
+        message: format!("cannot read: {e}"),
+    })?;
+    read_urdf_text(path, &text)
+}
+
+/// [`read_urdf`] of the text of a URDF at `path` (meshes are looked up beside it).
+pub fn read_urdf_text(path: &Path, text: &str) -> Result<(LoadedModel, UrdfReport), InputError> {
     let fail = |position: Option<(usize, usize)>, message: String| InputError {
         file: path.to_path_buf(),
         position,
         key: String::new(),
         message,
     };
-    let text =
-        std::fs::read_to_string(path).map_err(|e| fail(None, format!("cannot read: {e}")))?;
     let line_of = |offset: usize| {
         let before = &text[..offset];
         let line = before.matches('\n').count() + 1;
         let col = before.len() - before.rfind('\n').map_or(0, |i| i + 1) + 1;
         (line, col)
     };
-    let doc = roxmltree::Document::parse(&text).map_err(|e| {
+    let doc = roxmltree::Document::parse(text).map_err(|e| {
         fail(
             Some((e.pos().row as usize, e.pos().col as usize)),
             format!("not well-formed XML: {e}"),
@@ -104,7 +113,7 @@ pub fn read_urdf(path: &Path) -> Result<(LoadedModel, UrdfReport), InputError> {
         }
     }
     let mut robot =
-        urdf_rs::read_from_string(&text).map_err(|e| fail(None, format!("URDF: {e}")))?;
+        urdf_rs::read_from_string(text).map_err(|e| fail(None, format!("URDF: {e}")))?;
     // `world` named as a parent but not declared is the ground (Drake, Gazebo convention).
     if robot.joints.iter().any(|j| j.parent.link == "world")
         && !robot.links.iter().any(|l| l.name == "world")

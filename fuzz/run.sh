@@ -1,0 +1,21 @@
+#!/usr/bin/env bash
+# Fuzzes one reader for SECONDS with libFuzzer on stable Rust: the sanitizer-coverage
+# instrumentation libFuzzer needs is given to rustc as -C flags (no nightly, no cargo-fuzz).
+# New inputs go to fuzz/corpus/TARGET (committed); crashes to fuzz/artifacts/TARGET.
+#   fuzz/run.sh assembly_toml|urdf|nurbs_json|package_file SECONDS [JOBS]
+set -euo pipefail
+cd "$(dirname "$0")"
+target=$1
+seconds=$2
+jobs=${3:-1}
+export RUSTFLAGS="--cfg fuzzing -Cpasses=sancov-module -Cllvm-args=-sanitizer-coverage-level=4 -Cllvm-args=-sanitizer-coverage-inline-8bit-counters -Cllvm-args=-sanitizer-coverage-pc-table -Cllvm-args=-sanitizer-coverage-trace-compares"
+cargo build --release --quiet --bin "$target"
+mkdir -p "corpus/$target" "artifacts/$target"
+# The real third-party URDFs beside the repository, when they are there, seed the URDF reader.
+extra=()
+if [ "$target" = urdf ] && [ -d ../../shared/data ]; then
+    extra=(../../shared/data/*/)
+fi
+exec "target/release/$target" -max_total_time="$seconds" -rss_limit_mb=4096 -timeout=20 \
+    -jobs="$jobs" -workers="$jobs" -print_final_stats=1 \
+    -artifact_prefix="artifacts/$target/" "corpus/$target" "seeds/$target" "${extra[@]}"
