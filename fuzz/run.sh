@@ -9,13 +9,19 @@ target=$1
 seconds=$2
 jobs=${3:-1}
 export RUSTFLAGS="--cfg fuzzing -Cpasses=sancov-module -Cllvm-args=-sanitizer-coverage-level=4 -Cllvm-args=-sanitizer-coverage-inline-8bit-counters -Cllvm-args=-sanitizer-coverage-pc-table -Cllvm-args=-sanitizer-coverage-trace-compares"
-cargo build --release --quiet --bin "$target"
+# An explicit --target keeps the instrumentation off build scripts and proc macros.
+host=$(rustc -vV | sed -n 's/^host: //p')
+cargo build --release --quiet --target "$host" --bin "$target"
 mkdir -p "corpus/$target" "artifacts/$target"
 # The real third-party URDFs beside the repository, when they are there, seed the URDF reader.
 extra=()
 if [ "$target" = urdf ] && [ -d ../../shared/data ]; then
     extra=(../../shared/data/*/)
 fi
-exec "target/release/$target" -max_total_time="$seconds" -rss_limit_mb=4096 -timeout=20 \
-    -jobs="$jobs" -workers="$jobs" -print_final_stats=1 \
+parallel=()
+if [ "$jobs" -gt 1 ]; then
+    parallel=(-jobs="$jobs" -workers="$jobs")
+fi
+exec "target/$host/release/$target" -max_total_time="$seconds" -rss_limit_mb=4096 -timeout=20 \
+    "${parallel[@]}" -print_final_stats=1 \
     -artifact_prefix="artifacts/$target/" "corpus/$target" "seeds/$target" "${extra[@]}"

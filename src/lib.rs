@@ -5,6 +5,7 @@ pub mod contact_plot;
 pub mod fuzz_entry;
 pub mod package_io;
 pub mod plot;
+pub mod progress;
 pub mod report_print;
 pub mod results_view;
 pub mod run_dynamic;

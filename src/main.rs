@@ -20,6 +20,9 @@ struct Cli {
     /// default is 80 % of this machine's memory.
     #[arg(long, global = true, value_name = "SIZE", value_parser = icada_preprocessor::memory::parse_size)]
     max_memory: Option<u64>,
+    /// No progress bars (they show on a terminal only, after a second).
+    #[arg(long, global = true)]
+    quiet: bool,
 }
 
 #[derive(Subcommand, Debug)]
@@ -240,6 +243,7 @@ fn quiet_on_closed_stdout() {
 fn main() -> ExitCode {
     quiet_on_closed_stdout();
     let cli = Cli::parse();
+    icada::progress::set_quiet(cli.quiet);
     if let Some(bytes) = cli.max_memory {
         icada_preprocessor::memory::set_limit(bytes);
     }

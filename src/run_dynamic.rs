@@ -122,25 +122,19 @@ pub fn run_file_from(
         .dynamic_settings(options)
         .map_err(|e| anyhow::anyhow!("{}: {e}", path.display()))?;
     let start = std::time::Instant::now();
-    // A progress bar on stderr, shown once a run has taken more than a second.
-    let mut bar: Option<indicatif::ProgressBar> = None;
+    let mut bar = crate::progress::Bar::new("simulated");
+    let t_end = settings.t_end;
+    let mut steps = 0usize;
     let mut progress = |fraction: f64| {
-        if bar.is_none() && start.elapsed().as_secs_f64() > 1.0 {
-            let b = indicatif::ProgressBar::with_draw_target(
-                Some(1000),
-                indicatif::ProgressDrawTarget::stderr(),
-            );
-            b.set_style(
-                indicatif::ProgressStyle::with_template(
-                    "{bar:40} {percent}% {elapsed} (eta {eta})",
-                )
-                .expect("valid template"),
-            );
-            bar = Some(b);
-        }
-        if let Some(b) = &bar {
-            b.set_position((fraction * 1000.0) as u64);
-        }
+        steps += 1;
+        let rate = steps as f64 / start.elapsed().as_secs_f64().max(1e-9);
+        bar.set(
+            fraction,
+            &format!(
+                "t = {:.4} of {t_end} s, {rate:.0} steps/s",
+                fraction * t_end
+            ),
+        );
     };
     let mut control = |fraction: f64| {
         progress(fraction);
@@ -148,9 +142,7 @@ pub fn run_file_from(
     };
     let solution = integrate(&built.model.system, &settings, &mut control)
         .map_err(|e| anyhow::anyhow!("{}: {e}", path.display()))?;
-    if let Some(b) = bar {
-        b.finish_and_clear();
-    }
+    bar.finish();
     Ok((built, settings, solution, start.elapsed().as_secs_f64()))
 }
 

@@ -4,7 +4,7 @@
 
 use icada_preprocessor::overrides::Overrides;
 use icada_preprocessor::package::Package;
-use icada_solver::statics::{joint_reactions, solve_static, StaticSolution};
+use icada_solver::statics::{joint_reactions, StaticSolution};
 use serde::Serialize;
 use std::path::Path;
 
@@ -76,8 +76,14 @@ pub struct JointReaction {
 /// Reads, builds and solves a model file's structure.
 pub fn solve_file(path: &Path, overrides: &Overrides) -> anyhow::Result<(Package, StaticSolution)> {
     let built = crate::package_io::open(path, overrides)?;
-    let solution = solve_static(&built.model.system, &built.model.statics)
-        .map_err(|e| anyhow::anyhow!("{}: {e}", path.display()))?;
+    let mut bar = crate::progress::Bar::new("load factor");
+    let solution = icada_solver::statics::solve_static_with_progress(
+        &built.model.system,
+        &built.model.statics,
+        &mut |factor| bar.set(factor, ""),
+    )
+    .map_err(|e| anyhow::anyhow!("{}: {e}", path.display()))?;
+    bar.finish();
     Ok((built, solution))
 }
 

@@ -1002,3 +1002,29 @@ fn plot_draws_mcap_series_to_png_and_svg() {
     );
     assert_eq!(err.trim().lines().count(), 1, "{err}");
 }
+
+/// Issue 18: a tire that names no formulation gets GCM, which locks in bending; it says so
+/// with the tire's line, and an explicit `formulation` silences it.
+#[test]
+fn a_tire_without_a_formulation_is_warned_about() {
+    let path = sample("tire_tread_grooves.toml");
+    let text = std::fs::read_to_string(&path).unwrap();
+    let explicit = "formulation = \"GCM\"\n";
+    assert!(text.contains(explicit));
+    let warnings = |text: String| {
+        let loaded = icada_formats::model_file::parse_model(&path, text).unwrap();
+        icada_preprocessor::package::Package::compile(&loaded)
+            .unwrap()
+            .record
+            .warnings
+    };
+    let implicit = warnings(text.replacen(explicit, "", 1));
+    assert_eq!(implicit.len(), 1, "{implicit:?}");
+    assert!(
+        implicit[0].contains(
+            "tire_tread_grooves.toml:17:1: `tire[0]`: tire `tire` names no `formulation`, so GCM"
+        ),
+        "{implicit:?}"
+    );
+    assert!(warnings(text).is_empty());
+}

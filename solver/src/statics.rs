@@ -142,6 +142,15 @@ pub fn solve_static(
     system: &MultibodySystem,
     settings: &StaticSettings,
 ) -> Result<StaticSolution, StaticError> {
+    solve_static_with_progress(system, settings, &mut |_| {})
+}
+
+/// As [`solve_static`], calling `progress` with the load factor of every converged step.
+pub fn solve_static_with_progress(
+    system: &MultibodySystem,
+    settings: &StaticSettings,
+    progress: &mut dyn FnMut(f64),
+) -> Result<StaticSolution, StaticError> {
     let model = system.structural.name.clone();
     if is_structure(system) {
         let rigid = unconstrained_rigid_modes(&system.structural);
@@ -190,6 +199,7 @@ pub fn solve_static(
             } => {
                 iterations += its;
                 factor = target;
+                progress(factor);
                 steps.push(StepRecord {
                     load_factor: target,
                     iterations: its,

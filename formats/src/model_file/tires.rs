@@ -11,8 +11,9 @@ use super::*;
 #[serde(deny_unknown_fields)]
 pub struct TireInput {
     pub name: String,
-    #[serde(default = "gcm")]
-    pub formulation: String,
+    /// GCM, ECM or SSM; without one, GCM with a warning (it locks in bending).
+    #[serde(default)]
+    pub formulation: Option<String>,
     #[serde(default)]
     pub profile: Option<String>,
     #[serde(default)]
@@ -46,10 +47,6 @@ pub struct TireInput {
     pub sections: Vec<TireSectionInput>,
     #[serde(default, rename = "groove")]
     pub grooves: Vec<GrooveInput>,
-}
-
-fn gcm() -> String {
-    "GCM".to_string()
 }
 
 /// One section across a tire.
@@ -112,8 +109,9 @@ pub struct GrooveInput {
 #[serde(deny_unknown_fields)]
 pub struct AirlessTireInput {
     pub name: String,
-    #[serde(default = "gcm")]
-    pub formulation: String,
+    /// GCM, ECM or SSM; without one, GCM with a warning (it locks in bending).
+    #[serde(default)]
+    pub formulation: Option<String>,
     pub material: String,
     #[serde(default)]
     pub center: [f64; 3],

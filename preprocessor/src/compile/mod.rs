@@ -258,7 +258,7 @@ fn compile_merged(loaded: &LoadedModel) -> Result<Compiled, InputError> {
             meshes,
             tires,
             ffr,
-            warnings: Vec::new(),
+            warnings: tires::formulation_warnings(loaded),
         },
         model: Model {
             system,

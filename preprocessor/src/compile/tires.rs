@@ -99,6 +99,42 @@ pub fn default_groove_shape() -> Shape {
     }
 }
 
+/// The formulation of a tire that names none.
+const DEFAULT_FORMULATION: &str = "GCM";
+
+/// One warning per tire without a `formulation`: the default GCM plate is about 18 % too
+/// stiff in bending at any mesh (its transverse normal and shear locking), where ECM and SSM
+/// are within 0.2 % (the `plate-bending` validation).
+pub(crate) fn formulation_warnings(loaded: &LoadedModel) -> Vec<String> {
+    let m = &loaded.model;
+    let unnamed = m
+        .tires
+        .iter()
+        .map(|t| ("tire", &t.name, &t.formulation))
+        .chain(
+            m.airless_tires
+                .iter()
+                .map(|t| ("airless_tire", &t.name, &t.formulation)),
+        );
+    let mut counts = std::collections::HashMap::new();
+    let mut out = Vec::new();
+    for (table, name, formulation) in unnamed {
+        let index = counts.entry(table).or_insert(0usize);
+        if formulation.is_none() {
+            out.push(
+                loaded
+                    .error(
+                        &root(table).index(*index),
+                        format!("tire `{name}` names no `formulation`, so GCM, which is about 18 % too stiff in bending at any mesh; `formulation = \"ECM\"` or `\"SSM\"` is locking-free (within 0.2 %), `\"GCM\"` keeps it without this warning"),
+                    )
+                    .to_string(),
+            );
+        }
+        *index += 1;
+    }
+    out
+}
+
 fn formulation_of(s: &str) -> Option<Formulation> {
     Formulation::parse(s).filter(|f| {
         icada_solver::elements::ElementKind::Plate3443
@@ -215,13 +251,11 @@ fn pneumatic_input(
 ) -> Result<(PneumaticTire, Option<FitReport>, Vec<ColumnProfile>), InputError> {
     let at = |k: &str| root("tire").index(i).key(k);
     let err = |path: KeyPath, msg: String| loaded.error(&path, msg);
-    let formulation = formulation_of(&tin.formulation).ok_or_else(|| {
+    let name = tin.formulation.as_deref().unwrap_or(DEFAULT_FORMULATION);
+    let formulation = formulation_of(name).ok_or_else(|| {
         err(
             at("formulation"),
-            format!(
-                "unknown or unavailable formulation `{}` for plate-3443 (GCM, ECM, SSM)",
-                tin.formulation
-            ),
+            format!("unknown or unavailable formulation `{name}` for plate-3443 (GCM, ECM, SSM)"),
         )
     })?;
     let shear_correction = tin.shear_correction.unwrap_or(1.0);
@@ -605,10 +639,11 @@ fn airless_meshes(
 ) -> Result<Vec<(String, PlateMesh)>, InputError> {
     let at = |k: &str| root("airless_tire").index(i).key(k);
     let err = |path: KeyPath, msg: String| loaded.error(&path, msg);
-    let formulation = formulation_of(&a.formulation).ok_or_else(|| {
+    let name = a.formulation.as_deref().unwrap_or(DEFAULT_FORMULATION);
+    let formulation = formulation_of(name).ok_or_else(|| {
         err(
             at("formulation"),
-            format!("unknown or unavailable formulation `{}`", a.formulation),
+            format!("unknown or unavailable formulation `{name}`"),
         )
     })?;
     let material = *tables.isotropic.get(&a.material).ok_or_else(|| {
