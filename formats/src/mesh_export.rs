@@ -1,5 +1,6 @@
 //! Triangle-surface export: binary glTF 2.0 (`.glb`, gltf-json for the document, meshopt
-//! for vertex-cache and vertex-fetch order) and VTK XML unstructured grids (`.vtu`). No
+//! for vertex-cache and vertex-fetch order; Y up as glTF specifies, through a parent node
+//! that turns icada's Z-up world) and VTK XML unstructured grids (`.vtu`). No
 //! physics: the caller tessellates.
 
 use gltf_json as json;
@@ -233,11 +234,20 @@ pub fn write_glb(path: &Path, meshes: &[SurfaceMesh]) -> Result<GlbStats, MeshEx
         name: None,
         uri: None,
     });
+    // glTF is Y-up; icada's world is Z-up: one parent node turns it by −90° about x
+    // ((x, y, z) → (x, z, −y)), so the meshes keep their world coordinates.
+    let half = std::f32::consts::FRAC_1_SQRT_2;
+    let z_up = root.push(json::Node {
+        children: Some(nodes),
+        name: Some("z-up world".into()),
+        rotation: Some(json::scene::UnitQuaternion([-half, 0.0, 0.0, half])),
+        ..Default::default()
+    });
     let scene = root.push(json::Scene {
         extensions: None,
         extras: Default::default(),
         name: None,
-        nodes,
+        nodes: vec![z_up],
     });
     root.scene = Some(scene);
     let werr = |detail: String| MeshExportError::Write {
@@ -541,6 +551,17 @@ mod tests {
         assert_eq!(&bytes[16..20], b"JSON");
         let doc: serde_json::Value = serde_json::from_slice(&bytes[20..20 + json_len]).unwrap();
         assert_eq!(doc["meshes"][0]["name"], "quad");
+        // Y up: the scene's one root turns the Z-up world by −90° about x.
+        let root = &doc["nodes"][doc["scenes"][0]["nodes"][0].as_u64().unwrap() as usize];
+        let q: Vec<f64> = root["rotation"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|x| x.as_f64().unwrap())
+            .collect();
+        let h = std::f64::consts::FRAC_1_SQRT_2;
+        assert!((q[0] + h).abs() < 1e-6 && q[1] == 0.0 && q[2] == 0.0 && (q[3] - h).abs() < 1e-6);
+        assert_eq!(root["children"][0], 0);
         assert_eq!(doc["accessors"][0]["count"], 4);
         assert_eq!(&bytes[20 + json_len + 4..20 + json_len + 8], b"BIN\0");
         assert_eq!((stats.vertices, stats.triangles), (4, 2));

@@ -1,5 +1,5 @@
 //! Simulation results as MCAP (zstd chunks): JSON channels (probes, energies, constraint
-//! residuals, solver statistics) with a permissive JSON schema, rigid-body poses as
+//! residuals, solver statistics) each with its JSON Schema ([`JsonSchema`]), rigid-body poses as
 //! Foxglove `foxglove.FrameTransform` (protobuf), deformed surfaces as `foxglove.SceneUpdate`
 //! triangle lists (`/scene`), the structural coordinates as little-endian f64 (`/state`,
 //! encoding [`STATE_ENCODING`], for `icada export --results`), and model metadata. Log times are the
@@ -31,7 +31,7 @@ pub enum ResultsError {
 pub struct ResultsWriter {
     path: PathBuf,
     writer: mcap::Writer<BufWriter<File>>,
-    json_schema: u16,
+    schemas: HashMap<&'static str, u16>,
     channels: HashMap<String, u16>,
     tf_channel: Option<u16>,
     scene_channel: Option<u16>,
@@ -49,6 +49,14 @@ impl std::fmt::Debug for ResultsWriter {
             .field("channels", &self.channels)
             .finish()
     }
+}
+
+/// A JSON Schema (draft 2020-12 text) naming a JSON channel's fields and their types, so
+/// that viewers (Foxglove's plot panel) offer them by name.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct JsonSchema {
+    pub name: &'static str,
+    pub text: &'static str,
 }
 
 fn nanos(t: f64) -> u64 {
@@ -72,9 +80,6 @@ impl ResultsWriter {
             .profile("icada")
             .create(BufWriter::new(file))
             .map_err(werr)?;
-        let json_schema = writer
-            .add_schema("icada.Record", "jsonschema", br#"{"type":"object"}"#)
-            .map_err(werr)?;
         writer
             .write_metadata(&mcap::records::Metadata {
                 name: "model".into(),
@@ -84,7 +89,7 @@ impl ResultsWriter {
         Ok(ResultsWriter {
             path: path.to_path_buf(),
             writer,
-            json_schema,
+            schemas: HashMap::new(),
             channels: HashMap::new(),
             tf_channel: None,
             scene_channel: None,
@@ -113,19 +118,32 @@ impl ResultsWriter {
             .map_err(|e| self.err(e))
     }
 
-    /// A JSON record on `topic` at simulation time `t` (s).
+    /// A JSON record on `topic` at simulation time `t` (s), its channel described by
+    /// `schema` (registered once per name).
     pub fn json(
         &mut self,
         topic: &str,
         t: f64,
         value: &serde_json::Value,
+        schema: &JsonSchema,
     ) -> Result<(), ResultsError> {
         let channel = match self.channels.get(topic) {
             Some(c) => *c,
             None => {
+                let id = match self.schemas.get(schema.name) {
+                    Some(id) => *id,
+                    None => {
+                        let id = self
+                            .writer
+                            .add_schema(schema.name, "jsonschema", schema.text.as_bytes())
+                            .map_err(|e| self.err(e))?;
+                        self.schemas.insert(schema.name, id);
+                        id
+                    }
+                };
                 let c = self
                     .writer
-                    .add_channel(self.json_schema, topic, "json", &BTreeMap::new())
+                    .add_channel(id, topic, "json", &BTreeMap::new())
                     .map_err(|e| self.err(e))?;
                 self.channels.insert(topic.to_string(), c);
                 c

@@ -9,7 +9,7 @@
 //! plate and tire surfaces as `foxglove.SceneUpdate`) and `/state` (the coordinates).
 //! The solver fills these plain records; the layout and names live only here.
 
-use crate::results::{ResultsError, ResultsWriter};
+use crate::results::{JsonSchema, ResultsError, ResultsWriter};
 use serde_json::{json, Map, Value};
 use std::collections::BTreeMap;
 use std::path::Path;
@@ -130,6 +130,42 @@ impl RunHeader {
     }
 }
 
+/// `/probes`: each probe's position and velocity by name.
+pub const PROBES: JsonSchema = JsonSchema {
+    name: "icada.Probes",
+    text: r#"{"$schema":"https://json-schema.org/draft/2020-12/schema","title":"icada.Probes","type":"object","properties":{"t":{"type":"number","description":"simulation time (s)"},"probes":{"type":"object","description":"by probe name","additionalProperties":{"type":"object","properties":{"position":{"type":"array","items":{"type":"number"},"description":"m"},"velocity":{"type":"array","items":{"type":"number"},"description":"m/s"}}}}}}"#,
+};
+
+/// `/energy` (J).
+pub const ENERGY: JsonSchema = JsonSchema {
+    name: "icada.Energy",
+    text: r#"{"$schema":"https://json-schema.org/draft/2020-12/schema","title":"icada.Energy","type":"object","properties":{"t":{"type":"number","description":"simulation time (s)"},"kinetic":{"type":"number","description":"J"},"strain":{"type":["number","null"],"description":"J (null where an element has no strain energy)"},"potential":{"type":"number","description":"J, gravity on bodies"},"external_work":{"type":"number","description":"J, work of the applied loads"}}}"#,
+};
+
+/// `/constraints`: the largest |Φ| (m) and |Φ_q q̇ + Φ_t| (m/s).
+pub const CONSTRAINTS: JsonSchema = JsonSchema {
+    name: "icada.Constraints",
+    text: r#"{"$schema":"https://json-schema.org/draft/2020-12/schema","title":"icada.Constraints","type":"object","properties":{"t":{"type":"number","description":"simulation time (s)"},"position":{"type":"number","description":"largest |Φ|"},"velocity":{"type":"number","description":"largest |Φ_q q̇ + Φ_t|"}}}"#,
+};
+
+/// `/solver`: Newton iterations and Jacobian evaluations so far.
+pub const SOLVER: JsonSchema = JsonSchema {
+    name: "icada.Solver",
+    text: r#"{"$schema":"https://json-schema.org/draft/2020-12/schema","title":"icada.Solver","type":"object","properties":{"t":{"type":"number","description":"simulation time (s)"},"newton_iterations":{"type":"integer"},"jacobian_evaluations":{"type":"integer"}}}"#,
+};
+
+/// `/ffr/{body}/{probe}`: position and deformation (m), stresses per element (Pa).
+pub const FFR_PROBE: JsonSchema = JsonSchema {
+    name: "icada.FfrProbe",
+    text: r#"{"$schema":"https://json-schema.org/draft/2020-12/schema","title":"icada.FfrProbe","type":"object","properties":{"t":{"type":"number","description":"simulation time (s)"},"position":{"type":"array","items":{"type":"number"},"description":"m"},"deformation":{"type":"array","items":{"type":"number"},"description":"m"},"axial_stress":{"type":"object","additionalProperties":{"type":"number"},"description":"Pa by element"},"bending_stress":{"type":"object","additionalProperties":{"type":"number"},"description":"Pa by element"},"axial_stress_filtered":{"type":"object","additionalProperties":{"type":"number"},"description":"Pa by element, low-passed"},"deformation_filtered":{"type":"array","items":{"type":"number"},"description":"m, low-passed"}}}"#,
+};
+
+/// `/contact/{set}`: totals (N), the patch centre (m) and the points in contact.
+pub const CONTACT_SET: JsonSchema = JsonSchema {
+    name: "icada.ContactSet",
+    text: r#"{"$schema":"https://json-schema.org/draft/2020-12/schema","title":"icada.ContactSet","type":"object","properties":{"t":{"type":"number","description":"simulation time (s)"},"points_in_contact":{"type":"integer"},"normal_force":{"type":"number","description":"N"},"friction_force":{"type":"number","description":"N"},"total_force":{"type":"array","items":{"type":"number"},"description":"N"},"patch_centre":{"type":["array","null"],"items":{"type":"number"},"description":"m"},"max_point_force":{"type":"number","description":"N"},"max_penetration":{"type":"number","description":"m"},"points":{"type":"array","items":{"type":"array","items":{"type":"number"}},"description":"[x, y, z (m), normal force (N)]"}}}"#,
+};
+
 /// {element: value} of a per-element list.
 fn by_element(elements: &[String], values: &[f64]) -> Value {
     Value::Object(
@@ -150,7 +186,7 @@ fn write_sample(w: &mut ResultsWriter, s: &SampleRecord) -> Result<(), ResultsEr
             json!({ "position": p.position, "velocity": p.velocity }),
         );
     }
-    w.json("/probes", t, &json!({ "t": t, "probes": probes }))?;
+    w.json("/probes", t, &json!({ "t": t, "probes": probes }), &PROBES)?;
     w.json(
         "/energy",
         t,
@@ -161,16 +197,19 @@ fn write_sample(w: &mut ResultsWriter, s: &SampleRecord) -> Result<(), ResultsEr
             "potential": s.potential_energy,
             "external_work": s.external_work,
         }),
+        &ENERGY,
     )?;
     w.json(
         "/constraints",
         t,
         &json!({ "t": t, "position": s.position_violation, "velocity": s.velocity_violation }),
+        &CONSTRAINTS,
     )?;
     w.json(
         "/solver",
         t,
         &json!({ "t": t, "newton_iterations": s.iterations, "jacobian_evaluations": s.jacobians }),
+        &SOLVER,
     )?;
     for p in &s.ffr {
         let mut record = json!({
@@ -184,7 +223,12 @@ fn write_sample(w: &mut ResultsWriter, s: &SampleRecord) -> Result<(), ResultsEr
             record["axial_stress_filtered"] = by_element(p.elements, axial);
             record["deformation_filtered"] = json!(deformation);
         }
-        w.json(&format!("/ffr/{}/{}", p.body, p.probe), t, &record)?;
+        w.json(
+            &format!("/ffr/{}/{}", p.body, p.probe),
+            t,
+            &record,
+            &FFR_PROBE,
+        )?;
     }
     for c in &s.contacts {
         w.json(
@@ -201,6 +245,7 @@ fn write_sample(w: &mut ResultsWriter, s: &SampleRecord) -> Result<(), ResultsEr
                 "max_penetration": c.max_penetration,
                 "points": c.points.iter().map(|(p, f)| [p[0], p[1], p[2], *f]).collect::<Vec<_>>(),
             }),
+            &CONTACT_SET,
         )?;
     }
     for b in &s.poses {
@@ -226,4 +271,117 @@ pub fn write_run<'a>(
         write_sample(&mut w, &s)?;
     }
     w.finish()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The JSON type names a value satisfies.
+    fn types_of(v: &Value) -> Vec<&'static str> {
+        match v {
+            Value::Null => vec!["null"],
+            Value::Bool(_) => vec!["boolean"],
+            Value::Number(n) if n.is_i64() || n.is_u64() => vec!["integer", "number"],
+            Value::Number(_) => vec!["number"],
+            Value::String(_) => vec!["string"],
+            Value::Array(_) => vec!["array"],
+            Value::Object(_) => vec!["object"],
+        }
+    }
+
+    /// Every JSON message of a written run has a schema of its own whose properties name
+    /// each field of the message with a type the value has.
+    #[test]
+    fn every_json_channel_has_a_schema_naming_its_fields() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("run.mcap");
+        let header = RunHeader {
+            name: "m".into(),
+            coordinates: 3,
+            elements: 1,
+            bodies: vec!["b".into()],
+            joints: vec![],
+            t_end: 1.0,
+            step: 0.1,
+            alpha: 0.0,
+            generator: "test".into(),
+            end: "completed".into(),
+            reached: 1.0,
+            failure: None,
+        };
+        let elements = vec!["e0".to_string()];
+        let points = vec![([0.0, 0.0, 0.0], 1.0)];
+        let record = SampleRecord {
+            t: 0.5,
+            surfaces: vec![],
+            state: &[],
+            probes: vec![ProbeState {
+                name: "tip",
+                position: &[0.0, 1.0, 2.0],
+                velocity: &[0.0, 0.0, 0.0],
+            }],
+            kinetic_energy: 1.0,
+            strain_energy: None,
+            potential_energy: 0.0,
+            external_work: 0.0,
+            position_violation: 0.0,
+            velocity_violation: 0.0,
+            iterations: 3,
+            jacobians: 1,
+            ffr: vec![FfrProbeState {
+                body: "b",
+                probe: "p",
+                elements: &elements,
+                position: [0.0; 3],
+                deformation: [0.0; 3],
+                axial_stress: vec![1.0],
+                bending_stress: vec![2.0],
+                filtered: Some((vec![1.0], [0.0; 3])),
+            }],
+            contacts: vec![ContactSetState {
+                name: "c",
+                points_in_contact: 1,
+                normal_force: 1.0,
+                friction_force: 0.0,
+                total_force: [0.0, 0.0, 1.0],
+                patch_centre: Some([0.0; 3]),
+                max_point_force: 1.0,
+                max_penetration: 1e-3,
+                points: &points,
+            }],
+            poses: vec![],
+        };
+        write_run(&path, &header, [record]).unwrap();
+        let bytes = std::fs::read(&path).unwrap();
+        let mut checked = 0;
+        for m in mcap::MessageStream::new(&bytes).unwrap() {
+            let m = m.unwrap();
+            if m.channel.message_encoding != "json" {
+                continue;
+            }
+            let schema = m.channel.schema.as_ref().expect("a schema");
+            assert_ne!(schema.name, "icada.Record", "{}", m.channel.topic);
+            let schema: Value = serde_json::from_slice(&schema.data).unwrap();
+            let value: Value = serde_json::from_slice(&m.data).unwrap();
+            for (key, field) in value.as_object().unwrap() {
+                let declared = &schema["properties"][key]["type"];
+                let declared: Vec<&str> = match declared {
+                    Value::String(s) => vec![s.as_str()],
+                    Value::Array(a) => a.iter().map(|x| x.as_str().unwrap()).collect(),
+                    _ => panic!("{}: `{key}` has no type in its schema", m.channel.topic),
+                };
+                assert!(
+                    types_of(field).iter().any(|t| declared.contains(t)),
+                    "{}: `{key}` = {field} is not {declared:?}",
+                    m.channel.topic
+                );
+            }
+            checked += 1;
+        }
+        assert_eq!(
+            checked, 6,
+            "probes, energy, constraints, solver, ffr, contact"
+        );
+    }
 }
