@@ -1028,3 +1028,24 @@ fn a_tire_without_a_formulation_is_warned_about() {
     );
     assert!(warnings(text).is_empty());
 }
+
+/// Issue 18: a run reported "no convergence" while its last residual was 5e-12: the step
+/// budget (50 steps or halvings per planned step) had run out on steps that converged. It
+/// is its own error now, saying so. The rolling cylinder at h = 0.2 s needs about 1e-3 s
+/// steps where it touches the ground, and halves its way there at every contact change.
+#[test]
+fn a_run_out_of_step_budget_says_its_steps_converged() {
+    let (code, _, err) = icada(&[
+        "run",
+        sample("rolling_cylinder.toml").to_str().unwrap(),
+        "--dt",
+        "0.2",
+        "--t-end",
+        "1",
+    ]);
+    assert_eq!(code, 1, "{err}");
+    assert_eq!(err.trim().lines().count(), 1, "{err}");
+    assert!(err.contains("exceed the budget of 300 steps"), "{err}");
+    assert!(err.contains("the last step converged"), "{err}");
+    assert!(!err.contains("no convergence"), "{err}");
+}
