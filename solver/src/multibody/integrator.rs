@@ -26,8 +26,12 @@
 //! through the Newton matrix's stiffness), or a fresh tangent's position increment is below
 //! the coordinates' resolution (round-off of stiff elastic forces, which a tight tolerance on
 //! small net forces can sit below).
-//! A step that fails is halved down to `min_step`, then reported with time, step and
-//! residual history; the steps after it are cut to land on the output times again. The initial accelerations are consistent:
+//! A step that fails is halved down to `min_step`; the steps after it are cut to land on
+//! the output times again. A run ends [`RunEnd::Failed`] when no step size down to
+//! `min_step` converges (time, step, the reason Newton stopped, the worst equation and the
+//! residual history), or when steps and halvings exceed 50 per planned step; it ends
+//! [`RunEnd::Interrupted`] when its caller says so; either way with the samples and state of
+//! the last completed step. The initial accelerations are consistent:
 //! [[M, Φ_qᵀ], [Φ_q, 0]][q̈₀; λ₀] = [F − Q; γ], and a₀ = q̈₀.
 //! Index-3 constraints leave the velocities free to drift (and the trapezoidal rule does
 //! not damp that drift); with `project_velocities` each step ends with the mass-orthogonal

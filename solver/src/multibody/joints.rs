@@ -12,7 +12,7 @@
 //! - node-to-body: r_node − p_body = 0, and with gradients r_α − A ā_α = 0 (3 or 12);
 //! - mimic (URDF `<mimic>`): one row coupling two joints' coordinates from their start,
 //!   Φ = Δ_f − m Δ_l with Δ = φ − φ₀ for a revolute joint (φ the angle of x_j about z_i,
-//!   [`super::forces::torsion_angle`], wrapped to (−π, π]) and Δ = d·z_i − s₀ for a
+//!   `forces::torsion_angle`, wrapped to (−π, π]) and Δ = d·z_i − s₀ for a
 //!   prismatic one; its Jacobian and Hessian are those of the two coordinates and
 //!   γ = −q̇ᵀ(∂²Φ/∂q²)q̇. A rotational follower's row is wrapped as a whole, so it holds for
 //!   any number of leader turns when m is an integer, and within half a turn otherwise;
