@@ -72,6 +72,10 @@ enum Command {
         /// zero-phase Butterworth, written beside the raw series in the CSV and MCAP.
         #[arg(long)]
         lowpass: Option<f64>,
+        /// Leave the deformed surfaces (`/scene`) and coordinates (`/state`) out of the MCAP
+        /// (smaller files for long runs of large meshes).
+        #[arg(long)]
+        no_surfaces: bool,
     },
     /// Preprocess an assembly into a package: meshes, connections, discontinuities and
     /// the elimination of the constant linear constraints.
@@ -336,6 +340,7 @@ fn run(cli: Cli) -> anyhow::Result<()> {
             initial,
             contact_png,
             lowpass,
+            no_surfaces,
         } => {
             run_dynamic::stop_runs_on_interrupt();
             let (built, settings, solution, wall) = run_dynamic::run_file_from(
@@ -345,7 +350,7 @@ fn run(cli: Cli) -> anyhow::Result<()> {
                     t_end,
                     dt,
                     // The MCAP carries the deformed surfaces and the coordinates.
-                    record_coordinates: output.is_some(),
+                    record_coordinates: output.is_some() && !no_surfaces,
                     ..Default::default()
                 },
                 initial.as_deref(),

@@ -131,6 +131,21 @@ fn the_spinning_ring_is_in_the_mcap_scene_and_the_vtu_series() {
     assert_eq!(code, 0, "{err}");
     assert!(err.contains("scene at t = 0.050000 s"), "{err}");
     assert_eq!(&std::fs::read(&png).unwrap()[1..4], b"PNG");
+    // `--no-surfaces` leaves /scene and /state out.
+    let bare = dir.path().join("bare.mcap");
+    let (code, _, err) = icada(&[
+        "run",
+        model.to_str().unwrap(),
+        "--t-end",
+        "0.01",
+        "--no-surfaces",
+        "-o",
+        bare.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{err}");
+    assert!(common::payloads(&bare)
+        .iter()
+        .all(|(topic, _)| topic != "/scene" && topic != "/state"));
     // Results of another model are refused.
     let (code, _, err) = icada(&[
         "export",
