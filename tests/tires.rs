@@ -405,7 +405,7 @@ fn tire_on_a_missing_wheel_link_names_the_line() {
         .unwrap_err()
         .to_string();
     assert!(
-        err.contains("jackal_flexible_tires.toml:20") && err.contains("front_left_wheel"),
+        err.contains("jackal_flexible_tires.toml:22") && err.contains("front_left_wheel"),
         "{err}"
     );
 }
