@@ -51,6 +51,18 @@ pub struct InputError {
     pub message: String,
 }
 
+impl InputError {
+    /// A file that cannot be read.
+    pub fn unreadable(path: &Path, e: &std::io::Error) -> Self {
+        InputError {
+            file: path.to_path_buf(),
+            position: None,
+            key: String::new(),
+            message: format!("cannot read: {e}"),
+        }
+    }
+}
+
 impl fmt::Display for InputError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         write!(f, "{}", self.file.display())?;

@@ -56,12 +56,7 @@ fn rotation(rpy: [f64; 3]) -> Matrix3<f64> {
 
 /// Reads a URDF into a model the multibody builder takes, with a report.
 pub fn read_urdf(path: &Path) -> Result<(LoadedModel, UrdfReport), InputError> {
-    let text = std::fs::read_to_string(path).map_err(|e| InputError {
-        file: path.to_path_buf(),
-        position: None,
-        key: String::new(),
-        message: format!("cannot read: {e}"),
-    })?;
+    let text = std::fs::read_to_string(path).map_err(|e| InputError::unreadable(path, &e))?;
     read_urdf_text(path, &text)
 }
 

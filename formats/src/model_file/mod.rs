@@ -806,12 +806,7 @@ impl LoadedModel {
 
 /// Reads and parses a model file (syntax, types and unknown keys).
 pub fn read_model(path: &Path) -> Result<LoadedModel, InputError> {
-    let text = std::fs::read_to_string(path).map_err(|e| InputError {
-        file: path.to_path_buf(),
-        position: None,
-        key: String::new(),
-        message: format!("cannot read: {e}"),
-    })?;
+    let text = std::fs::read_to_string(path).map_err(|e| InputError::unreadable(path, &e))?;
     parse_model(path, text)
 }
 
