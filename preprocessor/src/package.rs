@@ -8,7 +8,7 @@
 //! package runs bit-identically to its assembly. [`open`] is the one way in: a package file
 //! is read, anything else is compiled in memory, and both take the same path afterwards.
 
-use crate::compile::{FfrBodyReport, MeshSummary, TireReport};
+use crate::compile::{FfrBodyReport, GroovedSurface, MeshSummary, TireReport};
 use crate::connectivity::{ConstraintRecord, Discontinuity, EliminationSummary};
 use icada_formats::model_file::LoadedModel;
 use icada_formats::InputError;
@@ -39,6 +39,8 @@ pub struct Record {
     pub meshes: Vec<MeshSummary>,
     /// Meshed tires with their geometric error reports.
     pub tires: Vec<TireReport>,
+    /// Grooved elements of `[[plate]]` meshes: their thickness profiles (for tessellation).
+    pub grooved_plates: Vec<GroovedSurface>,
     /// FFR bodies: frame size, reference conditions and kept modes (the reduced bodies
     /// themselves are in the model).
     pub ffr: Vec<FfrBodyReport>,
@@ -65,12 +67,13 @@ impl Package {
         })
     }
 
-    /// The grooved tread surfaces of every tire (for tessellating their outer surfaces).
-    pub fn grooved_surfaces(&self) -> Vec<crate::compile::GroovedSurface> {
+    /// The grooved surfaces of every tire and plate (for tessellating them).
+    pub fn grooved_surfaces(&self) -> Vec<GroovedSurface> {
         self.record
             .tires
             .iter()
             .flat_map(|t| t.grooved_surfaces.iter().cloned())
+            .chain(self.record.grooved_plates.iter().cloned())
             .collect()
     }
 

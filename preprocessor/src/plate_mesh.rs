@@ -143,7 +143,9 @@ pub struct PlateMesh {
     pub element_size: (f64, f64),
 }
 
-/// Appends a meshed plate to `model` (`spec.length`/`width` are overwritten).
+/// Appends a meshed plate to `model` (`spec.length`/`width` are overwritten), with an
+/// explicit quadrature rule for the elements of column j (across, along v) where
+/// `column_rules[j]` has one (a groove or rib, ch. 3; empty for none).
 pub fn add_plate(
     model: &mut StructuralModel,
     name: &str,
@@ -151,6 +153,7 @@ pub fn add_plate(
     n: usize,
     m: usize,
     spec: &PlateSpec,
+    column_rules: &[Option<Vec<icada_solver::elements::RulePoint>>],
 ) -> Result<PlateMesh, (usize, usize, ElementError)> {
     let (lu, lv) = surface.parameter_lengths();
     let mut spec = spec.clone();
@@ -169,7 +172,13 @@ pub fn add_plate(
             let [x, xu, xv, normal] = surface.evaluate(i as f64 / n as f64, j as f64 / m as f64);
             [x, xu / lu, xv / lv, normal]
         },
-        |_, _| spec.clone(),
+        |_, j| {
+            let mut spec = spec.clone();
+            if let Some(Some(rule)) = column_rules.get(j) {
+                spec.rule = Some(rule.clone());
+            }
+            spec
+        },
     )
 }
 
@@ -398,6 +407,7 @@ mod tests {
             6,
             4,
             &spec(0.01),
+            &[],
         )
         .unwrap();
         assert_eq!(m.nodes.len(), 24);

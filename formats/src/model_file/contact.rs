@@ -19,7 +19,8 @@
 //! body = "box"                   # body-fixed points ū (m) ...
 //! points = [[0.5, 0.5, -0.1], [-0.5, 0.5, -0.1]]
 //! # ... or plate = "tread" (a plate or tire mesh) with grid = 3: n × n Gauss points per
-//! # element on its outer surface (z = +t/2; surface = "inner" for z = −t/2)
+//! # element on its outer surface (z = +t/2; surface = "inner" for z = −t/2), on a grooved
+//! # element the surface of the material
 //! ```
 
 use serde::{Deserialize, Serialize};

@@ -248,6 +248,11 @@ pub struct PlateInput {
     /// parameters; u along the element x, v along y.
     #[serde(default)]
     pub nurbs: Option<String>,
+    /// Grooves (trim) or ribs (overlap) along the element x (ch. 3); `center` is the
+    /// distance across the mesh from its `v0` edge (m), `side` `outer` (z = +t/2, default)
+    /// or `inner` (z = −t/2).
+    #[serde(default, rename = "groove")]
+    pub grooves: Vec<GrooveInput>,
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]

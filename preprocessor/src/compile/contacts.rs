@@ -1,7 +1,8 @@
 //! `[[ground]]` and `[[contact]]` → the system's grounds and contact sets (thesis §2.2.2):
 //! planes, height maps, bump tracks and OBJ/STL mesh files (meshed or read by [`crate::ground`]), and points on rigid bodies (given in world coordinates at the initial pose) or an
 //! n × n Gauss grid per element on a face of a plate or tire mesh (the outer one, z = +t/2,
-//! unless `surface` says otherwise), or with `rule = "quadrature"` the elements' own in-plane
+//! unless `surface` says otherwise; on a grooved element the face of the material, from its
+//! sampled thickness profile), or with `rule = "quadrature"` the elements' own in-plane
 //! Gauss points, on a grooved element those of its subdomain rule on the material's surface.
 
 use super::bodies::BodyNames;
@@ -29,6 +30,7 @@ pub(super) fn add_contacts(
     loaded: &LoadedModel,
     structure: &Structure,
     names: &BodyNames,
+    grooved: &[GroovedSurface],
     system: &mut MultibodySystem,
 ) -> Result<Vec<String>, InputError> {
     let m = &loaded.model;
@@ -317,7 +319,14 @@ pub(super) fn add_contacts(
                         quadrature_points(element, surface)
                     } else {
                         let [l, w] = element.extents().into();
-                        gauss_grid(n, n, l, w, surface.z(element.thickness()))
+                        let t = element.thickness();
+                        let mut grid = gauss_grid(n, n, l, w, surface.z(t));
+                        if let Some(g) = grooved.iter().find(|g| g.element == e) {
+                            for p in &mut grid {
+                                p[2] = t * surface_zeta(&g.samples, p[1] / w, surface);
+                            }
+                        }
+                        grid
                     };
                     out.extend(
                         locals
@@ -348,6 +357,26 @@ pub(super) fn add_contacts(
         });
     }
     Ok(grounds.into_iter().map(String::from).collect())
+}
+
+/// ζ = z/t of `surface` at η on a grooved element, interpolated linearly in its sampled
+/// thickness profile (η, ζ_lo, ζ_hi).
+fn surface_zeta(samples: &[[f64; 3]], eta: f64, surface: PressureSurface) -> f64 {
+    let k = samples
+        .partition_point(|s| s[0] <= eta)
+        .clamp(1, samples.len().max(2) - 1);
+    let (a, b) = (samples[k - 1], samples[k.min(samples.len() - 1)]);
+    let f = if b[0] > a[0] {
+        ((eta - a[0]) / (b[0] - a[0])).clamp(0.0, 1.0)
+    } else {
+        0.0
+    };
+    let [lo, hi] = [1, 2].map(|c| a[c] + f * (b[c] - a[c]));
+    match surface {
+        PressureSurface::Top => hi,
+        PressureSurface::Bottom => lo,
+        PressureSurface::Mid => 0.5 * (lo + hi),
+    }
 }
 
 /// An nx × ny Gauss grid over [0, l] × [0, w] at height z (physical local coordinates).

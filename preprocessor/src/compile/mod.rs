@@ -30,6 +30,7 @@ mod contacts;
 mod dampers;
 mod drives;
 mod ffr;
+mod grooves;
 mod joints;
 mod loads;
 mod materials;
@@ -222,7 +223,7 @@ fn compile_merged(loaded: &LoadedModel) -> Result<Compiled, InputError> {
         dimension: None,
     };
     beams::add_beams(loaded, &materials, &mut structure)?;
-    plates::add_plates(loaded, &materials, &mut structure)?;
+    let grooved_plates = plates::add_plates(loaded, &materials, &mut structure)?;
     let tires = tires::add_all(loaded, &materials, &mut structure)?;
     let reference_nodes = reference_nodes::add_reference_nodes(loaded, &mut structure)?;
     let gravity = loads::add_conditions(loaded, &mut structure)?;
@@ -241,7 +242,12 @@ fn compile_merged(loaded: &LoadedModel) -> Result<Compiled, InputError> {
     joints::add_joints(loaded, &structure, &names, &mut system)?;
     springs::add_springs(loaded, &structure, &names, &mut system)?;
     bodies::add_body_loads(loaded, &names, &mut system)?;
-    let grounds = contacts::add_contacts(loaded, &structure, &names, &mut system)?;
+    let grooved: Vec<GroovedSurface> = tires
+        .iter()
+        .flat_map(|t| t.grooved_surfaces.iter().cloned())
+        .chain(grooved_plates.iter().cloned())
+        .collect();
+    let grounds = contacts::add_contacts(loaded, &structure, &names, &grooved, &mut system)?;
     brush::add_brush_tires(loaded, &names, &grounds, &mut system)?;
     drives::add_drives(loaded, &mut system)?;
     dampers::add_radial_dampers(loaded, &structure, &mut system)?;
@@ -257,6 +263,7 @@ fn compile_merged(loaded: &LoadedModel) -> Result<Compiled, InputError> {
             elimination: connected.elimination,
             meshes,
             tires,
+            grooved_plates,
             ffr,
             warnings: tires::formulation_warnings(loaded),
         },

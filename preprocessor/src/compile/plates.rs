@@ -2,17 +2,21 @@
 //! torus or NURBS surface: formulation, material (isotropic, laminate or Mooney–Rivlin),
 //! mesh, shear correction and quadrature, each checked with its key.
 
+use super::grooves::{groove_columns, GrooveColumns};
+use super::GroovedSurface;
 use super::*;
 use crate::plate_mesh::{add_plate, Surface};
 use icada_solver::elements::{Formulation, PlateSpec};
 
-/// Meshes every `[[plate]]`, registering each under its name.
+/// Meshes every `[[plate]]`, registering each under its name; returns the grooved
+/// elements' thickness profiles (for tessellation).
 pub(super) fn add_plates(
     loaded: &LoadedModel,
     materials: &MaterialTables,
     structure: &mut Structure,
-) -> Result<(), InputError> {
+) -> Result<Vec<GroovedSurface>, InputError> {
     let err = |path: KeyPath, msg: String| loaded.error(&path, msg);
+    let mut grooved_surfaces = Vec::new();
     for (i, pl) in loaded.model.plates.iter().enumerate() {
         let at = |k: &str| root("plate").index(i).key(k);
         let formulation = Formulation::parse(&pl.formulation).ok_or_else(|| {
@@ -180,6 +184,24 @@ pub(super) fn add_plates(
             quadrature,
             rule: None,
         };
+        if nurbs.is_some() && !pl.grooves.is_empty() {
+            return Err(err(
+                at("groove"),
+                "grooves are for `rectangle`, `cylinder` and `torus` plates".to_string(),
+            ));
+        }
+        let (lu, lv) = surface.parameter_lengths();
+        let mut column_spec = spec.clone();
+        column_spec.length = lu / n as f64;
+        column_spec.width = lv / mm as f64;
+        let GrooveColumns { rules, profiles } = groove_columns(
+            loaded,
+            &root("plate").index(i),
+            &pl.grooves,
+            lv,
+            mm as usize,
+            |_| (&column_spec, pl.name.as_str()),
+        )?;
         let mesh = match &nurbs {
             Some(surface) => crate::plate_mesh::add_nurbs_plate(
                 &mut structure.model,
@@ -196,9 +218,20 @@ pub(super) fn add_plates(
                 n as usize,
                 mm as usize,
                 &spec,
+                &rules,
             ),
         }
         .map_err(|(ei, ej, e)| err(root("plate").index(i), format!("element [{ei}, {ej}]: {e}")))?;
+        for row in &mesh.elements {
+            for (j, &e) in row.iter().enumerate() {
+                if let Some(Some(samples)) = profiles.get(j) {
+                    grooved_surfaces.push(GroovedSurface {
+                        element: e,
+                        samples: samples.clone(),
+                    });
+                }
+            }
+        }
         if !structure.insert(&pl.name, MeshInfo::Plate(mesh)) {
             return Err(err(
                 at("name"),
@@ -206,5 +239,5 @@ pub(super) fn add_plates(
             ));
         }
     }
-    Ok(())
+    Ok(grooved_surfaces)
 }

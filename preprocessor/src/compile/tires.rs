@@ -4,6 +4,7 @@
 //! diagnostics and meshes with [`crate::tire_mesh`], [`crate::tread`] and
 //! [`crate::plate_mesh`].
 
+use super::grooves::{groove_columns, ColumnProfile, GrooveColumns};
 use super::{root, time_function_of, MaterialTables, MeshInfo, Structure};
 use crate::nurbs::{Curve, FitReport, Geometry};
 use crate::plate_mesh::{add_plate_grid, PlateGrid, PlateMesh};
@@ -11,10 +12,10 @@ use crate::tire_mesh::{
     add_pneumatic_tire, geometry_report, GeometryReport, PneumaticTire, RevolvedProfile,
     TireSection,
 };
-use crate::tread::{band_on_column, element_rule, Band, Integration, Method, Shape, Side};
+use crate::tread::Shape;
 use icada_formats::model_file::{AirlessTireInput, LoadedModel, PressureInput, TireInput};
 use icada_formats::{InputError, KeyPath};
-use icada_solver::elements::{Formulation, PlateMaterial, PlateQuadrature, PlateSpec, RulePoint};
+use icada_solver::elements::{Formulation, PlateMaterial, PlateQuadrature, PlateSpec};
 use icada_solver::model::StructuralModel;
 use icada_solver::pressure::{PressureLoad, PressureSurface};
 use nalgebra::Vector3;
@@ -409,172 +410,31 @@ fn pneumatic_input(
         sections,
         rules: Vec::new(),
     };
-    let (rules, profiles) = groove_rules(loaded, i, tin, &tire)?;
+    let GrooveColumns { rules, profiles } = groove_rules(loaded, i, tin, &tire)?;
     tire.rules = rules;
     Ok((tire, fit, profiles))
 }
 
-/// Sampled thickness interval of a grooved column.
-type ColumnProfile = Option<Vec<[f64; 3]>>;
-/// Explicit quadrature rule of a grooved column.
-type ColumnRule = Option<Vec<RulePoint>>;
-
-/// Per column across, the explicit quadrature rule of the grooves that cross it and the
-/// sampled thickness interval (for tessellation).
+/// Per column across the tire, the explicit quadrature rule of the grooves that cross it
+/// and the sampled thickness interval (for tessellation).
 fn groove_rules(
     loaded: &LoadedModel,
     i: usize,
     tin: &TireInput,
     tire: &PneumaticTire,
-) -> Result<(Vec<ColumnRule>, Vec<ColumnProfile>), InputError> {
-    if tin.grooves.is_empty() {
-        return Ok((Vec::new(), Vec::new()));
-    }
-    let err = |path: KeyPath, msg: String| loaded.error(&path, msg);
-    let length = tire.geometry.profile.length();
-    let m = tire.across;
-    let w = length / m as f64;
-    let (section_of, _) = crate::tire_mesh::section_layout(&tire.sections, m);
-    let mut bands = Vec::new();
-    for (k, g) in tin.grooves.iter().enumerate() {
-        let gat = |key: &str| root("tire").index(i).key("groove").index(k).key(key);
-        if !(g.width > 0.0 && g.depth > 0.0 && g.width.is_finite() && g.depth.is_finite()) {
-            return Err(err(gat("width"), "width and depth must be positive".into()));
-        }
-        let span = (g.center - 0.5 * g.width, g.center + 0.5 * g.width);
-        if span.0 < 0.0 || span.1 > length {
-            return Err(err(
-                gat("center"),
-                format!(
-                    "the groove [{:.4}, {:.4}] m leaves the profile's arc length [0, {length:.4}] m",
-                    span.0, span.1
-                ),
-            ));
-        }
-        let method = match g.method.as_deref().unwrap_or("trim") {
-            "trim" => Method::Trim,
-            "overlap" => Method::Overlap,
-            other => {
-                return Err(err(
-                    gat("method"),
-                    format!("`{other}`: use `trim` or `overlap`"),
-                ))
-            }
-        };
-        let side = match g.side.as_deref().unwrap_or("outer") {
-            "outer" => Side::Top,
-            "inner" => Side::Bottom,
-            other => {
-                return Err(err(
-                    gat("side"),
-                    format!("`{other}`: use `outer` or `inner`"),
-                ))
-            }
-        };
-        let shape = match &g.shape {
-            None => default_groove_shape(),
-            Some(p) => {
-                let path = crate::input::relative_to(&loaded.path, p);
-                match Geometry::read(&path).map_err(|e| err(gat("shape"), e.to_string()))? {
-                    Geometry::Curve(c) | Geometry::Fitted(c, _) => Shape { curve: c },
-                    Geometry::Surface(_) => {
-                        return Err(err(gat("shape"), "a groove shape is a curve".into()))
-                    }
-                }
-            }
-        };
-        let points = g.points.unwrap_or(3);
-        let subdomains = g.subdomains.unwrap_or(3);
-        if !(1..=20).contains(&points) || !(1..=20).contains(&subdomains) {
-            return Err(err(
-                gat("points"),
-                "points and subdomains must be 1 to 20".into(),
-            ));
-        }
-        let integration = match g.integration.as_deref().unwrap_or("subdomain") {
-            "subdomain" => Integration::Subdomain {
-                points: points as usize,
-                subdomains: subdomains as usize,
-            },
-            "global" => Integration::Global {
-                points: points as usize,
-            },
-            other => {
-                return Err(err(
-                    gat("integration"),
-                    format!("`{other}`: use `subdomain` or `global`"),
-                ))
-            }
-        };
-        bands.push((
-            k,
-            Band {
-                shape,
-                side,
-                method,
-                amplitude: g.depth,
-                span,
-            },
-            integration,
-        ));
-    }
-    let mut rules = vec![None; m];
-    let mut profiles = vec![None; m];
-    for j in 0..m {
-        let spec = &tire.sections[section_of[j]].spec;
-        let mut features = Vec::new();
-        let mut integration = None;
-        for (k, band, integ) in &bands {
-            if let Some(f) = band_on_column(band, j as f64 * w, w, spec.thickness) {
-                if f.method == Method::Trim && f.amplitude >= 1.0 {
-                    return Err(err(
-                        root("tire").index(i).key("groove").index(*k).key("depth"),
-                        format!(
-                            "{} m cuts through the {} m section",
-                            band.amplitude, spec.thickness
-                        ),
-                    ));
-                }
-                features.push(f);
-                integration = Some(*integ);
-            }
-        }
-        if features.is_empty() {
-            continue;
-        }
-        if !matches!(
-            spec.material,
-            PlateMaterial::Isotropic(_) | PlateMaterial::MooneyRivlin { .. }
-        ) {
-            let section = &tire.sections[section_of[j]].name;
-            return Err(err(
-                root("tire").index(i).key("groove"),
-                format!("a groove crosses the layered section `{section}`; grooves need a single-material section"),
-            ));
-        }
-        let q = spec.quadrature;
-        rules[j] = Some(element_rule(
-            &features,
-            integration.expect("set with features"),
-            q.in_plane[0],
-            q.thickness,
-        ));
-        let mut etas: Vec<f64> = (0..=48).map(|k| k as f64 / 48.0).collect();
-        for f in &features {
-            etas.extend([f.eta.0, f.eta.1]);
-        }
-        etas.sort_by(f64::total_cmp);
-        etas.dedup_by(|a, b| (*a - *b).abs() < 1e-12);
-        profiles[j] = Some(
-            etas.iter()
-                .map(|&eta| {
-                    let (lo, hi) = crate::tread::thickness_interval(&features, eta);
-                    [eta, lo, hi]
-                })
-                .collect(),
-        );
-    }
-    Ok((rules, profiles))
+) -> Result<GrooveColumns, InputError> {
+    let (section_of, _) = crate::tire_mesh::section_layout(&tire.sections, tire.across);
+    groove_columns(
+        loaded,
+        &root("tire").index(i),
+        &tin.grooves,
+        tire.geometry.profile.length(),
+        tire.across,
+        |j| {
+            let section = &tire.sections[section_of[j]];
+            (&section.spec, section.name.as_str())
+        },
+    )
 }
 
 /// Builds the `[[airless_tire]]` entries; returns their meshes' names.
