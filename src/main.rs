@@ -172,6 +172,10 @@ enum Command {
         /// Title (default: the results file's name).
         #[arg(long)]
         title: Option<String>,
+        /// Another run (repeatable) whose same series share the plot, each named by its
+        /// file's stem.
+        #[arg(long, conflicts_with = "scene")]
+        compare: Vec<PathBuf>,
     },
     /// Run validation cases against the thesis and analytic solutions.
     Validate {
@@ -665,9 +669,13 @@ fn run(cli: Cli) -> anyhow::Result<()> {
             series,
             output,
             title,
+            compare,
             ..
         } => {
-            let data = icada::plot::read_series(&results, &series)?;
+            let runs: Vec<&std::path::Path> = std::iter::once(results.as_path())
+                .chain(compare.iter().map(PathBuf::as_path))
+                .collect();
+            let data = icada::plot::read_runs(&runs, &series)?;
             let title = title.unwrap_or_else(|| {
                 results
                     .file_name()

@@ -3,7 +3,8 @@
 //! plotters. A series is `TOPIC.FIELD`, the field a dotted path into the channel's JSON with
 //! `[i]` for array components: `/energy.kinetic`, `/probes.probes.tip.position[2]`,
 //! `/ffr/chassis/hoop-top.deformation[2]`, `/contact/front.normal_force`. The unit on the
-//! axis comes from the field's name (J, m, m/s, N, Pa).
+//! axis comes from the field's name (J, m, m/s, N, Pa). `--compare OTHER.mcap` draws the same
+//! series of other runs (variants of one model) beside them.
 
 use plotters::prelude::*;
 use serde_json::Value;
@@ -105,44 +106,98 @@ fn field<'a>(value: &'a Value, path: &[&str]) -> Result<&'a Value, String> {
     Ok(at)
 }
 
-/// The series `specs` read from the MCAP at `path`.
+/// The series `specs` read from the MCAP at `path`; a spec `A - B` is the difference of two
+/// series of one unit sampled at the same times (a relative motion, or a gradient as a probe
+/// at r + r_x minus the node's).
 pub fn read_series(path: &Path, specs: &[String]) -> anyhow::Result<Vec<Series>> {
     let channels = read_channels(path)?;
     specs
         .iter()
-        .map(|spec| {
-            // The longest topic that the spec starts with, followed by a field path.
-            let topic = channels
-                .keys()
-                .filter(|t| spec.starts_with(t.as_str()) && spec[t.len()..].starts_with('.'))
-                .max_by_key(|t| t.len())
-                .ok_or_else(|| {
-                    anyhow::anyhow!(
-                        "{}: `{spec}` names no channel with a field (TOPIC.FIELD; topics: {})",
-                        path.display(),
-                        channels.keys().cloned().collect::<Vec<_>>().join(", ")
-                    )
-                })?;
-            let rest: Vec<&str> = spec[topic.len() + 1..].split('.').collect();
-            let mut points = Vec::new();
-            for (t, value) in &channels[topic] {
-                let v = field(value, &rest)
-                    .map_err(|e| anyhow::anyhow!("{}: `{spec}`: {e}", path.display()))?;
-                let y = v.as_f64().ok_or_else(|| {
-                    anyhow::anyhow!(
-                        "{}: `{spec}` is not a number (add a component, e.g. `[0]`, or a field)",
+        .map(|spec| match spec.split_once(" - ") {
+            None => one_series(path, &channels, spec),
+            Some((a, b)) => {
+                let (a, b) = (
+                    one_series(path, &channels, a.trim())?,
+                    one_series(path, &channels, b.trim())?,
+                );
+                let same_times = a.points.len() == b.points.len()
+                    && a.points.iter().zip(&b.points).all(|(p, q)| p.0 == q.0);
+                if !same_times || a.unit != b.unit {
+                    anyhow::bail!(
+                        "{}: `{spec}`: the two series need the same unit and sample times",
                         path.display()
-                    )
-                })?;
-                points.push((*t, y));
+                    );
+                }
+                Ok(Series {
+                    name: spec.clone(),
+                    unit: a.unit,
+                    points: a
+                        .points
+                        .iter()
+                        .zip(&b.points)
+                        .map(|(p, q)| (p.0, p.1 - q.1))
+                        .collect(),
+                })
             }
-            Ok(Series {
-                name: spec.clone(),
-                unit: unit_of(topic, &rest),
-                points,
-            })
         })
         .collect()
+}
+
+/// One `TOPIC.FIELD` series of the channels read from `path`.
+fn one_series(
+    path: &Path,
+    channels: &BTreeMap<String, Vec<(f64, Value)>>,
+    spec: &str,
+) -> anyhow::Result<Series> {
+    // The longest topic that the spec starts with, followed by a field path.
+    let topic = channels
+        .keys()
+        .filter(|t| spec.starts_with(t.as_str()) && spec[t.len()..].starts_with('.'))
+        .max_by_key(|t| t.len())
+        .ok_or_else(|| {
+            anyhow::anyhow!(
+                "{}: `{spec}` names no channel with a field (TOPIC.FIELD; topics: {})",
+                path.display(),
+                channels.keys().cloned().collect::<Vec<_>>().join(", ")
+            )
+        })?;
+    let rest: Vec<&str> = spec[topic.len() + 1..].split('.').collect();
+    let mut points = Vec::new();
+    for (t, value) in &channels[topic] {
+        let v = field(value, &rest)
+            .map_err(|e| anyhow::anyhow!("{}: `{spec}`: {e}", path.display()))?;
+        let y = v.as_f64().ok_or_else(|| {
+            anyhow::anyhow!(
+                "{}: `{spec}` is not a number (add a component, e.g. `[0]`, or a field)",
+                path.display()
+            )
+        })?;
+        points.push((*t, y));
+    }
+    Ok(Series {
+        name: spec.to_string(),
+        unit: unit_of(topic, &rest),
+        points,
+    })
+}
+
+/// The series `specs` of each run in `runs`, named `RUN: SPEC` (RUN the file's stem) when
+/// there are several, so that variants of one model share a plot.
+pub fn read_runs(runs: &[&Path], specs: &[String]) -> anyhow::Result<Vec<Series>> {
+    let mut out = Vec::new();
+    for run in runs {
+        let mut series = read_series(run, specs)?;
+        if runs.len() > 1 {
+            let stem = run
+                .file_stem()
+                .map_or(String::new(), |s| s.to_string_lossy().into_owned());
+            for s in &mut series {
+                s.name = format!("{stem}: {}", s.name);
+            }
+        }
+        out.extend(series);
+    }
+    Ok(out)
 }
 
 /// Draws `series` against time into `out` (.png or .svg).

@@ -988,6 +988,47 @@ fn plot_draws_mcap_series_to_png_and_svg() {
         text.contains("<svg") && text.contains("<polyline"),
         "{text}"
     );
+    // The same series of a second run beside the first, each named by its file.
+    let other = dir.path().join("other.mcap");
+    std::fs::copy(&mcap_path, &other).unwrap();
+    let (code, _, err) = icada(&[
+        "plot",
+        mcap_path.to_str().unwrap(),
+        "/energy.kinetic",
+        "--compare",
+        other.to_str().unwrap(),
+        "-o",
+        svg.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let stem = mcap_path.file_stem().unwrap().to_string_lossy();
+    assert!(
+        err.contains(&format!("{stem}: /energy.kinetic: 51 points"))
+            && err.contains("other: /energy.kinetic: 51 points"),
+        "{err}"
+    );
+    // A difference of two series of one unit.
+    let (code, _, err) = icada(&[
+        "plot",
+        mcap_path.to_str().unwrap(),
+        "/energy.kinetic - /energy.potential",
+        "-o",
+        svg.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{err}");
+    assert!(
+        err.contains("/energy.kinetic - /energy.potential: 51 points"),
+        "{err}"
+    );
+    let (code, _, err) = icada(&[
+        "plot",
+        mcap_path.to_str().unwrap(),
+        "/energy.kinetic - /constraints.position",
+        "-o",
+        svg.to_str().unwrap(),
+    ]);
+    assert_ne!(code, 0);
+    assert!(err.contains("the same unit"), "{err}");
     let (code, _, err) = icada(&[
         "plot",
         mcap_path.to_str().unwrap(),

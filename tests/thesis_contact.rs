@@ -1,15 +1,26 @@
-//! The thesis's contact studies (§3.6.1): the grooved plate dropped on the ground
-//! (`plate_contact.toml`, one element; `plate_contact_2x2.toml`, 2 × 2 elements with two
-//! grooves). The thesis publishes figures, not numbers: its claims are checked here, that
-//! the contact point's position at t = 1 s converges as the points per subdomain (Fig. 24)
-//! and the subdomains (Fig. 25) grow, and that the contact force under the grooves is zero
-//! (Fig. 26).
+//! The thesis's contact studies: the grooved plate dropped on the ground (§3.6.1,
+//! `plate_contact.toml`, one element; `plate_contact_2x2.toml`, 2 × 2 elements with two
+//! grooves) and the bulldozer settling on its four tires (§2.5.2, `bulldozer.toml` and
+//! `bulldozer_composite.toml`; its rolling run is `tests/bulldozer_rolling.rs`). The thesis
+//! publishes figures for these, not numbers, besides the bulldozer's counts: its claims are
+//! checked here, that the contact point's position at t = 1 s converges as the points per
+//! subdomain (Fig. 24) and the subdomains (Fig. 25) grow, that the contact force under the
+//! grooves is zero (Fig. 26), and that the composite tires deform less (Fig. 13).
 
 mod common;
 
 use icada_solver::multibody::integrator::solve_system;
 use icada_solver::multibody::system::Loading;
 use icada_solver::terms::contact::summaries_under;
+
+/// The probe named `name` of a built model, by index.
+fn probe(b: &icada_preprocessor::package::Package, name: &str) -> usize {
+    let probes = &b.model.system.structural.probes;
+    probes
+        .iter()
+        .position(|p| p.name == name)
+        .expect("the sample has the probe")
+}
 
 /// Runs the one-element plate with the groove's `points` per subdomain and `subdomains`
 /// per groove; returns the probe's height at t = 1 s (m).
@@ -101,4 +112,83 @@ fn bad_plate_grooves_are_refused_with_their_key() {
         through.contains("groove[0].depth") && through.contains("cuts through"),
         "{through}"
     );
+}
+
+/// §2.5.2: "9 ANCF-RNs …, 144 ANCF fully parameterized plate elements, 408 constraint
+/// equations describing the tire-rim-vehicle assembly that are eliminated at a preprocessing
+/// stage, 26 gradient vector constraints … and a total of 2412 nodal coordinates", for both
+/// tire variants (exact counts). icada eliminates 1224 scalar rows, 3 × 408: the thesis counts
+/// vector equations (each bead node tied rigidly to its rim: 4 vectors of 3; 96 bead nodes,
+/// 384; axle ends rigid on the chassis, 4 × 4 = 16; rims revolute on the axles, position and
+/// r_y, 4 × 2 = 8).
+#[test]
+fn the_bulldozer_has_the_thesis_counts() {
+    for sample in ["bulldozer.toml", "bulldozer_composite.toml"] {
+        let b = common::build_sample(sample);
+        let structure = &b.model.system.structural;
+        let plates = structure
+            .elements
+            .iter()
+            .filter(|r| r.element.plate_spec().is_some())
+            .count();
+        assert_eq!(plates, 144, "{sample}");
+        assert_eq!(
+            structure.elements.len() - plates,
+            9,
+            "{sample}: reference nodes"
+        );
+        assert_eq!(structure.coordinate_count(), 2412, "{sample}");
+        let rigidity: usize = structure.rigidity.iter().map(|r| r.pairs.len()).sum();
+        assert_eq!(rigidity, 26, "{sample}");
+        let e = &b.record.elimination;
+        assert_eq!((e.equations, e.rank), (1224, 1224), "{sample}");
+        assert!(e.redundant.is_empty() && e.eliminated, "{sample}: {e:?}");
+        assert_eq!(e.equations, 3 * 408);
+    }
+}
+
+/// Settled on the ground (0.45 s from the Table 3 pose; the ANCF tread lies up to 28 mm
+/// inside the exact 1.314 m radius, so the vehicle first drops onto its tires), the four
+/// tires share the weight (the mean Σ f_n over 0.3-0.45 s, as the chassis still heaves by
+/// 0.1 mm, equals m g within 1 %, measured 1.8e-3 and 2.5e-3 composite; left and right equal to 1e-6), and Fig. 13's claim holds for the tires: the composite tires flatten less under the
+/// load. Flattening is the radial distance of the top tread node from the rim minus that of
+/// the bottom one: measured 0.332 mm non-composite, 0.128 mm composite. (The chassis itself
+/// sits 0.08 mm lower on the composite tires, because these grow 0.35 mm less under the
+/// 400 kPa; both effects are two orders below the 28 mm drop.)
+#[test]
+fn the_bulldozer_settles_and_its_composite_tires_flatten_less() {
+    let flattening = |sample: &str| -> f64 {
+        let b = common::build_sample(sample);
+        let system = &b.model.system;
+        let mut settings = b.model.dynamics.clone().unwrap();
+        settings.t_end = 0.45;
+        let run = solve_system(system, &settings).expect("the bulldozer settles");
+        let last = run.samples.last().unwrap();
+        let weight = system.total_mass() * 9.81;
+        let forces: Vec<f64> = last.contacts.iter().map(|c| c.normal_force).collect();
+        let settled: Vec<f64> = run
+            .samples
+            .iter()
+            .filter(|s| s.t >= 0.3 - 1e-9)
+            .map(|s| s.contacts.iter().map(|c| c.normal_force).sum())
+            .collect();
+        let total = settled.iter().sum::<f64>() / settled.len() as f64;
+        eprintln!("{sample}: mean Σ f_n {total:.1} N over 0.3-0.45 s, weight {weight:.1} N, per tire at 0.45 s {forces:?}");
+        assert!(
+            (total - weight).abs() < 1e-2 * weight,
+            "{total} vs {weight}"
+        );
+        assert!((forces[0] - forces[1]).abs() < 1e-6 * weight);
+        assert!((forces[2] - forces[3]).abs() < 1e-6 * weight);
+        let at = |name: &str| &last.probes[probe(&b, name)];
+        let (rim, top, bottom) = (at("rim-fr"), at("crown-fr"), at("bottom-fr"));
+        let radius = |p: &Vec<f64>| (p[0] - rim[0]).hypot(p[2] - rim[2]);
+        let f = radius(top) - radius(bottom);
+        eprintln!("{sample}: flattening {f:.4e} m");
+        f
+    };
+    let plain = flattening("bulldozer.toml");
+    let composite = flattening("bulldozer_composite.toml");
+    assert!(plain > 0.0 && composite > 0.0);
+    assert!(composite < 0.6 * plain, "{composite} vs {plain}");
 }

@@ -603,6 +603,7 @@ pub fn merge_urdf(loaded: LoadedModel) -> Result<(LoadedModel, Option<UrdfReport
             path: loaded.path,
             text: loaded.text,
             model,
+            origins: loaded.origins,
         },
         Some(report),
     ))

@@ -66,15 +66,20 @@ use serde::{Deserialize, Serialize};
 use std::path::Path;
 
 mod contact;
+mod extends;
 mod joints;
 mod tires;
 pub use contact::*;
+pub use extends::Origins;
 pub use joints::*;
 pub use tires::*;
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct ModelFile {
+    /// Another assembly in the same folder this one changes (see [`extends`]).
+    #[serde(default)]
+    pub extends: Option<String>,
     pub name: String,
     #[serde(default)]
     pub description: String,
@@ -742,7 +747,11 @@ pub struct ProbeInput {
     pub xi: Option<f64>,
     #[serde(default)]
     pub eta: Option<f64>,
-    /// Offset across the section (m), default 0 (centre line); beams only.
+    /// Offset along the node's r_x (m), default 0; reference nodes only (a probe at x = 1
+    /// reads r + r_x, so its difference from the node's own probe is the gradient r_x).
+    #[serde(default)]
+    pub x: f64,
+    /// Offset across the section (m), default 0 (centre line); beams and reference nodes.
     #[serde(default)]
     pub y: f64,
     /// Offset through the thickness (m), default 0 (mid-surface / centre line).
@@ -793,6 +802,8 @@ pub struct LoadedModel {
     pub path: std::path::PathBuf,
     pub text: String,
     pub model: ModelFile,
+    /// With `extends`: the files the model was merged from, to locate its keys.
+    pub origins: Origins,
 }
 
 impl LoadedModel {
@@ -805,7 +816,14 @@ impl LoadedModel {
 
     /// An error at key `path` of this file.
     pub fn error(&self, path: &KeyPath, message: impl Into<String>) -> InputError {
-        self.source().error(path, message)
+        match self.origins.locate(path) {
+            Some((file, text, in_file)) => {
+                let mut e = Source { file, text }.error(&in_file, message);
+                e.key = path.to_string();
+                e
+            }
+            None => self.source().error(path, message),
+        }
     }
 }
 
@@ -817,14 +835,45 @@ pub fn read_model(path: &Path) -> Result<LoadedModel, InputError> {
 
 /// Parses model text that came from `path`.
 pub fn parse_model(path: &Path, text: String) -> Result<LoadedModel, InputError> {
-    let source = Source {
-        file: path,
-        text: &text,
-    };
-    let model: ModelFile = toml::from_str(&text).map_err(|e| source.from_toml(&e))?;
+    if let Some(model) = check_alone(path, &text)? {
+        return Ok(LoadedModel {
+            path: path.to_path_buf(),
+            text,
+            model,
+            origins: Origins::default(),
+        });
+    }
+    let (table, origins) = extends::merged_table(path, &text, &mut Vec::new())?;
+    let model = ModelFile::deserialize(table).map_err(|e| InputError {
+        file: path.to_path_buf(),
+        position: None,
+        key: String::new(),
+        message: format!("merged with the file it extends: {}", e.message()),
+    })?;
     Ok(LoadedModel {
         path: path.to_path_buf(),
         text,
         model,
+        origins,
     })
+}
+
+/// One model file checked on its own (syntax, types, unknown keys): the model, or None for
+/// a file that extends another (its required keys may come from there, so a missing one is
+/// left to the merged model).
+fn check_alone(path: &Path, text: &str) -> Result<Option<ModelFile>, InputError> {
+    let source = Source { file: path, text };
+    match toml::from_str::<ModelFile>(text) {
+        Ok(model) if model.extends.is_none() => Ok(Some(model)),
+        Ok(_) => Ok(None),
+        Err(e) => {
+            let extends =
+                toml::from_str::<toml::Table>(text).is_ok_and(|t| t.contains_key("extends"));
+            if extends && e.message().starts_with("missing field") {
+                Ok(None)
+            } else {
+                Err(source.from_toml(&e))
+            }
+        }
+    }
 }

@@ -148,6 +148,12 @@ pub(super) fn probe_location(
             Err((Some(key), format!("must lie in [0, 1], got {v}")))
         }
     };
+    if p.x != 0.0 && !matches!(info, MeshInfo::Reference { .. }) {
+        return Err((
+            Some("x"),
+            "is an offset along a reference node's r_x; on a mesh use `node`, or `element` with `xi`".to_string(),
+        ));
+    }
     match (info, &p.node, &p.element) {
         (MeshInfo::Beam(b), Some(node), None) => {
             let nd = select_nodes(info, node).map_err(|m| (Some("node"), m))?;
@@ -192,7 +198,7 @@ pub(super) fn probe_location(
             let (xi, eta) = (fraction("xi", p.xi)?, fraction("eta", p.eta)?);
             Ok((pm.elements[*i as usize][*j as usize], [xi * l, eta * w, p.z]))
         }
-        (MeshInfo::Reference { element, .. }, Some(_), None) => Ok((*element, [0.0, p.y, p.z])),
+        (MeshInfo::Reference { element, .. }, Some(_), None) => Ok((*element, [p.x, p.y, p.z])),
         _ => Err((None, "give either `node`, or `element` (an index for beams, [i, j] for plates) with optional `xi`/`eta`".to_string())),
     }
 }

@@ -223,6 +223,25 @@ fn touching<'a>(
     })
 }
 
+/// The points of contact set `set` touching the ground at (q, q̇) in a run: (index into the
+/// set's points, normal force f_n).
+pub fn touching_points(
+    system: &MultibodySystem,
+    set: usize,
+    q: &[f64],
+    v: &[f64],
+) -> Vec<(usize, f64)> {
+    system.contacts[set]
+        .points
+        .iter()
+        .enumerate()
+        .filter_map(|(i, p)| {
+            let k = kinematics(system, p, q, v);
+            contact_at(system, set, p, &k, regime(&None)).map(|c| (i, c.normal_force))
+        })
+        .collect()
+}
+
 /// The start coordinates for the static stick law (None in time).
 fn static_start(system: &MultibodySystem, s: &State) -> Option<Vec<f64>> {
     matches!(s.loading, Loading::Static(_)).then(|| system.initial_state().0)
