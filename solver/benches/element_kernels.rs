@@ -123,11 +123,13 @@ const PLATE_RULES: [PlateQuadrature; 2] = [
         in_plane: [7, 7],
         thickness: 3,
         reduced_thickness: 1,
+        reduced_in_plane: None,
     },
     PlateQuadrature {
         in_plane: [4, 4],
         thickness: 2,
         reduced_thickness: 1,
+        reduced_in_plane: None,
     },
 ];
 

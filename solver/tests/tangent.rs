@@ -157,6 +157,7 @@ fn plate_element(
             in_plane: [4, 4],
             thickness: 2,
             reduced_thickness: 1,
+            reduced_in_plane: None,
         },
         rule: None,
     };

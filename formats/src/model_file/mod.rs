@@ -270,6 +270,10 @@ pub struct PlateQuadratureInput {
     /// Points through the thickness for the Mooney–Rivlin volumetric term.
     #[serde(default = "one_point")]
     pub reduced_thickness: i64,
+    /// Gauss points along x and y for the Mooney–Rivlin volumetric term (default: those of
+    /// `in_plane`; on a grooved element only x applies).
+    #[serde(default)]
+    pub reduced_in_plane: Option<[i64; 2]>,
 }
 
 fn one_point() -> i64 {

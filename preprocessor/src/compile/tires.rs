@@ -34,7 +34,14 @@ pub(crate) fn plate_quadrature(
         ("in_plane", q.in_plane[1]),
         ("thickness", q.thickness),
         ("reduced_thickness", q.reduced_thickness),
-    ] {
+    ]
+    .into_iter()
+    .chain(
+        q.reduced_in_plane
+            .iter()
+            .flatten()
+            .map(|&v| ("reduced_in_plane", v)),
+    ) {
         if !(1..=20).contains(&v) {
             return Err((key, format!("must be between 1 and 20 points, got {v}")));
         }
@@ -43,6 +50,7 @@ pub(crate) fn plate_quadrature(
         in_plane: [q.in_plane[0] as usize, q.in_plane[1] as usize],
         thickness: q.thickness as usize,
         reduced_thickness: q.reduced_thickness as usize,
+        reduced_in_plane: q.reduced_in_plane.map(|[x, y]| [x as usize, y as usize]),
     })
 }
 

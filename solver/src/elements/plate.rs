@@ -16,7 +16,11 @@
 //!   (δ would miss the (1−ν²) of the plate-strip solution). ECM uses the same E^k as D₀ on
 //!   the full rule and D − D₀ on the mid-surface of each layer.
 //! - Mooney–Rivlin: deviatoric energy on the full rule, volumetric energy on a rule with
-//!   fewer points through the thickness (selectively reduced integration, §3.6.3).
+//!   fewer points through the thickness and, with `reduced_in_plane`, in the plane
+//!   (selectively reduced integration, §3.6.3). On a grooved element's explicit rule the
+//!   reduced rule has one point through the material of each lateral abscissa, at its
+//!   centroid, and optionally fewer along x; the lateral subdomain points stay (the thesis
+//!   leaves reduced subdomain integration open).
 
 use super::beam::{ecm, gcm};
 use super::continuum::{Constitutive, Law, Term};
@@ -174,6 +178,11 @@ pub struct PlateQuadrature {
     pub thickness: usize,
     /// Points through the thickness for the reduced (Mooney–Rivlin volumetric) rule.
     pub reduced_thickness: usize,
+    /// Gauss points along x and y of the reduced rule (None: those of the full rule). On an
+    /// element with an explicit (grooved) rule only the x count applies: its lateral
+    /// subdomain points stay.
+    #[serde(default)]
+    pub reduced_in_plane: Option<[usize; 2]>,
 }
 
 impl Default for PlateQuadrature {
@@ -182,6 +191,7 @@ impl Default for PlateQuadrature {
             in_plane: [7, 7],
             thickness: 3,
             reduced_thickness: 1,
+            reduced_in_plane: None,
         }
     }
 }
@@ -220,7 +230,7 @@ fn regions(spec: &PlateSpec, layers: &[(f64, f64)]) -> Vec<Region> {
             .iter()
             .map(|&(p, wt)| ([p[0] * l, p[1] * w, p[2] * t], wt * l * w * t))
             .collect();
-        let reduced = reduce_through_thickness(&pts, t);
+        let reduced = reduce_through_thickness(&pts, spec.quadrature.reduced_in_plane, l);
         return vec![Region {
             points: pts,
             reduced,
@@ -228,13 +238,13 @@ fn regions(spec: &PlateSpec, layers: &[(f64, f64)]) -> Vec<Region> {
         }];
     }
     let q = spec.quadrature;
-    let xs = gauss_legendre(q.in_plane[0], 0.0, l);
-    let ys = gauss_legendre(q.in_plane[1], 0.0, w);
+    let [rx, ry] = q.reduced_in_plane.unwrap_or(q.in_plane);
     layers
         .iter()
         .enumerate()
         .map(|(layer, &(z0, z1))| {
-            let tensor = |nz: usize| {
+            let tensor = |nx: usize, ny: usize, nz: usize| {
+                let (xs, ys) = (gauss_legendre(nx, 0.0, l), gauss_legendre(ny, 0.0, w));
                 let zs = gauss_legendre(nz, z0, z1);
                 let mut pts = Vec::with_capacity(xs.len() * ys.len() * zs.len());
                 for &(x, wx) in &xs {
@@ -247,27 +257,60 @@ fn regions(spec: &PlateSpec, layers: &[(f64, f64)]) -> Vec<Region> {
                 pts
             };
             Region {
-                points: tensor(q.thickness),
-                reduced: tensor(q.reduced_thickness),
+                points: tensor(q.in_plane[0], q.in_plane[1], q.thickness),
+                reduced: tensor(rx, ry, q.reduced_thickness),
                 layer,
             }
         })
         .collect()
 }
 
-/// For explicit rules: the same in-plane points at z = 0 carrying the thickness weight.
-fn reduce_through_thickness(points: &[RulePoint], _t: f64) -> Vec<RulePoint> {
-    let mut out: Vec<RulePoint> = Vec::new();
+/// For explicit rules: one point through the material of each in-plane point, at the
+/// weighted mean z of its thickness points (the midpoint of the material interval, where the
+/// one-point Gauss rule lies) carrying their weight. With a reduced count n_x along x, each
+/// lateral abscissa's column is then integrated by n_x Gauss points along [0, l] at its
+/// mean z, with the column's weight shared by the Gauss weights.
+fn reduce_through_thickness(
+    points: &[RulePoint],
+    reduced_in_plane: Option<[usize; 2]>,
+    l: f64,
+) -> Vec<RulePoint> {
+    let same = |a: f64, b: f64| (a - b).abs() < 1e-14 * (1.0 + a.abs());
+    // (x, y) → (Σ w z, Σ w)
+    let mut columns: Vec<([f64; 2], f64, f64)> = Vec::new();
     for &(p, w) in points {
-        match out
+        match columns
             .iter_mut()
-            .find(|(q, _)| (q[0] - p[0]).abs() < 1e-14 && (q[1] - p[1]).abs() < 1e-14)
+            .find(|(q, _, _)| same(q[0], p[0]) && same(q[1], p[1]))
         {
-            Some((_, wq)) => *wq += w,
-            None => out.push(([p[0], p[1], 0.0], w)),
+            Some((_, wz, wq)) => {
+                *wz += w * p[2];
+                *wq += w;
+            }
+            None => columns.push(([p[0], p[1]], w * p[2], w)),
         }
     }
-    out
+    let Some([nx, _]) = reduced_in_plane else {
+        return columns
+            .into_iter()
+            .map(|(q, wz, w)| ([q[0], q[1], wz / w], w))
+            .collect();
+    };
+    // y → (Σ w z, Σ w) over the column's x points.
+    let mut rows: Vec<(f64, f64, f64)> = Vec::new();
+    for (q, wz, w) in columns {
+        match rows.iter_mut().find(|(y, _, _)| same(*y, q[1])) {
+            Some((_, rz, rw)) => {
+                *rz += wz;
+                *rw += w;
+            }
+            None => rows.push((q[1], wz, w)),
+        }
+    }
+    let xs = gauss_legendre(nx, 0.0, l);
+    rows.into_iter()
+        .flat_map(|(y, wz, w)| xs.iter().map(move |&(x, wx)| ([x, y, wz / w], w * wx / l)))
+        .collect()
 }
 
 fn positive(v: f64) -> bool {
@@ -520,6 +563,32 @@ pub(super) fn build(
 mod tests {
     use super::*;
 
+    /// The reduced rule of an explicit (grooved) rule keeps each column's volume and its
+    /// material centroid, with or without fewer points along x: a column whose material is
+    /// z ∈ [−0.3, 0.5] (trimmed from below) gets its point at z = 0.1, not at the mid-plane.
+    #[test]
+    fn reduced_explicit_rule_keeps_volume_and_centroid() {
+        let (l, w) = (2.0, 1.0);
+        let mut rule = Vec::new();
+        for &(x, wx) in &gauss_legendre(3, 0.0, l) {
+            for (y, wy, lo) in [(0.25, 0.5, -0.5), (0.75, 0.5, -0.3)] {
+                for &(z, wz) in &gauss_legendre(3, lo, 0.5) {
+                    rule.push(([x, y * w, z], wx * wy * wz));
+                }
+            }
+        }
+        let volume: f64 = rule.iter().map(|p| p.1).sum();
+        for reduced in [None, Some([2, 1]), Some([1, 1])] {
+            let r = reduce_through_thickness(&rule, reduced, l);
+            let v: f64 = r.iter().map(|p| p.1).sum();
+            assert!((v - volume).abs() < 1e-14, "{reduced:?}: {v} vs {volume}");
+            let trimmed: Vec<_> = r.iter().filter(|p| p.0[1] > 0.5).collect();
+            assert!(trimmed.iter().all(|p| (p.0[2] - 0.1).abs() < 1e-14));
+            let along_x = reduced.map_or(3, |[nx, _]| nx);
+            assert_eq!(r.len(), 2 * along_x, "{reduced:?}");
+        }
+    }
+
     #[test]
     fn strain_transform_matches_tensor_rotation() {
         let a = nalgebra::Rotation3::from_euler_angles(0.3, -0.7, 1.1).into_inner();
@@ -587,6 +656,7 @@ mod tests {
                 in_plane: [3, 4],
                 thickness: 2,
                 reduced_thickness: 1,
+                reduced_in_plane: None,
             },
             rule: None,
         };
