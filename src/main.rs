@@ -421,7 +421,9 @@ fn run(cli: Cli) -> anyhow::Result<()> {
             json_view,
             json,
         } => {
+            let spinner = icada::progress::Spinner::new("building");
             let summary = package_io::build(&assembly, &output, json_view.as_deref())?;
+            spinner.finish();
             if json {
                 print_json(&summary)?;
             } else {
@@ -516,9 +518,11 @@ fn run(cli: Cli) -> anyhow::Result<()> {
                 EigenSolver::Dense => EigenMethod::Dense,
                 EigenSolver::Sparse => EigenMethod::Sparse,
             };
+            let spinner = icada::progress::Spinner::new("solving for modes");
             let modes = frame
                 .modes_using(&[], count + 6, method)
                 .map_err(|e| anyhow::anyhow!("{}: {e}", model.display()))?;
+            spinner.finish();
             // Free–free: the six lowest are the rigid-body modes.
             let elastic = &modes[6..];
             if let Some(out) = &vtk {
@@ -559,7 +563,9 @@ fn run(cli: Cli) -> anyhow::Result<()> {
             vtk,
             ..
         } => {
+            let spinner = icada::progress::Spinner::new("building");
             let pkg = package_io::open(&model, &Overrides::default())?;
+            spinner.finish();
             let system = &pkg.model.system;
             let flexible: Vec<_> = system
                 .bodies
@@ -623,8 +629,10 @@ fn run(cli: Cli) -> anyhow::Result<()> {
             );
             let count = count.unwrap_or(10);
             anyhow::ensure!(count > 0, "--count must be at least 1");
+            let spinner = icada::progress::Spinner::new("solving for modes");
             let modes = icada_solver::modes::modes(&system.structural, count)
                 .map_err(|e| anyhow::anyhow!("{}: {e}", model.display()))?;
+            spinner.finish();
             let list: Vec<serde_json::Value> = modes
                 .iter()
                 .enumerate()

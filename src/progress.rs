@@ -62,3 +62,48 @@ impl Bar {
         }
     }
 }
+
+/// A spinner with the elapsed time, for a command with no measure of how far it is (a build,
+/// an eigen solve): shown after a second, cleared when dropped or finished.
+#[derive(Debug)]
+pub struct Spinner {
+    bar: indicatif::ProgressBar,
+}
+
+impl Spinner {
+    /// A spinner labelled `what`, drawn from a background thread once a second has passed.
+    pub fn new(what: &str) -> Self {
+        let bar = if QUIET.load(Ordering::Relaxed) {
+            indicatif::ProgressBar::hidden()
+        } else {
+            indicatif::ProgressBar::with_draw_target(None, indicatif::ProgressDrawTarget::stderr())
+        };
+        let (later, what) = (bar.clone(), what.to_string());
+        std::thread::spawn(move || {
+            std::thread::sleep(std::time::Duration::from_secs(1));
+            if later.is_finished() {
+                return;
+            }
+            if let Ok(style) = indicatif::ProgressStyle::with_template("{spinner} {msg} {elapsed}")
+            {
+                later.set_style(style);
+            }
+            later.set_message(what);
+            later.enable_steady_tick(std::time::Duration::from_millis(120));
+        });
+        Spinner { bar }
+    }
+
+    /// Clears the spinner.
+    pub fn finish(self) {
+        self.bar.finish_and_clear();
+    }
+}
+
+impl Drop for Spinner {
+    fn drop(&mut self) {
+        if !self.bar.is_finished() {
+            self.bar.finish_and_clear();
+        }
+    }
+}
