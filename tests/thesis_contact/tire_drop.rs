@@ -3,9 +3,9 @@
 //! figures: the contact force is zero in the grooves (Fig. 32b), |J| stays near 1 at the
 //! bottom of the tread (Fig. 33), and node 1's vertical position converges as the mesh is
 //! refined (Fig. 34, against a commercial FE code whose numbers are not published). A long
-//! validation run, its own target.
+//! validation run.
 
-mod common;
+use crate::common;
 
 use icada_solver::contact::ContactPoint;
 use icada_solver::multibody::integrator::solve_system;

@@ -1,13 +1,13 @@
 //! The thesis's contact studies: the grooved plate dropped on the ground (§3.6.1,
 //! `plate_contact.toml`, one element; `plate_contact_2x2.toml`, 2 × 2 elements with two
 //! grooves) and the bulldozer settling on its four tires (§2.5.2, `bulldozer.toml` and
-//! `bulldozer_composite.toml`; its rolling run is `tests/bulldozer_rolling.rs`). The thesis
+//! `bulldozer_composite.toml`; its rolling run is `bulldozer_rolling.rs` beside this file). The thesis
 //! publishes figures for these, not numbers, besides the bulldozer's counts: its claims are
 //! checked here, that the contact point's position at t = 1 s converges as the points per
 //! subdomain (Fig. 24) and the subdomains (Fig. 25) grow, that the contact force under the
 //! grooves is zero (Fig. 26), and that the composite tires deform less (Fig. 13).
 
-mod common;
+use crate::common;
 
 use icada_solver::multibody::integrator::solve_system;
 use icada_solver::multibody::system::Loading;

@@ -1,10 +1,10 @@
 //! The thesis's bulldozer run (§2.5.3, Figs. 12, 14-17), `bulldozer.toml` end to end: it
 //! settles, a 150 kN forward force on the chassis node from 0.3 s to 1.5 s sets it rolling,
-//! and it coasts to 3 s. A long validation run (about 4 minutes on 2 cores), its own target.
+//! and it coasts to 3 s. A long validation run (about 4 minutes on 2 cores).
 //! The thesis shows figures, not numbers; what they show is checked, with analytic bounds
 //! where mechanics gives them.
 
-mod common;
+use crate::common;
 
 use icada_solver::multibody::integrator::solve_system;
 use std::time::Instant;
