@@ -69,12 +69,7 @@ impl Package {
 
     /// The grooved surfaces of every tire and plate (for tessellating them).
     pub fn grooved_surfaces(&self) -> Vec<GroovedSurface> {
-        self.record
-            .tires
-            .iter()
-            .flat_map(|t| t.grooved_surfaces.iter().cloned())
-            .chain(self.record.grooved_plates.iter().cloned())
-            .collect()
+        crate::compile::all_grooved_surfaces(&self.record.tires, &self.record.grooved_plates)
     }
 
     /// The ANCF structure of the model.

@@ -149,12 +149,18 @@ fn the_bulldozer_has_the_thesis_counts() {
 
 /// Settled on the ground (0.45 s from the Table 3 pose; the ANCF tread lies up to 28 mm
 /// inside the exact 1.314 m radius, so the vehicle first drops onto its tires), the four
-/// tires share the weight (the mean Σ f_n over 0.3-0.45 s, as the chassis still heaves by
-/// 0.1 mm, equals m g within 1 %, measured 1.8e-3 and 2.5e-3 composite; left and right equal to 1e-6), and Fig. 13's claim holds for the tires: the composite tires flatten less under the
+/// tires share the weight: the mean Σ f_n over 0.3-0.45 s (the chassis still heaves by
+/// 0.1 mm) equals m g within 1 % (measured 1.8e-3, composite 2.5e-3), left and right equal
+/// to 1e-6. Fig. 13's claim holds for the tires: the composite tires flatten less under the
 /// load. Flattening is the radial distance of the top tread node from the rim minus that of
-/// the bottom one: measured 0.332 mm non-composite, 0.128 mm composite. (The chassis itself
-/// sits 0.08 mm lower on the composite tires, because these grow 0.35 mm less under the
-/// 400 kPa; both effects are two orders below the 28 mm drop.)
+/// the bottom one: measured 0.332 mm non-composite, 0.128 mm composite, a ratio of 0.386.
+/// Bound from the walls' stiffnesses (both ν = 0): the composite wall (50 mm at 2.05 GPa,
+/// 30 mm at 11.3, 20 mm at 4.18) has 2.63 × the membrane stiffness Σ E t and 1.55 × the
+/// bending stiffness Σ E ∫(z − z_n)² of the plain 0.1 m wall at 2 GPa, so the ratio lies
+/// between 1/2.63 = 0.381 (membrane-dominated) and 1/1.55 = 0.645 (bending-dominated);
+/// tolerance 5 % below the lower end. (The chassis itself sits 0.08 mm lower on the
+/// composite tires, because these grow 0.35 mm less under the 400 kPa; both effects are two
+/// orders below the 28 mm drop.)
 #[test]
 fn the_bulldozer_settles_and_its_composite_tires_flatten_less() {
     let flattening = |sample: &str| -> f64 {
@@ -190,5 +196,9 @@ fn the_bulldozer_settles_and_its_composite_tires_flatten_less() {
     let plain = flattening("bulldozer.toml");
     let composite = flattening("bulldozer_composite.toml");
     assert!(plain > 0.0 && composite > 0.0);
-    assert!(composite < 0.6 * plain, "{composite} vs {plain}");
+    let ratio = composite / plain;
+    assert!(
+        (0.95 * 0.381..0.645).contains(&ratio),
+        "{composite} vs {plain}: ratio {ratio}"
+    );
 }

@@ -186,6 +186,19 @@ fn root(key: &str) -> KeyPath {
     KeyPath::default().key(key)
 }
 
+/// The grooved elements' thickness profiles of every tire and then every plate (for the
+/// contact grids and for tessellation).
+pub(crate) fn all_grooved_surfaces(
+    tires: &[TireReport],
+    plates: &[GroovedSurface],
+) -> Vec<GroovedSurface> {
+    tires
+        .iter()
+        .flat_map(|t| t.grooved_surfaces.iter().cloned())
+        .chain(plates.iter().cloned())
+        .collect()
+}
+
 /// Parses an element-kind name.
 pub fn parse_kind(s: &str) -> Option<ElementKind> {
     ElementKind::ALL.into_iter().find(|k| k.name() == s)
@@ -242,11 +255,7 @@ fn compile_merged(loaded: &LoadedModel) -> Result<Compiled, InputError> {
     joints::add_joints(loaded, &structure, &names, &mut system)?;
     springs::add_springs(loaded, &structure, &names, &mut system)?;
     bodies::add_body_loads(loaded, &names, &mut system)?;
-    let grooved: Vec<GroovedSurface> = tires
-        .iter()
-        .flat_map(|t| t.grooved_surfaces.iter().cloned())
-        .chain(grooved_plates.iter().cloned())
-        .collect();
+    let grooved = all_grooved_surfaces(&tires, &grooved_plates);
     let grounds = contacts::add_contacts(loaded, &structure, &names, &grooved, &mut system)?;
     brush::add_brush_tires(loaded, &names, &grounds, &mut system)?;
     drives::add_drives(loaded, &mut system)?;

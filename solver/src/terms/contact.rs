@@ -231,13 +231,19 @@ pub fn touching_points(
     q: &[f64],
     v: &[f64],
 ) -> Vec<(usize, f64)> {
+    let s = State {
+        q,
+        v,
+        loading: Loading::At(0.0),
+    };
     system.contacts[set]
         .points
         .iter()
         .enumerate()
         .filter_map(|(i, p)| {
-            let k = kinematics(system, p, q, v);
-            contact_at(system, set, p, &k, regime(&None)).map(|c| (i, c.normal_force))
+            touching(system, set, std::iter::once(p), &s, Regime::Dynamic)
+                .next()
+                .map(|(_, c)| (i, c.normal_force))
         })
         .collect()
 }
