@@ -58,14 +58,15 @@ pub struct JointEntry {
 #[derive(Debug, Clone, Serialize)]
 pub struct SpringEntry {
     pub name: String,
-    /// linear | torsional
+    /// linear | linear-curve | torsional | bushing
     pub kind: String,
     pub parent: String,
     pub child: String,
-    /// N/m or N m/rad.
-    pub stiffness: f64,
-    /// N s/m or N m s/rad.
-    pub damping: f64,
+    /// N/m or N m/rad: one value, a curve's slope at the free length, or a bushing's six
+    /// (along and about the parent frame's x, y, z).
+    pub stiffness: Vec<f64>,
+    /// N s/m or N m s/rad, as `stiffness`.
+    pub damping: Vec<f64>,
 }
 
 #[derive(Debug, Clone, Serialize)]
@@ -216,13 +217,21 @@ pub fn inspect(pkg: &Package, hash: &str) -> Inspection {
         .force_elements
         .iter()
         .map(|f| {
-            let (kind, stiffness, damping) = match f.kind {
+            let (kind, stiffness, damping) = match &f.kind {
+                ForceKind::Linear {
+                    curve: Some(c),
+                    damping,
+                    ..
+                } => ("linear-curve", vec![c.tension(0.0).1], vec![*damping]),
                 ForceKind::Linear {
                     stiffness, damping, ..
-                } => ("linear", stiffness, damping),
+                } => ("linear", vec![*stiffness], vec![*damping]),
+                ForceKind::Bushing { stiffness, damping } => {
+                    ("bushing", stiffness.to_vec(), damping.to_vec())
+                }
                 ForceKind::Torsional {
                     stiffness, damping, ..
-                } => ("torsional", stiffness, damping),
+                } => ("torsional", vec![*stiffness], vec![*damping]),
             };
             SpringEntry {
                 name: f.name.clone(),

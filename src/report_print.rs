@@ -61,10 +61,27 @@ pub fn print_inspection(s: &crate::package_io::Inspection) {
             j.name, j.kind, j.parent, j.child
         );
     }
+    if s.joints.len() > 1 {
+        println!(
+            "  joints by kind: {}",
+            tally(s.joints.iter().map(|j| j.kind.as_str()))
+        );
+    }
+    if s.springs.len() > 1 {
+        println!(
+            "  spring-dampers and bushings by kind: {}",
+            tally(s.springs.iter().map(|sp| sp.kind.as_str()))
+        );
+    }
     for sp in &s.springs {
         println!(
-            "  spring {:<18} {:<12} {} -> {}  k {:.4e}, c {:.4e}",
-            sp.name, sp.kind, sp.parent, sp.child, sp.stiffness, sp.damping
+            "  spring {:<18} {:<12} {} -> {}  k {}, c {}",
+            sp.name,
+            sp.kind,
+            sp.parent,
+            sp.child,
+            exponents(&sp.stiffness),
+            exponents(&sp.damping)
         );
     }
     for c in &s.contacts {
@@ -192,4 +209,29 @@ pub fn print_inspection(s: &crate::package_io::Inspection) {
             p.name, p.pressure, p.elements
         );
     }
+}
+
+/// Values as `1.0000e4` (one) or `[1.0000e4, …]` (several).
+fn exponents(values: &[f64]) -> String {
+    let each: Vec<String> = values.iter().map(|x| format!("{x:.4e}")).collect();
+    match each.as_slice() {
+        [one] => one.clone(),
+        _ => format!("[{}]", each.join(", ")),
+    }
+}
+
+/// `kind count` pairs in order of first appearance: `revolute 20, spherical 16`.
+fn tally<'a>(kinds: impl Iterator<Item = &'a str>) -> String {
+    let mut counts: Vec<(&str, usize)> = Vec::new();
+    for k in kinds {
+        match counts.iter_mut().find(|(name, _)| *name == k) {
+            Some((_, n)) => *n += 1,
+            None => counts.push((k, 1)),
+        }
+    }
+    counts
+        .iter()
+        .map(|(k, n)| format!("{k} {n}"))
+        .collect::<Vec<_>>()
+        .join(", ")
 }

@@ -428,10 +428,13 @@ pub fn write_mcap(
             .bodies
             .iter()
             .zip(&s.bodies)
-            .map(|(b, q)| BodyPose {
+            .zip(s.velocities.iter().zip(&s.angular_velocities))
+            .map(|((b, q), (v, w))| BodyPose {
                 name: &b.name,
                 translation: [q[0], q[1], q[2]],
                 rotation: [q[4], q[5], q[6], q[3]],
+                velocity: *v,
+                angular_velocity: *w,
             })
             .collect(),
     });

@@ -382,7 +382,7 @@ fn static_solves_multibody_assemblies() {
     assert_eq!(springs[0]["name"], "front-left-spring");
     assert_eq!(springs[0]["parent"], "ground");
     assert_eq!(springs[0]["child"], "chassis.0");
-    assert_eq!(springs[0]["stiffness"], 2.0e4);
+    assert_eq!(springs[0]["stiffness"], serde_json::json!([2.0e4]));
     let jackal = sample("jackal_flexible_tires.toml");
     let (code, _, err) = icada(&["static", jackal.to_str().unwrap()]);
     assert_ne!(code, 0);

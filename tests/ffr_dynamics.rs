@@ -445,7 +445,7 @@ elements = 1"#;
                 "modes = 2",
                 "\n[[ffr_body.reference]]\nnode = 3\ncomponents = [\"all\"]\n",
             ),
-            "reference condition on node 3 component 0: no such node",
+            "FFR body `arm` has nodes 0..=1, not 3",
         ),
         (
             base(good_member, "modes = 2", &format!("{clamp}\n[[spring]]\nname = \"pull\"\nkind = \"linear\"\nparent = \"ground\"\nchild = {{ body = \"arm\", node = 2 }}\nparent_point = [0.0, 1.0, 0.0]\nstiffness = 1.0\n")),

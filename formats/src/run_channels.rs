@@ -5,7 +5,7 @@
 //! `/ffr/{body}/{probe}` per FFR probe (position, deformation, axial and bending stress per
 //! element, and their low-passed values when filtered), one `/contact/{set}` per contact set
 //! (totals, patch centre, and the points in contact with their normal forces), `/tf`
-//! with every body's pose, and with the structural coordinates kept, `/scene` (the deformed
+//! with every body's pose, `/bodies` (every body's origin, velocity and angular velocity), and with the structural coordinates kept, `/scene` (the deformed
 //! plate and tire surfaces as `foxglove.SceneUpdate`) and `/state` (the coordinates).
 //! The solver fills these plain records; the layout and names live only here.
 
@@ -79,7 +79,12 @@ pub struct ContactSetState<'a> {
 pub struct BodyPose<'a> {
     pub name: &'a str,
     pub translation: [f64; 3],
+    /// Quaternion [x, y, z, w].
     pub rotation: [f64; 4],
+    /// Velocity of the frame origin (world, m/s).
+    pub velocity: [f64; 3],
+    /// Angular velocity (body frame, rad/s).
+    pub angular_velocity: [f64; 3],
 }
 
 /// Everything one sample writes.
@@ -152,6 +157,12 @@ pub const CONSTRAINTS: JsonSchema = JsonSchema {
 pub const SOLVER: JsonSchema = JsonSchema {
     name: "icada.Solver",
     text: r#"{"$schema":"https://json-schema.org/draft/2020-12/schema","title":"icada.Solver","type":"object","properties":{"t":{"type":"number","description":"simulation time (s)"},"newton_iterations":{"type":"integer"},"jacobian_evaluations":{"type":"integer"}}}"#,
+};
+
+/// `/bodies`: each rigid or FFR body's frame origin, its velocity and angular velocity.
+pub const BODIES: JsonSchema = JsonSchema {
+    name: "icada.Bodies",
+    text: r#"{"$schema":"https://json-schema.org/draft/2020-12/schema","title":"icada.Bodies","type":"object","properties":{"t":{"type":"number","description":"simulation time (s)"},"bodies":{"type":"object","additionalProperties":{"type":"object","properties":{"position":{"type":"array","items":{"type":"number"},"description":"frame origin, world (m)"},"velocity":{"type":"array","items":{"type":"number"},"description":"world (m/s)"},"angular_velocity":{"type":"array","items":{"type":"number"},"description":"body frame (rad/s)"}}}}}}"#,
 };
 
 /// `/ffr/{body}/{probe}`: position and deformation (m), stresses per element (Pa).
@@ -248,8 +259,20 @@ fn write_sample(w: &mut ResultsWriter, s: &SampleRecord) -> Result<(), ResultsEr
             &CONTACT_SET,
         )?;
     }
+    let mut bodies = Map::new();
     for b in &s.poses {
         w.frame_transform(t, "world", b.name, b.translation, b.rotation)?;
+        bodies.insert(
+            b.name.to_string(),
+            json!({
+                "position": b.translation,
+                "velocity": b.velocity,
+                "angular_velocity": b.angular_velocity,
+            }),
+        );
+    }
+    if !bodies.is_empty() {
+        w.json("/bodies", t, &json!({ "t": t, "bodies": bodies }), &BODIES)?;
     }
     if !s.surfaces.is_empty() {
         w.scene_update(t, &s.surfaces)?;

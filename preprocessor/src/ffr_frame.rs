@@ -486,8 +486,12 @@ impl Frame {
     }
 
     /// Exactly six independent conditions: fewer leave rigid-body motion, more restrain the
-    /// deformation.
-    fn check_reference(&self, conditions: &[ReferenceCondition]) -> Result<(), ReferenceError> {
+    /// deformation (refused unless `restraining`).
+    fn check_reference(
+        &self,
+        conditions: &[ReferenceCondition],
+        restraining: bool,
+    ) -> Result<(), ReferenceError> {
         let rank = self.reference_rank(conditions)?;
         if rank < 6 {
             return Err(ReferenceError::RigidMotionLeft {
@@ -495,7 +499,7 @@ impl Frame {
                 rank,
             });
         }
-        if conditions.len() > 6 {
+        if conditions.len() > 6 && !restraining {
             return Err(ReferenceError::OverConstrained {
                 count: conditions.len(),
                 extra: conditions.len() - 6,
@@ -511,7 +515,21 @@ impl Frame {
         conditions: &[ReferenceCondition],
         count: usize,
     ) -> Result<ReducedFrame, ReferenceError> {
-        self.check_reference(conditions)?;
+        self.reduce_restraining(conditions, count, false)
+    }
+
+    /// As [`Frame::reduce`]; with `restraining`, more than six conditions are taken as they
+    /// are: the extra ones hold the deformation at their nodes (the thesis's chassis, whose
+    /// x, y, z are fixed at all eight suspension mounts, §5.4.2.2), so the modes are
+    /// fixed-interface modes and loads at those nodes reach the frame's deformation only
+    /// through its inertia.
+    pub fn reduce_restraining(
+        &self,
+        conditions: &[ReferenceCondition],
+        count: usize,
+        restraining: bool,
+    ) -> Result<ReducedFrame, ReferenceError> {
+        self.check_reference(conditions, restraining)?;
         let fixed: Vec<usize> = conditions
             .iter()
             .map(|c| 6 * c.node + c.component)
@@ -536,7 +554,7 @@ impl Frame {
         count: usize,
     ) -> Result<ReducedFrame, ReferenceError> {
         use faer::linalg::solvers::SolveCore;
-        self.check_reference(conditions)?;
+        self.check_reference(conditions, false)?;
         if let Some(&node) = interface.iter().find(|&&i| i >= self.nodes.len()) {
             return Err(FrameError::NoSuchNode {
                 node,

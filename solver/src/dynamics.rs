@@ -61,6 +61,8 @@ pub struct Sample {
     pub jacobians: usize,
     /// Rigid-body coordinates [r, θ] per body.
     pub bodies: Vec<Vec<f64>>,
+    /// Velocity of each body's frame origin (world, m/s).
+    pub velocities: Vec<[f64; 3]>,
     /// Body angular velocity ω' (body frame, rad/s) per body.
     pub angular_velocities: Vec<[f64; 3]>,
     /// Angular momentum about the centre of mass, world frame (kg m²/s) per body.

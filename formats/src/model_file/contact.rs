@@ -167,6 +167,12 @@ pub struct BrushTireInput {
     /// Statics: the displacement u_s (m) at which the stick law reaches full slip.
     #[serde(default)]
     pub stick_length: Option<f64>,
+    /// The rigid tire's own mass (kg), added to its `[[body]]` (with `inertia`).
+    #[serde(default)]
+    pub mass: f64,
+    /// Its principal moments about the wheel centre in the body axes (kg m²).
+    #[serde(default)]
+    pub inertia: [f64; 3],
 }
 
 /// A wheel cylinder of contact points on a body: `around` points per circle on `across`

@@ -86,8 +86,13 @@ pub struct SpringInput {
     pub position: Option<[f64; 3]>,
     #[serde(default)]
     pub axis: Option<[f64; 3]>,
-    /// N/m or N m/rad.
+    /// N/m or N m/rad (0 for a damper alone or with `curve`).
+    #[serde(default)]
     pub stiffness: f64,
+    /// Linear: a tabulated tension [stretch ℓ − ℓ₀ (m), tension (N)] in place of k, x strictly
+    /// increasing and f non-decreasing (a coil spring's curve, Chrono's "Spring Curve Data").
+    #[serde(default)]
+    pub curve: Option<Vec<[f64; 2]>>,
     /// N s/m or N m s/rad.
     #[serde(default)]
     pub damping: f64,
@@ -96,6 +101,35 @@ pub struct SpringInput {
     pub free_length: Option<f64>,
     #[serde(default)]
     pub free_angle: f64,
+}
+
+/// A bushing or bearing (thesis Table 20): a 6-DOF linear spring–damper between a frame on
+/// the parent and one on the child, coincident at the start; forces along and moments
+/// about the parent frame's axes. Without rotational stiffness it is a bearing that
+/// carries forces only.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct BushingInput {
+    pub name: String,
+    pub parent: JointEnd,
+    pub child: JointEnd,
+    /// Frame origin (world, initial); default the child's FFR node or body centre.
+    #[serde(default)]
+    pub position: Option<[f64; 3]>,
+    /// Frame axes as a rotation of the world axes (default the world axes).
+    #[serde(default)]
+    pub orientation: Option<super::AxisAngleInput>,
+    /// Along x, y, z (N/m).
+    pub stiffness: [f64; 3],
+    /// Along x, y, z (N s/m).
+    #[serde(default)]
+    pub damping: [f64; 3],
+    /// About x, y, z (N m/rad).
+    #[serde(default)]
+    pub rotational_stiffness: [f64; 3],
+    /// About x, y, z (N m s/rad).
+    #[serde(default)]
+    pub rotational_damping: [f64; 3],
 }
 
 /// A force (world, at the centre of mass) and torque (world) on a body, with a time history.

@@ -69,10 +69,12 @@ mod contact;
 mod extends;
 mod joints;
 mod tires;
+mod vehicle;
 pub use contact::*;
 pub use extends::Origins;
 pub use joints::*;
 pub use tires::*;
+pub use vehicle::*;
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -114,6 +116,11 @@ pub struct ModelFile {
     pub joints: Vec<JointInput>,
     #[serde(default, rename = "spring")]
     pub springs: Vec<SpringInput>,
+    #[serde(default, rename = "bushing")]
+    pub bushings: Vec<BushingInput>,
+    /// Suspensions from Chrono Vehicle data, generated on both sides.
+    #[serde(default, rename = "suspension")]
+    pub suspensions: Vec<SuspensionInput>,
     #[serde(default, rename = "body_load")]
     pub body_loads: Vec<BodyLoadInput>,
     #[serde(default, rename = "drive")]
@@ -588,7 +595,16 @@ pub struct AxisAngleInput {
 pub enum JointEnd {
     Named(String),
     Node { mesh: String, node: NodeRef },
-    FlexibleNode { body: String, node: usize },
+    FlexibleNode { body: String, node: FrameNodeRef },
+}
+
+/// A node of an FFR body's frame: its index, or `{ at = [x, y, z] }`, the node at that
+/// point of the body frame (the members' coordinates; within 1 mm).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(untagged)]
+pub enum FrameNodeRef {
+    Index(usize),
+    At { at: [f64; 3] },
 }
 
 /// A beam section of an FFR frame member.
@@ -626,7 +642,7 @@ fn default_ffr_elements() -> usize {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct ReferenceConditionInput {
-    pub node: usize,
+    pub node: FrameNodeRef,
     pub components: Vec<String>,
 }
 
@@ -660,6 +676,10 @@ pub struct FfrBodyInput {
     pub reference_frame: Option<String>,
     #[serde(default, rename = "reference")]
     pub references: Vec<ReferenceConditionInput>,
+    /// Take more than six reference conditions as given: the extra ones restrain the
+    /// deformation at their nodes (the thesis's chassis NDRC at eight mounts, §5.4.2.2).
+    #[serde(default)]
+    pub restraining_references: bool,
     /// Modal damping ratio per mode of the reduced body (modes plus static modes); default
     /// 1 % for the first five, 5 % after (§5.4.2.2).
     #[serde(default)]
@@ -684,7 +704,7 @@ pub struct FfrBodyInput {
 #[serde(deny_unknown_fields)]
 pub struct FfrProbeInput {
     pub name: String,
-    pub node: usize,
+    pub node: FrameNodeRef,
 }
 
 fn default_per_table_element() -> usize {

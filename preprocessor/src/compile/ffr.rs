@@ -7,7 +7,7 @@ use super::{root, MaterialTables};
 use crate::ffr_frame::{mesh_frame, Frame, Member, ReferenceCondition};
 use crate::ffr_tables::read_frame_dir;
 use crate::input::relative_to;
-use icada_formats::model_file::{FfrBodyInput, LoadedModel, SectionInput};
+use icada_formats::model_file::{FfrBodyInput, FrameNodeRef, LoadedModel, SectionInput};
 use icada_formats::{InputError, KeyPath};
 use icada_solver::ffr_beam::Section;
 use icada_solver::multibody::body::{Body, BodyKind};
@@ -105,6 +105,39 @@ fn frame_of(
     }
 }
 
+/// The frame node `r` names among `nodes` (body-frame positions): an index in range, or the
+/// node within 1 mm of a point.
+pub(super) fn frame_node(
+    body: &str,
+    nodes: &[Vector3<f64>],
+    r: &FrameNodeRef,
+) -> Result<usize, String> {
+    match *r {
+        FrameNodeRef::Index(n) if n < nodes.len() => Ok(n),
+        FrameNodeRef::Index(n) => Err(format!(
+            "FFR body `{body}` has nodes 0..={}, not {n}",
+            nodes.len().saturating_sub(1)
+        )),
+        FrameNodeRef::At { at } => {
+            let p = Vector3::from(at);
+            let (best, distance) = nodes
+                .iter()
+                .enumerate()
+                .map(|(k, x)| (k, (x - p).norm()))
+                .min_by(|a, b| a.1.total_cmp(&b.1))
+                .ok_or_else(|| format!("FFR body `{body}` has no nodes"))?;
+            if distance <= 1e-3 {
+                Ok(best)
+            } else {
+                Err(format!(
+                    "FFR body `{body}` has no node within 1 mm of {at:?} (nearest: node {best}, {:.1} mm away)",
+                    1e3 * distance
+                ))
+            }
+        }
+    }
+}
+
 /// Builds `[[ffr_body]]` number `i`: the body (with its modal description) and its report.
 fn build_ffr_body(
     loaded: &LoadedModel,
@@ -142,6 +175,8 @@ fn build_ffr_body(
     }
     let mut conditions = Vec::new();
     for (k, r) in b.references.iter().enumerate() {
+        let node = frame_node(&b.name, &frame.nodes, &r.node)
+            .map_err(|m| err(at("reference").index(k).key("node"), m))?;
         for c in &r.components {
             let comps = component(c).ok_or_else(|| {
                 err(
@@ -149,10 +184,11 @@ fn build_ffr_body(
                     format!("unknown component `{c}` (x, y, z, rx, ry, rz, all)"),
                 )
             })?;
-            conditions.extend(comps.into_iter().map(|component| ReferenceCondition {
-                node: r.node,
-                component,
-            }));
+            conditions.extend(
+                comps
+                    .into_iter()
+                    .map(|component| ReferenceCondition { node, component }),
+            );
         }
     }
     if b.modes == 0 {
@@ -184,7 +220,7 @@ fn build_ffr_body(
     } else if !b.interface.is_empty() {
         frame.reduce_craig_bampton(&conditions, &b.interface, b.modes)
     } else {
-        frame.reduce(&conditions, b.modes)
+        frame.reduce_restraining(&conditions, b.modes, b.restraining_references)
     };
     let mut reduced = reduced.map_err(|e| {
         let key = if matches!(
@@ -214,18 +250,13 @@ fn build_ffr_body(
     }
     let mut modal = frame.modal_body(&reduced);
     for (k, p) in b.probes.iter().enumerate() {
-        if p.node >= modal.nodes.len() {
-            return Err(err(
+        let node = frame_node(&b.name, &frame.nodes, &p.node).map_err(|m| {
+            err(
                 at("probe").index(k).key("node"),
-                format!(
-                    "probe `{}`: FFR body `{}` has nodes 0..={}",
-                    p.name,
-                    b.name,
-                    modal.nodes.len() - 1
-                ),
-            ));
-        }
-        let probe = modal.probe_at(&p.name, p.node);
+                format!("probe `{}`: {m}", p.name),
+            )
+        })?;
+        let probe = modal.probe_at(&p.name, node);
         modal.probes.push(probe);
     }
     let orientation = crate::frames::orientation_of(b.orientation).ok_or_else(|| {

@@ -9,19 +9,20 @@ use super::bodies::BodyNames;
 use super::selection::mesh_nodes;
 use super::*;
 use crate::frames::frame_with_axis;
-use icada_formats::model_file::JointEnd;
+use icada_formats::model_file::{FrameNodeRef, JointEnd};
 use icada_solver::multibody::joints::{
     joint_coordinate, Coupling, Endpoint, Joint, JointKind, ModalAttachment, NodeFrame, SpinProfile,
 };
 use nalgebra::{DMatrix, Matrix3, Vector3};
 
-/// The index of FFR body `body`, checking that it is flexible and has node `node`.
+/// The index of FFR body `body` and of its frame node `node`, checking that it is flexible
+/// and has that node.
 pub(super) fn flexible_body(
     names: &BodyNames,
     system: &MultibodySystem,
     body: &str,
-    node: usize,
-) -> Result<usize, String> {
+    node: &FrameNodeRef,
+) -> Result<(usize, usize), String> {
     let &b = names
         .get(body)
         .ok_or_else(|| format!("no body named `{body}`"))?;
@@ -30,13 +31,8 @@ pub(super) fn flexible_body(
             "body `{body}` is rigid; mesh nodes belong to FFR bodies"
         ));
     };
-    if node >= flex.nodes.len() {
-        return Err(format!(
-            "FFR body `{body}` has nodes 0..={}, not {node}",
-            flex.nodes.len() - 1
-        ));
-    }
-    Ok(b)
+    let positions: Vec<Vector3<f64>> = flex.nodes.iter().map(|n| n.position).collect();
+    Ok((b, super::ffr::frame_node(body, &positions, node)?))
 }
 
 /// Initial world position of node `node` of FFR body `b`.
@@ -169,9 +165,9 @@ pub(super) fn add_joints(
                     Ok(End::Node(nodes[0], first))
                 }
                 JointEnd::FlexibleNode { body, node } => {
-                    let b = flexible_body(names, system, body, *node)
+                    let (b, node) = flexible_body(names, system, body, node)
                         .map_err(|msg| err(at(key), msg))?;
-                    Ok(End::Flexible(b, *node))
+                    Ok(End::Flexible(b, node))
                 }
             }
         };

@@ -39,6 +39,7 @@ mod reference_nodes;
 mod selection;
 mod settings;
 mod springs;
+mod suspensions;
 mod tires;
 
 pub use ffr::FfrBodyReport;
@@ -206,6 +207,8 @@ pub fn parse_kind(s: &str) -> Option<ElementKind> {
 
 /// Compiles a parsed assembly (merged with its URDF, if it names one).
 pub(crate) fn compile(loaded: &LoadedModel) -> Result<Compiled, InputError> {
+    let expanded = suspensions::expand(loaded)?;
+    let loaded = expanded.as_ref().unwrap_or(loaded);
     if loaded.model.urdf.is_some() {
         let (merged, _) = crate::urdf::merge_urdf(loaded.clone())?;
         return compile_merged(&merged);
@@ -254,6 +257,7 @@ fn compile_merged(loaded: &LoadedModel) -> Result<Compiled, InputError> {
     let ffr = ffr::add_ffr_bodies(loaded, &materials, &mut system, &mut names)?;
     joints::add_joints(loaded, &structure, &names, &mut system)?;
     springs::add_springs(loaded, &structure, &names, &mut system)?;
+    springs::add_bushings(loaded, &structure, &names, &mut system)?;
     bodies::add_body_loads(loaded, &names, &mut system)?;
     let grooved = all_grooved_surfaces(&tires, &grooved_plates);
     let grounds = contacts::add_contacts(loaded, &structure, &names, &grooved, &mut system)?;

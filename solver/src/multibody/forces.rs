@@ -14,25 +14,92 @@
 //!   g = ∂φ/∂q and H = ∂²φ/∂q² (from the axes' first and second derivatives), its tangent is
 //!   −∂Q/∂q = (k g + c H q̇) gᵀ − τ H and −∂Q/∂q̇ = c g gᵀ.
 
+use super::bushing;
 use super::joints::{
     endpoint_axis, endpoint_axis_hessian, endpoint_point, endpoint_point_hessian, Endpoint, Kin,
 };
 use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
 
+/// A linear element's (k, c, ℓ₀, curve).
+type LinearLaw<'a> = (f64, f64, f64, &'a Option<SpringCurve>);
+
 /// Force element kinds.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub enum ForceKind {
+    /// Tension k x (or `curve`(x)) + c ℓ̇ with the stretch x = ℓ − ℓ₀.
     Linear {
         stiffness: f64,
         damping: f64,
         free_length: f64,
+        /// A tabulated tension in place of k x (a coil spring's measured curve).
+        #[serde(default)]
+        curve: Option<SpringCurve>,
     },
     Torsional {
         stiffness: f64,
         damping: f64,
         angle0: f64,
     },
+    /// A 6-DOF linear spring–damper between two frames ([`super::bushing`]): stiffness and
+    /// damping along and about the parent frame's x, y, z (N/m, N m/rad; N s/m, N m s/rad).
+    Bushing {
+        stiffness: [f64; 6],
+        damping: [f64; 6],
+    },
+}
+
+/// A spring's tension as a function of its stretch x = ℓ − ℓ₀: piecewise linear through
+/// `points` [x, f] (x strictly increasing), continued linearly past its ends.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct SpringCurve {
+    pub points: Vec<[f64; 2]>,
+}
+
+impl SpringCurve {
+    /// The segment [a, b] that x falls in (the end segments beyond the table).
+    fn segment(&self, x: f64) -> ([f64; 2], [f64; 2]) {
+        let p = &self.points;
+        let right = p.partition_point(|e| e[0] <= x).clamp(1, p.len() - 1);
+        (p[right - 1], p[right])
+    }
+
+    /// The tension f(x) and its slope df/dx.
+    pub fn tension(&self, x: f64) -> (f64, f64) {
+        let (a, b) = self.segment(x);
+        let slope = (b[1] - a[1]) / (b[0] - a[0]);
+        (a[1] + slope * (x - a[0]), slope)
+    }
+
+    /// The stored energy ∫₀ˣ f(s) ds, exact for the piecewise-linear f.
+    pub fn energy(&self, x: f64) -> f64 {
+        let (lo, hi) = if x < 0.0 { (x, 0.0) } else { (0.0, x) };
+        let mut cuts: Vec<f64> = vec![lo];
+        cuts.extend(
+            self.points
+                .iter()
+                .map(|e| e[0])
+                .filter(|&s| s > lo && s < hi),
+        );
+        cuts.push(hi);
+        let area: f64 = cuts
+            .windows(2)
+            .map(|w| 0.5 * (w[1] - w[0]) * (self.tension(w[0]).0 + self.tension(w[1]).0))
+            .sum();
+        if x < 0.0 {
+            -area
+        } else {
+            area
+        }
+    }
+}
+
+/// A linear element's spring tension and its slope at stretch x.
+fn spring_tension(stiffness: f64, curve: &Option<SpringCurve>, x: f64) -> (f64, f64) {
+    match curve {
+        Some(c) => c.tension(x),
+        None => (stiffness * x, stiffness),
+    }
 }
 
 /// A force element between two endpoints.
@@ -162,7 +229,7 @@ pub(crate) fn torsion_coordinates(i: &Endpoint, j: &Endpoint, q: &[f64], v: &[f6
 }
 
 /// The sorted distinct coordinates the vectors `kins` depend on.
-fn coordinates_of(kins: &[Kin]) -> Vec<usize> {
+pub(crate) fn coordinates_of(kins: &[Kin]) -> Vec<usize> {
     let mut out: Vec<usize> = kins
         .iter()
         .flat_map(|k| k.jac.iter().map(|&(c, _)| c))
@@ -173,16 +240,14 @@ fn coordinates_of(kins: &[Kin]) -> Vec<usize> {
 }
 
 impl ForceElement {
-    /// A linear element's end kinematics, unit direction n (i → j) and tension f, or None
-    /// when its ends coincide (no direction).
+    /// A linear element's end kinematics, unit direction n (i → j), tension f and its slope
+    /// df/dℓ, or None when its ends coincide (no direction).
     fn linear_state(
         &self,
         q: &[f64],
         v: &[f64],
-        stiffness: f64,
-        damping: f64,
-        free_length: f64,
-    ) -> Option<(Kin, Kin, Vector3<f64>, f64)> {
+        (stiffness, damping, free_length, curve): LinearLaw,
+    ) -> Option<(Kin, Kin, Vector3<f64>, f64, f64)> {
         let (pi, pj) = (endpoint_point(&self.i, q, v), endpoint_point(&self.j, q, v));
         let d = pj.value - pi.value;
         let l = d.norm();
@@ -190,8 +255,9 @@ impl ForceElement {
             return None;
         }
         let n = d / l;
-        let f = stiffness * (l - free_length) + damping * n.dot(&(pj.rate - pi.rate));
-        Some((pi, pj, n, f))
+        let (spring, slope) = spring_tension(stiffness, curve, l - free_length);
+        let f = spring + damping * n.dot(&(pj.rate - pi.rate));
+        Some((pi, pj, n, f, slope))
     }
 
     /// A torsional element's angle gradient ∂φ/∂q and moment τ.
@@ -210,14 +276,15 @@ impl ForceElement {
 
     /// Adds the generalized forces (system coordinates) at q, v to `out`.
     pub fn add_forces(&self, q: &[f64], v: &[f64], out: &mut [f64]) {
-        match self.kind {
+        match &self.kind {
             ForceKind::Linear {
                 stiffness,
                 damping,
                 free_length,
+                curve,
             } => {
-                let Some((pi, pj, n, f)) = self.linear_state(q, v, stiffness, damping, free_length)
-                else {
+                let law = (*stiffness, *damping, *free_length, curve);
+                let Some((pi, pj, n, f, _)) = self.linear_state(q, v, law) else {
                     return;
                 };
                 for (c, col) in &pi.jac {
@@ -232,57 +299,95 @@ impl ForceElement {
                 damping,
                 angle0,
             } => {
-                let (gradient, tau) = self.torsional_state(q, v, stiffness, damping, angle0);
+                let (gradient, tau) = self.torsional_state(q, v, *stiffness, *damping, *angle0);
                 for (k, g) in gradient {
                     out[k] += tau * g;
+                }
+            }
+            ForceKind::Bushing { stiffness, damping } => {
+                let coordinates = self.coordinates(q, v);
+                let (force, _, _) = bushing::evaluate(
+                    (&self.i, &self.j),
+                    q,
+                    v,
+                    &coordinates,
+                    (stiffness, damping),
+                    false,
+                );
+                for (c, f) in coordinates.iter().zip(force) {
+                    out[*c] += f;
                 }
             }
         }
     }
 
-    /// The element's load at q, q̇: the tension f = k(ℓ − ℓ₀) + c ℓ̇ (N) of a linear
-    /// spring–damper (0 when its ends coincide), the moment τ = −k(φ − φ₀) − c φ̇ (N m) of a
-    /// torsional one.
+    /// The element's load at q, q̇: the tension f (N) of a linear spring–damper (0 when its
+    /// ends coincide), the moment τ = −k(φ − φ₀) − c φ̇ (N m) of a torsional one, the
+    /// magnitude of the translational force (N) of a bushing.
     pub fn load(&self, q: &[f64], v: &[f64]) -> f64 {
-        match self.kind {
+        match &self.kind {
             ForceKind::Linear {
                 stiffness,
                 damping,
                 free_length,
+                curve,
             } => self
-                .linear_state(q, v, stiffness, damping, free_length)
-                .map_or(0.0, |(_, _, _, f)| f),
+                .linear_state(q, v, (*stiffness, *damping, *free_length, curve))
+                .map_or(0.0, |(_, _, _, f, _)| f),
             ForceKind::Torsional {
                 stiffness,
                 damping,
                 angle0,
-            } => self.torsional_state(q, v, stiffness, damping, angle0).1,
+            } => self.torsional_state(q, v, *stiffness, *damping, *angle0).1,
+            ForceKind::Bushing { stiffness, damping } => {
+                bushing::translational_force(&self.i, &self.j, q, v, (stiffness, damping)).norm()
+            }
         }
     }
 
     /// The system coordinates the element's forces depend on (its endpoints' coordinates).
     pub fn coordinates(&self, q: &[f64], v: &[f64]) -> Vec<usize> {
-        if matches!(self.kind, ForceKind::Torsional { .. }) {
-            return torsion_coordinates(&self.i, &self.j, q, v);
+        match self.kind {
+            ForceKind::Torsional { .. } => torsion_coordinates(&self.i, &self.j, q, v),
+            ForceKind::Bushing { .. } => bushing::coordinates(&self.i, &self.j, q, v),
+            ForceKind::Linear { .. } => {
+                coordinates_of(&[endpoint_point(&self.i, q, v), endpoint_point(&self.j, q, v)])
+            }
         }
-        coordinates_of(&[endpoint_point(&self.i, q, v), endpoint_point(&self.j, q, v)])
     }
 
     /// −∂Q/∂q and −∂Q/∂q̇ on `coordinates` (sorted; row-major, n × n), analytic (module
     /// doc). Computed per element, so bodies or nodes that only a spring connects are coupled
     /// in the Newton matrix.
     pub fn tangent(&self, q: &[f64], v: &[f64], coordinates: &[usize]) -> (Vec<f64>, Vec<f64>) {
-        match self.kind {
+        match &self.kind {
             ForceKind::Linear {
                 stiffness,
                 damping,
                 free_length,
-            } => self.linear_tangent(q, v, coordinates, stiffness, damping, free_length),
+                curve,
+            } => self.linear_tangent(
+                q,
+                v,
+                coordinates,
+                (*stiffness, *damping, *free_length, curve),
+            ),
             ForceKind::Torsional {
                 stiffness,
                 damping,
                 angle0,
-            } => self.torsional_tangent(q, v, coordinates, stiffness, damping, angle0),
+            } => self.torsional_tangent(q, v, coordinates, *stiffness, *damping, *angle0),
+            ForceKind::Bushing { stiffness, damping } => {
+                let (_, k, d) = bushing::evaluate(
+                    (&self.i, &self.j),
+                    q,
+                    v,
+                    coordinates,
+                    (stiffness, damping),
+                    true,
+                );
+                (k, d)
+            }
         }
     }
 
@@ -313,20 +418,19 @@ impl ForceElement {
         (k, d)
     }
 
-    /// The analytic tangent of a linear spring–damper (zero when its ends coincide).
+    /// The analytic tangent of a linear spring–damper (zero when its ends coincide); with a
+    /// curve the spring's k is the curve's local slope.
     fn linear_tangent(
         &self,
         q: &[f64],
         v: &[f64],
         coordinates: &[usize],
-        stiffness: f64,
-        damping: f64,
-        free_length: f64,
+        law: LinearLaw,
     ) -> (Vec<f64>, Vec<f64>) {
+        let damping = law.1;
         let n = coordinates.len();
         let (mut k, mut d) = (vec![0.0; n * n], vec![0.0; n * n]);
-        let Some((pi, pj, dir, f)) = self.linear_state(q, v, stiffness, damping, free_length)
-        else {
+        let Some((pi, pj, dir, f, stiffness)) = self.linear_state(q, v, law) else {
             return (k, d);
         };
         let index = |c: usize| coordinates.binary_search(&c).ok();
@@ -372,7 +476,7 @@ impl ForceElement {
     /// −∂Q/∂q and −∂Q/∂q̇ on `coordinates` by central differences of [`Self::add_forces`]:
     /// the check of the analytic tangent.
     #[cfg(test)]
-    fn tangent_by_differences(
+    pub(crate) fn tangent_by_differences(
         &self,
         q: &[f64],
         v: &[f64],
@@ -418,14 +522,19 @@ impl ForceElement {
 
     /// Potential energy of the spring part (J).
     pub fn potential(&self, q: &[f64], v: &[f64]) -> f64 {
-        match self.kind {
+        match &self.kind {
             ForceKind::Linear {
                 stiffness,
                 free_length,
+                curve,
                 ..
             } => {
                 let d = endpoint_point(&self.j, q, v).value - endpoint_point(&self.i, q, v).value;
-                0.5 * stiffness * (d.norm() - free_length).powi(2)
+                let x = d.norm() - free_length;
+                match curve {
+                    Some(c) => c.energy(x),
+                    None => 0.5 * stiffness * x * x,
+                }
             }
             ForceKind::Torsional {
                 stiffness, angle0, ..
@@ -433,15 +542,61 @@ impl ForceElement {
                 let (phi, _) = torsion_angle(&self.i, &self.j, q, v);
                 0.5 * stiffness * (phi - angle0).powi(2)
             }
+            ForceKind::Bushing { stiffness, .. } => {
+                bushing::potential(&self.i, &self.j, q, v, stiffness)
+            }
         }
     }
 }
 
 #[cfg(test)]
-mod tests {
+pub(crate) mod tests {
     use super::super::joints::fixtures::{body_and_flexible_ends, two_body_state};
     use super::*;
     use nalgebra::Matrix3;
+
+    /// Checks Q = −∇V (central differences of the potential, h = 1e-6) of an undamped
+    /// element and returns Q.
+    pub(crate) fn assert_forces_are_the_potential_gradient(
+        e: &ForceElement,
+        q: &[f64],
+        v: &[f64],
+    ) -> Vec<f64> {
+        let mut f = vec![0.0; q.len()];
+        e.add_forces(q, v, &mut f);
+        let h = 1e-6;
+        for c in 0..q.len() {
+            let (mut qa, mut qb) = (q.to_vec(), q.to_vec());
+            qa[c] += h;
+            qb[c] -= h;
+            let dv = (e.potential(&qa, v) - e.potential(&qb, v)) / (2.0 * h);
+            assert!(
+                (f[c] + dv).abs() < 1e-7,
+                "{:?} coordinate {c}: {} vs {}",
+                e.kind,
+                f[c],
+                -dv
+            );
+        }
+        f
+    }
+
+    /// A tabulated tension interpolates, continues its end slopes past the table, and its
+    /// energy is the exact area under the broken line (trapezoids by hand).
+    #[test]
+    fn spring_curve_interpolates_and_integrates() {
+        let c = SpringCurve {
+            points: vec![[-0.1, -2.0], [0.0, 0.0], [0.1, 1.0], [0.2, 4.0]],
+        };
+        assert_eq!(c.tension(0.05), (0.5, 10.0));
+        assert_eq!(c.tension(-0.3), (-6.0, 20.0));
+        let (f, slope) = c.tension(0.3);
+        assert!((f - 7.0).abs() < 1e-12 && (slope - 30.0).abs() < 1e-12);
+        // ∫₀^0.15: 0.05 (0→1 over 0.1) + 0.05 (1 + 2.5)/2 = 0.05 + 0.0875.
+        assert!((c.energy(0.15) - 0.1375).abs() < 1e-14);
+        // ∫₀^-0.2 f = ∫_{-0.2}^0 (-f): 0.1 (2/2) + 0.1 (2 + 4)/2 = 0.4.
+        assert!((c.energy(-0.2) - 0.4).abs() < 1e-14);
+    }
 
     /// The finite-difference tangent of a linear spring–damper between two points (ANCF node
     /// positions) against the analytic one: −∂Q_j/∂p_j = k n nᵀ + (f/ℓ)(1 − n nᵀ) (f the
@@ -455,6 +610,7 @@ mod tests {
                 stiffness: k,
                 damping: c,
                 free_length: l0,
+                curve: None,
             },
             i: Endpoint::Node {
                 node: 0,
@@ -518,11 +674,20 @@ mod tests {
                 stiffness: 40.0,
                 damping: 2.5,
                 free_length: 0.3,
+                curve: None,
             },
             ForceKind::Torsional {
                 stiffness: 40.0,
                 damping: 2.5,
                 angle0: 0.4,
+            },
+            ForceKind::Linear {
+                stiffness: 0.0,
+                damping: 2.5,
+                free_length: 0.3,
+                curve: Some(SpringCurve {
+                    points: vec![[-0.2, -30.0], [0.0, 0.0], [0.05, 1.0], [0.3, 50.0]],
+                }),
             },
         ] {
             let spring = ForceElement {
@@ -536,6 +701,7 @@ mod tests {
             let expected = match kind {
                 ForceKind::Linear { .. } => 17,
                 ForceKind::Torsional { .. } => 11,
+                ForceKind::Bushing { .. } => unreachable!("not in this list"),
             };
             assert_eq!(coordinates.len(), expected);
             let (ka, da) = spring.tangent(&q, &v, &coordinates);
@@ -569,6 +735,7 @@ mod tests {
                 stiffness: 3.0,
                 damping: 0.0,
                 free_length: 0.2,
+                curve: None,
             },
             ForceKind::Torsional {
                 stiffness: 3.0,
@@ -582,22 +749,10 @@ mod tests {
                 i: body.clone(),
                 j: flexible.clone(),
             };
-            let mut f = vec![0.0; q.len()];
-            spring.add_forces(&q, &v, &mut f);
-            let h = 1e-6;
+            let f = assert_forces_are_the_potential_gradient(&spring, &q, &v);
             let mut rate = 0.0;
             for c in 0..q.len() {
-                let (mut qa, mut qb) = (q.clone(), q.clone());
-                qa[c] += h;
-                qb[c] -= h;
-                let dv = (spring.potential(&qa, &v) - spring.potential(&qb, &v)) / (2.0 * h);
-                assert!(
-                    (f[c] + dv).abs() < 1e-7,
-                    "{kind:?} coordinate {c}: {} vs {}",
-                    f[c],
-                    -dv
-                );
-                rate += dv * v[c];
+                rate += -f[c] * v[c];
             }
             // Damping alone: Q_d = −c ξ̇ ∇ξ with ξ the stretch or angle, V = ½kξ².
             let damped = ForceElement {
@@ -606,12 +761,14 @@ mod tests {
                         stiffness: 0.0,
                         damping: 2.0,
                         free_length,
+                        curve: None,
                     },
                     ForceKind::Torsional { angle0, .. } => ForceKind::Torsional {
                         stiffness: 0.0,
                         damping: 2.0,
                         angle0,
                     },
+                    ForceKind::Bushing { .. } => unreachable!("not in this list"),
                 },
                 ..spring.clone()
             };

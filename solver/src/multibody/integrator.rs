@@ -334,6 +334,12 @@ pub fn integrate(
                     q[f..f + system.bodies[b].coordinate_count()].to_vec()
                 })
                 .collect(),
+            velocities: (0..system.bodies.len())
+                .map(|b| {
+                    let f = system.body_first(b);
+                    [v_full[f], v_full[f + 1], v_full[f + 2]]
+                })
+                .collect(),
             angular_velocities: (0..system.bodies.len())
                 .map(|b| {
                     let f = system.body_first(b) + 3;

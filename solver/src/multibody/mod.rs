@@ -2,6 +2,7 @@
 //! the index-3 implicit integrator of eq. 55.
 
 pub mod body;
+pub mod bushing;
 pub mod drives;
 pub mod ffr;
 mod ffr_tangent;
