@@ -467,6 +467,10 @@ fn run(cli: Cli) -> anyhow::Result<()> {
             anyhow::ensure!((1..=64).contains(&divisions), "--divisions must be 1 to 64");
             let pkg = package_io::open(&model, &Overrides::default())?;
             if let (Some(results), Some(pvd)) = (&results, &vtu_series) {
+                if let Some(dir) = pvd.parent().filter(|d| !d.as_os_str().is_empty()) {
+                    std::fs::create_dir_all(dir)
+                        .with_context(|| format!("cannot create {}", dir.display()))?;
+                }
                 let n = icada::results_view::export_vtu_series(&pkg, results, pvd, divisions)?;
                 eprintln!("wrote {} ({n} time steps)", pvd.display());
             }

@@ -75,10 +75,29 @@ fn read_channels(path: &Path) -> anyhow::Result<BTreeMap<String, Vec<(f64, Value
 /// stops when a name is missing.
 fn field<'a>(value: &'a Value, path: &[&str]) -> Result<&'a Value, String> {
     let mut at = value;
-    for part in path {
+    let mut parts = path.iter().map(|p| p.to_string()).peekable();
+    while let Some(mut part) = parts.next() {
+        // A key with dots in it (an FFR element `left-rail.56`): the longest run of parts
+        // that names a key.
+        if let Value::Object(map) = at {
+            let mut joined = part.clone();
+            let mut taken = Vec::new();
+            for next in parts.clone() {
+                joined = format!("{joined}.{next}");
+                taken.push(next);
+                if map.contains_key(joined.split('[').next().unwrap_or(&joined)) {
+                    part = joined.clone();
+                    for _ in 0..taken.len() {
+                        parts.next();
+                    }
+                    taken.clear();
+                }
+            }
+        }
+        let part = part.as_str();
         let (name, indices) = match part.find('[') {
             Some(k) => (&part[..k], &part[k..]),
-            None => (*part, ""),
+            None => (part, ""),
         };
         if !name.is_empty() {
             at = at.get(name).ok_or_else(|| match at {
