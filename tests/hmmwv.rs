@@ -246,3 +246,87 @@ fn the_brush_vehicle_settles_with_its_weight_on_the_tires() {
     assert!(vz.abs() < 0.05 && chassis(k1)["velocity"][0].as_f64().unwrap().abs() < 0.02);
     assert!(vx > 0.05, "{vx}");
 }
+
+/// A `[[spring]]` curve that falls, or comes with a stiffness, and a bushing on a plain ANCF
+/// node (no frame) are refused at their keys in one line.
+#[test]
+fn spring_curves_and_bushings_are_checked() {
+    let dir = temp_dir();
+    let model = dir.path().join("springs.toml");
+    let bodies = "name = \"s\"\n[[body]]\nname = \"a\"\nmass = 1.0\ninertia = [1.0, 1.0, 1.0, 0.0, 0.0, 0.0]\nposition = [0.0, 0.0, 0.0]\n[[body]]\nname = \"b\"\nmass = 1.0\ninertia = [1.0, 1.0, 1.0, 0.0, 0.0, 0.0]\nposition = [1.0, 0.0, 0.0]\n";
+    let spring = |extra: &str| {
+        format!("{bodies}[[spring]]\nname = \"coil\"\nkind = \"linear\"\nparent = \"a\"\nchild = \"b\"\n{extra}")
+    };
+    let falling = refusal(
+        &model,
+        spring("curve = [[-0.1, -50.0], [0.0, 0.0], [0.1, -10.0]]\n"),
+    );
+    assert!(
+        falling.contains("spring[0].curve") && falling.contains("not monotonic"),
+        "{falling}"
+    );
+    let unordered = refusal(&model, spring("curve = [[0.1, 5.0], [0.0, 0.0]]\n"));
+    assert!(unordered.contains("stretches must increase"), "{unordered}");
+    let both = refusal(
+        &model,
+        spring("stiffness = 10.0\ncurve = [[0.0, 0.0], [0.1, 5.0]]\n"),
+    );
+    assert!(
+        both.contains("spring[0].stiffness") && both.contains("not both"),
+        "{both}"
+    );
+    let negative = refusal(
+        &model,
+        format!("{bodies}[[bushing]]\nname = \"mount\"\nparent = \"a\"\nchild = \"b\"\nstiffness = [1.0e6, -1.0, 1.0e6]\n"),
+    );
+    assert!(
+        negative.contains("bushing[0]") && negative.contains("non-negative"),
+        "{negative}"
+    );
+    let missing = refusal(
+        &model,
+        format!("{bodies}[[bushing]]\nname = \"mount\"\nparent = \"a\"\nchild = \"c\"\nstiffness = [1.0e6, 1.0e6, 1.0e6]\n"),
+    );
+    assert!(
+        missing.contains("bushing[0].child") && missing.contains("no body named `c`"),
+        "{missing}"
+    );
+}
+
+/// A bushing is a spring along the parent frame's axes: a 1 kg block on a 1e4 N/m bushing
+/// to the ground, launched at 0.1 m/s along y, oscillates at ω = 100 rad/s, so a quarter
+/// period later (π/200 s) it stands 0.1/ω = 1 mm off (analytic; the trapezoidal rule's phase
+/// error at ωh = 0.01 is about 1e-5 of a radian).
+#[test]
+fn a_bushing_is_a_spring_along_its_axes() {
+    let dir = temp_dir();
+    let model = dir.path().join("block.toml");
+    std::fs::write(
+        &model,
+        "name = \"block\"\n[[body]]\nname = \"block\"\nmass = 1.0\ninertia = [1.0, 1.0, 1.0, 0.0, 0.0, 0.0]\nposition = [0.0, 0.0, 0.0]\nvelocity = [0.0, 0.1, 0.0]\n[[bushing]]\nname = \"mount\"\nparent = \"ground\"\nchild = \"block\"\nposition = [0.0, 0.0, 0.0]\nstiffness = [1.0e4, 1.0e4, 1.0e4]\nrotational_stiffness = [10.0, 10.0, 10.0]\n[dynamics]\nt_end = 0.015707963267948967\nstep = 1.0e-4\nalpha = 0.0\n",
+    )
+    .unwrap();
+    let out = dir.path().join("block.mcap");
+    let (code, _, err) = icada(&[
+        "run",
+        model.to_str().unwrap(),
+        "--quiet",
+        "-o",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let last = common::payloads(&out)
+        .into_iter()
+        .filter(|(t, _)| t == "/bodies")
+        .map(|(_, d)| serde_json::from_slice::<serde_json::Value>(&d).unwrap())
+        .last()
+        .unwrap();
+    let block = &last["bodies"]["block"];
+    let (y, vy) = (
+        block["position"][1].as_f64().unwrap(),
+        block["velocity"][1].as_f64().unwrap(),
+    );
+    eprintln!("y {y:.3e} m, v_y {vy:.6} m/s at a quarter period");
+    assert!((y - 1e-3).abs() < 1e-7, "{y}");
+    assert!(vy.abs() < 1e-4, "{vy}");
+}
