@@ -319,7 +319,7 @@ fn a_bushing_is_a_spring_along_its_axes() {
         .into_iter()
         .filter(|(t, _)| t == "/bodies")
         .map(|(_, d)| serde_json::from_slice::<serde_json::Value>(&d).unwrap())
-        .last()
+        .next_back()
         .unwrap();
     let block = &last["bodies"]["block"];
     let (y, vy) = (
