@@ -45,4 +45,8 @@ pub struct SuspensionInput {
     /// `upper_arm`, `lower_arm`, `tierod` (the file has no tie-rod body: give it here).
     #[serde(default)]
     pub body: BTreeMap<String, ComponentInput>,
+    /// The coil springs' free length (m) in place of the file's: a ride-height adjustment,
+    /// as a spring seat sets it.
+    #[serde(default)]
+    pub spring_free_length: Option<f64>,
 }

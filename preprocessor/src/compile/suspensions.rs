@@ -327,7 +327,16 @@ impl DoubleWishbone {
             spring_chassis: d.point(&["Spring", "Location Chassis"])?,
             spring_arm: d.point(&["Spring", "Location Arm"])?,
             spring_curve: d.curve(&["Spring", "Spring Curve Data"])?,
-            spring_free_length: d.positive(&["Spring", "Free Length"])?,
+            spring_free_length: match s.spring_free_length {
+                Some(l) if l > 0.0 && l.is_finite() => l,
+                Some(l) => {
+                    return Err(format!(
+                        "suspension `{}`: spring_free_length must be positive, got {l}",
+                        s.name
+                    ))
+                }
+                None => d.positive(&["Spring", "Free Length"])?,
+            },
             shock_chassis: d.point(&["Shock", "Location Chassis"])?,
             shock_arm: d.point(&["Shock", "Location Arm"])?,
             shock_damping: d.positive(&["Shock", "Damping Coefficient"])?,
