@@ -375,23 +375,7 @@ impl DoubleWishbone {
         ]);
         let named = |n: &str| JointEnd::Named(n.to_string());
         let chassis = named(&s.chassis);
-        let steering = named(s.steering.as_deref().unwrap_or(&s.chassis));
-        let joint = |label: &str,
-                     kind: &str,
-                     parent: JointEnd,
-                     child: JointEnd,
-                     at: Vector3<f64>,
-                     axis: Option<Vector3<f64>>| JointInput {
-            name: name(label),
-            kind: kind.to_string(),
-            parent,
-            child,
-            position: Some(at.into()),
-            axis: axis.map(Into::into),
-            gradients: false,
-            motor: None,
-            mimic: None,
-        };
+        let steering = s.steering.as_deref().unwrap_or(&s.chassis).to_string();
         let pivot = |front: &Vector3<f64>, back: &Vector3<f64>| {
             (
                 0.5 * (place(front) + place(back)),
@@ -400,64 +384,87 @@ impl DoubleWishbone {
         };
         let (upper_at, upper_axis) = pivot(&self.upper_front, &self.upper_back);
         let (lower_at, lower_axis) = pivot(&self.lower_front, &self.lower_back);
-        model.joints.extend([
-            joint(
+        let (upper, lower, upright, tierod, spindle) = (
+            name("upper-arm"),
+            name("lower-arm"),
+            name("upright"),
+            name("tierod"),
+            name("spindle"),
+        );
+        // (joint, kind, parent, child, location, axis)
+        let joints = [
+            (
                 "upper-arm-pivot",
                 "revolute",
-                chassis.clone(),
-                named(&name("upper-arm")),
+                &s.chassis,
+                &upper,
                 upper_at,
                 Some(upper_axis),
             ),
-            joint(
+            (
                 "lower-arm-pivot",
                 "revolute",
-                chassis.clone(),
-                named(&name("lower-arm")),
+                &s.chassis,
+                &lower,
                 lower_at,
                 Some(lower_axis),
             ),
-            joint(
+            (
                 "upper-ball",
                 "spherical",
-                named(&name("upper-arm")),
-                named(&name("upright")),
+                &upper,
+                &upright,
                 place(&self.upper_upright),
                 None,
             ),
-            joint(
+            (
                 "lower-ball",
                 "spherical",
-                named(&name("lower-arm")),
-                named(&name("upright")),
+                &lower,
+                &upright,
                 place(&self.lower_upright),
                 None,
             ),
-            joint(
+            (
                 "tierod-inner",
                 "spherical",
-                steering,
-                named(&name("tierod")),
+                &steering,
+                &tierod,
                 place(&self.tierod_chassis),
                 None,
             ),
-            joint(
+            (
                 "tierod-outer",
                 "spherical",
-                named(&name("tierod")),
-                named(&name("upright")),
+                &tierod,
+                &upright,
                 place(&self.tierod_upright),
                 None,
             ),
-            joint(
+            (
                 "axle",
                 "revolute",
-                named(&name("upright")),
-                named(&name("spindle")),
+                &upright,
+                &spindle,
                 place(&self.spindle.center),
                 Some(Vector3::y()),
             ),
-        ]);
+        ];
+        model.joints.extend(
+            joints
+                .into_iter()
+                .map(|(label, kind, parent, child, at, axis)| JointInput {
+                    name: name(label),
+                    kind: kind.to_string(),
+                    parent: named(parent),
+                    child: named(child),
+                    position: Some(at.into()),
+                    axis: axis.map(Into::into),
+                    gradients: false,
+                    motor: None,
+                    mimic: None,
+                }),
+        );
         let spring = |label: &str,
                       chassis_point: &Vector3<f64>,
                       arm_point: &Vector3<f64>,

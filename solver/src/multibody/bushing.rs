@@ -233,7 +233,9 @@ pub(crate) fn potential(
 
 #[cfg(test)]
 mod tests {
-    use super::super::forces::tests::assert_forces_are_the_potential_gradient;
+    use super::super::forces::tests::{
+        assert_forces_are_the_potential_gradient, assert_tangent_matches_differences,
+    };
     use super::super::forces::{ForceElement, ForceKind};
     use super::super::joints::fixtures::{body_and_flexible_ends, two_body_state};
     use super::*;
@@ -264,18 +266,7 @@ mod tests {
         let (q, v) = two_body_state(&[0.05, -0.02, 0.03], &[0.7, -0.4, 0.2]);
         let b = bushing(2.5);
         let coordinates = b.coordinates(&q, &v);
-        let (ka, da) = b.tangent(&q, &v, &coordinates);
-        let (kf, df) = b.tangent_by_differences(&q, &v, &coordinates);
-        let scale = kf.iter().fold(0.0_f64, |m, x| m.max(x.abs()));
-        let worst = |a: &[f64], b: &[f64]| {
-            a.iter()
-                .zip(b)
-                .map(|(x, y)| (x - y).abs())
-                .fold(0.0_f64, f64::max)
-        };
-        assert!(scale > 1.0);
-        assert!(worst(&ka, &kf) < 1e-6 * scale, "K {}", worst(&ka, &kf));
-        assert!(worst(&da, &df) < 1e-6 * scale, "D {}", worst(&da, &df));
+        assert_tangent_matches_differences(&b, &q, &v, &coordinates);
     }
 
     /// Without damping the forces are −∇V (central differences of the potential).

@@ -476,7 +476,7 @@ impl ForceElement {
     /// −∂Q/∂q and −∂Q/∂q̇ on `coordinates` by central differences of [`Self::add_forces`]:
     /// the check of the analytic tangent.
     #[cfg(test)]
-    pub(crate) fn tangent_by_differences(
+    fn tangent_by_differences(
         &self,
         q: &[f64],
         v: &[f64],
@@ -554,6 +554,34 @@ pub(crate) mod tests {
     use super::super::joints::fixtures::{body_and_flexible_ends, two_body_state};
     use super::*;
     use nalgebra::Matrix3;
+
+    /// Checks the analytic −∂Q/∂q and −∂Q/∂q̇ of `e` on `coordinates` against central
+    /// differences of its forces, within 1e-6 of the largest |K| entry (h = 1e-7 (1 + |x|):
+    /// O(h²) truncation and O(ε/h) ≈ 1e-9 relative round-off).
+    pub(crate) fn assert_tangent_matches_differences(
+        e: &ForceElement,
+        q: &[f64],
+        v: &[f64],
+        coordinates: &[usize],
+    ) {
+        let (ka, da) = e.tangent(q, v, coordinates);
+        let (kf, df) = e.tangent_by_differences(q, v, coordinates);
+        let scale = kf.iter().fold(0.0_f64, |m, x| m.max(x.abs()));
+        let worst = |a: &[f64], b: &[f64]| {
+            a.iter()
+                .zip(b)
+                .map(|(x, y)| (x - y).abs())
+                .fold(0.0_f64, f64::max)
+        };
+        let (dk, dd) = (worst(&ka, &kf), worst(&da, &df));
+        eprintln!(
+            "{:?}: |K − K_fd| {dk:.2e}, |D − D_fd| {dd:.2e}, max |K_fd| {scale:.2e}",
+            e.kind
+        );
+        assert!(scale > 0.0, "{:?}: a zero tangent checks nothing", e.kind);
+        assert!(dk < 1e-6 * scale, "{:?} K", e.kind);
+        assert!(dd < 1e-6 * scale, "{:?} D", e.kind);
+    }
 
     /// Checks Q = −∇V (central differences of the potential, h = 1e-6) of an undamped
     /// element and returns Q.
@@ -704,22 +732,7 @@ pub(crate) mod tests {
                 ForceKind::Bushing { .. } => unreachable!("not in this list"),
             };
             assert_eq!(coordinates.len(), expected);
-            let (ka, da) = spring.tangent(&q, &v, &coordinates);
-            let (kf, df) = spring.tangent_by_differences(&q, &v, &coordinates);
-            let scale = kf.iter().fold(0.0_f64, |m, x| m.max(x.abs()));
-            let worst = |a: &[f64], b: &[f64]| {
-                a.iter()
-                    .zip(b)
-                    .map(|(x, y)| (x - y).abs())
-                    .fold(0.0_f64, f64::max)
-            };
-            eprintln!(
-                "{kind:?}: |K − K_fd| {:.2e}, |D − D_fd| {:.2e}, max |K_fd| {scale:.2e}",
-                worst(&ka, &kf),
-                worst(&da, &df)
-            );
-            assert!(worst(&ka, &kf) < 1e-6 * scale, "{kind:?} K");
-            assert!(worst(&da, &df) < 1e-6 * scale, "{kind:?} D");
+            assert_tangent_matches_differences(&spring, &q, &v, &coordinates);
         }
     }
 
