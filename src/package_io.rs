@@ -232,6 +232,7 @@ pub fn inspect(pkg: &Package, hash: &str) -> Inspection {
                 ForceKind::Torsional {
                     stiffness, damping, ..
                 } => ("torsional", vec![*stiffness], vec![*damping]),
+                ForceKind::Stop(law) => ("joint-stop", vec![law.stiffness], vec![law.damping]),
             };
             SpringEntry {
                 name: f.name.clone(),

@@ -17,10 +17,15 @@
 //! ([`icada_formats::model_file::MimicInput`]); the offset poses the follower: with every
 //! free joint at 0, a follower starts at its own coordinate o + m q_l (down a chain of
 //! mimics), turned about or slid along its axis after the origin. A mimic cycle is refused.
+//!
+//! `<limit lower upper>` of a revolute or prismatic joint becomes its stop
+//! ([`icada_formats::model_file::JointLimitsInput`], from the start coordinate, with the
+//! default stiffness and damping); an empty range, a start outside it or a revolute range
+//! past ±π of the start is a warning with the line, and the joint moves freely.
 
 use icada_formats::model_file::LoadedModel;
 use icada_formats::model_file::{
-    parse_model, AxisAngleInput, BodyInput, JointEnd, JointInput, MimicInput,
+    parse_model, AxisAngleInput, BodyInput, JointEnd, JointInput, JointLimitsInput, MimicInput,
 };
 use icada_formats::InputError;
 use nalgebra::{Matrix3, Rotation3, Vector3};
@@ -43,8 +48,6 @@ pub struct UrdfReport {
     pub joints: usize,
     /// Sum of the file's inertial masses (kg).
     pub total_mass: f64,
-    /// (joint, lower, upper, effort, velocity) of joints with limits.
-    pub limits: Vec<(String, f64, f64, f64, f64)>,
     /// Rigid bodies and the links lumped into each.
     pub bodies: Vec<(String, Vec<String>)>,
     pub warnings: Vec<String>,
@@ -395,15 +398,22 @@ pub fn read_urdf_text(path: &Path, text: &str) -> Result<(LoadedModel, UrdfRepor
                 ))
             }
         };
-        if matches!(
-            j.joint_type,
-            urdf_rs::JointType::Revolute | urdf_rs::JointType::Prismatic
-        ) {
-            let l = &j.limit;
-            report
-                .limits
-                .push((j.name.clone(), l.lower, l.upper, l.effort, l.velocity));
-        }
+        let limits = match j.joint_type {
+            urdf_rs::JointType::Revolute | urdf_rs::JointType::Prismatic => {
+                let q0 = start.get(j.name.as_str()).copied().unwrap_or(0.0);
+                let revolute = j.joint_type == urdf_rs::JointType::Revolute;
+                let (limits, warning) =
+                    joint_limits(&j.name, j.limit.lower, j.limit.upper, q0, revolute);
+                if let Some(w) = warning {
+                    let line = jpos(&j.name).map_or(0, |p| p.0);
+                    report
+                        .warnings
+                        .push(format!("{}:{line}: {w}", path.display()));
+                }
+                limits
+            }
+            _ => None,
+        };
         let c = j.child.link.as_str();
         let (r, x) = pose[c];
         let axis = r * Vector3::from(j.axis.xyz.0).normalize();
@@ -420,9 +430,53 @@ pub fn read_urdf_text(path: &Path, text: &str) -> Result<(LoadedModel, UrdfRepor
                 joint: m.joint.clone(),
                 multiplier: m.multiplier.unwrap_or(1.0),
             }),
+            limits,
         });
     }
     Ok((model, report))
+}
+
+/// A revolute or prismatic joint's `<limit lower upper>` as stop limits from its start
+/// coordinate q₀, or a warning why they are not enforced: an empty range (URDF's default
+/// [0, 0] when `lower` and `upper` are left out), a revolute range reaching past ±π (the
+/// stop measures the angle in (−π, π]; a range of a full turn or more limits nothing), or a
+/// start outside the range.
+fn joint_limits(
+    name: &str,
+    lower: f64,
+    upper: f64,
+    q0: f64,
+    revolute: bool,
+) -> (Option<JointLimitsInput>, Option<String>) {
+    use std::f64::consts::PI;
+    let refuse = |why: String| {
+        (
+            None,
+            Some(format!(
+                "joint `{name}`: limits [{lower}, {upper}] not enforced: {why}"
+            )),
+        )
+    };
+    if lower >= upper {
+        return refuse("an empty range (URDF's default when lower and upper are left out)".into());
+    }
+    if revolute && upper - lower >= 2.0 * PI {
+        return (None, None);
+    }
+    let (l, u) = (lower - q0, upper - q0);
+    if !(l <= 0.0 && 0.0 <= u) {
+        return refuse(format!("the joint starts outside them, at {q0}"));
+    }
+    if revolute && (l <= -PI || u >= PI) {
+        return refuse("a stop measures the angle within ±π of the start".into());
+    }
+    let limits = JointLimitsInput {
+        lower: l,
+        upper: u,
+        stiffness: None,
+        damping: None,
+    };
+    (Some(limits), None)
 }
 
 /// The start coordinate q₀ = o + m q₀(leader) of each mimic follower with a non-zero one

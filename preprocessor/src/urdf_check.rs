@@ -9,8 +9,7 @@
 //! Drake/SDF names mapped to URDF's), namespaced joint tags, exactly one shape in each
 //! `<geometry>`, and every numeric attribute's count of finite numbers (`xyz`, `rpy`,
 //! `size`, `scale`, `rgba`, mass, inertia, limits, dynamics, mimic, shape dimensions).
-//! Revolute and prismatic position limits are not enforced by the solver: each is a
-//! warning with its line.
+//! Revolute and prismatic position limits become joint stops ([`crate::urdf`]).
 
 use roxmltree::{Document, Node};
 
@@ -73,7 +72,7 @@ pub fn check_urdf(doc: &Document) -> Result<Vec<Finding>, Finding> {
         position: at(offset),
         message,
     };
-    let mut warnings = check_xacro(doc, &fail)?;
+    let warnings = check_xacro(doc, &fail)?;
     let robot = doc.root_element();
     if robot.tag_name().name() != "robot" {
         return Err(fail(
@@ -94,11 +93,7 @@ pub fn check_urdf(doc: &Document) -> Result<Vec<Finding>, Finding> {
         }
         match (tag.name(), tag.namespace()) {
             ("link", None) => check_link(node, &fail)?,
-            ("joint", None) => {
-                if let Some(w) = check_joint(node, &fail)? {
-                    warnings.push(w);
-                }
-            }
+            ("joint", None) => check_joint(node, &fail)?,
             ("joint", Some(_)) => {
                 let prefix = node
                     .lookup_prefix(tag.namespace().unwrap_or(""))
@@ -309,11 +304,8 @@ fn check_link(link: Node, fail: &impl Fn(usize, String) -> Finding) -> Result<()
     Ok(())
 }
 
-/// The joint's type and ends; a warning for position limits the solver does not enforce.
-fn check_joint(
-    joint: Node,
-    fail: &impl Fn(usize, String) -> Finding,
-) -> Result<Option<Finding>, Finding> {
+/// The joint's type, ends and mimic leader.
+fn check_joint(joint: Node, fail: &impl Fn(usize, String) -> Finding) -> Result<(), Finding> {
     let name = required(joint, "name", fail)?;
     let kind = required(joint, "type", fail)?;
     if !JOINT_TYPES.contains(&kind) {
@@ -347,21 +339,7 @@ fn check_joint(
     if let Some(mimic) = joint.children().find(|n| n.has_tag_name("mimic")) {
         required(mimic, "joint", fail)?;
     }
-    let limit = joint.children().find(|n| n.has_tag_name("limit"));
-    Ok(match (kind, limit) {
-        ("revolute" | "prismatic", Some(limit)) => {
-            let value = |a: &str| limit.attribute(a).unwrap_or("0");
-            Some(fail(
-                limit.range().start,
-                format!(
-                    "joint `{name}`: position limits [{}, {}] are not enforced; the joint moves freely",
-                    value("lower"),
-                    value("upper")
-                ),
-            ))
-        }
-        _ => None,
-    })
+    Ok(())
 }
 
 #[cfg(test)]
@@ -491,17 +469,5 @@ mod tests {
             "{err:?}"
         );
         assert_eq!(err.position, (3, 3));
-    }
-
-    #[test]
-    fn position_limits_are_a_warning_with_the_line() {
-        let xml = two_links("revolute", "0 0 0").replace(
-            "</joint>",
-            "<limit lower=\"-0.5\" upper=\"0.5\" effort=\"1\" velocity=\"1\"/></joint>",
-        );
-        let warnings = check(&xml).unwrap();
-        assert_eq!(warnings.len(), 1);
-        assert_eq!(warnings[0].position.0, 8);
-        assert!(warnings[0].message.contains("[-0.5, 0.5] are not enforced"));
     }
 }

@@ -15,6 +15,10 @@
 //! A revolute or prismatic joint may follow another one (URDF's `<mimic>`): its angle or
 //! slide from the start is `multiplier` times the leader's,
 //! `mimic = { joint = "rocker_L_joint", multiplier = -1.0 }` (multiplier 1 by default).
+//!
+//! A revolute or prismatic joint's `limits = { lower = -0.5, upper = 0.5 }` (rad or m, from
+//! the assembled pose) are enforced by a one-sided spring–damper; `stiffness` and `damping`
+//! are optional ([`JointLimitsInput`]). URDF `<limit>`s become these.
 
 use super::{JointEnd, TimeFunctionInput};
 use serde::{Deserialize, Serialize};
@@ -65,6 +69,25 @@ pub struct JointInput {
     /// Follow another joint's coordinate (URDF `<mimic>`).
     #[serde(default)]
     pub mimic: Option<MimicInput>,
+    /// Position limits of a revolute or prismatic joint, enforced by a stop.
+    #[serde(default)]
+    pub limits: Option<JointLimitsInput>,
+}
+
+/// A revolute or prismatic joint's position limits (URDF `<limit lower upper>`): its angle
+/// (rad, within ±π) or slide (m) from the assembled pose stays in [lower, upper] through a
+/// one-sided spring–damper. Its stiffness (N m/rad or N/m) and damping (N m s/rad or
+/// N s/m) default to a 50 Hz, critically damped stop on the two bodies' reduced inertia
+/// about (or mass along) the axis.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct JointLimitsInput {
+    pub lower: f64,
+    pub upper: f64,
+    #[serde(default)]
+    pub stiffness: Option<f64>,
+    #[serde(default)]
+    pub damping: Option<f64>,
 }
 
 /// A spring–damper: `linear` between two points, or `torsional` about a joint axis.

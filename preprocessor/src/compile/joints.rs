@@ -3,13 +3,16 @@
 //! resolved by name, and the check of the joint set at q₀: a joint violated at the initial
 //! configuration, or a redundant set (rank-deficient Φ_q, the joints named), is rejected.
 //! A joint with `mimic` adds one row tying its coordinate to its leader's
-//! ([`JointKind::Mimic`]).
+//! ([`JointKind::Mimic`]); one with `limits` a stop on the joint's frames
+//! ([`super::stops`]).
 
 use super::bodies::BodyNames;
 use super::selection::mesh_nodes;
+use super::stops::{joint_stop, StopEnd};
 use super::*;
 use crate::frames::frame_with_axis;
 use icada_formats::model_file::{FrameNodeRef, JointEnd};
+use icada_solver::multibody::forces::{ForceElement, ForceKind};
 use icada_solver::multibody::joints::{
     joint_coordinate, Coupling, Endpoint, Joint, JointKind, ModalAttachment, NodeFrame, SpinProfile,
 };
@@ -101,6 +104,7 @@ pub(super) fn add_joints(
         ])
     };
     let mut compiled = Vec::with_capacity(m.joints.len());
+    let mut stops = Vec::new();
     for (i, j) in m.joints.iter().enumerate() {
         let at = |k: &str| root("joint").index(i).key(k);
         let kind = match j.kind.as_str() {
@@ -286,6 +290,22 @@ pub(super) fn add_joints(
                 ));
             }
         }
+        if let Some(limits) = &j.limits {
+            let stop_end = |e: &End| match e {
+                End::Ground => StopEnd::Ground,
+                End::Body(b) | End::Flexible(b, _) => StopEnd::Body(&system.bodies[*b]),
+                End::Node(..) => StopEnd::Node,
+            };
+            let ends = [stop_end(&pe), stop_end(&ce)];
+            let law = joint_stop(limits, kind, ends, &position, &axis.normalize())
+                .map_err(|m| err(at("limits"), m))?;
+            stops.push(ForceElement {
+                name: format!("{}-limits", j.name),
+                kind: ForceKind::Stop(law),
+                i: ie.clone(),
+                j: je.clone(),
+            });
+        }
         compiled.push(system.joints.len());
         system.joints.push(Joint {
             name: j.name.clone(),
@@ -297,6 +317,7 @@ pub(super) fn add_joints(
             coupling: None,
         });
     }
+    system.force_elements.extend(stops);
     add_mimics(loaded, &compiled, system)
 }
 

@@ -39,6 +39,7 @@ mod reference_nodes;
 mod selection;
 mod settings;
 mod springs;
+mod stops;
 mod suspensions;
 mod tires;
 

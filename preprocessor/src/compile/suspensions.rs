@@ -463,6 +463,7 @@ impl DoubleWishbone {
                     gradients: false,
                     motor: None,
                     mimic: None,
+                    limits: None,
                 }),
         );
         let spring = |label: &str,

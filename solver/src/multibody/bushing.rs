@@ -59,6 +59,25 @@ impl Dense {
         }
     }
 
+    /// An endpoint's point, with second derivatives when `second`.
+    fn point(e: &Endpoint, q: &[f64], v: &[f64], coordinates: &[usize], second: bool) -> Dense {
+        let h = second.then(|| endpoint_point_hessian(e, q));
+        Dense::new(endpoint_point(e, q, v), h, coordinates)
+    }
+
+    /// An endpoint's axis k, with second derivatives when `second`.
+    fn axis(
+        e: &Endpoint,
+        k: usize,
+        q: &[f64],
+        v: &[f64],
+        coordinates: &[usize],
+        second: bool,
+    ) -> Dense {
+        let h = second.then(|| endpoint_axis_hessian(e, q, k));
+        Dense::new(endpoint_axis(e, q, v, k), h, coordinates)
+    }
+
     fn minus(&self, other: &Dense) -> Dense {
         let sub = |a: &[Vector3<f64>], b: &[Vector3<f64>]| {
             a.iter().zip(b).map(|(x, y)| x - y).collect::<Vec<_>>()
@@ -133,14 +152,8 @@ fn measures(
     coordinates: &[usize],
     second: bool,
 ) -> Vec<Measure> {
-    let point = |e: &Endpoint| {
-        let h = second.then(|| endpoint_point_hessian(e, q));
-        Dense::new(endpoint_point(e, q, v), h, coordinates)
-    };
-    let axis = |e: &Endpoint, k: usize| {
-        let h = second.then(|| endpoint_axis_hessian(e, q, k));
-        Dense::new(endpoint_axis(e, q, v, k), h, coordinates)
-    };
+    let point = |e: &Endpoint| Dense::point(e, q, v, coordinates, second);
+    let axis = |e: &Endpoint, k: usize| Dense::axis(e, k, q, v, coordinates, second);
     let d = point(j).minus(&point(i));
     let e: Vec<Dense> = (0..3).map(|k| axis(i, k)).collect();
     let f: Vec<Dense> = (0..3).map(|k| axis(j, k)).collect();
@@ -150,6 +163,36 @@ fn measures(
         out.push(sum(dot(&e[b], &f[a], 0.5), dot(&e[a], &f[b], -0.5)));
     }
     out
+}
+
+/// The slide s = e₂·(p_j − p_i) along the parent frame's z (a prismatic joint's coordinate)
+/// on `coordinates`: value, gradient and, when `second`, Hessian (row-major).
+pub(crate) fn slide(
+    i: &Endpoint,
+    j: &Endpoint,
+    q: &[f64],
+    v: &[f64],
+    coordinates: &[usize],
+    second: bool,
+) -> (f64, Vec<f64>, Vec<f64>) {
+    let d = Dense::point(j, q, v, coordinates, second).minus(&Dense::point(
+        i,
+        q,
+        v,
+        coordinates,
+        second,
+    ));
+    let s = dot(&Dense::axis(i, 2, q, v, coordinates, second), &d, 1.0);
+    (s.value, s.grad, s.hess)
+}
+
+/// The coordinates [`slide`] depends on (sorted).
+pub(crate) fn slide_coordinates(i: &Endpoint, j: &Endpoint, q: &[f64], v: &[f64]) -> Vec<usize> {
+    coordinates_of(&[
+        endpoint_point(i, q, v),
+        endpoint_point(j, q, v),
+        endpoint_axis(i, q, v, 2),
+    ])
 }
 
 /// The generalized forces on `coordinates` and, when `tangent`, −∂Q/∂q and −∂Q/∂q̇

@@ -18,6 +18,7 @@ use super::bushing;
 use super::joints::{
     endpoint_axis, endpoint_axis_hessian, endpoint_point, endpoint_point_hessian, Endpoint, Kin,
 };
+use super::stops::StopLaw;
 use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
 
@@ -47,6 +48,8 @@ pub enum ForceKind {
         stiffness: [f64; 6],
         damping: [f64; 6],
     },
+    /// A joint's position limits as a one-sided spring–damper ([`super::stops`]).
+    Stop(StopLaw),
 }
 
 /// A spring's tension as a function of its stretch x = ℓ − ℓ₀: piecewise linear through
@@ -318,12 +321,20 @@ impl ForceElement {
                     out[*c] += f;
                 }
             }
+            ForceKind::Stop(law) => {
+                let coordinates = law.coordinates(&self.i, &self.j, q, v);
+                let (force, _, _) = law.evaluate((&self.i, &self.j), q, v, &coordinates, false);
+                for (c, f) in coordinates.iter().zip(force) {
+                    out[*c] += f;
+                }
+            }
         }
     }
 
     /// The element's load at q, q̇: the tension f (N) of a linear spring–damper (0 when its
     /// ends coincide), the moment τ = −k(φ − φ₀) − c φ̇ (N m) of a torsional one, the
-    /// magnitude of the translational force (N) of a bushing.
+    /// magnitude of the translational force (N) of a bushing, the load on a stop's joint
+    /// coordinate (N or N m).
     pub fn load(&self, q: &[f64], v: &[f64]) -> f64 {
         match &self.kind {
             ForceKind::Linear {
@@ -342,6 +353,7 @@ impl ForceElement {
             ForceKind::Bushing { stiffness, damping } => {
                 bushing::translational_force(&self.i, &self.j, q, v, (stiffness, damping)).norm()
             }
+            ForceKind::Stop(law) => law.load((&self.i, &self.j), q, v),
         }
     }
 
@@ -350,6 +362,7 @@ impl ForceElement {
         match self.kind {
             ForceKind::Torsional { .. } => torsion_coordinates(&self.i, &self.j, q, v),
             ForceKind::Bushing { .. } => bushing::coordinates(&self.i, &self.j, q, v),
+            ForceKind::Stop(law) => law.coordinates(&self.i, &self.j, q, v),
             ForceKind::Linear { .. } => {
                 coordinates_of(&[endpoint_point(&self.i, q, v), endpoint_point(&self.j, q, v)])
             }
@@ -386,6 +399,10 @@ impl ForceElement {
                     (stiffness, damping),
                     true,
                 );
+                (k, d)
+            }
+            ForceKind::Stop(law) => {
+                let (_, k, d) = law.evaluate((&self.i, &self.j), q, v, coordinates, true);
                 (k, d)
             }
         }
@@ -545,6 +562,7 @@ impl ForceElement {
             ForceKind::Bushing { stiffness, .. } => {
                 bushing::potential(&self.i, &self.j, q, v, stiffness)
             }
+            ForceKind::Stop(law) => law.potential((&self.i, &self.j), q, v),
         }
     }
 }
@@ -729,7 +747,7 @@ pub(crate) mod tests {
             let expected = match kind {
                 ForceKind::Linear { .. } => 17,
                 ForceKind::Torsional { .. } => 11,
-                ForceKind::Bushing { .. } => unreachable!("not in this list"),
+                ForceKind::Bushing { .. } | ForceKind::Stop(_) => unreachable!("not in this list"),
             };
             assert_eq!(coordinates.len(), expected);
             assert_tangent_matches_differences(&spring, &q, &v, &coordinates);
@@ -781,7 +799,9 @@ pub(crate) mod tests {
                         damping: 2.0,
                         angle0,
                     },
-                    ForceKind::Bushing { .. } => unreachable!("not in this list"),
+                    ForceKind::Bushing { .. } | ForceKind::Stop(_) => {
+                        unreachable!("not in this list")
+                    }
                 },
                 ..spring.clone()
             };

@@ -12,5 +12,6 @@ pub mod joints;
 pub mod pattern;
 pub mod rigid;
 pub mod rotation;
+pub mod stops;
 pub mod system;
 pub mod tangent;
