@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
 # Fuzzes one reader for SECONDS with libFuzzer on stable Rust: the sanitizer-coverage
 # instrumentation libFuzzer needs is given to rustc as -C flags (no nightly, no cargo-fuzz).
-# New inputs go to fuzz/corpus/TARGET (committed); crashes to fuzz/artifacts/TARGET.
+# New inputs go to fuzz/corpus/TARGET (committed); crashes to fuzz/artifacts/TARGET. With
+# FUZZ_OUT set (CI's short pass), both go under that folder instead and the committed
+# corpus is only read.
 #   fuzz/run.sh assembly_toml|urdf|nurbs_json|package_file SECONDS [JOBS]
 set -euo pipefail
 cd "$(dirname "$0")"
@@ -12,11 +14,16 @@ export RUSTFLAGS="--cfg fuzzing -Cpasses=sancov-module -Cllvm-args=-sanitizer-co
 # An explicit --target keeps the instrumentation off build scripts and proc macros.
 host=$(rustc -vV | sed -n 's/^host: //p')
 cargo build --release --quiet --target "$host" --bin "$target"
-mkdir -p "corpus/$target" "artifacts/$target"
+out=${FUZZ_OUT:-.}
+mkdir -p "$out/corpus/$target" "$out/artifacts/$target"
+inputs=("$out/corpus/$target")
+if [ "$out" != . ]; then
+    inputs+=("corpus/$target")
+fi
+inputs+=("seeds/$target")
 # The real third-party URDFs beside the repository, when they are there, seed the URDF reader.
-extra=()
 if [ "$target" = urdf ] && [ -d ../../shared/data ]; then
-    extra=(../../shared/data/*/)
+    inputs+=(../../shared/data/*/)
 fi
 parallel=()
 if [ "$jobs" -gt 1 ]; then
@@ -24,4 +31,4 @@ if [ "$jobs" -gt 1 ]; then
 fi
 exec "target/$host/release/$target" -max_total_time="$seconds" -rss_limit_mb=4096 -timeout=20 \
     "${parallel[@]}" -print_final_stats=1 \
-    -artifact_prefix="artifacts/$target/" "corpus/$target" "seeds/$target" "${extra[@]}"
+    -artifact_prefix="$out/artifacts/$target/" "${inputs[@]}"

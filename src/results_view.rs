@@ -83,35 +83,38 @@ pub fn export_vtu_series(
     Ok(datasets.len())
 }
 
-/// The `/scene` update nearest time `at` (s; the last when None): its time and content.
+/// The `/scene` update of deformed surfaces (triangle lists; the bodies' visual shapes are
+/// another update) nearest time `at` (s; the last when None): its time and content.
 pub fn read_scene(path: &Path, at: Option<f64>) -> anyhow::Result<(f64, SceneUpdate)> {
     let bytes = std::fs::read(path).map_err(|e| anyhow::anyhow!("{}: {e}", path.display()))?;
     let stream = mcap::MessageStream::new(&bytes)
         .map_err(|e| anyhow::anyhow!("{}: not a readable MCAP file: {e}", path.display()))?;
-    let mut best: Option<(f64, Vec<u8>)> = None;
+    let mut best: Option<(f64, SceneUpdate)> = None;
     for message in stream {
         let m = message.map_err(|e| anyhow::anyhow!("{}: {e}", path.display()))?;
         if m.channel.topic != "/scene" {
             continue;
         }
         let t = m.log_time as f64 * 1e-9;
+        let scene = SceneUpdate::decode(&m.data[..])
+            .map_err(|e| anyhow::anyhow!("{}: /scene at t = {t} s: {e}", path.display()))?;
+        if scene.entities.iter().all(|e| e.triangles.is_empty()) {
+            continue;
+        }
         let better = |b: f64| match at {
             Some(at) => (t - at).abs() < (b - at).abs(),
             None => t >= b,
         };
         if best.as_ref().is_none_or(|(b, _)| better(*b)) {
-            best = Some((t, m.data.to_vec()));
+            best = Some((t, scene));
         }
     }
-    let (t, data) = best.ok_or_else(|| {
+    best.ok_or_else(|| {
         anyhow::anyhow!(
-            "{}: no `/scene` channel (a run of a model with plate or tire meshes, written with -o)",
+            "{}: no deformed surfaces on `/scene` (a run of a model with plate or tire meshes, written with -o)",
             path.display()
         )
-    })?;
-    let scene = SceneUpdate::decode(data.as_slice())
-        .map_err(|e| anyhow::anyhow!("{}: /scene at t = {t} s: {e}", path.display()))?;
-    Ok((t, scene))
+    })
 }
 
 /// Draws the edges of every `/scene` triangle at the time nearest `at` (the last when

@@ -438,6 +438,10 @@ pub fn write_mcap(
             })
             .collect(),
     });
-    write_run(path, &header, samples)?;
+    let visuals = (
+        built.record.visuals.as_slice(),
+        built.record.visual_meshes.as_slice(),
+    );
+    write_run(path, &header, visuals, samples)?;
     Ok(())
 }

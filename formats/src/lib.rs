@@ -8,5 +8,6 @@ pub mod package;
 pub mod results;
 pub mod run_channels;
 pub mod state;
+pub mod visuals;
 
 pub use diagnostic::{InputError, KeyPath};

@@ -6,9 +6,11 @@
 //! simulation time in nanoseconds, so identical runs give identical payloads.
 
 use crate::mesh_export::SurfaceMesh;
+use crate::visuals::{BodyVisual, VisualMesh, VisualShape, DEFAULT_COLOR};
 use foxglove::messages::{
-    Color, FrameTransform, Point3, Pose, Quaternion, SceneEntity, SceneUpdate, Timestamp,
-    TriangleListPrimitive, Vector3,
+    Color, CubePrimitive, CylinderPrimitive, FrameTransform, ModelPrimitive, Point3, Pose,
+    Quaternion, SceneEntity, SceneUpdate, SpherePrimitive, Timestamp, TriangleListPrimitive,
+    Vector3,
 };
 use foxglove::Encode;
 use std::collections::{BTreeMap, HashMap};
@@ -25,6 +27,15 @@ pub enum ResultsError {
     },
     #[error("{path}: writing MCAP failed: {message}")]
     Write { path: PathBuf, message: String },
+}
+
+fn timestamp(t: f64) -> Timestamp {
+    let ns = nanos(t);
+    Timestamp::new((ns / 1_000_000_000) as u32, (ns % 1_000_000_000) as u32)
+}
+
+fn vector([x, y, z]: [f64; 3]) -> Vector3 {
+    Vector3 { x, y, z }
 }
 
 /// An open MCAP results file.
@@ -164,19 +175,11 @@ impl ResultsWriter {
         rotation: [f64; 4],
     ) -> Result<(), ResultsError> {
         let channel = self.foxglove_channel::<FrameTransform>(|w| &mut w.tf_channel, "/tf")?;
-        let ns = nanos(t);
         let msg = FrameTransform {
-            timestamp: Some(Timestamp::new(
-                (ns / 1_000_000_000) as u32,
-                (ns % 1_000_000_000) as u32,
-            )),
+            timestamp: Some(timestamp(t)),
             parent_frame_id: parent.to_string(),
             child_frame_id: child.to_string(),
-            translation: Some(Vector3 {
-                x: translation[0],
-                y: translation[1],
-                z: translation[2],
-            }),
+            translation: Some(vector(translation)),
             rotation: Some(Quaternion {
                 x: rotation[0],
                 y: rotation[1],
@@ -215,8 +218,7 @@ impl ResultsWriter {
     /// `world`), a triangle list of its vertices and indices in one colour.
     pub fn scene_update(&mut self, t: f64, surfaces: &[SurfaceMesh]) -> Result<(), ResultsError> {
         let channel = self.foxglove_channel::<SceneUpdate>(|w| &mut w.scene_channel, "/scene")?;
-        let ns = nanos(t);
-        let stamp = Timestamp::new((ns / 1_000_000_000) as u32, (ns % 1_000_000_000) as u32);
+        let stamp = timestamp(t);
         let entities = surfaces
             .iter()
             .map(|m| SceneEntity {
@@ -259,6 +261,87 @@ impl ResultsWriter {
                 ..Default::default()
             })
             .collect();
+        let msg = SceneUpdate {
+            deletions: Vec::new(),
+            entities,
+        };
+        let mut buf = Vec::new();
+        msg.encode(&mut buf).map_err(|e| self.err(e))?;
+        self.write(channel, t, &buf)
+    }
+
+    /// The bodies' visual shapes on `/scene`, once: one entity per body (id `BODY/visual`)
+    /// in the body's `/tf` frame and locked to it, so that it follows the body; meshes are
+    /// embedded.
+    pub fn body_visuals(
+        &mut self,
+        t: f64,
+        visuals: &[BodyVisual],
+        meshes: &[VisualMesh],
+    ) -> Result<(), ResultsError> {
+        let channel = self.foxglove_channel::<SceneUpdate>(|w| &mut w.scene_channel, "/scene")?;
+        let stamp = timestamp(t);
+        let mut entities: Vec<SceneEntity> = Vec::new();
+        for v in visuals {
+            let index = match entities.iter().position(|e| e.frame_id == v.body) {
+                Some(i) => i,
+                None => {
+                    entities.push(SceneEntity {
+                        timestamp: Some(stamp),
+                        frame_id: v.body.clone(),
+                        id: format!("{}/visual", v.body),
+                        frame_locked: true,
+                        ..Default::default()
+                    });
+                    entities.len() - 1
+                }
+            };
+            let e = &mut entities[index];
+            let pose = Some(Pose {
+                position: Some(vector(v.position)),
+                orientation: Some(Quaternion {
+                    x: v.rotation[0],
+                    y: v.rotation[1],
+                    z: v.rotation[2],
+                    w: v.rotation[3],
+                }),
+            });
+            let [r, g, b, a] = v.color;
+            let color = Some(Color { r, g, b, a });
+            match &v.shape {
+                VisualShape::Box { size } => e.cubes.push(CubePrimitive {
+                    pose,
+                    size: Some(vector(*size)),
+                    color,
+                }),
+                VisualShape::Cylinder { radius, length } => e.cylinders.push(CylinderPrimitive {
+                    pose,
+                    size: Some(vector([2.0 * radius, 2.0 * radius, *length])),
+                    bottom_scale: 1.0,
+                    top_scale: 1.0,
+                    color,
+                }),
+                VisualShape::Sphere { radius } => e.spheres.push(SpherePrimitive {
+                    pose,
+                    size: Some(vector([2.0 * radius; 3])),
+                    color,
+                }),
+                VisualShape::Mesh { file, scale } => {
+                    let Some(mesh) = meshes.iter().find(|m| &m.file == file) else {
+                        continue;
+                    };
+                    e.models.push(ModelPrimitive {
+                        pose,
+                        scale: Some(vector(*scale)),
+                        color,
+                        override_color: v.color != DEFAULT_COLOR,
+                        url: String::new(),
+                        media_type: mesh.media_type.clone(),
+                        data: mesh.data.clone().into(),
+                    })
+                }
+            }
+        }
         let msg = SceneUpdate {
             deletions: Vec::new(),
             entities,

@@ -5,11 +5,14 @@
 //! `/ffr/{body}/{probe}` per FFR probe (position, deformation, axial and bending stress per
 //! element, and their low-passed values when filtered), one `/contact/{set}` per contact set
 //! (totals, patch centre, and the points in contact with their normal forces), `/tf`
-//! with every body's pose, `/bodies` (every body's origin, velocity and angular velocity), and with the structural coordinates kept, `/scene` (the deformed
-//! plate and tire surfaces as `foxglove.SceneUpdate`) and `/state` (the coordinates).
+//! with every body's pose, `/bodies` (every body's origin, velocity and angular velocity),
+//! `/scene` with the bodies' visual shapes once (on their `/tf` frames) and, with the
+//! structural coordinates kept, the deformed plate and tire surfaces
+//! (`foxglove.SceneUpdate`), and `/state` (the coordinates).
 //! The solver fills these plain records; the layout and names live only here.
 
 use crate::results::{JsonSchema, ResultsError, ResultsWriter};
+use crate::visuals::{BodyVisual, VisualMesh};
 use serde_json::{json, Map, Value};
 use std::collections::BTreeMap;
 use std::path::Path;
@@ -283,14 +286,19 @@ fn write_sample(w: &mut ResultsWriter, s: &SampleRecord) -> Result<(), ResultsEr
     Ok(())
 }
 
-/// Writes a run's results file at `path`.
+/// Writes a run's results file at `path`; the bodies' `visuals` (with their `meshes`) go
+/// on `/scene` once, at the first sample.
 pub fn write_run<'a>(
     path: &Path,
     header: &RunHeader,
+    (visuals, meshes): (&[BodyVisual], &[VisualMesh]),
     samples: impl IntoIterator<Item = SampleRecord<'a>>,
 ) -> Result<(), ResultsError> {
     let mut w = ResultsWriter::create(path, header.metadata())?;
-    for s in samples {
+    for (k, s) in samples.into_iter().enumerate() {
+        if k == 0 && !visuals.is_empty() {
+            w.body_visuals(s.t, visuals, meshes)?;
+        }
         write_sample(&mut w, &s)?;
     }
     w.finish()
@@ -375,7 +383,7 @@ mod tests {
             }],
             poses: vec![],
         };
-        write_run(&path, &header, [record]).unwrap();
+        write_run(&path, &header, (&[], &[]), [record]).unwrap();
         let bytes = std::fs::read(&path).unwrap();
         let mut checked = 0;
         for m in mcap::MessageStream::new(&bytes).unwrap() {

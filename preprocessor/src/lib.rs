@@ -21,3 +21,4 @@ pub mod tire_mesh;
 pub mod tread;
 pub mod urdf;
 pub mod urdf_check;
+pub mod urdf_visuals;

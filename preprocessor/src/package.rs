@@ -46,6 +46,11 @@ pub struct Record {
     pub ffr: Vec<FfrBodyReport>,
     /// Import warnings (URDF meaning icada does not model), one line each.
     pub warnings: Vec<String>,
+    /// What the bodies look like, in their frames, and the mesh files they use.
+    #[serde(default)]
+    pub visuals: Vec<icada_formats::visuals::BodyVisual>,
+    #[serde(default)]
+    pub visual_meshes: Vec<icada_formats::visuals::VisualMesh>,
 }
 
 /// Why a model could not be opened.

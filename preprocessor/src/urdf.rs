@@ -4,7 +4,8 @@
 //! the tree here: duplicate link or joint names, joints naming missing links or their own
 //! link, links with two parents, kinematic loops, several roots, zero axes, negative mass or
 //! non-positive-definite inertia on moving links, and missing mesh files (a warning: the
-//! geometry is dropped). Each error names the file and line.
+//! geometry is dropped). Each error names the file and line. The links' `<visual>`s go
+//! with their bodies ([`crate::urdf_visuals`]).
 //!
 //! Links joined by `fixed` joints are lumped into one rigid body (mass, centre of mass and
 //! inertia combined with the parallel-axis theorem); `revolute` and `continuous` joints become
@@ -23,6 +24,7 @@
 //! default stiffness and damping); an empty range, a start outside it or a revolute range
 //! past ±π of the start is a warning with the line, and the joint moves freely.
 
+use crate::urdf_visuals::{link_visuals, resolve_mesh};
 use icada_formats::model_file::LoadedModel;
 use icada_formats::model_file::{
     parse_model, AxisAngleInput, BodyInput, JointEnd, JointInput, JointLimitsInput, MimicInput,
@@ -53,7 +55,7 @@ pub struct UrdfReport {
     pub warnings: Vec<String>,
 }
 
-fn rotation(rpy: [f64; 3]) -> Matrix3<f64> {
+pub(crate) fn rotation(rpy: [f64; 3]) -> Matrix3<f64> {
     Rotation3::from_euler_angles(rpy[0], rpy[1], rpy[2]).into_inner()
 }
 
@@ -260,17 +262,7 @@ pub fn read_urdf_text(path: &Path, text: &str) -> Result<(LoadedModel, UrdfRepor
             .chain(l.collision.iter().map(|c| &c.geometry))
         {
             if let urdf_rs::Geometry::Mesh { filename, .. } = g {
-                let local = filename.strip_prefix("file://").unwrap_or(filename);
-                let exists = if let Some(pkg) = local.strip_prefix("package://") {
-                    // package://name/rest: look beside the file and one level up.
-                    let rest = pkg.split_once('/').map_or(pkg, |(_, r)| r);
-                    [base.join(pkg), base.join(rest), base.join("..").join(pkg)]
-                        .iter()
-                        .any(|p| p.exists())
-                } else {
-                    base.join(local).exists()
-                };
-                if !exists {
+                if resolve_mesh(base, filename).is_none() {
                     report.warnings.push(format!(
                         "{}:{}: mesh `{filename}` of link `{}` not found; geometry dropped",
                         path.display(),
@@ -382,6 +374,10 @@ pub fn read_urdf_text(path: &Path, text: &str) -> Result<(LoadedModel, UrdfRepor
             orientation,
             velocity: [0.0; 3],
             angular_velocity: [0.0; 3],
+            visual: members
+                .iter()
+                .flat_map(|l| link_visuals(&robot, links[l.as_str()], pose[l.as_str()], base))
+                .collect(),
         });
         report.bodies.push((name.clone(), members.clone()));
     }

@@ -487,6 +487,63 @@ pub struct BodyInput {
     /// Initial angular velocity in the body frame (rad/s).
     #[serde(default)]
     pub angular_velocity: [f64; 3],
+    /// What the body looks like in the results' `/scene` (URDF `<visual>`s).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub visual: Vec<VisualInput>,
+}
+
+/// A visual shape as the model file writes it, `{ kind = "box", size = [..] }`: the
+/// internally tagged form of [`crate::visuals::VisualShape`], which the binary package
+/// format cannot decode (it carries the externally tagged one).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "kind", rename_all = "lowercase", deny_unknown_fields)]
+pub enum VisualShapeInput {
+    Box {
+        size: [f64; 3],
+    },
+    Cylinder {
+        radius: f64,
+        length: f64,
+    },
+    Sphere {
+        radius: f64,
+    },
+    Mesh {
+        file: String,
+        #[serde(default = "unit_scale")]
+        scale: [f64; 3],
+    },
+}
+
+fn unit_scale() -> [f64; 3] {
+    [1.0; 3]
+}
+
+impl From<&VisualShapeInput> for crate::visuals::VisualShape {
+    fn from(input: &VisualShapeInput) -> Self {
+        use crate::visuals::VisualShape as S;
+        match input.clone() {
+            VisualShapeInput::Box { size } => S::Box { size },
+            VisualShapeInput::Cylinder { radius, length } => S::Cylinder { radius, length },
+            VisualShapeInput::Sphere { radius } => S::Sphere { radius },
+            VisualShapeInput::Mesh { file, scale } => S::Mesh { file, scale },
+        }
+    }
+}
+
+/// A visual shape of a body, placed in the world at the initial configuration:
+/// `visual = [{ shape = { kind = "box", size = [0.4, 0.3, 0.1] }, position = [0, 0, 0.2] }]`
+/// (kinds `box`, `cylinder` {radius, length}, `sphere` {radius}, `mesh` {file, scale}; a
+/// mesh file relative to the assembly), optionally `orientation` and `color` (RGBA, 0–1).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct VisualInput {
+    pub shape: VisualShapeInput,
+    pub position: [f64; 3],
+    #[serde(default)]
+    pub orientation: Option<AxisAngleInput>,
+    #[serde(default)]
+    pub color: Option<[f64; 4]>,
 }
 
 /// An ANCF reference node (§2.3): r, r_x, r_y, r_z not belonging to any element, carrying

@@ -42,6 +42,7 @@ mod springs;
 mod stops;
 mod suspensions;
 mod tires;
+mod visuals;
 
 pub use ffr::FfrBodyReport;
 pub(crate) use materials::MaterialTables;
@@ -266,6 +267,8 @@ fn compile_merged(loaded: &LoadedModel) -> Result<Compiled, InputError> {
     drives::add_drives(loaded, &mut system)?;
     dampers::add_radial_dampers(loaded, &structure, &mut system)?;
     joints::check_joint_set(&system).map_err(|msg| loaded.error(&root("joint"), msg))?;
+    let (visuals, visual_meshes, mut warnings) = visuals::body_visuals(loaded, &names, &system)?;
+    warnings.splice(0..0, tires::formulation_warnings(loaded));
     Ok(Compiled {
         record: Record {
             name: system.structural.name.clone(),
@@ -279,7 +282,9 @@ fn compile_merged(loaded: &LoadedModel) -> Result<Compiled, InputError> {
             tires,
             grooved_plates,
             ffr,
-            warnings: tires::formulation_warnings(loaded),
+            warnings,
+            visuals,
+            visual_meshes,
         },
         model: Model {
             system,

@@ -364,6 +364,7 @@ impl DoubleWishbone {
             orientation,
             velocity: [0.0; 3],
             angular_velocity: [0.0; 3],
+            visual: Vec::new(),
         };
         let rod = place(&self.tierod_upright) - place(&self.tierod_chassis);
         model.bodies.extend([
