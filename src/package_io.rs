@@ -44,6 +44,8 @@ pub struct BodyEntry {
     /// rigid | reference-node | the element kind of an ANCF mesh
     pub kind: String,
     pub mass: f64,
+    /// Visual shapes drawn on the body in `/scene`.
+    pub visuals: usize,
 }
 
 #[derive(Debug, Clone, Serialize)]
@@ -193,15 +195,24 @@ pub fn inspect(pkg: &Package, hash: &str) -> Inspection {
             name: m.name.clone(),
             kind: m.kind.clone(),
             mass: m.mass,
+            visuals: 0,
         })
         .collect();
-    bodies.extend(sys.bodies.iter().map(|b| BodyEntry {
-        name: b.name.clone(),
-        kind: match b.modal() {
-            None => "rigid".into(),
-            Some(f) => format!("ffr ({} modes)", f.modes()),
-        },
-        mass: b.mass(),
+    bodies.extend(sys.bodies.iter().map(|b| {
+        BodyEntry {
+            name: b.name.clone(),
+            kind: match b.modal() {
+                None => "rigid".into(),
+                Some(f) => format!("ffr ({} modes)", f.modes()),
+            },
+            mass: b.mass(),
+            visuals: pkg
+                .record
+                .visuals
+                .iter()
+                .filter(|v| v.body == b.name)
+                .count(),
+        }
     }));
     let joints = sys
         .joints

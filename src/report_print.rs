@@ -53,7 +53,14 @@ pub fn print_inspection(s: &crate::package_io::Inspection) {
     );
     println!("  total mass {:.6} kg", s.total_mass);
     for b in &s.bodies {
-        println!("  body {:<20} {:<24} {:.6} kg", b.name, b.kind, b.mass);
+        let visuals = match b.visuals {
+            0 => String::new(),
+            n => format!(", {n} visual shape{}", if n == 1 { "" } else { "s" }),
+        };
+        println!(
+            "  body {:<20} {:<24} {:.6} kg{visuals}",
+            b.name, b.kind, b.mass
+        );
     }
     for j in &s.joints {
         println!(

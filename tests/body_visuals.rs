@@ -135,6 +135,12 @@ fn urdf_boxes_cylinders_and_spheres_sit_on_their_bodies_frames() {
         (world - Vector3::new(0.0, 0.0, 0.05)).norm() < 1e-9,
         "{world}"
     );
+    let (code, listing, err) = icada(&["inspect", urdf.to_str().unwrap()]);
+    assert_eq!(code, 0, "{err}");
+    assert!(
+        listing.contains("kg, 1 visual shape\n") && listing.contains("kg, 2 visual shapes\n"),
+        "{listing}"
+    );
     // A package carries them: its run draws the same scene.
     let package = urdf.with_extension("icpkg");
     let (code, _, err) = icada(&[
