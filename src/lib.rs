@@ -2,6 +2,7 @@
 //! shaping their reports. Numerics live in the member crates.
 
 pub mod contact_plot;
+pub mod field_plot;
 pub mod fuzz_entry;
 pub mod package_io;
 pub mod plot;

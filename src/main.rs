@@ -112,13 +112,30 @@ enum Command {
         /// Tessellated outer surfaces of the plate and tire meshes: .glb or .vtu.
         #[arg(long)]
         surface: Option<PathBuf>,
-        /// Results of `icada run -o` for --vtu-series.
-        #[arg(long, requires = "vtu_series")]
+        /// Results of `icada run -o` for --vtu-series or --png.
+        #[arg(long)]
         results: Option<PathBuf>,
         /// The deformed surfaces at every recorded time, one .vtu each beside this ParaView
         /// collection (.pvd), with displacement and Green–Lagrange strain (E_xx, E_yy, E_xy).
         #[arg(long, requires = "results")]
         vtu_series: Option<PathBuf>,
+        /// A picture (.png) of the deformed surfaces at one recorded time, coloured by
+        /// --field.
+        #[arg(long, requires = "results")]
+        png: Option<PathBuf>,
+        /// --png: the recorded time nearest this one (s; default the last).
+        #[arg(long, requires = "png")]
+        at: Option<f64>,
+        /// --png: the strain field to colour by (E_xx, E_yy, E_xy).
+        #[arg(long, default_value = "E_yy")]
+        field: String,
+        /// --png: only the surfaces whose name contains this (a tire, say).
+        #[arg(long, requires = "png")]
+        only: Option<String>,
+        /// --png: the plane to draw on, seen from the negative side of the axis it leaves
+        /// out (xz: from −y).
+        #[arg(long, default_value = "xz")]
+        view: String,
         /// Cells per element edge of the tessellation.
         #[arg(long, default_value_t = 6)]
         divisions: usize,
@@ -458,11 +475,16 @@ fn run(cli: Cli) -> anyhow::Result<()> {
             surface,
             results,
             vtu_series,
+            png,
+            at,
+            field,
+            only,
+            view,
             divisions,
         } => {
             anyhow::ensure!(
-                mesh.is_some() || surface.is_some() || vtu_series.is_some(),
-                "give --mesh OUT.vtu|OUT.glb, --surface OUT.glb|OUT.vtu or --results RUN.mcap --vtu-series OUT.pvd"
+                mesh.is_some() || surface.is_some() || vtu_series.is_some() || png.is_some(),
+                "give --mesh OUT.vtu|OUT.glb, --surface OUT.glb|OUT.vtu or --results RUN.mcap with --vtu-series OUT.pvd or --png OUT.png"
             );
             anyhow::ensure!((1..=64).contains(&divisions), "--divisions must be 1 to 64");
             let pkg = package_io::open(&model, &Overrides::default())?;
@@ -473,6 +495,20 @@ fn run(cli: Cli) -> anyhow::Result<()> {
                 }
                 let n = icada::results_view::export_vtu_series(&pkg, results, pvd, divisions)?;
                 eprintln!("wrote {} ({n} time steps)", pvd.display());
+            }
+            if let (Some(results), Some(out)) = (&results, &png) {
+                let request = icada::field_plot::FieldView {
+                    field: &field,
+                    only: only.as_deref(),
+                    view: &view,
+                    at,
+                };
+                let (t, lo, hi) =
+                    icada::field_plot::draw_field(&pkg, results, out, &request, divisions)?;
+                eprintln!(
+                    "wrote {} ({field} at t = {t:.6} s, from {lo:.4e} to {hi:.4e})",
+                    out.display()
+                );
             }
             let ext = |p: &PathBuf| {
                 p.extension()

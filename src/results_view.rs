@@ -37,6 +37,23 @@ pub fn read_states(path: &Path) -> anyhow::Result<Vec<(f64, Vec<f64>)>> {
     Ok(out)
 }
 
+/// The `/state` records of an MCAP of `pkg`'s model; the results of another model (another
+/// coordinate count) are refused.
+pub fn model_states(pkg: &Package, results: &Path) -> anyhow::Result<Vec<(f64, Vec<f64>)>> {
+    let s = &pkg.model.system.structural;
+    let states = read_states(results)?;
+    let n = s.coordinate_count();
+    if let Some((t, q)) = states.iter().find(|(_, q)| q.len() != n) {
+        anyhow::bail!(
+            "{}: the state at t = {t} s has {} coordinates, model `{}` has {n}: results of another model",
+            results.display(),
+            q.len(),
+            s.name
+        );
+    }
+    Ok(states)
+}
+
 /// Writes one `.vtu` per state beside `pvd` (`STEM_0000.vtu`, …) and the `.pvd` collection.
 pub fn export_vtu_series(
     pkg: &Package,
@@ -50,16 +67,7 @@ pub fn export_vtu_series(
         pvd.display()
     );
     let s = &pkg.model.system.structural;
-    let states = read_states(results)?;
-    let n = s.coordinate_count();
-    if let Some((t, q)) = states.iter().find(|(_, q)| q.len() != n) {
-        anyhow::bail!(
-            "{}: the state at t = {t} s has {} coordinates, model `{}` has {n}: results of another model",
-            results.display(),
-            q.len(),
-            s.name
-        );
-    }
+    let states = model_states(pkg, results)?;
     let grooves = pkg.grooved_surfaces();
     let mut p0 = s.reference.clone();
     s.fill_dependents(&mut p0);

@@ -118,6 +118,37 @@ fn the_spinning_ring_is_in_the_mcap_scene_and_the_vtu_series() {
         (largest - stretch).abs() < 0.25 * stretch,
         "hoop strain {largest} vs stretch {stretch}"
     );
+    // The same strain coloured on a picture: per triangle (the mean of its corners), so its
+    // range lies within the vertices' and near their largest.
+    let coloured = dir.path().join("ring-hoop.png");
+    let (code, _, err) = icada(&[
+        "export",
+        model.to_str().unwrap(),
+        "--results",
+        mcap_path.to_str().unwrap(),
+        "--png",
+        coloured.to_str().unwrap(),
+        "--at",
+        "0.05",
+        "--field",
+        "E_xx",
+        "--view",
+        "xy",
+        "--divisions",
+        "2",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let top: f64 = err
+        .split(" to ")
+        .nth(1)
+        .and_then(|s| s.trim().trim_end_matches(')').parse().ok())
+        .unwrap_or_else(|| panic!("{err}"));
+    assert!(err.contains("E_xx at t = 0.050000 s"), "{err}");
+    assert!(
+        top <= largest * (1.0 + 1e-4) && top > 0.8 * largest,
+        "{top} vs {largest}"
+    );
+    assert_eq!(&std::fs::read(&coloured).unwrap()[1..4], b"PNG");
     let png = dir.path().join("ring.png");
     let (code, _, err) = icada(&[
         "plot",
