@@ -55,8 +55,18 @@ pub fn nurbs_json(data: &[u8]) {
     }
 }
 
-/// A package file's bytes.
+/// A package file's bytes as they are, and then their payload (what follows a package
+/// header, or all of them) sealed with its own hash: a damaged package is refused by its
+/// hash before anything is decoded, so only the sealed form reaches the decoder with the
+/// fuzzer's changes.
 pub fn package_file(data: &[u8]) {
+    use icada_formats::package::{decode, seal, HEADER};
+    use icada_preprocessor::package::Package;
     let path = Path::new("fuzz/model.icpkg");
-    let _ = icada_formats::package::decode::<icada_preprocessor::package::Package>(path, data);
+    let _ = decode::<Package>(path, data);
+    let payload = match data.get(HEADER..) {
+        Some(rest) if data.starts_with(b"ICADAPKG") => rest,
+        _ => data,
+    };
+    let _ = decode::<Package>(path, &seal(payload));
 }

@@ -16,7 +16,8 @@ use std::path::{Path, PathBuf};
 /// newer packages (rebuild from the assembly).
 pub const FORMAT_VERSION: u32 = 10;
 const MAGIC: &[u8; 8] = b"ICADAPKG";
-const HEADER: usize = 8 + 4 + 32 + 8;
+/// Magic, format version, SHA-256 and payload length (bytes).
+pub const HEADER: usize = 8 + 4 + 32 + 8;
 
 /// Why a package could not be written or read.
 #[derive(Debug, thiserror::Error)]
@@ -74,18 +75,27 @@ pub fn is_package(path: &Path) -> bool {
         && &head == MAGIC
 }
 
+/// The most content a package decodes to (bytes, all containers together): a length
+/// prefix that claims more is refused before anything is allocated.
+const DECODE_LIMIT: usize = 1 << 32;
+
 /// Encodes `content` into package bytes; returns them with the content hash (hex).
 pub fn encode<T: Serialize>(content: &T) -> Result<(Vec<u8>, String), PackageError> {
     let payload = bincode::serde::encode_to_vec(content, bincode::config::standard())
         .map_err(|e| PackageError::Encode(e.to_string()))?;
-    let hash = Sha256::digest(&payload);
+    let hash = hex(&Sha256::digest(&payload));
+    Ok((seal(&payload), hash))
+}
+
+/// `payload` behind a package header (magic, format version, its SHA-256, its length).
+pub fn seal(payload: &[u8]) -> Vec<u8> {
     let mut out = Vec::with_capacity(HEADER + payload.len());
     out.extend_from_slice(MAGIC);
     out.extend_from_slice(&FORMAT_VERSION.to_le_bytes());
-    out.extend_from_slice(&hash);
+    out.extend_from_slice(&Sha256::digest(payload));
     out.extend_from_slice(&(payload.len() as u64).to_le_bytes());
-    out.extend_from_slice(&payload);
-    Ok((out, hex(&hash)))
+    out.extend_from_slice(payload);
+    out
 }
 
 /// Writes `content` as a package; returns the content hash (hex).
@@ -145,13 +155,14 @@ pub fn decode<T: DeserializeOwned>(path: &Path, bytes: &[u8]) -> Result<(T, Stri
             found: hex(&found),
         });
     }
+    let config = bincode::config::standard().with_limit::<DECODE_LIMIT>();
     let (content, used) =
-        bincode::serde::decode_from_slice::<T, _>(payload, bincode::config::standard()).map_err(
-            |e| PackageError::Decode {
+        bincode::serde::decode_from_slice::<T, _>(payload, config).map_err(|e| {
+            PackageError::Decode {
                 path: path_buf(),
                 message: e.to_string(),
-            },
-        )?;
+            }
+        })?;
     if used != payload.len() {
         return Err(PackageError::Decode {
             path: path_buf(),
@@ -257,6 +268,29 @@ mod tests {
         older[8..12].copy_from_slice(&(FORMAT_VERSION - 1).to_le_bytes());
         assert!(err(&older).contains("older"));
         assert!(err(b"not a package").contains("not an icada package"));
+    }
+
+    /// Content behind a matching hash (hand-made, or written by a broken program) that
+    /// claims a huge string or list is refused, not allocated.
+    #[test]
+    fn a_huge_length_prefix_is_refused_before_allocating() {
+        let p = Path::new("model.icpkg");
+        // A varint 2^60 (253 = eight bytes follow) as the name's length.
+        let mut payload = vec![253u8];
+        payload.extend_from_slice(&(1u64 << 60).to_le_bytes());
+        let err = decode::<Sample>(p, &seal(&payload))
+            .unwrap_err()
+            .to_string();
+        assert!(err.contains("does not decode"), "{err}");
+        // 2^28 values (2 GiB) claimed by a list after a valid name: within the limit, so
+        // allocated, and refused at the end of the data.
+        let mut payload = bincode::serde::encode_to_vec("x", bincode::config::standard()).unwrap();
+        payload.push(252);
+        payload.extend_from_slice(&(1u32 << 28).to_le_bytes());
+        let err = decode::<Sample>(p, &seal(&payload))
+            .unwrap_err()
+            .to_string();
+        assert!(err.contains("does not decode"), "{err}");
     }
 
     #[test]

@@ -85,6 +85,11 @@ pub(super) fn build(spec: &BeamSpec, e0: &[f64]) -> Result<(Kernel, Vec<MassPoin
             return Err(ElementError::NonPositive { what, value });
         }
     }
+    super::check_gauss_points(&[
+        ("beam rule along x", spec.quadrature.length),
+        ("beam rule across the height", spec.quadrature.height),
+        ("beam rule across the width", spec.quadrature.width),
+    ])?;
     if spec.kind == ElementKind::Cable2d && spec.formulation == Formulation::Gcm {
         return cable(spec, e0);
     }

@@ -214,6 +214,28 @@ pub enum ElementError {
     SingularEnhancement { formulation: &'static str },
     #[error("{what} must be positive, got {value}")]
     NonPositive { what: &'static str, value: f64 },
+    #[error("a {kind} element has {expected} reference coordinates, not {got}")]
+    ReferenceLength {
+        kind: &'static str,
+        expected: usize,
+        got: usize,
+    },
+    #[error("{what}: {count} Gauss points; 1 to {} are allowed", MAX_GAUSS_POINTS)]
+    GaussPoints { what: &'static str, count: usize },
+}
+
+/// The most Gauss points an element takes along one direction (the model file allows 20).
+pub const MAX_GAUSS_POINTS: usize = 64;
+
+/// Checks each (direction, count) of an element's rule: 1 to [`MAX_GAUSS_POINTS`].
+pub(crate) fn check_gauss_points(counts: &[(&'static str, usize)]) -> Result<(), ElementError> {
+    match counts
+        .iter()
+        .find(|(_, n)| !(1..=MAX_GAUSS_POINTS).contains(n))
+    {
+        Some(&(what, count)) => Err(ElementError::GaussPoints { what, count }),
+        None => Ok(()),
+    }
 }
 
 /// Physical local coordinates (x, y, z) of a quadrature point with its weight.
@@ -271,6 +293,19 @@ impl From<Element> for ElementData {
 impl TryFrom<ElementData> for Element {
     type Error = ElementError;
     fn try_from(d: ElementData) -> Result<Self, ElementError> {
+        let kind = match &d.source {
+            ElementSource::Beam(spec) => spec.kind,
+            ElementSource::Plate(_) => ElementKind::Plate3443,
+            ElementSource::ReferenceNode { .. } => ElementKind::ReferenceNode,
+        };
+        let expected = kind.nodes() * kind.coordinates_per_node();
+        if d.reference.len() != expected {
+            return Err(ElementError::ReferenceLength {
+                kind: kind.name(),
+                expected,
+                got: d.reference.len(),
+            });
+        }
         match d.source {
             ElementSource::Beam(spec) => Element::beam(&spec, &d.reference),
             ElementSource::Plate(spec) => Element::plate(&spec, &d.reference),

@@ -372,6 +372,19 @@ pub(super) fn build(
             return Err(ElementError::NonPositive { what, value });
         }
     }
+    let q = spec.quadrature;
+    let [rx, ry] = q.reduced_in_plane.unwrap_or(q.in_plane);
+    super::check_gauss_points(&[
+        ("plate rule along x", q.in_plane[0]),
+        ("plate rule along y", q.in_plane[1]),
+        ("plate rule through the thickness", q.thickness),
+        (
+            "reduced plate rule through the thickness",
+            q.reduced_thickness,
+        ),
+        ("reduced plate rule along x", rx),
+        ("reduced plate rule along y", ry),
+    ])?;
     let (l, w, t) = (spec.length, spec.width, spec.thickness);
     let shape = |x: [f64; 3]| plate_3443::shape(l, w, x[0], x[1], x[2]);
     let mid = |x: [f64; 3]| [x[0], x[1], 0.0];
