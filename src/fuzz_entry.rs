@@ -58,15 +58,26 @@ pub fn nurbs_json(data: &[u8]) {
 /// A package file's bytes as they are, and then their payload (what follows a package
 /// header, or all of them) sealed with its own hash: a damaged package is refused by its
 /// hash before anything is decoded, so only the sealed form reaches the decoder with the
-/// fuzzer's changes.
+/// fuzzer's changes. A sealed package that decodes and passes the consistency check has its
+/// start state, constraints and forces evaluated.
 pub fn package_file(data: &[u8]) {
-    use icada_formats::package::{decode, seal, HEADER};
-    use icada_preprocessor::package::Package;
+    use icada_formats::package::{seal, HEADER};
+    use icada_preprocessor::package::decode;
     let path = Path::new("fuzz/model.icpkg");
-    let _ = decode::<Package>(path, data);
+    let _ = decode(path, data);
     let payload = match data.get(HEADER..) {
         Some(rest) if data.starts_with(b"ICADAPKG") => rest,
         _ => data,
     };
-    let _ = decode::<Package>(path, &seal(payload));
+    if let Ok(package) = decode(path, &seal(payload)) {
+        // What a run evaluates first: the start state, the constraints and the forces there.
+        let system = &package.model.system;
+        let (q, v) = system.initial_state();
+        let _ = system.constraint_rows(&q, &v, 0.0);
+        let _ = system.element_forces(&q, &v);
+        let loading = icada_solver::multibody::system::Loading::At(0.0);
+        for b in 0..system.bodies.len() {
+            let _ = system.body_force(b, &q, &v, loading);
+        }
+    }
 }

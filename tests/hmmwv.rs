@@ -33,7 +33,8 @@ fn count(list: &serde_json::Value, key: &str, value: &str) -> usize {
 
 /// Every variant: 24 suspension bodies (5 per corner) plus car body, sub-frames and rack,
 /// the FFR chassis with 15 modes under 24 nodal conditions, 16 bearings, four spring and
-/// four shock elements; per corner 2 arm pivots and the axle revolute, 4 ball joints.
+/// four shock elements; per corner 2 arm pivots and the axle revolute, 3 ball joints and the
+/// tie rod's universal joint at the rack.
 #[test]
 fn the_three_variants_build_with_the_thesis_parts() {
     for (variant, fixed, tires) in [
@@ -47,7 +48,8 @@ fn the_three_variants_build_with_the_thesis_parts() {
         assert_eq!(count(bodies, "kind", "ffr (15 modes)"), 1, "{variant}");
         let joints = &v["joints"];
         assert_eq!(count(joints, "kind", "revolute"), 12, "{variant}");
-        assert_eq!(count(joints, "kind", "spherical"), 16, "{variant}");
+        assert_eq!(count(joints, "kind", "spherical"), 12, "{variant}");
+        assert_eq!(count(joints, "kind", "universal"), 4, "{variant}");
         assert_eq!(count(joints, "kind", "fixed"), fixed, "{variant}");
         let springs = &v["springs"];
         assert_eq!(count(springs, "kind", "bushing"), 16, "{variant}");
@@ -256,6 +258,56 @@ fn the_brush_vehicle_settles_with_its_weight_on_the_tires() {
     );
     assert!(vz.abs() < 0.05 && chassis(k1)["velocity"][0].as_f64().unwrap().abs() < 0.02);
     assert!(vx > 0.05, "{vx}");
+}
+
+/// `icada static` on the brush-tire vehicle (issue 16: the tie rods spun freely about their
+/// axes on two ball joints and statics was singular; the rack end is now a universal
+/// joint): the four tire loads carry the weight (Σ F_z = m g, 2632.583918 kg × 9.81, to
+/// 1e-6), the horizontal tire forces cancel (the lateral scrub of each axle's pair), and the
+/// left and right corners mirror each other.
+#[test]
+fn the_brush_vehicle_has_a_static_equilibrium() {
+    let path = vehicle("brush.toml");
+    let (code, out, err) = icada(&["static", path.to_str().unwrap(), "--json"]);
+    assert_eq!(code, 0, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    assert_eq!(v["converged"], true);
+    let contacts = v["contacts"].as_array().unwrap();
+    assert_eq!(contacts.len(), 4);
+    let force = |name: &str, axis: usize| -> f64 {
+        contacts
+            .iter()
+            .find(|c| c["name"] == name)
+            .unwrap_or_else(|| panic!("no contact {name}"))["total_force"][axis]
+            .as_f64()
+            .unwrap()
+    };
+    let weight = 2632.583918 * 9.81;
+    let sum = |axis: usize| -> f64 {
+        contacts
+            .iter()
+            .map(|c| c["total_force"][axis].as_f64().unwrap())
+            .sum()
+    };
+    eprintln!(
+        "tire loads {:.3} {:.3} {:.3} {:.3} N, sum {:.4} N vs m g {weight:.4} N",
+        force("front-left", 2),
+        force("front-right", 2),
+        force("rear-left", 2),
+        force("rear-right", 2),
+        sum(2)
+    );
+    assert!(
+        (sum(2) - weight).abs() < 1e-6 * weight,
+        "{} vs {weight}",
+        sum(2)
+    );
+    assert!(sum(0).abs() < 1e-6 * weight && sum(1).abs() < 1e-6 * weight);
+    for axle in ["front", "rear"] {
+        let (l, r) = (format!("{axle}-left"), format!("{axle}-right"));
+        assert!((force(&l, 2) - force(&r, 2)).abs() < 1e-6 * weight);
+        assert!((force(&l, 1) + force(&r, 1)).abs() < 1e-6 * weight);
+    }
 }
 
 /// A `[[spring]]` curve that falls, or comes with a stiffness, and a bushing on a plain ANCF

@@ -73,3 +73,103 @@ fn package_round_trip_and_first_difference() {
             .starts_with("content.record.source")
     );
 }
+
+fn sample_files() -> Vec<std::path::PathBuf> {
+    let cases = icada_samples::cases_dir();
+    let vehicles = cases.parent().unwrap().join("vehicles/hmmwv");
+    let mut files = Vec::new();
+    for dir in [cases, vehicles] {
+        for entry in std::fs::read_dir(&dir).unwrap() {
+            let path = entry.unwrap().path();
+            if path.extension().is_some_and(|e| e == "toml") {
+                files.push(path);
+            }
+        }
+    }
+    files.sort();
+    files
+}
+
+/// Every bundled sample, compiled, written and read back, passes the consistency check of a
+/// package read from disk (no false alarm on a model the preprocessor built).
+#[test]
+fn every_sample_reads_back_as_a_consistent_package() {
+    use icada_preprocessor::package::{decode, open};
+    let mut checked = 0;
+    for path in sample_files() {
+        let Ok(pkg) = open(&path) else {
+            // A base file that the variants include is not a whole model by itself.
+            assert!(
+                path.ends_with("vehicle.toml"),
+                "{} does not compile",
+                path.display()
+            );
+            continue;
+        };
+        let (bytes, _) = icada_formats::package::encode(&pkg).unwrap();
+        if let Err(e) = decode(&path, &bytes) {
+            panic!("{e}");
+        }
+        checked += 1;
+    }
+    assert!(checked >= 60, "{checked} samples checked");
+}
+
+/// Edited and resealed packages whose parts do not fit together are refused with the
+/// entity named, not run: a joint end on a body that does not exist, an FFR mesh-node
+/// attachment with the wrong number of modes, an element coordinate beyond the model.
+#[test]
+fn edited_packages_that_do_not_fit_together_are_refused() {
+    use icada_preprocessor::package::{decode, open, Package};
+    use icada_solver::multibody::joints::Endpoint;
+    let refused = |pkg: &Package| {
+        let (bytes, _) = icada_formats::package::encode(pkg).unwrap();
+        let path = std::path::Path::new("edited.icpkg");
+        decode(path, &bytes).unwrap_err().to_string()
+    };
+    let cases = icada_samples::cases_dir();
+    let mut pkg = open(&cases.join("double_pendulum.toml")).unwrap();
+    let joint = pkg.model.system.joints[1].name.clone();
+    match &mut pkg.model.system.joints[1].j {
+        Endpoint::Body { body, .. } => *body = 7,
+        other => panic!("double pendulum joint end {other:?}"),
+    }
+    let err = refused(&pkg);
+    assert!(
+        err.contains("edited.icpkg: package content is inconsistent"),
+        "{err}"
+    );
+    assert!(
+        err.contains(&format!("joint `{joint}`: body 7 of 2")),
+        "{err}"
+    );
+
+    let mut pkg = open(&cases.join("ffr_ancf_double_pendulum.toml")).unwrap();
+    let attachment = pkg
+        .model
+        .system
+        .joints
+        .iter_mut()
+        .find_map(|j| match &mut j.j {
+            Endpoint::FlexibleNode { attachment, .. } => Some(attachment),
+            _ => match &mut j.i {
+                Endpoint::FlexibleNode { attachment, .. } => Some(attachment),
+                _ => None,
+            },
+        });
+    let attachment = attachment.expect("a joint at an FFR mesh node");
+    attachment.translation = nalgebra::DMatrix::zeros(3, 1);
+    let err = refused(&pkg);
+    assert!(err.contains("attachment shapes are not 3 ×"), "{err}");
+
+    let mut pkg = open(&cases.join("l_pendulum.toml")).unwrap();
+    let structure = &mut pkg.model.system.structural;
+    let n = structure.coordinate_count();
+    structure.elements[0].coordinates[3] = n + 5;
+    let name = structure.elements[0].name.clone();
+    let err = refused(&pkg);
+    assert!(
+        err.contains(&format!("element 0: coordinate {} of {n}", n + 5)),
+        "{err} ({name})"
+    );
+}

@@ -14,7 +14,7 @@ use std::path::{Path, PathBuf};
 
 /// Version written by this build; readers accept exactly this one and refuse older and
 /// newer packages (rebuild from the assembly).
-pub const FORMAT_VERSION: u32 = 10;
+pub const FORMAT_VERSION: u32 = 11;
 const MAGIC: &[u8; 8] = b"ICADAPKG";
 /// Magic, format version, SHA-256 and payload length (bytes).
 pub const HEADER: usize = 8 + 4 + 32 + 8;
@@ -160,7 +160,11 @@ pub fn decode<T: DeserializeOwned>(path: &Path, bytes: &[u8]) -> Result<(T, Stri
         bincode::serde::decode_from_slice::<T, _>(payload, config).map_err(|e| {
             PackageError::Decode {
                 path: path_buf(),
-                message: e.to_string(),
+                message: match e {
+                    // A content type's own check (`try_from`), in its words.
+                    bincode::error::DecodeError::OtherString(message) => message,
+                    other => other.to_string(),
+                },
             }
         })?;
     if used != payload.len() {

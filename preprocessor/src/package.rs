@@ -60,6 +60,11 @@ pub enum OpenError {
     Input(#[from] InputError),
     #[error(transparent)]
     Package(#[from] icada_formats::package::PackageError),
+    #[error("{path}: package content is inconsistent: {source}")]
+    Inconsistent {
+        path: std::path::PathBuf,
+        source: icada_solver::consistency::InconsistentModel,
+    },
 }
 
 impl Package {
@@ -96,10 +101,27 @@ pub fn read_input(path: &Path) -> Result<(LoadedModel, Vec<String>), InputError>
 /// Opens a model: reads a package file, or reads and compiles an assembly or URDF.
 pub fn open(path: &Path) -> Result<Package, OpenError> {
     if icada_formats::package::is_package(path) {
-        let (package, _hash) = icada_formats::package::read(path)?;
-        return Ok(package);
+        let bytes =
+            std::fs::read(path).map_err(|source| icada_formats::package::PackageError::Io {
+                path: path.to_path_buf(),
+                source,
+            })?;
+        return decode(path, &bytes);
     }
     compile_file(path, |_| {})
+}
+
+/// Decodes package bytes read from `path` and checks that the model's parts fit together
+/// ([`icada_solver::consistency`]): an edited package is refused, never run.
+pub fn decode(path: &Path, bytes: &[u8]) -> Result<Package, OpenError> {
+    let (package, _hash) = icada_formats::package::decode::<Package>(path, bytes)?;
+    icada_solver::consistency::check(&package.model.system).map_err(|source| {
+        OpenError::Inconsistent {
+            path: path.to_path_buf(),
+            source,
+        }
+    })?;
+    Ok(package)
 }
 
 /// Reads the assembly or URDF at `path`, applies `edit` to it and compiles it, keeping the

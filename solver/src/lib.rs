@@ -5,7 +5,9 @@
 pub mod assembly;
 pub mod brush;
 pub mod compiled;
+pub mod consistency;
 pub mod contact;
+pub mod dense_serde;
 pub mod dynamics;
 pub mod elements;
 pub mod ffr_beam;

@@ -1,5 +1,5 @@
 //! `[[joint]]` → joints between bodies, FFR mesh nodes, ANCF (reference) nodes and the
-//! ground (fixed, spherical, revolute, cylindrical, prismatic, node-to-body, motor), each end
+//! ground (fixed, spherical, revolute, cylindrical, prismatic, universal, node-to-body, motor), each end
 //! resolved by name, and the check of the joint set at q₀: a joint violated at the initial
 //! configuration, or a redundant set (rank-deficient Φ_q, the joints named), is rejected.
 //! A joint with `mimic` adds one row tying its coordinate to its leader's
@@ -113,10 +113,11 @@ pub(super) fn add_joints(
             "revolute" => JointKind::Revolute,
             "cylindrical" => JointKind::Cylindrical,
             "prismatic" => JointKind::Prismatic,
+            "universal" => JointKind::Universal,
             "node-to-body" => JointKind::NodeToBody { gradients: j.gradients },
             "motor" => JointKind::Motor,
             other => {
-                return Err(err(at("kind"), format!("unknown joint kind `{other}` (fixed, spherical, revolute, cylindrical, prismatic, node-to-body, motor)")))
+                return Err(err(at("kind"), format!("unknown joint kind `{other}` (fixed, spherical, revolute, cylindrical, prismatic, universal, node-to-body, motor)")))
             }
         };
         let motor = match (kind, j.motor) {
@@ -192,7 +193,11 @@ pub(super) fn add_joints(
         };
         let needs_axis = matches!(
             kind,
-            JointKind::Revolute | JointKind::Cylindrical | JointKind::Prismatic | JointKind::Motor
+            JointKind::Revolute
+                | JointKind::Cylindrical
+                | JointKind::Prismatic
+                | JointKind::Motor
+                | JointKind::Universal
         );
         let axis = match j.axis {
             Some(a) => {

@@ -7,9 +7,9 @@
 //! - bodies `NAME-SIDE/spindle`, `/upright`, `/upper-arm`, `/lower-arm` (principal axes
 //!   along the world's) and `/tierod` (its axis z along the rod);
 //! - revolute joints of each control arm on `chassis` about the line through its two chassis
-//!   points; spherical joints of the arms on the upright; the tie rod spherical on the
-//!   `steering` body (a locked rack) and on the upright; the spindle revolute on the upright
-//!   about y at its centre of mass;
+//!   points; spherical joints of the arms on the upright; the tie rod on a universal joint
+//!   (its twist held) on the `steering` body (a locked rack) and spherical on the upright;
+//!   the spindle revolute on the upright about y at its centre of mass;
 //! - the coil spring (its tabulated tension over the stretch, free length) and the shock
 //!   (linear damping) between `chassis` and the lower arm.
 //!
@@ -426,13 +426,15 @@ impl DoubleWishbone {
                 place(&self.lower_upright),
                 None,
             ),
+            // A Hooke joint at the rack: a rod on two ball joints would spin freely about
+            // its own axis (no stiffness there, and statics singular).
             (
                 "tierod-inner",
-                "spherical",
+                "universal",
                 &steering,
                 &tierod,
                 place(&self.tierod_chassis),
-                None,
+                Some(rod),
             ),
             (
                 "tierod-outer",

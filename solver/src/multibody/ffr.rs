@@ -38,8 +38,10 @@ pub struct ModalNode {
     /// ū₀ in the body frame (m).
     pub position: Vector3<f64>,
     /// Φ_t: body-frame translation per unit modal coordinate (3 × N).
+    #[serde(with = "crate::dense_serde::matrix")]
     pub translation: DMatrix<f64>,
     /// Φ_r: body-frame small rotation per unit modal coordinate (3 × N).
+    #[serde(with = "crate::dense_serde::matrix")]
     pub rotation: DMatrix<f64>,
 }
 
@@ -90,6 +92,7 @@ pub struct ProbeReading {
 /// The reduced (modal) description of a flexible body: the inertia invariants, modal
 /// stiffness and damping, and the nodes joints and probes attach to.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(try_from = "super::ffr_check::ModalBodyData")]
 pub struct ModalBody {
     pub mass: f64,
     /// ∫ρ ū₀ dV (kg m).
@@ -97,14 +100,18 @@ pub struct ModalBody {
     /// J₀ = ∫ρ ū₀ ū₀ᵀ dV (kg m²).
     pub second_moment: Matrix3<f64>,
     /// S̄ = ∫ρ S dV (3 × N).
+    #[serde(with = "crate::dense_serde::matrix")]
     pub s_bar: DMatrix<f64>,
     /// S̄_kl, row-major k·3 + l, each N × N.
+    #[serde(with = "crate::dense_serde::matrices")]
     pub s_kl: Vec<DMatrix<f64>>,
     /// Ī_kl, row-major k·3 + l, each of length N.
     pub i_kl: Vec<DVector<f64>>,
     /// K_ff (N × N).
+    #[serde(with = "crate::dense_serde::matrix")]
     pub stiffness: DMatrix<f64>,
     /// D_ff (N × N).
+    #[serde(with = "crate::dense_serde::matrix")]
     pub damping: DMatrix<f64>,
     /// Mode frequencies (Hz), for reports.
     pub frequencies: Vec<f64>,

@@ -85,7 +85,9 @@ impl Endpoint {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct ModalAttachment {
     pub point: Vector3<f64>,
+    #[serde(with = "crate::dense_serde::matrix")]
     pub translation: nalgebra::DMatrix<f64>,
+    #[serde(with = "crate::dense_serde::matrix")]
     pub rotation: nalgebra::DMatrix<f64>,
     pub axes: Matrix3<f64>,
 }
@@ -106,6 +108,9 @@ pub enum JointKind {
     Revolute,
     Cylindrical,
     Prismatic,
+    /// Spherical with the frames' twist about z held: x_i · y_j = 0 (a Hooke joint whose
+    /// cross arms are x_i and y_j; it turns freely about both).
+    Universal,
     /// ANCF node fixed in a body frame (position, optionally the three gradients).
     NodeToBody {
         gradients: bool,
@@ -151,6 +156,7 @@ impl JointKind {
             JointKind::Revolute => "revolute",
             JointKind::Cylindrical => "cylindrical",
             JointKind::Prismatic => "prismatic",
+            JointKind::Universal => "universal",
             JointKind::NodeToBody { .. } => "node-to-body",
             JointKind::Motor => "motor",
             JointKind::Mimic => "mimic",
@@ -163,7 +169,7 @@ impl JointKind {
             JointKind::Mimic => 1,
             JointKind::Spherical => 3,
             JointKind::Revolute | JointKind::Prismatic => 5,
-            JointKind::Cylindrical => 4,
+            JointKind::Cylindrical | JointKind::Universal => 4,
             JointKind::Fixed | JointKind::Motor => 6,
             JointKind::NodeToBody { gradients } => {
                 if gradients {
@@ -747,6 +753,10 @@ impl Joint {
         match self.kind {
             JointKind::Mimic => unreachable!("handled above"),
             JointKind::Spherical => rows.extend(difference_rows(&pi, &pj)),
+            JointKind::Universal => {
+                rows.extend(difference_rows(&pi, &pj));
+                rows.push(dot_row(&axis(&self.i, 0), &axis(&self.j, 1)));
+            }
             JointKind::Revolute | JointKind::Motor => {
                 rows.extend(difference_rows(&pi, &pj));
                 rows.push(dot_row(&axis(&self.i, 2), &axis(&self.j, 0)));

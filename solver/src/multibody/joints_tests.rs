@@ -147,6 +147,7 @@ fn jacobians_and_gamma_match_finite_differences() {
         JointKind::Revolute,
         JointKind::Cylindrical,
         JointKind::Prismatic,
+        JointKind::Universal,
         JointKind::Fixed,
     ] {
         let joint = Joint {

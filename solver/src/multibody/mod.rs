@@ -5,6 +5,7 @@ pub mod body;
 pub mod bushing;
 pub mod drives;
 pub mod ffr;
+pub mod ffr_check;
 mod ffr_tangent;
 pub mod forces;
 pub mod integrator;
