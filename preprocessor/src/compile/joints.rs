@@ -304,12 +304,12 @@ pub(super) fn add_joints(
             let ends = [stop_end(&pe), stop_end(&ce)];
             let law = joint_stop(limits, kind, ends, &position, &axis.normalize())
                 .map_err(|m| err(at("limits"), m))?;
-            stops.push(ForceElement {
-                name: format!("{}-limits", j.name),
-                kind: ForceKind::Stop(law),
-                i: ie.clone(),
-                j: je.clone(),
-            });
+            stops.push(ForceElement::new(
+                format!("{}-limits", j.name),
+                ForceKind::Stop(law),
+                ie.clone(),
+                je.clone(),
+            ));
         }
         compiled.push(system.joints.len());
         system.joints.push(Joint {

@@ -110,12 +110,9 @@ pub(super) fn add_springs(
                 ))
             }
         };
-        system.force_elements.push(ForceElement {
-            name: sp.name.clone(),
-            kind,
-            i: i_end,
-            j: j_end,
-        });
+        system
+            .force_elements
+            .push(ForceElement::new(sp.name.clone(), kind, i_end, j_end));
     }
     Ok(())
 }
@@ -215,15 +212,15 @@ pub(super) fn add_bushings(
         let (i_end, _) = force_end(&ends, at("parent"), &b.parent, Some(position), &frame)?;
         let (j_end, _) = force_end(&ends, at("child"), &b.child, Some(position), &frame)?;
         let six = |a: [f64; 3], r: [f64; 3]| [a[0], a[1], a[2], r[0], r[1], r[2]];
-        system.force_elements.push(ForceElement {
-            name: b.name.clone(),
-            kind: ForceKind::Bushing {
+        system.force_elements.push(ForceElement::new(
+            b.name.clone(),
+            ForceKind::Bushing {
                 stiffness: six(b.stiffness, b.rotational_stiffness),
                 damping: six(b.damping, b.rotational_damping),
             },
-            i: i_end,
-            j: j_end,
-        });
+            i_end,
+            j_end,
+        ));
     }
     Ok(())
 }

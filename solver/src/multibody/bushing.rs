@@ -285,9 +285,9 @@ mod tests {
 
     fn bushing(damping: f64) -> ForceElement {
         let (body, flexible) = body_and_flexible_ends(3);
-        ForceElement {
-            name: "b".into(),
-            kind: ForceKind::Bushing {
+        ForceElement::new(
+            "b",
+            ForceKind::Bushing {
                 stiffness: [40.0, 25.0, 60.0, 3.0, 5.0, 2.0],
                 damping: [damping, 2.0 * damping, 0.5 * damping, 0.1, 0.2, 0.3].map(|c| {
                     if damping == 0.0 {
@@ -297,9 +297,9 @@ mod tests {
                     }
                 }),
             },
-            i: body,
-            j: flexible,
-        }
+            body,
+            flexible,
+        )
     }
 
     /// The analytic tangent of a damped bushing between a tumbling rigid body and an FFR

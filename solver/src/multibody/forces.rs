@@ -112,6 +112,20 @@ pub struct ForceElement {
     pub kind: ForceKind,
     pub i: Endpoint,
     pub j: Endpoint,
+    /// The coordinates the element depends on, found at the first evaluation (they follow
+    /// from the endpoints' kinds alone, not from q).
+    #[serde(skip)]
+    coordinates: CoordinateCache,
+}
+
+/// A lazily filled coordinate list that takes no part in comparisons.
+#[derive(Debug, Clone, Default)]
+struct CoordinateCache(std::sync::OnceLock<Vec<usize>>);
+
+impl PartialEq for CoordinateCache {
+    fn eq(&self, _: &Self) -> bool {
+        true
+    }
 }
 
 /// A linear viscous damper F = −c ṙ on the position of one ANCF node (the force term is
@@ -322,7 +336,7 @@ impl ForceElement {
                 }
             }
             ForceKind::Stop(law) => {
-                let coordinates = law.coordinates(&self.i, &self.j, q, v);
+                let coordinates = self.coordinates(q, v);
                 let (force, _, _) = law.evaluate((&self.i, &self.j), q, v, &coordinates, false);
                 for (c, f) in coordinates.iter().zip(force) {
                     out[*c] += f;
@@ -357,8 +371,26 @@ impl ForceElement {
         }
     }
 
-    /// The system coordinates the element's forces depend on (its endpoints' coordinates).
+    pub fn new(name: impl Into<String>, kind: ForceKind, i: Endpoint, j: Endpoint) -> Self {
+        ForceElement {
+            name: name.into(),
+            kind,
+            i,
+            j,
+            coordinates: CoordinateCache::default(),
+        }
+    }
+
+    /// The system coordinates the element's forces depend on (its endpoints' coordinates,
+    /// sorted).
     pub fn coordinates(&self, q: &[f64], v: &[f64]) -> Vec<usize> {
+        self.coordinates
+            .0
+            .get_or_init(|| self.find_coordinates(q, v))
+            .clone()
+    }
+
+    fn find_coordinates(&self, q: &[f64], v: &[f64]) -> Vec<usize> {
         match self.kind {
             ForceKind::Torsional { .. } => torsion_coordinates(&self.i, &self.j, q, v),
             ForceKind::Bushing { .. } => bushing::coordinates(&self.i, &self.j, q, v),
@@ -650,25 +682,25 @@ pub(crate) mod tests {
     #[test]
     fn linear_spring_tangent_matches_the_analytic_one() {
         let (k, c, l0) = (250.0, 3.0, 0.4);
-        let spring = ForceElement {
-            name: "s".into(),
-            kind: ForceKind::Linear {
+        let spring = ForceElement::new(
+            "s",
+            ForceKind::Linear {
                 stiffness: k,
                 damping: c,
                 free_length: l0,
                 curve: None,
             },
-            i: Endpoint::Node {
+            Endpoint::Node {
                 node: 0,
                 first: 0,
                 frame: None,
             },
-            j: Endpoint::Node {
+            Endpoint::Node {
                 node: 1,
                 first: 3,
                 frame: None,
             },
-        };
+        );
         let q = [0.1, -0.2, 0.3, 0.5, 0.2, -0.1];
         let v = [0.0, 0.0, 0.0, 0.3, -0.2, 0.1];
         let coordinates = spring.coordinates(&q, &v);
@@ -736,12 +768,7 @@ pub(crate) mod tests {
                 }),
             },
         ] {
-            let spring = ForceElement {
-                name: "s".into(),
-                kind: kind.clone(),
-                i: body.clone(),
-                j: flexible.clone(),
-            };
+            let spring = ForceElement::new("s", kind.clone(), body.clone(), flexible.clone());
             let coordinates = spring.coordinates(&q, &v);
             // [r, θ] and [r, θ, q_f] for a point; axes do not move with r.
             let expected = match kind {
@@ -774,12 +801,7 @@ pub(crate) mod tests {
                 angle0: 0.4,
             },
         ] {
-            let spring = ForceElement {
-                name: "s".into(),
-                kind: kind.clone(),
-                i: body.clone(),
-                j: flexible.clone(),
-            };
+            let spring = ForceElement::new("s", kind.clone(), body.clone(), flexible.clone());
             let f = assert_forces_are_the_potential_gradient(&spring, &q, &v);
             let mut rate = 0.0;
             for c in 0..q.len() {

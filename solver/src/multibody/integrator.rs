@@ -36,7 +36,8 @@
 //! Index-3 constraints leave the velocities free to drift (and the trapezoidal rule does
 //! not damp that drift); with `project_velocities` each step ends with the mass-orthogonal
 //! projection of q̇ onto Φ_q q̇ = 0 when |Φ_q q̇ + Φ_t| exceeds a tenth of the constraint
-//! tolerance (per second).
+//! tolerance (per second), its mass block made definite along the Euler parameters
+//! ([`SystemPattern::augment_normalizations`]; the same Δv).
 
 use super::system::{Loading, MultibodySystem};
 use super::tangent::{newton_values, Coefficients};
@@ -390,6 +391,11 @@ pub fn integrate(
     // A factor no longer current, whose storage the next factorization reuses.
     let mut spare: Option<StepFactor> = None;
     let mut projection: Option<StepFactor> = None;
+    let first_normalization = system
+        .constraint_owners()
+        .iter()
+        .find(|(_, kind, _)| *kind == "euler-normalization")
+        .map_or(0, |(_, _, rows)| rows.start);
     let mut k_values = Vec::new();
     let (mut steps, mut iterations, mut jacobians, mut halvings) = (0, 0, 0, 0);
     let mut work = 0.0;
@@ -658,10 +664,11 @@ pub fn integrate(
             let violation = constraint_rates(&rows1, &v1_full);
             if max_abs(violation.iter().copied()) > 0.1 * settings.constraint_tolerance {
                 let mut kkt = pat.values(system, &q1, &smass, None, &rows1, None, 1.0, 0.0, 1.0);
+                let mut rhs = vec![0.0; n_q];
+                rhs.extend(violation.iter().map(|x| -x));
+                pat.augment_normalizations(system, &q1, first_normalization, &mut kkt, &mut rhs);
                 projection = factor_of(&mut kkt, 0.0, projection.take(), &mut prof.factor_s);
                 if let Some(f) = &projection {
-                    let mut rhs = vec![0.0; n_q];
-                    rhs.extend(violation.iter().map(|x| -x));
                     let dv = f.factor.solve(rhs);
                     for j in 0..n_q {
                         v1[j] += dv[j];

@@ -322,6 +322,40 @@ impl SystemPattern {
         values
     }
 
+    /// Makes the mass block of a projection matrix [[M, Φ_qᵀ], [Φ_q, 0]] (values from
+    /// [`SystemPattern::values`] with c_m = 1, no stiffness) positive definite without
+    /// changing the solution's Δv: each body's M_θθ = 4GᵀJG is singular along θ, so
+    /// w_b n_bᵀn_b is added for its normalization row n_b = 2θᵀ with w_b = tr(M_θθ)/12 (the
+    /// added eigenvalue 4w_b|θ|² is M_θθ's mean), and n_bᵀ w_b c_b to the right-hand side,
+    /// c_b the row's own right-hand side. With n_b Δv = c_b the first block is unchanged:
+    /// M̂Δv + Φ_qᵀμ = n_bᵀw_b c_b ⇔ MΔv + Φ_qᵀμ = 0 (the multipliers too). A sparse LDLᵀ
+    /// of the augmented matrix meets no zero pivot in the mass block, whatever its order.
+    /// `first_normalization` is the normalizations' first row
+    /// ([`MultibodySystem::constraint_owners`]).
+    pub fn augment_normalizations(
+        &self,
+        system: &MultibodySystem,
+        q: &[f64],
+        first_normalization: usize,
+        values: &mut [f64],
+        rhs: &mut [f64],
+    ) {
+        let mut offset = self.asm.slots().len();
+        for (b, &(first, n)) in self.blocks.iter().enumerate() {
+            let theta = &q[system.body_first(b) + 3..system.body_first(b) + 7];
+            let trace: f64 = (3..7).map(|k| values[offset + k * n + k]).sum();
+            let w = trace / 12.0;
+            let c = rhs[self.n_q + first_normalization + b];
+            for i in 0..4 {
+                for j in 0..4 {
+                    values[offset + (3 + i) * n + 3 + j] += 4.0 * w * theta[i] * theta[j];
+                }
+                rhs[first + 3 + i] += 2.0 * theta[i] * w * c;
+            }
+            offset += n * n;
+        }
+    }
+
     /// Gathers system-coordinate values into the coordinate unknowns.
     pub fn gather(&self, full: &[f64]) -> Vec<f64> {
         self.coordinate_of.iter().map(|&i| full[i]).collect()

@@ -170,12 +170,7 @@ mod tests {
             stiffness: 80.0,
             damping,
         };
-        let e = ForceElement {
-            name: "stop".into(),
-            kind: ForceKind::Stop(law),
-            i,
-            j,
-        };
+        let e = ForceElement::new("stop", ForceKind::Stop(law), i, j);
         (e, q, v)
     }
 
