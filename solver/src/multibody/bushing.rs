@@ -309,7 +309,7 @@ mod tests {
         let (q, v) = two_body_state(&[0.05, -0.02, 0.03], &[0.7, -0.4, 0.2]);
         let b = bushing(2.5);
         let coordinates = b.coordinates(&q, &v);
-        assert_tangent_matches_differences(&b, &q, &v, &coordinates);
+        assert_tangent_matches_differences(&b, &q, &v, coordinates);
     }
 
     /// Without damping the forces are −∇V (central differences of the potential).

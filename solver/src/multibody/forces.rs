@@ -327,7 +327,7 @@ impl ForceElement {
                     (&self.i, &self.j),
                     q,
                     v,
-                    &coordinates,
+                    coordinates,
                     (stiffness, damping),
                     false,
                 );
@@ -337,7 +337,7 @@ impl ForceElement {
             }
             ForceKind::Stop(law) => {
                 let coordinates = self.coordinates(q, v);
-                let (force, _, _) = law.evaluate((&self.i, &self.j), q, v, &coordinates, false);
+                let (force, _, _) = law.evaluate((&self.i, &self.j), q, v, coordinates, false);
                 for (c, f) in coordinates.iter().zip(force) {
                     out[*c] += f;
                 }
@@ -383,11 +383,10 @@ impl ForceElement {
 
     /// The system coordinates the element's forces depend on (its endpoints' coordinates,
     /// sorted).
-    pub fn coordinates(&self, q: &[f64], v: &[f64]) -> Vec<usize> {
+    pub fn coordinates(&self, q: &[f64], v: &[f64]) -> &[usize] {
         self.coordinates
             .0
             .get_or_init(|| self.find_coordinates(q, v))
-            .clone()
     }
 
     fn find_coordinates(&self, q: &[f64], v: &[f64]) -> Vec<usize> {
@@ -705,7 +704,7 @@ pub(crate) mod tests {
         let v = [0.0, 0.0, 0.0, 0.3, -0.2, 0.1];
         let coordinates = spring.coordinates(&q, &v);
         assert_eq!(coordinates, vec![0, 1, 2, 3, 4, 5]);
-        let (kt, dt) = spring.tangent(&q, &v, &coordinates);
+        let (kt, dt) = spring.tangent(&q, &v, coordinates);
         let d: Vector3<f64> = Vector3::new(0.4, 0.4, -0.4);
         let rel: Vector3<f64> = Vector3::new(0.3, -0.2, 0.1);
         let l = d.norm();
@@ -777,7 +776,7 @@ pub(crate) mod tests {
                 ForceKind::Bushing { .. } | ForceKind::Stop(_) => unreachable!("not in this list"),
             };
             assert_eq!(coordinates.len(), expected);
-            assert_tangent_matches_differences(&spring, &q, &v, &coordinates);
+            assert_tangent_matches_differences(&spring, &q, &v, coordinates);
         }
     }
 

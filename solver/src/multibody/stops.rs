@@ -183,7 +183,7 @@ mod tests {
                 let (e, q, v) = stop(measure, side, 0.01);
                 assert_ne!(e.load(&q, &v), 0.0, "{measure:?} {side}");
                 let coordinates = e.coordinates(&q, &v);
-                assert_tangent_matches_differences(&e, &q, &v, &coordinates);
+                assert_tangent_matches_differences(&e, &q, &v, coordinates);
             }
         }
     }

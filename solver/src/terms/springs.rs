@@ -20,7 +20,7 @@ impl ForceTerm for Springs {
         system
             .force_elements
             .iter()
-            .map(|f| f.coordinates(q, v))
+            .map(|f| f.coordinates(q, v).to_vec())
             .collect()
     }
 
