@@ -607,3 +607,33 @@ tolerance = 1e-10
     assert!(e.drift.abs() < 1e-6 && e.max_deviation < 1e-6, "{e:?}");
     assert!(sol.max_position_violation < 1e-10);
 }
+
+/// Step halvings are reported by cause: why Newton stopped and where its worst equation
+/// was. Two Newton iterations do not converge the spinning beam's first steps (at 8.5 ms no
+/// step converges at all), so they are halved; the causes add up to the halvings and name
+/// a body or mesh.
+#[test]
+fn step_halvings_are_reported_by_cause() {
+    let mut b = built("ffr_spinning_beam_ancf.toml");
+    let settings = b.model.dynamics.as_mut().unwrap();
+    settings.t_end = 0.008;
+    settings.max_iterations = 2;
+    let sol = solve_system(&b.model.system, settings).unwrap();
+    let causes = &sol.profile.halvings_by_cause;
+    assert!(sol.step_halvings > 0);
+    assert_eq!(
+        causes.values().sum::<usize>(),
+        sol.step_halvings,
+        "{causes:?}"
+    );
+    for cause in causes.keys() {
+        assert!(
+            cause.starts_with("2 Newton iterations did not reach the tolerance; at ")
+                && (cause.contains("mesh `")
+                    || cause.contains("body `")
+                    || cause.contains(") ")
+                    || cause.ends_with(')')),
+            "{cause}"
+        );
+    }
+}

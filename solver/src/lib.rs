@@ -4,6 +4,7 @@
 
 pub mod assembly;
 pub mod brush;
+mod cache;
 pub mod compiled;
 pub mod consistency;
 pub mod contact;

@@ -24,6 +24,7 @@
 //!
 //! with ∂n/∂e only on the tire element's coordinates.
 
+use crate::cache::Cache;
 use crate::elements::{plate_3443, ElementKind};
 use crate::model::StructuralModel;
 use crate::quadrature::gauss_legendre;
@@ -42,6 +43,9 @@ pub struct RadialDamper {
     pub damping: f64,
     /// Gauss points per in-plane direction.
     pub points: usize,
+    /// Each damped element's stations (indexed by model element), found once.
+    #[serde(skip)]
+    stations: Cache<Vec<Vec<Station>>>,
 }
 
 /// Why a radial damper cannot be built.
@@ -55,12 +59,14 @@ pub enum RadialDamperError {
     SingularRim,
 }
 
-/// One quadrature point of an element: where, its weight c ds₀, and the rim point ū.
+/// One quadrature point of an element: its shape functions and their gradients, its
+/// weight c ds₀, and the rim point's shape [1, ū₁, ū₂, ū₃].
+#[derive(Debug, Clone, PartialEq)]
 struct Station {
-    x: f64,
-    y: f64,
+    shape: [f64; 16],
+    gradients: [Vector3<f64>; 16],
     weight: f64,
-    rim_local: Vector3<f64>,
+    rim_shape: [f64; 4],
 }
 
 /// The tire-element force and tangent, over the element's coordinates then the rim's.
@@ -75,6 +81,25 @@ pub struct ElementDamping {
 }
 
 impl RadialDamper {
+    /// A damper of coefficient `damping` (N s/m³) on `elements` against reference node
+    /// `rim`, integrated at `points` × `points` Gauss points per element.
+    pub fn new(
+        name: String,
+        elements: Vec<usize>,
+        rim: usize,
+        damping: f64,
+        points: usize,
+    ) -> Self {
+        Self {
+            name,
+            elements,
+            rim,
+            damping,
+            points,
+            stations: Cache::default(),
+        }
+    }
+
     /// Checks that the elements are plates and the rim a reference node with an invertible
     /// reference frame.
     pub fn check(&self, model: &StructuralModel) -> Result<(), RadialDamperError> {
@@ -93,7 +118,20 @@ impl RadialDamper {
             .ok_or(RadialDamperError::SingularRim)
     }
 
-    fn stations(&self, model: &StructuralModel, element: usize) -> Vec<Station> {
+    fn stations<'a>(&'a self, model: &StructuralModel, element: usize) -> &'a [Station] {
+        let all = self.stations.get_or_init(|| {
+            let mut all = vec![Vec::new(); model.elements.len()];
+            for &e in &self.elements {
+                if let Some(slot) = all.get_mut(e) {
+                    *slot = self.element_stations(model, e);
+                }
+            }
+            all
+        });
+        all.get(element).map_or(&[], Vec::as_slice)
+    }
+
+    fn element_stations(&self, model: &StructuralModel, element: usize) -> Vec<Station> {
         let el = &model.elements[element].element;
         let rim = model.elements[self.rim].element.reference();
         let inverse = rim_frame(rim)
@@ -105,13 +143,14 @@ impl RadialDamper {
         let mut out = Vec::new();
         for &(x, wx) in &gauss_legendre(self.points, 0.0, l) {
             for &(y, wy) in &gauss_legendre(self.points, 0.0, w) {
-                let (s, g) = plate_3443::shape(l, w, x, y, 0.0);
-                let (r, rx, ry) = surface_vectors(&s, &g, e0);
+                let (shape, gradients) = plate_3443::shape(l, w, x, y, 0.0);
+                let (r, rx, ry) = surface_vectors(&shape, &gradients, e0);
+                let u = inverse * (r - origin);
                 out.push(Station {
-                    x,
-                    y,
+                    shape,
+                    gradients,
                     weight: self.damping * wx * wy * rx.cross(&ry).norm(),
-                    rim_local: inverse * (r - origin),
+                    rim_shape: [1.0, u[0], u[1], u[2]],
                 });
             }
         }
@@ -120,6 +159,10 @@ impl RadialDamper {
 
     /// The damping of tire element `element` at its coordinates `e`, rates `ed` and the rim's
     /// rates `rim_ed`; K and D only `with_tangent` (zero matrices otherwise).
+    ///
+    /// G = [S, −S_rn] is applied node by node: its coefficient on node i is the tire's
+    /// shape function s_i or minus the rim's 1, ū₁, ū₂, ū₃, so Gᵀ n nᵀ G is c_i c_j n nᵀ in
+    /// the 3 × 3 block of nodes i and j.
     pub fn element(
         &self,
         model: &StructuralModel,
@@ -129,59 +172,72 @@ impl RadialDamper {
         rim_ed: &[f64],
         with_tangent: bool,
     ) -> ElementDamping {
-        let el = &model.elements[element].element;
-        let (l, w) = el.extents();
-        let (nt, nr) = (e.len(), rim_ed.len());
-        let n = nt + nr;
+        const TIRE_NODES: usize = 16;
+        const NODES: usize = TIRE_NODES + 4;
+        let n = 3 * NODES;
         let mut force = DVector::zeros(n);
         let size = if with_tangent { n } else { 0 };
         let mut stiffness = DMatrix::zeros(size, size);
         let mut damping = DMatrix::zeros(size, size);
+        if e.len() != 3 * TIRE_NODES || ed.len() != e.len() || rim_ed.len() != 12 {
+            return ElementDamping {
+                force,
+                stiffness,
+                damping,
+            };
+        }
+        let rate = |i: usize| {
+            let (x, k) = if i < TIRE_NODES {
+                (ed, i)
+            } else {
+                (rim_ed, i - TIRE_NODES)
+            };
+            Vector3::new(x[3 * k], x[3 * k + 1], x[3 * k + 2])
+        };
         for st in self.stations(model, element) {
-            let (s, g) = plate_3443::shape(l, w, st.x, st.y, 0.0);
-            let (_, rx, ry) = surface_vectors(&s, &g, e);
+            let (_, rx, ry) = surface_vectors(&st.shape, &st.gradients, e);
             let m = rx.cross(&ry);
             let norm = m.norm();
             if norm == 0.0 {
                 continue;
             }
             let normal = m / norm;
-            let rim_shape = [1.0, st.rim_local[0], st.rim_local[1], st.rim_local[2]];
-            // G (3 × n): the tire shape, then minus the rim shape.
-            let mut jac = DMatrix::zeros(3, n);
-            for (k, sk) in s.iter().enumerate() {
-                for a in 0..3 {
-                    jac[(a, 3 * k + a)] = *sk;
-                }
+            let mut coef = [0.0; NODES];
+            coef[..TIRE_NODES].copy_from_slice(&st.shape);
+            for (c, r) in coef[TIRE_NODES..].iter_mut().zip(&st.rim_shape) {
+                *c = -r;
             }
-            for (j, sj) in rim_shape.iter().enumerate() {
-                for a in 0..3 {
-                    jac[(a, nt + 3 * j + a)] = -sj;
-                }
-            }
-            let rates = DVector::from_iterator(n, ed.iter().chain(rim_ed).copied());
-            let vr = &jac * rates;
-            let vr = Vector3::new(vr[0], vr[1], vr[2]);
+            let vr: Vector3<f64> = (0..NODES).map(|i| coef[i] * rate(i)).sum();
             let vn = normal.dot(&vr);
             let f = -st.weight * vn * normal;
-            force += jac.tr_mul(&DVector::from_column_slice(f.as_slice()));
+            for (i, ci) in coef.iter().enumerate() {
+                for a in 0..3 {
+                    force[3 * i + a] += ci * f[a];
+                }
+            }
             if !with_tangent {
                 continue;
             }
             let nnt = normal * normal.transpose();
-            let gn = jac.tr_mul(&DMatrix::from_column_slice(3, 1, normal.as_slice()));
-            damping += st.weight * &gn * gn.transpose();
+            for (j, cj) in coef.iter().enumerate() {
+                for (i, ci) in coef.iter().enumerate() {
+                    let block = nnt * (st.weight * ci * cj);
+                    let mut view = damping.fixed_view_mut::<3, 3>(3 * i, 3 * j);
+                    view += block;
+                }
+            }
             // ∂f/∂n = −c ds₀ [(nᵀv) I + n vᵀ]; ∂n/∂m = (I − n nᵀ)/‖m‖.
             let df_dm = -(Matrix3::identity() * vn + normal * vr.transpose())
                 * (Matrix3::identity() - nnt)
                 * (st.weight / norm);
             let (cx, cy) = (rx.cross_matrix(), ry.cross_matrix());
-            let mut df_de = DMatrix::zeros(3, n);
-            for (k, gk) in g.iter().enumerate() {
-                let block = df_dm * (cx * gk[1] - cy * gk[0]);
-                df_de.view_mut((0, 3 * k), (3, 3)).copy_from(&block);
+            for (k, gk) in st.gradients.iter().enumerate() {
+                let df_dek = df_dm * (cx * gk[1] - cy * gk[0]);
+                for (i, ci) in coef.iter().enumerate() {
+                    let mut view = stiffness.fixed_view_mut::<3, 3>(3 * i, 3 * k);
+                    view -= df_dek * *ci;
+                }
             }
-            stiffness -= jac.transpose() * df_de;
         }
         ElementDamping {
             force,

@@ -72,13 +72,13 @@ pub(super) fn add_radial_dampers(
                 format!("no reference node named `{rim_name}`"),
             ));
         };
-        let damper = RadialDamper {
-            name: d.name.clone().unwrap_or_else(|| d.tire.clone()),
-            elements: mesh.elements.iter().flatten().copied().collect(),
-            rim: *element,
-            damping: d.damping,
+        let damper = RadialDamper::new(
+            d.name.clone().unwrap_or_else(|| d.tire.clone()),
+            mesh.elements.iter().flatten().copied().collect(),
+            *element,
+            d.damping,
             points,
-        };
+        );
         damper
             .check(&system.structural)
             .map_err(|e| err(at("tire"), e.to_string()))?;

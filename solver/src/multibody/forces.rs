@@ -19,6 +19,7 @@ use super::joints::{
     endpoint_axis, endpoint_axis_hessian, endpoint_point, endpoint_point_hessian, Endpoint, Kin,
 };
 use super::stops::StopLaw;
+use crate::cache::Cache;
 use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
 
@@ -115,17 +116,7 @@ pub struct ForceElement {
     /// The coordinates the element depends on, found at the first evaluation (they follow
     /// from the endpoints' kinds alone, not from q).
     #[serde(skip)]
-    coordinates: CoordinateCache,
-}
-
-/// A lazily filled coordinate list that takes no part in comparisons.
-#[derive(Debug, Clone, Default)]
-struct CoordinateCache(std::sync::OnceLock<Vec<usize>>);
-
-impl PartialEq for CoordinateCache {
-    fn eq(&self, _: &Self) -> bool {
-        true
-    }
+    coordinates: Cache<Vec<usize>>,
 }
 
 /// A linear viscous damper F = −c ṙ on the position of one ANCF node (the force term is
@@ -377,16 +368,14 @@ impl ForceElement {
             kind,
             i,
             j,
-            coordinates: CoordinateCache::default(),
+            coordinates: Cache::default(),
         }
     }
 
     /// The system coordinates the element's forces depend on (its endpoints' coordinates,
     /// sorted).
     pub fn coordinates(&self, q: &[f64], v: &[f64]) -> &[usize] {
-        self.coordinates
-            .0
-            .get_or_init(|| self.find_coordinates(q, v))
+        self.coordinates.get_or_init(|| self.find_coordinates(q, v))
     }
 
     fn find_coordinates(&self, q: &[f64], v: &[f64]) -> Vec<usize> {

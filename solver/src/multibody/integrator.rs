@@ -121,51 +121,92 @@ fn describe_worst(
 ) -> String {
     match *worst {
         Worst::Unknown(j, x) => {
-            let c = pat.coordinate_of[j];
-            let s = &system.structural;
-            let ns = system.structural_count();
-            let entity = if c < ns {
-                let d = s.dimension;
-                s.nodes
-                    .iter()
-                    .find(|n| {
-                        (n.first_coordinate..n.first_coordinate + d * n.vectors.len()).contains(&c)
-                    })
-                    .map(|n| {
-                        let local = c - n.first_coordinate;
-                        let vector = n.vectors.get(local / d).map_or("?", String::as_str);
-                        format!("node `{}` {vector}[{}]", n.name, local % d)
-                    })
-                    .unwrap_or_else(|| format!("structural coordinate {c}"))
-            } else {
-                (0..system.bodies.len())
-                    .find(|&b| {
-                        let f = system.body_first(b);
-                        (f..f + system.bodies[b].coordinate_count()).contains(&c)
-                    })
-                    .map(|b| {
-                        let local = c - system.body_first(b);
-                        let part = match local {
-                            0..=2 => format!("R[{local}]"),
-                            3..=6 => format!("θ[{}]", local - 3),
-                            k => format!("q_f[{}]", k - 7),
-                        };
-                        format!("body `{}` {part}", system.bodies[b].name)
-                    })
-                    .unwrap_or_else(|| format!("coordinate {c}"))
-            };
+            let entity = unknown_entity(system, pat, j, false);
             format!("worst equation: the force on {entity} (relative residual {x:.3e})")
         }
         Worst::Constraint(k, phi) => {
-            let owner = system
-                .constraint_owners()
-                .into_iter()
-                .find(|(_, _, range)| range.contains(&k))
-                .map(|(name, kind, range)| format!("`{name}` ({kind}) row {}", k - range.start))
-                .unwrap_or_else(|| format!("constraint row {k}"));
+            let owner = constraint_entity(system, k, false);
             format!("worst equation: {owner} (|Φ| = {phi:.3e})")
         }
     }
+}
+
+/// The mesh, body or constraint of the worst equation, without its component: the key of
+/// [`RunProfile::halvings_by_cause`].
+fn worst_owner(
+    system: &MultibodySystem,
+    pat: &super::pattern::SystemPattern,
+    worst: &Worst,
+) -> String {
+    match *worst {
+        Worst::Unknown(j, _) => unknown_entity(system, pat, j, true),
+        Worst::Constraint(k, _) => constraint_entity(system, k, true),
+    }
+}
+
+/// The node coordinate or body coordinate of unknown `j`; with `coarse`, only the node's
+/// mesh (its name up to the last `/`) or the body.
+fn unknown_entity(
+    system: &MultibodySystem,
+    pat: &super::pattern::SystemPattern,
+    j: usize,
+    coarse: bool,
+) -> String {
+    let c = pat.coordinate_of[j];
+    let s = &system.structural;
+    let ns = system.structural_count();
+    if c < ns {
+        let d = s.dimension;
+        s.nodes
+            .iter()
+            .find(|n| (n.first_coordinate..n.first_coordinate + d * n.vectors.len()).contains(&c))
+            .map(|n| {
+                if coarse {
+                    let mesh = n.name.rsplit_once('/').map_or(n.name.as_str(), |(m, _)| m);
+                    return format!("mesh `{mesh}`");
+                }
+                let local = c - n.first_coordinate;
+                let vector = n.vectors.get(local / d).map_or("?", String::as_str);
+                format!("node `{}` {vector}[{}]", n.name, local % d)
+            })
+            .unwrap_or_else(|| format!("structural coordinate {c}"))
+    } else {
+        (0..system.bodies.len())
+            .find(|&b| {
+                let f = system.body_first(b);
+                (f..f + system.bodies[b].coordinate_count()).contains(&c)
+            })
+            .map(|b| {
+                let name = &system.bodies[b].name;
+                if coarse {
+                    return format!("body `{name}`");
+                }
+                let local = c - system.body_first(b);
+                let part = match local {
+                    0..=2 => format!("R[{local}]"),
+                    3..=6 => format!("θ[{}]", local - 3),
+                    k => format!("q_f[{}]", k - 7),
+                };
+                format!("body `{name}` {part}")
+            })
+            .unwrap_or_else(|| format!("coordinate {c}"))
+    }
+}
+
+/// The constraint that owns row `k`; with `coarse`, without the row.
+fn constraint_entity(system: &MultibodySystem, k: usize, coarse: bool) -> String {
+    system
+        .constraint_owners()
+        .into_iter()
+        .find(|(_, _, range)| range.contains(&k))
+        .map(|(name, kind, range)| {
+            if coarse {
+                format!("`{name}` ({kind})")
+            } else {
+                format!("`{name}` ({kind}) row {}", k - range.start)
+            }
+        })
+        .unwrap_or_else(|| format!("constraint row {k}"))
 }
 
 /// A factorized Newton matrix and the step it was formed for.
@@ -652,6 +693,8 @@ pub fn integrate(
             }
             h = 0.5 * ht;
             halvings += 1;
+            let cause = format!("{}; at {}", reason, worst_owner(system, &pat, &worst));
+            *prof.halvings_by_cause.entry(cause).or_insert(0) += 1;
             continue;
         }
         let a1: Vec<f64> = (0..n_q).map(|j| c_acc * qdd1[j] + a_off[j]).collect();
