@@ -91,6 +91,7 @@ fn law(friction: f64, slip_velocity: f64) -> ContactLaw {
         friction,
         slip_velocity,
         stick_length: 1e-3,
+        damping_ramp: 0.0,
     }
 }
 
@@ -215,6 +216,11 @@ fn bad_contact_input_names_the_key() {
             "ground[0].normal",
         ),
         ("slip_velocity = 1.0e-3\n", "", "needs its slip velocity"),
+        (
+            "slip_velocity = 1.0e-3\n",
+            "slip_velocity = 1.0e-3\ndamping_ramp = -1.0e-3\n",
+            "`contact[0].damping_ramp`: must be a non-negative penetration (m), got -0.001",
+        ),
         (
             "body = \"box\"",
             "body = \"crate\"",

@@ -65,7 +65,16 @@ fn the_three_variants_build_with_the_thesis_parts() {
             "{variant}"
         );
     }
-    // The critical-damping variants change only the four contact sets' damping.
+    // The thesis's contact law on the ANCF variants, its damping ramped in over 2 mm.
+    for variant in ["pneumatic.toml", "airless.toml"] {
+        let v = inspect(variant);
+        for c in v["contacts"].as_array().unwrap() {
+            assert_eq!(c["law"]["damping"], 4.0e3, "{variant}");
+            assert_eq!(c["law"]["damping_ramp"], 2.0e-3, "{variant}");
+        }
+    }
+    // The critical-damping variants change the four contact sets' damping (and leave out the
+    // ramp: their jump at first touch is 20 times smaller).
     for variant in ["pneumatic", "airless"] {
         let v = inspect(&format!("{variant}-critical-damping.toml"));
         let contacts = v["contacts"].as_array().unwrap();

@@ -3,16 +3,20 @@
 //!
 //! A contact point p (velocity ṗ) against a ground with outward unit normal n at the ground
 //! point r_g nearest to p penetrates by d = (r_g − p)·n, at the rate ḋ = −ṗ·n (a fixed
-//! ground). While d > 0 it carries the normal force f_n = max(0, k_p d + c_p ḋ) along n,
-//! never pulling, and the friction force
+//! ground). While d > 0 it carries the normal force f_n = max(0, k_p d + c_p w(d) ḋ) along
+//! n, never pulling, and the friction force
 //!   f_t = −μ f_n g(‖v_t‖) v_t/‖v_t‖,  v_t = ṗ − (ṗ·n) n,
 //!   g(s) = sin(π s / (2 v_s)) for s ≤ v_s, 1 above (eq. 3),
-//! so f = f_n n + f_t. The generalized force of a point p = S(x) e is Sᵀ f; of a point
+//! so f = f_n n + f_t. The damping weight w is 1 (the thesis' law) unless a ramp d_r > 0 is
+//! given: then w(d) = 3x² − 2x³, x = d/d_r, below d_r, so the normal force starts from zero
+//! at first touch instead of jumping to c_p ḋ (a jump that leaves an implicit step with no
+//! root when a point enters the ground within it). The generalized force of a point p = S(x) e is Sᵀ f; of a point
 //! p = R + A(θ)ū on a rigid body [f; (∂(Aū)/∂θ)ᵀ f].
 //!
-//! Derivatives of f, for the Newton matrix (P = I − n nᵀ, φ(v) = g(‖v‖) v/‖v‖):
-//!   ∂f/∂p = −k_p n nᵀ + μ k_p φ nᵀ,
-//!   ∂f/∂ṗ = −c_p n nᵀ + μ c_p φ nᵀ − μ f_n (∂φ/∂v) P,
+//! Derivatives of f, for the Newton matrix (P = I − n nᵀ, φ(v) = g(‖v‖) v/‖v‖,
+//! k' = k_p + c_p w'(d) ḋ, c' = c_p w(d)):
+//!   ∂f/∂p = −k' n nᵀ + μ k' φ nᵀ,
+//!   ∂f/∂ṗ = −c' n nᵀ + μ c' φ nᵀ − μ f_n (∂φ/∂v) P,
 //!   ∂φ/∂v = g'(s) t tᵀ + (g(s)/s)(I − t tᵀ), t = v/s, which tends to π/(2 v_s) I as s → 0.
 //!
 //! Statics has no velocities, so friction there is a stick law in the tangential
@@ -44,6 +48,23 @@ pub struct ContactLaw {
     /// its friction reaches μ f_n (the stick law below).
     #[serde(default = "default_stick_length")]
     pub stick_length: f64,
+    /// d_r (m): the penetration over which the damping ramps in; 0 for none.
+    #[serde(default)]
+    pub damping_ramp: f64,
+}
+
+impl ContactLaw {
+    /// The damping weight w(d) and its derivative w'(d) at penetration d > 0.
+    fn damping_weight(&self, d: f64) -> (f64, f64) {
+        if self.damping_ramp <= 0.0 || d >= self.damping_ramp {
+            return (1.0, 0.0);
+        }
+        let x = d / self.damping_ramp;
+        (
+            x * x * (3.0 - 2.0 * x),
+            6.0 * x * (1.0 - x) / self.damping_ramp,
+        )
+    }
 }
 
 /// The default stick length u_s (m).
@@ -310,22 +331,24 @@ pub fn point_contact(
 ) -> Option<PointContact> {
     let (n, d) = penetration(ground, p)?;
     let d_rate = -pv.dot(&n);
-    let f_n = law.stiffness * d + law.damping * d_rate;
+    let (w, dw) = law.damping_weight(d);
+    let f_n = law.stiffness * d + law.damping * w * d_rate;
     if f_n <= 0.0 {
         return None;
     }
+    let (k, c) = (law.stiffness + law.damping * dw * d_rate, law.damping * w);
     let nn = n * n.transpose();
     let projector = Matrix3::identity() - nn;
     let v_t = projector * pv;
     let mut force = f_n * n;
-    let mut d_position = -law.stiffness * nn;
-    let mut d_velocity = -law.damping * nn;
+    let mut d_position = -k * nn;
+    let mut d_velocity = -c * nn;
     if law.friction > 0.0 {
         let (phi, d_phi) = friction_direction(&v_t, law.slip_velocity);
         let mu = law.friction;
         force -= mu * f_n * phi;
-        d_position += mu * law.stiffness * phi * n.transpose();
-        d_velocity += mu * law.damping * phi * n.transpose() - mu * f_n * d_phi * projector;
+        d_position += mu * k * phi * n.transpose();
+        d_velocity += mu * c * phi * n.transpose() - mu * f_n * d_phi * projector;
     }
     Some(PointContact {
         penetration: d,
@@ -376,6 +399,7 @@ mod tests {
             friction: 0.5,
             slip_velocity: 1e-3,
             stick_length: 1e-4,
+            damping_ramp: 0.0,
         }
     }
 
@@ -388,8 +412,8 @@ mod tests {
 
     /// Central differences of the force in p and ṗ (h = 1e-9 m, 1e-9 m/s: the force is
     /// smooth there; truncation and round-off stay below 1e-6 of the largest entry).
-    fn check(p: Vector3<f64>, v: Vector3<f64>) {
-        let (law, ground) = (law(), slope());
+    fn check(law: ContactLaw, p: Vector3<f64>, v: Vector3<f64>) {
+        let ground = slope();
         let c = point_contact(&law, &ground, &p, &v).expect("in contact");
         let f =
             |p: Vector3<f64>, v: Vector3<f64>| point_contact(&law, &ground, &p, &v).unwrap().force;
@@ -421,8 +445,37 @@ mod tests {
             Vector3::new(4e-4, -2e-4, 1e-4),
             Vector3::new(3e-7, 1e-7, -2e-7),
         ] {
-            check(below, v);
+            check(law(), below, v);
+            // 2 mm deep inside a 5 mm damping ramp, entering and leaving.
+            let ramped = ContactLaw {
+                damping_ramp: 5e-3,
+                ..law()
+            };
+            check(ramped, below, v);
+            check(ramped, below, v - 0.02 * n);
         }
+    }
+
+    /// With a damping ramp the normal force starts from zero at first touch, where the
+    /// thesis' law jumps to c_p ḋ; beyond the ramp the two agree.
+    #[test]
+    fn a_damping_ramp_starts_the_normal_force_from_zero() {
+        let ground = slope();
+        let n = Vector3::new(0.2, -0.3, 1.0).normalize();
+        let at = |d: f64| Vector3::new(0.1, -0.2, 0.3) - d * n;
+        let entering = -0.1 * n;
+        let ramped = ContactLaw {
+            damping_ramp: 1e-3,
+            ..law()
+        };
+        let f_n = |law: &ContactLaw, d: f64| {
+            point_contact(law, &ground, &at(d), &entering).map_or(0.0, |c| c.normal_force)
+        };
+        let jump = law().damping * 0.1;
+        assert!((f_n(&law(), 1e-12) - jump).abs() < 1e-3 * jump);
+        assert!(f_n(&ramped, 1e-12) < 1e-3 * jump);
+        assert!((f_n(&ramped, 5e-4) - (1e6 * 5e-4 + 0.5 * jump)).abs() < 1e-9 * jump);
+        assert_eq!(f_n(&ramped, 2e-3), f_n(&law(), 2e-3));
     }
 
     /// The static stick law's ∂f/∂p against central differences, at rest where it started,

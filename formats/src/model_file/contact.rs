@@ -16,6 +16,8 @@
 //! friction = 0.5                 # μ
 //! slip_velocity = 1.0e-3         # v_s (m/s)
 //! stick_length = 1.0e-3          # statics: u_s (m), friction μ f_n beyond it (default 1 mm)
+//! damping_ramp = 1.0e-3          # d_r (m): c_p ramps in over the first d_r of penetration
+//!                                # (default 0: the damping acts in full at first touch)
 //! body = "box"                   # body-fixed points ū (m) ...
 //! points = [[0.5, 0.5, -0.1], [-0.5, 0.5, -0.1]]
 //! # ... or plate = "tread" (a plate or tire mesh) with grid = 3: n × n Gauss points per
@@ -110,6 +112,9 @@ pub struct ContactInput {
     /// Statics: the tangential displacement u_s (m) at which friction reaches μ f_n.
     #[serde(default)]
     pub stick_length: Option<f64>,
+    /// The penetration d_r (m) over which the damping term ramps in.
+    #[serde(default)]
+    pub damping_ramp: Option<f64>,
     /// A rigid body or an ANCF reference node carrying the points.
     #[serde(default)]
     pub body: Option<String>,

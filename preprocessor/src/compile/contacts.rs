@@ -189,6 +189,16 @@ pub(super) fn add_contacts(
                 ))
             }
         };
+        let damping_ramp = match c.damping_ramp {
+            None => 0.0,
+            Some(d) if d >= 0.0 && d.is_finite() => d,
+            Some(d) => {
+                return Err(err(
+                    at("damping_ramp"),
+                    format!("must be a non-negative penetration (m), got {d}"),
+                ))
+            }
+        };
         let points = match (&c.body, &c.plate) {
             (Some(body), None) => {
                 if c.grid.is_some() || c.surface.is_some() || c.rule.is_some() {
@@ -352,6 +362,7 @@ pub(super) fn add_contacts(
                 friction: c.friction,
                 slip_velocity,
                 stick_length,
+                damping_ramp,
             },
             points,
         });
