@@ -217,6 +217,11 @@ fn bad_contact_input_names_the_key() {
         ),
         ("slip_velocity = 1.0e-3\n", "", "needs its slip velocity"),
         (
+            "output_interval = 0.05",
+            "output_interval = 0.05\nconstraint_tolerance = 2.0",
+            "`dynamics.constraint_tolerance`: must lie in (0, 1) (m, rad), got 2",
+        ),
+        (
             "slip_velocity = 1.0e-3\n",
             "slip_velocity = 1.0e-3\ndamping_ramp = -1.0e-3\n",
             "`contact[0].damping_ramp`: must be a non-negative penetration (m), got -0.001",

@@ -681,6 +681,9 @@ pub struct DynamicsInput {
     /// Relative residual tolerance of the Newton iterations.
     #[serde(default = "dynamic_tolerance")]
     pub tolerance: f64,
+    /// Largest constraint violation |Φ| a converged step may leave (m, rad; default 1e-10).
+    #[serde(default)]
+    pub constraint_tolerance: Option<f64>,
     /// Project the velocities onto Φ_q q̇ = 0 after every step.
     #[serde(default = "yes")]
     pub project_velocities: bool,

@@ -186,12 +186,24 @@ pub(super) fn checked_common(d: &DynamicsInput) -> Result<DynamicSettings, (&'st
             format!("must lie in (0, 1), got {}", d.tolerance),
         ));
     }
+    let defaults = DynamicSettings::default();
+    let constraint_tolerance = match d.constraint_tolerance {
+        None => defaults.constraint_tolerance,
+        Some(c) if c > 0.0 && c < 1.0 => c,
+        Some(c) => {
+            return Err((
+                "constraint_tolerance",
+                format!("must lie in (0, 1) (m, rad), got {c}"),
+            ))
+        }
+    };
     Ok(DynamicSettings {
         t_end: d.t_end,
         step: d.step,
         output_interval: d.output_interval,
         tolerance: d.tolerance,
+        constraint_tolerance,
         project_velocities: d.project_velocities,
-        ..DynamicSettings::default()
+        ..defaults
     })
 }
