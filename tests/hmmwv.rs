@@ -73,14 +73,14 @@ fn the_three_variants_build_with_the_thesis_parts() {
             assert_eq!(c["law"]["damping_ramp"], 2.0e-3, "{variant}");
         }
     }
-    // The critical-damping variants change the four contact sets' damping (and leave out the
-    // ramp: their jump at first touch is 20 times smaller).
+    // The critical-damping variants change only the four contact sets' damping.
     for variant in ["pneumatic", "airless"] {
         let v = inspect(&format!("{variant}-critical-damping.toml"));
         let contacts = v["contacts"].as_array().unwrap();
         assert_eq!(contacts.len(), 4, "{variant}");
         for c in contacts {
             assert_eq!(c["law"]["damping"], 200.0, "{variant}");
+            assert_eq!(c["law"]["damping_ramp"], 2.0e-3, "{variant}");
             assert_eq!(c["law"]["stiffness"], 5.0e4, "{variant}");
         }
         assert_eq!(v["tires"].as_array().unwrap().len(), 4, "{variant}");

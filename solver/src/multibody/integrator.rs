@@ -632,6 +632,15 @@ pub fn integrate(
                 .factor
                 .solve_within(r, NEWTON_SOLVE_TOLERANCE, fresh_stalls == 0);
             prof.solve_s += since(start);
+            // (f64::max drops a NaN, so a failed solve is caught here, not by `inc`.)
+            if d.iter().any(|x| !x.is_finite()) {
+                reason = if fresh_stalls > 0 {
+                    "the Newton matrix of a diverging iterate could not be solved".to_string()
+                } else {
+                    "the Newton increment is not finite".to_string()
+                };
+                break;
+            }
             let mut inc: f64 = 0.0;
             for j in 0..n_q {
                 qdd1[j] -= d[j];
