@@ -403,7 +403,7 @@ fn run(cli: Cli) -> anyhow::Result<()> {
                     "{}: {} steps to t = {} s, {} Newton iterations, {} Jacobians, {:.3} s",
                     report.model,
                     report.steps,
-                    report.t_end,
+                    report.reached,
                     report.newton_iterations,
                     report.jacobian_evaluations,
                     report.wall_time_s

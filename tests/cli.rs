@@ -896,9 +896,20 @@ fn a_failed_run_keeps_its_results_to_the_last_step() {
 /// finalized to that step (metadata `interrupted`).
 #[test]
 fn an_interrupted_run_keeps_its_results() {
+    interrupted_run_keeps_its_results("cable_cantilever.toml", &[], 1500);
+}
+
+/// A low-passed run interrupted between output times (its last sample off the grid) keeps
+/// its results too: the filter runs over the uniform samples (it refused the whole run).
+#[test]
+fn an_interrupted_low_passed_run_keeps_its_results() {
+    interrupted_run_keeps_its_results("fsae_frame_on_springs.toml", &["--lowpass", "10"], 4000);
+}
+
+fn interrupted_run_keeps_its_results(name: &str, extra: &[&str], after_ms: u64) {
     let dir = common::temp_dir();
     let mcap_path = dir.path().join("run.mcap");
-    let model = sample("cable_cantilever.toml");
+    let model = sample(name);
     let child = Command::new(env!("CARGO_BIN_EXE_icada"))
         .args([
             "run",
@@ -908,10 +919,11 @@ fn an_interrupted_run_keeps_its_results() {
             "-o",
             mcap_path.to_str().unwrap(),
         ])
+        .args(extra)
         .stderr(std::process::Stdio::piped())
         .spawn()
         .expect("icada starts");
-    std::thread::sleep(std::time::Duration::from_millis(1500));
+    std::thread::sleep(std::time::Duration::from_millis(after_ms));
     let status = Command::new("kill")
         .args(["-INT", &child.id().to_string()])
         .status()
@@ -919,7 +931,7 @@ fn an_interrupted_run_keeps_its_results() {
     assert!(status.success());
     let out = child.wait_with_output().expect("icada ends");
     let err = String::from_utf8_lossy(&out.stderr);
-    assert_eq!(out.status.code(), Some(130), "{err}");
+    assert_eq!(out.status.code(), Some(130), "{name}: {err}");
     assert!(err.contains("interrupted at t = "), "{err}");
     let (messages, last, end) = python_read(&mcap_path);
     assert_eq!(end, "interrupted");

@@ -81,7 +81,8 @@ pub fn low_pass(
 }
 
 /// The FFR probes' histories over the samples, low-passed at `cutoff` (Hz) when given
-/// (the samples must be uniform in time: set an output interval).
+/// (the samples must be uniform in time, but for a last one off the grid: set an output
+/// interval).
 pub fn ffr_probe_series(
     system: &MultibodySystem,
     sol: &DynamicSolution,
@@ -89,17 +90,29 @@ pub fn ffr_probe_series(
 ) -> Result<Vec<FfrProbeSeries>, PostprocessError> {
     let mut out = Vec::new();
     let t: Vec<f64> = sol.samples.iter().map(|s| s.t).collect();
-    let rate = match (cutoff, t.len()) {
+    // An interrupted or failed run ends with its last completed step, off the output grid:
+    // the filter runs over the uniform samples before it, and that last sample carries the
+    // last filtered value.
+    let (rate, uniform) = match (cutoff, t.len()) {
         (Some(_), n) if n >= 3 => {
-            let dt = (t[n - 1] - t[0]) / (n - 1) as f64;
-            let uneven = t.windows(2).any(|w| ((w[1] - w[0]) - dt).abs() > 1e-6 * dt);
-            if uneven {
+            let dt = t[1] - t[0];
+            let on_grid = 1 + t
+                .windows(2)
+                .take_while(|w| ((w[1] - w[0]) - dt).abs() <= 1e-6 * dt)
+                .count();
+            if on_grid + 1 < n || on_grid < 3 || dt.is_nan() || dt <= 0.0 {
                 return Err(PostprocessError::Uneven);
             }
-            1.0 / dt
+            (1.0 / dt, on_grid)
         }
         (Some(_), _) => return Err(PostprocessError::TooFewSamples),
-        (None, _) => 0.0,
+        (None, n) => (0.0, n),
+    };
+    let filtered = |series: &[f64], fc: f64| -> Result<Vec<f64>, PostprocessError> {
+        let mut out = low_pass(&series[..uniform], rate, fc)?;
+        let last = out.last().copied().unwrap_or(0.0);
+        out.resize(series.len(), last);
+        Ok(out)
     };
     for (b, body) in system.bodies.iter().enumerate() {
         let Some(flex) = body.modal() else {
@@ -125,16 +138,10 @@ pub fn ffr_probe_series(
             let (mut axial_stress_filtered, mut deformation_filtered) = (Vec::new(), Vec::new());
             if let Some(fc) = cutoff {
                 for series in &axial_stress {
-                    axial_stress_filtered.push(low_pass(series, rate, fc)?);
+                    axial_stress_filtered.push(filtered(series, fc)?);
                 }
                 let comps: Vec<Vec<f64>> = (0..3)
-                    .map(|c| {
-                        low_pass(
-                            &deformation.iter().map(|d| d[c]).collect::<Vec<_>>(),
-                            rate,
-                            fc,
-                        )
-                    })
+                    .map(|c| filtered(&deformation.iter().map(|d| d[c]).collect::<Vec<_>>(), fc))
                     .collect::<Result<_, _>>()?;
                 deformation_filtered = (0..t.len())
                     .map(|i| [comps[0][i], comps[1][i], comps[2][i]])
