@@ -295,8 +295,11 @@ where
         .build_cartesian_2d(t0..t1, y0..y1)
         .map_err(|e| anyhow::anyhow!("drawing: {e}"))?;
     let mut mesh = chart.configure_mesh();
+    let y_tick = tick_format(y0, y1);
     if text {
-        mesh.x_desc("t (s)").y_desc(y_label);
+        mesh.x_desc("t (s)")
+            .y_desc(y_label)
+            .y_label_formatter(&y_tick);
     } else {
         mesh.disable_x_axis().disable_y_axis();
     }
@@ -355,5 +358,40 @@ mod tests {
         assert_eq!(unit_of("/probes", &["probes", "tip", "velocity[0]"]), "m/s");
         assert_eq!(unit_of("/ffr/c/p", &["axial_stress", "e12"]), "Pa");
         assert_eq!(unit_of("/contact/f", &["normal_force"]), "N");
+    }
+}
+
+/// Tick labels that tell neighbouring ticks apart: as many decimals as a tenth of the range
+/// needs, or three significant digits in exponent form for very large or small values.
+fn tick_format(lo: f64, hi: f64) -> impl Fn(&f64) -> String {
+    let magnitude = lo.abs().max(hi.abs());
+    let span = (hi - lo).abs().max(f64::MIN_POSITIVE);
+    let exponent = !(1e-3..1e5).contains(&magnitude);
+    let decimals = (1.0 - (span / 10.0).log10().floor()).clamp(0.0, 8.0) as usize;
+    move |v: &f64| {
+        if exponent && *v != 0.0 {
+            format!("{v:.3e}")
+        } else {
+            format!("{v:.decimals$}")
+        }
+    }
+}
+
+#[cfg(test)]
+mod tick_tests {
+    use super::tick_format;
+
+    /// Ticks 2e-6 apart around −3e-5 (the chassis deformation plot) read as distinct labels.
+    #[test]
+    fn neighbouring_ticks_have_distinct_labels() {
+        let f = tick_format(-4.2e-5, 6e-6);
+        assert_ne!(f(&-3.0e-5), f(&-3.2e-5));
+        let g = tick_format(0.43, 0.53);
+        assert_eq!(
+            (g(&0.44), g(&0.45)),
+            ("0.440".to_string(), "0.450".to_string())
+        );
+        let h = tick_format(-2e7, 3e7);
+        assert_eq!(h(&1.5e7), "1.500e7");
     }
 }
