@@ -27,10 +27,7 @@ fn projection(system: &MultibodySystem, augment: bool) -> (Vec<f64>, usize) {
     );
     if augment {
         let first = system
-            .constraint_owners()
-            .iter()
-            .find(|(_, kind, _)| *kind == "euler-normalization")
-            .map(|(_, _, r)| r.start)
+            .first_normalization_row()
             .expect("bodies have normalizations");
         pat.augment_normalizations(system, &q, first, &mut values, &mut rhs);
     }

@@ -432,11 +432,7 @@ pub fn integrate(
     // A factor no longer current, whose storage the next factorization reuses.
     let mut spare: Option<StepFactor> = None;
     let mut projection: Option<StepFactor> = None;
-    let first_normalization = system
-        .constraint_owners()
-        .iter()
-        .find(|(_, kind, _)| *kind == "euler-normalization")
-        .map_or(0, |(_, _, rows)| rows.start);
+    let first_normalization = system.first_normalization_row().unwrap_or(0);
     let mut k_values = Vec::new();
     let (mut steps, mut iterations, mut jacobians, mut halvings) = (0, 0, 0, 0);
     let mut work = 0.0;

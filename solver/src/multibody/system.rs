@@ -240,6 +240,15 @@ impl MultibodySystem {
         rows
     }
 
+    /// The first Euler-parameter normalization row (they come last, one per rigid body);
+    /// None without rigid bodies.
+    pub fn first_normalization_row(&self) -> Option<usize> {
+        self.constraint_owners()
+            .iter()
+            .find(|(_, kind, _)| *kind == "euler-normalization")
+            .map(|(_, _, rows)| rows.start)
+    }
+
     /// Which constraint rows belong to which joint (name, kind, row range), normalizations last.
     pub fn constraint_owners(&self) -> Vec<(String, &'static str, std::ops::Range<usize>)> {
         let mut out = Vec::new();
