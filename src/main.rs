@@ -119,6 +119,12 @@ enum Command {
         /// collection (.pvd), with displacement and Green–Lagrange strain (E_xx, E_yy, E_xy).
         #[arg(long, requires = "results")]
         vtu_series: Option<PathBuf>,
+        /// --vtu-series: only the recorded times from this one (s).
+        #[arg(long, requires = "vtu_series")]
+        from: Option<f64>,
+        /// --vtu-series: only the recorded times up to this one (s).
+        #[arg(long, requires = "vtu_series")]
+        to: Option<f64>,
         /// A picture (.png) of the deformed surfaces at one recorded time, coloured by
         /// --field.
         #[arg(long, requires = "results")]
@@ -475,6 +481,8 @@ fn run(cli: Cli) -> anyhow::Result<()> {
             surface,
             results,
             vtu_series,
+            from,
+            to,
             png,
             at,
             field,
@@ -493,7 +501,15 @@ fn run(cli: Cli) -> anyhow::Result<()> {
                     std::fs::create_dir_all(dir)
                         .with_context(|| format!("cannot create {}", dir.display()))?;
                 }
-                let n = icada::results_view::export_vtu_series(&pkg, results, pvd, divisions)?;
+                let window = from.unwrap_or(f64::NEG_INFINITY)..=to.unwrap_or(f64::INFINITY);
+                anyhow::ensure!(
+                    !window.is_empty(),
+                    "--from {} is after --to {}",
+                    window.start(),
+                    window.end()
+                );
+                let n =
+                    icada::results_view::export_vtu_series(&pkg, results, pvd, divisions, &window)?;
                 eprintln!("wrote {} ({n} time steps)", pvd.display());
             }
             if let (Some(results), Some(out)) = (&results, &png) {

@@ -54,12 +54,14 @@ pub fn model_states(pkg: &Package, results: &Path) -> anyhow::Result<Vec<(f64, V
     Ok(states)
 }
 
-/// Writes one `.vtu` per state beside `pvd` (`STEM_0000.vtu`, …) and the `.pvd` collection.
+/// Writes one `.vtu` per state whose time lies in `window` beside `pvd` (`STEM_0000.vtu`, …)
+/// and the `.pvd` collection.
 pub fn export_vtu_series(
     pkg: &Package,
     results: &Path,
     pvd: &Path,
     divisions: usize,
+    window: &std::ops::RangeInclusive<f64>,
 ) -> anyhow::Result<usize> {
     anyhow::ensure!(
         pvd.extension().and_then(|e| e.to_str()) == Some("pvd"),
@@ -75,7 +77,8 @@ pub fn export_vtu_series(
         .file_stem()
         .map_or("series".into(), |s| s.to_string_lossy().into_owned());
     let mut datasets = Vec::new();
-    for (k, (t, q)) in states.iter().enumerate() {
+    let inside = states.iter().filter(|(t, _)| window.contains(t));
+    for (k, (t, q)) in inside.enumerate() {
         let meshes =
             icada_preprocessor::tessellate::deformed_plate_surfaces(s, &p0, q, &grooves, divisions);
         anyhow::ensure!(
@@ -87,6 +90,12 @@ pub fn export_vtu_series(
         icada_formats::mesh_export::write_surface_vtu(&pvd.with_file_name(&file), &meshes)?;
         datasets.push((*t, file));
     }
+    anyhow::ensure!(
+        !datasets.is_empty(),
+        "{}: no recorded time lies in {:?} s",
+        results.display(),
+        window
+    );
     icada_formats::mesh_export::write_pvd(pvd, &datasets)?;
     Ok(datasets.len())
 }

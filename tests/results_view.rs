@@ -80,6 +80,31 @@ fn the_spinning_ring_is_in_the_mcap_scene_and_the_vtu_series() {
     assert_eq!(code, 0, "{err}");
     let index = std::fs::read_to_string(&pvd).unwrap();
     assert_eq!(index.matches("<DataSet").count(), 6, "{index}");
+    // --from/--to keep the recorded times inside the window; an empty one is an error.
+    let window = |from: &str, to: &str| {
+        let pvd = dir.path().join(format!("window-{from}.pvd"));
+        let (code, _, err) = icada(&[
+            "export",
+            model.to_str().unwrap(),
+            "--results",
+            mcap_path.to_str().unwrap(),
+            "--vtu-series",
+            pvd.to_str().unwrap(),
+            "--divisions",
+            "2",
+            "--from",
+            from,
+            "--to",
+            to,
+        ]);
+        (code, std::fs::read_to_string(&pvd).unwrap_or_default(), err)
+    };
+    let (code, inside, err) = window("0.015", "0.035");
+    assert_eq!(code, 0, "{err}");
+    assert_eq!(inside.matches("<DataSet").count(), 2, "{inside}");
+    let (code, _, err) = window("0.011", "0.012");
+    assert_ne!(code, 0);
+    assert!(err.contains("no recorded time lies in"), "{err}");
     let vtu = std::fs::read_to_string(dir.path().join("ring_0000.vtu")).unwrap();
     for field in ["displacement", "E_xx", "E_yy", "E_xy"] {
         assert!(vtu.contains(&format!("Name=\"{field}\"")), "{field}");
