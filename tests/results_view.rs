@@ -9,6 +9,18 @@ use common::{icada, sample};
 use foxglove::Decode;
 
 /// (t, SceneUpdate) of every `/scene` message.
+/// `icada export MODEL --results RESULTS ARGS…`: exit code, stdout, stderr.
+fn export(
+    model: &std::path::Path,
+    results: &std::path::Path,
+    args: &[&str],
+) -> (i32, String, String) {
+    let (model, results) = (model.to_str().unwrap(), results.to_str().unwrap());
+    let mut all = vec!["export", model, "--results", results];
+    all.extend_from_slice(args);
+    icada(&all)
+}
+
 fn scenes(path: &std::path::Path) -> Vec<(f64, foxglove::messages::SceneUpdate)> {
     let bytes = std::fs::read(path).unwrap();
     mcap::MessageStream::new(&bytes)
@@ -67,36 +79,26 @@ fn the_spinning_ring_is_in_the_mcap_scene_and_the_vtu_series() {
         );
     }
     let pvd = dir.path().join("ring.pvd");
-    let (code, _, err) = icada(&[
-        "export",
-        model.to_str().unwrap(),
-        "--results",
-        mcap_path.to_str().unwrap(),
-        "--vtu-series",
-        pvd.to_str().unwrap(),
-        "--divisions",
-        "2",
-    ]);
+    let series = ["--vtu-series", pvd.to_str().unwrap(), "--divisions", "2"];
+    let (code, _, err) = export(&model, &mcap_path, &series);
     assert_eq!(code, 0, "{err}");
     let index = std::fs::read_to_string(&pvd).unwrap();
     assert_eq!(index.matches("<DataSet").count(), 6, "{index}");
     // --from/--to keep the recorded times inside the window; an empty one is an error.
     let window = |from: &str, to: &str| {
         let pvd = dir.path().join(format!("window-{from}.pvd"));
-        let (code, _, err) = icada(&[
-            "export",
-            model.to_str().unwrap(),
-            "--results",
-            mcap_path.to_str().unwrap(),
-            "--vtu-series",
-            pvd.to_str().unwrap(),
-            "--divisions",
-            "2",
-            "--from",
-            from,
-            "--to",
-            to,
-        ]);
+        let (code, _, err) = export(
+            &model,
+            &mcap_path,
+            &[
+                "--vtu-series",
+                pvd.to_str().unwrap(),
+                "--from",
+                from,
+                "--to",
+                to,
+            ],
+        );
         (code, std::fs::read_to_string(&pvd).unwrap_or_default(), err)
     };
     let (code, inside, err) = window("0.015", "0.035");
@@ -146,22 +148,22 @@ fn the_spinning_ring_is_in_the_mcap_scene_and_the_vtu_series() {
     // The same strain coloured on a picture: per triangle (the mean of its corners), so its
     // range lies within the vertices' and near their largest.
     let coloured = dir.path().join("ring-hoop.png");
-    let (code, _, err) = icada(&[
-        "export",
-        model.to_str().unwrap(),
-        "--results",
-        mcap_path.to_str().unwrap(),
-        "--png",
-        coloured.to_str().unwrap(),
-        "--at",
-        "0.05",
-        "--field",
-        "E_xx",
-        "--view",
-        "xy",
-        "--divisions",
-        "2",
-    ]);
+    let (code, _, err) = export(
+        &model,
+        &mcap_path,
+        &[
+            "--png",
+            coloured.to_str().unwrap(),
+            "--at",
+            "0.05",
+            "--field",
+            "E_xx",
+            "--view",
+            "xy",
+            "--divisions",
+            "2",
+        ],
+    );
     assert_eq!(code, 0, "{err}");
     let top: f64 = err
         .split(" to ")
@@ -203,14 +205,11 @@ fn the_spinning_ring_is_in_the_mcap_scene_and_the_vtu_series() {
         .iter()
         .all(|(topic, _)| topic != "/scene" && topic != "/state"));
     // Results of another model are refused.
-    let (code, _, err) = icada(&[
-        "export",
-        sample("plate_flat.toml").to_str().unwrap(),
-        "--results",
-        mcap_path.to_str().unwrap(),
-        "--vtu-series",
-        pvd.to_str().unwrap(),
-    ]);
+    let (code, _, err) = export(
+        &sample("plate_flat.toml"),
+        &mcap_path,
+        &["--vtu-series", pvd.to_str().unwrap()],
+    );
     assert_ne!(code, 0);
     assert!(err.contains("results of another model"), "{err}");
 }
