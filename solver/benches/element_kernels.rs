@@ -5,8 +5,8 @@
 //! 4 Yakoub–Shabana GCM, 5 Yakoub–Shabana SSM.
 
 use icada_solver::elements::{
-    BeamSpec, Element, ElementKind, Formulation, PlateMaterial, PlateQuadrature, PlateSpec,
-    QuadratureOrder,
+    BeamSpec, Element, ElementKind, Formulation, Layer, Orthotropic, PlateMaterial,
+    PlateQuadrature, PlateSpec, QuadratureOrder,
 };
 use icada_solver::material::{LinearElastic, Plane};
 
@@ -67,26 +67,13 @@ const CASES: [(ElementKind, Formulation); 6] = [
 #[divan::bench(args = [0, 1, 2, 3, 4, 5], name = "force")]
 fn force(bencher: divan::Bencher, case: usize) {
     let (el, e) = element(CASES[case].0, CASES[case].1);
-    let mut q = vec![0.0; el.ndof()];
-    bencher.bench_local(|| {
-        q.iter_mut().for_each(|x| *x = 0.0);
-        el.add_elastic(divan::black_box(&e), &mut q, None);
-        divan::black_box(&q);
-    });
+    bench_element(bencher, &el, &e, false);
 }
 
 #[divan::bench(args = [0, 1, 2, 3, 4, 5], name = "force_and_tangent")]
 fn force_and_tangent(bencher: divan::Bencher, case: usize) {
     let (el, e) = element(CASES[case].0, CASES[case].1);
-    let n = el.ndof();
-    let mut q = vec![0.0; n];
-    let mut k = vec![0.0; n * n];
-    bencher.bench_local(|| {
-        q.iter_mut().for_each(|x| *x = 0.0);
-        k.iter_mut().for_each(|x| *x = 0.0);
-        el.add_elastic(divan::black_box(&e), &mut q, Some(&mut k));
-        divan::black_box((&q, &k));
-    });
+    bench_element(bencher, &el, &e, true);
 }
 
 fn plate(formulation: Formulation, quadrature: PlateQuadrature) -> (Element, Vec<f64>) {
@@ -95,9 +82,45 @@ fn plate(formulation: Formulation, quadrature: PlateQuadrature) -> (Element, Vec
         poisson_ratio: 0.3,
         density: 2000.0,
     };
+    plate_of(formulation, quadrature, PlateMaterial::Isotropic(material))
+}
+
+/// A tread-like laminate: rubber, two ±20° steel-cord plies, rubber (the tire's law:
+/// orthotropic layers, one constitutive matrix per point).
+fn layered_plate(quadrature: PlateQuadrature) -> (Element, Vec<f64>) {
+    let rubber = Orthotropic::isotropic(&LinearElastic {
+        youngs_modulus: 2.0e7,
+        poisson_ratio: 0.45,
+        density: 1100.0,
+    });
+    let cord = Orthotropic {
+        youngs_moduli: [1.0e10, 2.0e7, 2.0e7],
+        poisson_ratios: [0.3, 0.3, 0.45],
+        shear_moduli: [5.0e6, 5.0e6, 5.0e6],
+        density: 2500.0,
+    };
+    let layer = |thickness: f64, material: Orthotropic, angle_deg: f64| Layer {
+        thickness,
+        material,
+        angle_deg,
+    };
+    let layers = vec![
+        layer(0.02, rubber, 0.0),
+        layer(0.005, cord, 20.0),
+        layer(0.005, cord, -20.0),
+        layer(0.02, rubber, 0.0),
+    ];
+    plate_of(Formulation::Gcm, quadrature, PlateMaterial::Layered(layers))
+}
+
+fn plate_of(
+    formulation: Formulation,
+    quadrature: PlateQuadrature,
+    material: PlateMaterial,
+) -> (Element, Vec<f64>) {
     let spec = PlateSpec {
         formulation,
-        material: PlateMaterial::Isotropic(material),
+        material,
         length: 0.25,
         width: 0.25,
         thickness: 0.05,
@@ -133,30 +156,51 @@ const PLATE_RULES: [PlateQuadrature; 2] = [
     },
 ];
 
+/// Times one element's force (and tangent when `tangent`) at coordinates `e`.
+fn bench_element(bencher: divan::Bencher, el: &Element, e: &[f64], tangent: bool) {
+    let n = e.len();
+    let mut q = vec![0.0; n];
+    let mut k = vec![0.0; n * n];
+    bencher.bench_local(|| {
+        q.iter_mut().for_each(|x| *x = 0.0);
+        if tangent {
+            k.iter_mut().for_each(|x| *x = 0.0);
+        }
+        el.add_elastic(
+            divan::black_box(e),
+            &mut q,
+            tangent.then_some(k.as_mut_slice()),
+        );
+        divan::black_box((&q, &k));
+    });
+}
+
 /// Plate GCM at 7×7×3 (arg 0) and 4×4×2 (arg 1): internal force.
 #[divan::bench(args = [0, 1])]
 fn plate_force(bencher: divan::Bencher, rule: usize) {
     let (el, e) = plate(Formulation::Gcm, PLATE_RULES[rule]);
-    let mut q = vec![0.0; 48];
-    bencher.bench_local(|| {
-        q.iter_mut().for_each(|x| *x = 0.0);
-        el.add_elastic(divan::black_box(&e), &mut q, None);
-        divan::black_box(&q);
-    });
+    bench_element(bencher, &el, &e, false);
 }
 
 /// Plate GCM at 7×7×3 (arg 0) and 4×4×2 (arg 1): internal force and tangent.
 #[divan::bench(args = [0, 1])]
 fn plate_force_and_tangent(bencher: divan::Bencher, rule: usize) {
     let (el, e) = plate(Formulation::Gcm, PLATE_RULES[rule]);
-    let mut q = vec![0.0; 48];
-    let mut k = vec![0.0; 48 * 48];
-    bencher.bench_local(|| {
-        q.iter_mut().for_each(|x| *x = 0.0);
-        k.iter_mut().for_each(|x| *x = 0.0);
-        el.add_elastic(divan::black_box(&e), &mut q, Some(&mut k));
-        divan::black_box((&q, &k));
-    });
+    bench_element(bencher, &el, &e, true);
+}
+
+/// Four-layer laminate GCM at 4×4×2 points per layer (128 points): force and tangent.
+#[divan::bench]
+fn plate_layered_force_and_tangent(bencher: divan::Bencher) {
+    let (el, e) = layered_plate(PLATE_RULES[1]);
+    bench_element(bencher, &el, &e, true);
+}
+
+/// The same laminate's force alone.
+#[divan::bench]
+fn plate_layered_force(bencher: divan::Bencher) {
+    let (el, e) = layered_plate(PLATE_RULES[1]);
+    bench_element(bencher, &el, &e, false);
 }
 
 /// Follower pressure (Nanson, §2.2.1) on a plate at `points`² points, with its load

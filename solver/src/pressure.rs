@@ -69,19 +69,21 @@ pub struct PressureLoad {
     pub function: TimeFunction,
 }
 
-/// A plate's pressure quadrature on the surface at z: per Gauss point its weights and the
+/// A plate's pressure quadrature on the surface at z: per Gauss point its weight and the
 /// shape functions with their in-plane derivatives, formed once per element and load.
 #[derive(Debug, Clone)]
 pub struct PressureRule {
     points: Vec<RulePoint>,
 }
 
+/// Shape functions and derivatives stored per function (16 contiguous values each), so the
+/// per-point sums over the element's 16 nodal vectors vectorize.
 #[derive(Debug, Clone)]
 struct RulePoint {
-    wx: f64,
-    wy: f64,
+    w: f64,
     s: [f64; 16],
-    g: [[f64; 2]; 16],
+    gx: [f64; 16],
+    gy: [f64; 16],
 }
 
 /// The `points` × `points` Gauss rule of a plate element on its surface at `z`.
@@ -95,10 +97,10 @@ pub fn pressure_rule(element: &Element, z: f64, points: usize) -> PressureRule {
         for &(y, wy) in &ys {
             let (s, g) = plate_3443::shape(l, w, x, y, z);
             rule.push(RulePoint {
-                wx,
-                wy,
+                w: wx * wy,
                 s,
-                g: std::array::from_fn(|k| [g[k][0], g[k][1]]),
+                gx: std::array::from_fn(|k| g[k][0]),
+                gy: std::array::from_fn(|k| g[k][1]),
             });
         }
     }
@@ -119,49 +121,73 @@ pub fn add_plate_pressure(
     add_rule_pressure(&pressure_rule(element, z, points), e, pressure, q, k);
 }
 
+fn dot16(a: &[f64; 16], b: &[f64; 16]) -> f64 {
+    a.iter().zip(b).map(|(x, y)| x * y).sum()
+}
+
 /// [`add_plate_pressure`] on a rule formed beforehand.
+///
+/// The load stiffness is summed over the points before it is spread into 3 × 3 blocks:
+/// ∂(r_x × r_y)/∂e_m = [b_m]× with b_m = g_m,y r_x − g_m,x r_y, so the (k, m) block of
+/// ∂Q_p/∂e is the skew matrix [t_km]× of t_km = Σ_points p w s_k b_m.
 pub fn add_rule_pressure(
     rule: &PressureRule,
     e: &[f64],
     pressure: f64,
     q: &mut [f64],
-    mut k: Option<&mut [f64]>,
+    k: Option<&mut [f64]>,
 ) {
     let n = e.len();
-    let nodal: [Vector3<f64>; 16] =
-        std::array::from_fn(|k| Vector3::new(e[3 * k], e[3 * k + 1], e[3 * k + 2]));
+    debug_assert_eq!(n, 48);
+    // Nodal coordinates by component: nodal[a][k] = e[3k + a].
+    let nodal: [[f64; 16]; 3] = std::array::from_fn(|a| std::array::from_fn(|k| e[3 * k + a]));
+    let mut force = [[0.0; 16]; 3];
+    let stiffness = k.is_some();
+    // t[j][k][m]: component j of t_km.
+    let mut t = [[[0.0; 16]; 16]; 3];
     for p in &rule.points {
-        let (s, g) = (&p.s, &p.g);
-        let mut rx = Vector3::zeros();
-        let mut ry = Vector3::zeros();
-        for (gk, ek) in g.iter().zip(&nodal) {
-            rx += gk[0] * ek;
-            ry += gk[1] * ek;
-        }
-        let pw = pressure * p.wx * p.wy;
+        let rx = Vector3::from_fn(|a, _| dot16(&p.gx, &nodal[a]));
+        let ry = Vector3::from_fn(|a, _| dot16(&p.gy, &nodal[a]));
+        let pw = pressure * p.w;
         let area = rx.cross(&ry) * pw;
-        for (kk, sk) in s.iter().enumerate() {
-            for a in 0..3 {
-                q[3 * kk + a] += sk * area[a];
+        for (fa, aa) in force.iter_mut().zip(area.iter()) {
+            for (f, s) in fa.iter_mut().zip(&p.s) {
+                *f += s * aa;
             }
         }
-        if let Some(k) = k.as_deref_mut() {
-            // ∂(r_x × r_y)/∂e_m = g_m,y [r_x]× − g_m,x [r_y]× (a 3 × 3 block per m).
-            let (cx, cy) = (rx.cross_matrix(), ry.cross_matrix());
-            for (m, gm) in g.iter().enumerate() {
-                let block = (cx * gm[1] - cy * gm[0]) * pw;
-                for (kk, sk) in s.iter().enumerate() {
-                    if *sk == 0.0 {
-                        continue;
-                    }
-                    for a in 0..3 {
-                        let row = (3 * kk + a) * n + 3 * m;
-                        for d in 0..3 {
-                            k[row + d] += sk * block[(a, d)];
-                        }
-                    }
+        if !stiffness {
+            continue;
+        }
+        let b: [[f64; 16]; 3] =
+            std::array::from_fn(|j| std::array::from_fn(|m| p.gy[m] * rx[j] - p.gx[m] * ry[j]));
+        for (tj, bj) in t.iter_mut().zip(&b) {
+            for (tjk, sk) in tj.iter_mut().zip(&p.s) {
+                if *sk == 0.0 {
+                    continue;
+                }
+                let a = sk * pw;
+                for (x, bm) in tjk.iter_mut().zip(bj) {
+                    *x += a * bm;
                 }
             }
+        }
+    }
+    for (kk, qk) in q.chunks_exact_mut(3).enumerate() {
+        for (a, x) in qk.iter_mut().enumerate() {
+            *x += force[a][kk];
+        }
+    }
+    let Some(k) = k else { return };
+    for kk in 0..16 {
+        for m in 0..16 {
+            let (t1, t2, t3) = (t[0][kk][m], t[1][kk][m], t[2][kk][m]);
+            let r = 3 * kk * n + 3 * m;
+            k[r + 1] -= t3;
+            k[r + 2] += t2;
+            k[r + n] += t3;
+            k[r + n + 2] -= t1;
+            k[r + 2 * n] -= t2;
+            k[r + 2 * n + 1] += t1;
         }
     }
 }

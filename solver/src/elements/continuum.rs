@@ -66,8 +66,7 @@ pub enum Constitutive<const V: usize> {
     /// Mooney–Rivlin part (spatial elements only, V = 6).
     MooneyRivlin(MooneyRivlinPart),
     /// Isotropic Saint Venant–Kirchhoff law S = λ tr(ε) I + 2μ ε (spatial, no shear
-    /// correction), with a closed-form tangent that skips the strain–displacement matrices:
-    /// K_kl = w[λ u_k u_lᵀ + μ u_l u_kᵀ + μ (g_k·g_l) F Fᵀ + (g_kᵀ S g_l) I], u_k = F g_k.
+    /// correction), its stress and tangent in closed form.
     Isotropic { lambda: f64, mu: f64 },
 }
 
@@ -257,22 +256,20 @@ fn add_force<const D: usize, const N: usize, const V: usize>(
     }
 }
 
-/// K += w · B_leftᵀ (DB_right), with DB_right already multiplied. With `upper`, only the
-/// node blocks l ≥ k are formed (symmetric laws; the caller mirrors them).
+/// K += w · B_leftᵀ (DB_right), with DB_right already multiplied.
 #[inline]
 fn add_material<const D: usize, const N: usize, const V: usize>(
     kmat: &mut [f64],
     b_left: &[[SVector<f64, V>; D]; N],
     db_right: &[[SVector<f64, V>; D]; N],
     w: f64,
-    upper: bool,
 ) {
     let n = D * N;
     for k in 0..N {
         for a in 0..D {
             let row = (k * D + a) * n;
             let bl = w * b_left[k][a];
-            for l in if upper { k } else { 0 }..N {
+            for l in 0..N {
                 for c in 0..D {
                     kmat[row + l * D + c] += bl.dot(&db_right[l][c]);
                 }
@@ -295,19 +292,18 @@ fn multiply<const D: usize, const N: usize, const V: usize>(
     out
 }
 
-/// Geometric stiffness K[(k,a),(l,a)] += w · g_kᵀ S g_l (blocks l ≥ k only with `upper`).
+/// Geometric stiffness K[(k,a),(l,a)] += w · g_kᵀ S g_l.
 #[inline]
 fn add_geometric<const D: usize, const N: usize>(
     kmat: &mut [f64],
     g: &[SVector<f64, D>; N],
     stress: &SMatrix<f64, D, D>,
     w: f64,
-    upper: bool,
 ) {
     let n = D * N;
     for k in 0..N {
         let sg = stress * g[k];
-        for l in if upper { k } else { 0 }..N {
+        for l in 0..N {
             let v = w * sg.dot(&g[l]);
             for a in 0..D {
                 kmat[(k * D + a) * n + l * D + a] += v;
@@ -316,90 +312,169 @@ fn add_geometric<const D: usize, const N: usize>(
     }
 }
 
-/// Force and tangent of σ(ε) at one point.
+/// Force of σ(ε) at one point; with `tangent`, the point's material and geometric tangent
+/// parts are gathered into it.
 #[inline]
 fn plain_point<const D: usize, const N: usize, const V: usize>(
     p: &Point<D, N>,
     law: &Constitutive<V>,
     index: usize,
-    e: &[f64],
     u: &[f64],
     q: &mut [f64],
-    k: &mut Option<&mut [f64]>,
+    tangent: Option<&mut PlainTangent<'_, D, N, V>>,
 ) {
     // F₀ = Σ e₀_k g_kᵀ = J₀J₀⁻¹ = I, so F = I + H with H = Σ u_k g_kᵀ.
     let h = deformation(u, &p.g);
     let f = SMatrix::<f64, D, D>::identity() + h;
-    let _ = e;
     let eps: SVector<f64, V> = green(&h, None);
     let (sigma, d) = law.stress_tangent(index, &eps);
     add_force(q, &f, &p.g, &sigma, p.w);
-    if let (Some(kmat), Constitutive::Isotropic { lambda, mu }) = (k.as_deref_mut(), law) {
-        isotropic_tangent(
-            kmat,
-            &f,
-            &p.g,
-            &stress_tensor::<D, V>(&sigma),
-            *lambda,
-            *mu,
-            p.w,
-        );
-        return;
-    }
-    if let Some(kmat) = k.as_deref_mut() {
-        let b = strain_derivative::<D, N, V>(&f, &p.g);
-        add_material(kmat, &b, &multiply(&d, &b), p.w, true);
-        add_geometric(kmat, &p.g, &stress_tensor::<D, V>(&sigma), p.w, true);
+    if let Some(tangent) = tangent {
+        tangent.push(&f, &p.g, &d, &stress_tensor::<D, V>(&sigma), p.w);
     }
 }
 
-/// Closed-form isotropic tangent (node blocks l ≥ k), see [`Constitutive::Isotropic`].
-#[inline]
-fn isotropic_tangent<const D: usize, const N: usize>(
-    kmat: &mut [f64],
-    f: &SMatrix<f64, D, D>,
-    g: &[SVector<f64, D>; N],
-    stress: &SMatrix<f64, D, D>,
-    lambda: f64,
-    mu: f64,
-    w: f64,
-) {
-    let n = D * N;
-    let ffw = (w * mu) * (f * f.transpose());
-    let mut u = [SVector::<f64, D>::zeros(); N];
-    let mut sg = [SVector::<f64, D>::zeros(); N];
-    for k in 0..N {
-        u[k] = f * g[k];
-        sg[k] = stress * g[k];
+/// Points per matrix product of the batched material tangent.
+const BATCH: usize = 16;
+/// Largest element (D·N coordinates) and Voigt size the batched tangent holds.
+const MAX_DOF: usize = 48;
+const MAX_VOIGT: usize = 6;
+const BATCH_LEN: usize = MAX_DOF * MAX_VOIGT * BATCH;
+
+thread_local! {
+    /// Per-thread B and D·B columns of one batch and the lower triangle of their products,
+    /// allocated once per thread.
+    static TANGENT_SCRATCH: std::cell::RefCell<Vec<f64>> =
+        std::cell::RefCell::new(vec![0.0; 2 * BATCH_LEN + MAX_DOF * MAX_DOF]);
+}
+
+/// The tangent of the plain (energy) terms, K = Σ_p w_p B_pᵀ D_p B_p + Σ_p w_p g_kᵀ S_p g_l δ_ac,
+/// with B_p = ∂ε/∂e at point p. The points' B and w D B are gathered as the columns of two
+/// n × (V·BATCH) matrices, and each full batch is one dense product K += B (w D B)ᵀ (faer's
+/// GEMM) instead of V-long dot products block by block. The geometric part is summed as an
+/// N × N matrix and spread over the D components at the end.
+struct PlainTangent<'a, const D: usize, const N: usize, const V: usize> {
+    b: &'a mut [f64],
+    db: &'a mut [f64],
+    /// Σ B (w D B)ᵀ, lower triangle, column-major n × n.
+    product: &'a mut [f64],
+    filled: usize,
+    geometric: [[f64; N]; N],
+}
+
+impl<'a, const D: usize, const N: usize, const V: usize> PlainTangent<'a, D, N, V> {
+    fn new(scratch: &'a mut [f64]) -> Self {
+        assert!(D * N <= MAX_DOF && V <= MAX_VOIGT, "element too large");
+        let (b, rest) = scratch.split_at_mut(BATCH_LEN);
+        let (db, product) = rest.split_at_mut(BATCH_LEN);
+        let product = &mut product[..D * N * D * N];
+        product.fill(0.0);
+        PlainTangent {
+            b,
+            db,
+            product,
+            filled: 0,
+            geometric: [[0.0; N]; N],
+        }
     }
-    let (wl, wm) = (w * lambda, w * mu);
-    for k in 0..N {
-        let (lu, mu_k) = (wl * u[k], wm * u[k]);
-        for l in k..N {
-            let gg = g[k].dot(&g[l]);
-            let geo = w * sg[k].dot(&g[l]);
-            let mut blk = lu * u[l].transpose() + u[l] * mu_k.transpose() + ffw * gg;
-            for a in 0..D {
-                blk[(a, a)] += geo;
-            }
-            for a in 0..D {
-                let row = &mut kmat[(k * D + a) * n + l * D..(k * D + a) * n + l * D + D];
-                for (b, x) in row.iter_mut().enumerate() {
-                    *x += blk[(a, b)];
+
+    #[inline]
+    fn push(
+        &mut self,
+        f: &SMatrix<f64, D, D>,
+        g: &[SVector<f64, D>; N],
+        d: &SMatrix<f64, V, V>,
+        stress: &SMatrix<f64, D, D>,
+        w: f64,
+    ) {
+        let n = D * N;
+        let col0 = self.filled * V;
+        for (v, &(i, j)) in voigt_pairs::<V>().iter().enumerate() {
+            let column = &mut self.b[(col0 + v) * n..(col0 + v + 1) * n];
+            for k in 0..N {
+                for a in 0..D {
+                    column[k * D + a] = if i == j {
+                        f[(a, i)] * g[k][i]
+                    } else {
+                        f[(a, i)] * g[k][j] + f[(a, j)] * g[k][i]
+                    };
                 }
             }
         }
+        // (w D B) column by column: contiguous columns of B scaled by w D_wv.
+        let b = &self.b[col0 * n..(col0 + V) * n];
+        for v in 0..V {
+            let column = &mut self.db[(col0 + v) * n..(col0 + v + 1) * n];
+            column.fill(0.0);
+            for s in 0..V {
+                let c = w * d[(s, v)];
+                if c == 0.0 {
+                    continue;
+                }
+                for (x, y) in column.iter_mut().zip(&b[s * n..(s + 1) * n]) {
+                    *x += c * y;
+                }
+            }
+        }
+        // G_kl += w g_kᵀ S g_l, with g by component so the inner loop runs over l.
+        let by_component: [[f64; N]; D] = std::array::from_fn(|i| std::array::from_fn(|l| g[l][i]));
+        let ws = w * stress;
+        for (row, gk) in self.geometric.iter_mut().zip(g) {
+            let sgk = ws * gk;
+            for (c, gi) in sgk.iter().zip(&by_component) {
+                for (x, gli) in row.iter_mut().zip(gi) {
+                    *x += c * gli;
+                }
+            }
+        }
+        self.filled += 1;
     }
-}
 
-/// Copies the upper node blocks (l > k) of a block-upper tangent to the lower ones.
-fn mirror_upper<const D: usize, const N: usize>(kmat: &mut [f64]) {
-    let n = D * N;
-    for k in 0..N {
-        for l in (k + 1)..N {
-            for a in 0..D {
-                for c in 0..D {
-                    kmat[(l * D + c) * n + k * D + a] = kmat[(k * D + a) * n + l * D + c];
+    /// Σ B (w D B)ᵀ over the gathered points, its lower triangle only (it is symmetric).
+    fn flush(&mut self) {
+        if self.filled == 0 {
+            return;
+        }
+        use faer::linalg::matmul::triangular::{matmul, BlockStructure};
+        let (n, m) = (D * N, V * self.filled);
+        let b = faer::MatRef::from_column_major_slice(&self.b[..n * m], n, m);
+        let db = faer::MatRef::from_column_major_slice(&self.db[..n * m], n, m);
+        matmul(
+            faer::MatMut::from_column_major_slice_mut(self.product, n, n),
+            BlockStructure::TriangularLower,
+            faer::Accum::Add,
+            b,
+            BlockStructure::Rectangular,
+            db.transpose(),
+            BlockStructure::Rectangular,
+            1.0,
+            faer::Par::Seq,
+        );
+        self.filled = 0;
+    }
+
+    fn make_room(&mut self) {
+        if self.filled == BATCH {
+            self.flush();
+        }
+    }
+
+    fn finish(mut self, kmat: &mut [f64]) {
+        self.flush();
+        let n = D * N;
+        for c in 0..n {
+            let column = &self.product[c * n..(c + 1) * n];
+            kmat[c * n + c] += column[c];
+            for r in c + 1..n {
+                kmat[r * n + c] += column[r];
+                kmat[c * n + r] += column[r];
+            }
+        }
+        for k in 0..N {
+            for l in 0..N {
+                let v = self.geometric[k][l];
+                for a in 0..D {
+                    kmat[(k * D + a) * n + l * D + a] += v;
                 }
             }
         }
@@ -410,47 +485,26 @@ impl<const D: usize, const N: usize, const V: usize> Law<D, N, V> {
     /// Adds the elastic force Q (length D·N) and, if asked, its tangent ∂Q/∂e
     /// (row-major, (D·N)²) at element coordinates `e` with displacement `u = e − e₀`.
     pub fn add_elastic(&self, e: &[f64], u: &[f64], q: &mut [f64], mut k: Option<&mut [f64]>) {
-        // Symmetric (plain) terms first, formed block-upper and mirrored, then the others.
-        let mut any_plain = false;
         if let Some(kmat) = k.as_deref_mut() {
-            // The caller's K may hold earlier contributions: keep its lower blocks aside.
-            let n = D * N;
-            let mut lower = [0.0; 48 * 48];
-            for r in 0..n {
-                for c in 0..n {
-                    if c / D < r / D {
-                        lower[r * n + c] = kmat[r * n + c];
-                        kmat[r * n + c] = 0.0;
+            TANGENT_SCRATCH.with_borrow_mut(|scratch| {
+                let mut tangent = PlainTangent::<D, N, V>::new(scratch);
+                for term in &self.terms {
+                    if let Term::Plain { points, law } = term {
+                        for (i, p) in points.iter().enumerate() {
+                            tangent.make_room();
+                            plain_point(p, law, i, u, q, Some(&mut tangent));
+                        }
                     }
                 }
-            }
-            for term in &self.terms {
-                if let Term::Plain { points, law } = term {
-                    any_plain = true;
-                    let mut kk = Some(&mut *kmat);
-                    for (i, p) in points.iter().enumerate() {
-                        plain_point(p, law, i, e, u, q, &mut kk);
-                    }
-                }
-            }
-            // Blocks below the diagonal now hold nothing from this call: mirror, then restore.
-            if any_plain {
-                mirror_upper::<D, N>(kmat);
-            }
-            for r in 0..n {
-                for c in 0..n {
-                    if c / D < r / D {
-                        kmat[r * n + c] += lower[r * n + c];
-                    }
-                }
-            }
+                tangent.finish(kmat);
+            });
         }
         for term in &self.terms {
             match term {
                 Term::Plain { points, law } => {
                     if k.is_none() {
                         for (i, p) in points.iter().enumerate() {
-                            plain_point(p, law, i, e, u, q, &mut None);
+                            plain_point(p, law, i, u, q, None);
                         }
                     }
                 }
@@ -540,8 +594,8 @@ fn split_point<const D: usize, const N: usize, const V: usize>(
                 db[kk][a] += dbc[kk][a];
             }
         }
-        add_material(kmat, &b, &db, p.w, false);
-        add_geometric(kmat, &p.g, &stress_tensor::<D, V>(&sigma), p.w, false);
+        add_material(kmat, &b, &db, p.w);
+        add_geometric(kmat, &p.g, &stress_tensor::<D, V>(&sigma), p.w);
     }
 }
 
@@ -585,8 +639,8 @@ fn eas<const D: usize, const N: usize, const V: usize>(
         add_force(q, &f, &p.g, &sigma, p.w);
         if let Some(kmat) = k.as_deref_mut() {
             let b = strain_derivative::<D, N, V>(&f, &p.g);
-            add_material(kmat, &b, &multiply(d, &b), p.w, false);
-            add_geometric(kmat, &p.g, &stress_tensor::<D, V>(&sigma), p.w, false);
+            add_material(kmat, &b, &multiply(d, &b), p.w);
+            add_geometric(kmat, &p.g, &stress_tensor::<D, V>(&sigma), p.w);
             for i in 0..n_alpha {
                 let dm = d * ep.m[i];
                 for kk in 0..N {
