@@ -28,6 +28,18 @@ pub struct DynamicSettings {
     pub project_velocities: bool,
     /// Keep the full structural coordinates p in every sample.
     pub record_coordinates: bool,
+    /// Error-controlled step size ([`crate::multibody::integrator`]); fixed steps when `None`.
+    pub step_control: Option<StepControl>,
+}
+
+/// The step follows a local error estimate: halved when the estimate exceeds the
+/// tolerance, doubled while it is far below, between `min_step` and `max_step`.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct StepControl {
+    /// Root-mean-square local position error per step (m).
+    pub local_error: f64,
+    /// Largest step (s).
+    pub max_step: f64,
 }
 
 impl Default for DynamicSettings {
@@ -44,6 +56,7 @@ impl Default for DynamicSettings {
             min_step: 1e-9,
             project_velocities: true,
             record_coordinates: false,
+            step_control: None,
         }
     }
 }
@@ -145,6 +158,11 @@ pub struct RunProfile {
     /// or constraint): where a run spends its extra steps.
     #[serde(default, skip_serializing_if = "std::collections::BTreeMap::is_empty")]
     pub halvings_by_cause: std::collections::BTreeMap<String, usize>,
+    /// Smallest and largest accepted step (s).
+    #[serde(default)]
+    pub smallest_step_s: f64,
+    #[serde(default)]
+    pub largest_step_s: f64,
 }
 
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]

@@ -687,6 +687,14 @@ pub struct DynamicsInput {
     /// Project the velocities onto Φ_q q̇ = 0 after every step.
     #[serde(default = "yes")]
     pub project_velocities: bool,
+    /// Error-controlled steps: the root-mean-square local position error per step (m).
+    /// `step` is then the first step; steps halve and double between `max_step` and the
+    /// smallest step.
+    #[serde(default)]
+    pub local_error: Option<f64>,
+    /// Largest step with `local_error` (s; default the output interval, or t_end/100).
+    #[serde(default)]
+    pub max_step: Option<f64>,
 }
 
 fn hht() -> String {

@@ -14,7 +14,7 @@ use crate::plate_mesh::PlateMesh;
 use icada_formats::model_file::LoadedModel;
 use icada_formats::{InputError, KeyPath};
 use icada_solver::compiled::Model;
-use icada_solver::dynamics::DynamicSettings;
+use icada_solver::dynamics::{DynamicSettings, StepControl};
 use icada_solver::elements::ElementKind;
 use icada_solver::model::StructuralModel;
 use icada_solver::multibody::system::MultibodySystem;

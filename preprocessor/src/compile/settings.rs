@@ -204,6 +204,43 @@ pub(super) fn checked_common(d: &DynamicsInput) -> Result<DynamicSettings, (&'st
         tolerance: d.tolerance,
         constraint_tolerance,
         project_velocities: d.project_velocities,
+        step_control: step_control(d)?,
         ..defaults
     })
+}
+
+/// `local_error` and `max_step`: error-controlled steps between the first step and
+/// `max_step` (default the output interval, or t_end/100 when every step is recorded).
+fn step_control(d: &DynamicsInput) -> Result<Option<StepControl>, (&'static str, String)> {
+    let Some(local_error) = d.local_error else {
+        return match d.max_step {
+            Some(_) => Err((
+                "max_step",
+                "applies to error-controlled steps: give local_error too".to_string(),
+            )),
+            None => Ok(None),
+        };
+    };
+    if !(local_error > 0.0 && local_error.is_finite()) {
+        return Err((
+            "local_error",
+            format!("must be a positive length (m), got {local_error}"),
+        ));
+    }
+    let max_step = d
+        .max_step
+        .unwrap_or_else(|| d.output_interval.unwrap_or(d.t_end / 100.0));
+    if !(max_step.is_finite() && max_step >= d.step) {
+        return Err((
+            "max_step",
+            format!(
+                "must be at least the first step {} s, got {max_step}",
+                d.step
+            ),
+        ));
+    }
+    Ok(Some(StepControl {
+        local_error,
+        max_step,
+    }))
 }

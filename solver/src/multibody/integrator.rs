@@ -26,6 +26,8 @@
 //! through the Newton matrix's stiffness), or a fresh tangent's position increment is below
 //! the coordinates' resolution (round-off of stiff elastic forces, which a tight tolerance on
 //! small net forces can sit below).
+//! With `step_control` the step size follows a local error estimate instead, halved and
+//! doubled between `min_step` and `max_step` ([`super::step_control`]).
 //! A step that fails is halved down to `min_step`; the steps after it are cut to land on
 //! the output times again. A run ends [`RunEnd::Failed`] when no step size down to
 //! `min_step` converges (time, step, the reason Newton stopped, the worst equation and the
@@ -39,6 +41,7 @@
 //! tolerance (per second), its mass block made definite along the Euler parameters
 //! ([`SystemPattern::augment_normalizations`]; the same Δv).
 
+use super::step_control;
 use super::system::{Loading, MultibodySystem};
 use super::tangent::{newton_values, Coefficients};
 use crate::dynamics::{DynamicError, DynamicSettings, DynamicSolution, RunEnd, RunProfile, Sample};
@@ -703,6 +706,28 @@ pub fn integrate(
             continue;
         }
         let a1: Vec<f64> = (0..n_q).map(|j| c_acc * qdd1[j] + a_off[j]).collect();
+        let mut grow = false;
+        if let Some(control) = &settings.step_control {
+            let scale = |j: usize| {
+                let c = pat.coordinate_of[j];
+                system
+                    .structural
+                    .coordinate_scale
+                    .get(c)
+                    .copied()
+                    .unwrap_or(1.0)
+            };
+            let ratio = step_control::error_ratio(beta, ht, &a, &a1, scale, control.local_error);
+            if ratio > 1.0 && 0.5 * ht >= settings.min_step {
+                spare = factor.take().or(spare);
+                h = 0.5 * ht;
+                halvings += 1;
+                let cause = "the local error estimate is above local_error".to_string();
+                *prof.halvings_by_cause.entry(cause).or_insert(0) += 1;
+                continue;
+            }
+            grow = ratio <= step_control::GROW_BELOW;
+        }
         let mut v1: Vec<f64> = (0..n_q).map(|j| v_pred[j] + gamma * ht * a1[j]).collect();
         if settings.project_velocities && n_c > 0 {
             let start = Instant::now();
@@ -745,8 +770,24 @@ pub fn integrate(
         f0 = f1;
         t = t1;
         steps += 1;
-        if h < h0 && history.len() <= 4 {
-            h = (2.0 * h).min(h0);
+        prof.largest_step_s = prof.largest_step_s.max(ht);
+        prof.smallest_step_s = if steps == 1 {
+            ht
+        } else {
+            prof.smallest_step_s.min(ht)
+        };
+        match &settings.step_control {
+            None => {
+                if h < h0 && history.len() <= 4 {
+                    h = (2.0 * h).min(h0);
+                }
+            }
+            // Only a full planned step that Newton solved easily grows the next one.
+            Some(control) => {
+                if grow && ht >= h * (1.0 - 1e-12) && history.len() <= settings.max_iterations / 2 {
+                    h = (2.0 * h).min(control.max_step);
+                }
+            }
         }
         let (phi, phid) = violations(&q, &v_full, t);
         max_phi = max_phi.max(phi);

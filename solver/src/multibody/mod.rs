@@ -13,6 +13,7 @@ pub mod joints;
 pub mod pattern;
 pub mod rigid;
 pub mod rotation;
+mod step_control;
 pub mod stops;
 pub mod system;
 pub mod tangent;
