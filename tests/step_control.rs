@@ -127,3 +127,46 @@ fn step_control_inputs_are_checked() {
         assert!(err.contains(expected) && err.contains("m.toml"), "{err}");
     }
 }
+
+/// The HMMWV-profile tire with Chrono's structural damping (α = 0.15 s), inflated over 1 ms
+/// and settling under gravity for 0.1 s (`hmmwv_tire_settle.toml` on a 16 × 4 mesh): the
+/// error-controlled run (local error 10 µm, steps from 0.1 ms up to 5 ms) reaches the crown
+/// growth of a fixed-step run at 50 µs to within 0.1 % (issue 17's accuracy criterion) in a
+/// small fraction of its steps.
+#[test]
+fn the_damped_tire_settles_with_few_steps_to_the_fixed_step_growth() {
+    let path = common::sample("hmmwv_tire_settle.toml");
+    let text = std::fs::read_to_string(&path).unwrap()
+        + "\n[[probe]]\nname = \"crown\"\nplate = \"tire\"\nnode = [0, 2]\n";
+    let mut loaded = icada_formats::model_file::parse_model(&path, text).unwrap();
+    icada_preprocessor::overrides::Overrides {
+        mesh: Some([16, 4]),
+        ..Default::default()
+    }
+    .apply(&mut loaded);
+    let package = icada_preprocessor::package::Package::compile(&loaded).unwrap();
+    let controlled = package.model.dynamics.clone().expect("dynamics");
+    assert!(controlled.step_control.is_some());
+    let fixed = DynamicSettings {
+        step: 5e-5,
+        step_control: None,
+        ..controlled.clone()
+    };
+    let growth = |sol: &DynamicSolution| {
+        let z = |s: &icada_solver::dynamics::Sample| s.probes[0][2];
+        z(sol.samples.last().unwrap()) - z(&sol.samples[0])
+    };
+    let (a, b) = (run(&package, &controlled), run(&package, &fixed));
+    let (ga, gb) = (growth(&a), growth(&b));
+    eprintln!(
+        "damped 16 x 4 tire, crown growth at 0.1 s: {:.6e} m in {} steps (error-controlled), {:.6e} m in {} steps (fixed 50 us): {:.2e} relative",
+        ga,
+        a.steps,
+        gb,
+        b.steps,
+        (ga - gb).abs() / gb.abs()
+    );
+    assert!(gb > 1e-4, "the crown grows: {gb:.3e} m");
+    assert!((ga - gb).abs() <= 1e-3 * gb.abs(), "{ga:.6e} vs {gb:.6e}");
+    assert!(a.steps * 20 < b.steps, "{} vs {}", a.steps, b.steps);
+}

@@ -14,7 +14,7 @@ use std::path::{Path, PathBuf};
 
 /// Version written by this build; readers accept exactly this one and refuse older and
 /// newer packages (rebuild from the assembly).
-pub const FORMAT_VERSION: u32 = 13;
+pub const FORMAT_VERSION: u32 = 14;
 const MAGIC: &[u8; 8] = b"ICADAPKG";
 /// Magic, format version, SHA-256 and payload length (bytes).
 pub const HEADER: usize = 8 + 4 + 32 + 8;

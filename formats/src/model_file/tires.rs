@@ -42,6 +42,10 @@ pub struct TireInput {
     pub shear_correction: Option<f64>,
     #[serde(default)]
     pub quadrature: Option<PlateQuadratureInput>,
+    /// Structural (Kelvin–Voigt) damping σ = D(ε + α ε̇): the retardation time α (s), as
+    /// Chrono's "Structural Damping Coefficient" of an ANCF tire.
+    #[serde(default)]
+    pub structural_damping: Option<f64>,
     /// Sections from the first profile end (bead, sidewall, tread, …).
     #[serde(default, rename = "section")]
     pub sections: Vec<TireSectionInput>,

@@ -204,6 +204,13 @@ fn add_tires(
         let start = model.elements.len();
         let mesh = add_pneumatic_tire(model, &tin.name, &tire)
             .map_err(|e| err(here.clone(), e.to_string()))?;
+        if let Some(alpha) = tin.structural_damping {
+            for rec in &mut model.elements[start..] {
+                rec.element
+                    .set_structural_damping(alpha)
+                    .map_err(|e| err(at("structural_damping"), e.to_string()))?;
+            }
+        }
         let geometry: GeometryReport = geometry_report(model, &mesh, &tire, 4);
         let grooved = model.elements[start..]
             .iter()

@@ -24,6 +24,7 @@
 //!
 //! The kernel is the project's own science, written here by hand.
 
+use super::tangent_batch::{PlainTangent, TANGENT_SCRATCH};
 use crate::hyperelastic::MooneyRivlinPart;
 use nalgebra::{SMatrix, SVector};
 
@@ -87,7 +88,7 @@ impl<const V: usize> Constitutive<V> {
     }
 
     #[inline]
-    fn stress_tangent(
+    pub(super) fn stress_tangent(
         &self,
         point: usize,
         eps: &SVector<f64, V>,
@@ -240,7 +241,7 @@ pub fn stress_tensor<const D: usize, const V: usize>(s: &SVector<f64, V>) -> SMa
 /// Q_k += w F S g_k: the virtual work of S on δε = sym(Fᵀ δF), δF = δe_k g_kᵀ, written
 /// with the first Piola–Kirchhoff stress P = F S so no strain–displacement matrix is needed.
 #[inline]
-fn add_force<const D: usize, const N: usize, const V: usize>(
+pub(super) fn add_force<const D: usize, const N: usize, const V: usize>(
     q: &mut [f64],
     f: &SMatrix<f64, D, D>,
     g: &[SVector<f64, D>; N],
@@ -334,160 +335,13 @@ fn plain_point<const D: usize, const N: usize, const V: usize>(
     }
 }
 
-/// Points per matrix product of the batched material tangent.
-const BATCH: usize = 16;
-/// Largest element (D·N coordinates) and Voigt size the batched tangent holds.
-const MAX_DOF: usize = 48;
-const MAX_VOIGT: usize = 6;
-const BATCH_LEN: usize = MAX_DOF * MAX_VOIGT * BATCH;
-
-thread_local! {
-    /// Per-thread B and D·B columns of one batch and the lower triangle of their products,
-    /// allocated once per thread.
-    static TANGENT_SCRATCH: std::cell::RefCell<Vec<f64>> =
-        std::cell::RefCell::new(vec![0.0; 2 * BATCH_LEN + MAX_DOF * MAX_DOF]);
-}
-
-/// The tangent of the plain (energy) terms, K = Σ_p w_p B_pᵀ D_p B_p + Σ_p w_p g_kᵀ S_p g_l δ_ac,
-/// with B_p = ∂ε/∂e at point p. The points' B and w D B are gathered as the columns of two
-/// n × (V·BATCH) matrices, and each full batch is one dense product K += B (w D B)ᵀ (faer's
-/// GEMM) instead of V-long dot products block by block. The geometric part is summed as an
-/// N × N matrix and spread over the D components at the end.
-struct PlainTangent<'a, const D: usize, const N: usize, const V: usize> {
-    b: &'a mut [f64],
-    db: &'a mut [f64],
-    /// Σ B (w D B)ᵀ, lower triangle, column-major n × n.
-    product: &'a mut [f64],
-    filled: usize,
-    geometric: [[f64; N]; N],
-}
-
-impl<'a, const D: usize, const N: usize, const V: usize> PlainTangent<'a, D, N, V> {
-    fn new(scratch: &'a mut [f64]) -> Self {
-        assert!(D * N <= MAX_DOF && V <= MAX_VOIGT, "element too large");
-        let (b, rest) = scratch.split_at_mut(BATCH_LEN);
-        let (db, product) = rest.split_at_mut(BATCH_LEN);
-        let product = &mut product[..D * N * D * N];
-        product.fill(0.0);
-        PlainTangent {
-            b,
-            db,
-            product,
-            filled: 0,
-            geometric: [[0.0; N]; N],
-        }
-    }
-
-    #[inline]
-    fn push(
-        &mut self,
-        f: &SMatrix<f64, D, D>,
-        g: &[SVector<f64, D>; N],
-        d: &SMatrix<f64, V, V>,
-        stress: &SMatrix<f64, D, D>,
-        w: f64,
-    ) {
-        let n = D * N;
-        let col0 = self.filled * V;
-        for (v, &(i, j)) in voigt_pairs::<V>().iter().enumerate() {
-            let column = &mut self.b[(col0 + v) * n..(col0 + v + 1) * n];
-            for k in 0..N {
-                for a in 0..D {
-                    column[k * D + a] = if i == j {
-                        f[(a, i)] * g[k][i]
-                    } else {
-                        f[(a, i)] * g[k][j] + f[(a, j)] * g[k][i]
-                    };
-                }
-            }
-        }
-        // (w D B) column by column: contiguous columns of B scaled by w D_wv.
-        let b = &self.b[col0 * n..(col0 + V) * n];
-        for v in 0..V {
-            let column = &mut self.db[(col0 + v) * n..(col0 + v + 1) * n];
-            column.fill(0.0);
-            for s in 0..V {
-                let c = w * d[(s, v)];
-                if c == 0.0 {
-                    continue;
-                }
-                for (x, y) in column.iter_mut().zip(&b[s * n..(s + 1) * n]) {
-                    *x += c * y;
-                }
-            }
-        }
-        // G_kl += w g_kᵀ S g_l, with g by component so the inner loop runs over l.
-        let by_component: [[f64; N]; D] = std::array::from_fn(|i| std::array::from_fn(|l| g[l][i]));
-        let ws = w * stress;
-        for (row, gk) in self.geometric.iter_mut().zip(g) {
-            let sgk = ws * gk;
-            for (c, gi) in sgk.iter().zip(&by_component) {
-                for (x, gli) in row.iter_mut().zip(gi) {
-                    *x += c * gli;
-                }
-            }
-        }
-        self.filled += 1;
-    }
-
-    /// Σ B (w D B)ᵀ over the gathered points, its lower triangle only (it is symmetric).
-    fn flush(&mut self) {
-        if self.filled == 0 {
-            return;
-        }
-        use faer::linalg::matmul::triangular::{matmul, BlockStructure};
-        let (n, m) = (D * N, V * self.filled);
-        let b = faer::MatRef::from_column_major_slice(&self.b[..n * m], n, m);
-        let db = faer::MatRef::from_column_major_slice(&self.db[..n * m], n, m);
-        matmul(
-            faer::MatMut::from_column_major_slice_mut(self.product, n, n),
-            BlockStructure::TriangularLower,
-            faer::Accum::Add,
-            b,
-            BlockStructure::Rectangular,
-            db.transpose(),
-            BlockStructure::Rectangular,
-            1.0,
-            faer::Par::Seq,
-        );
-        self.filled = 0;
-    }
-
-    fn make_room(&mut self) {
-        if self.filled == BATCH {
-            self.flush();
-        }
-    }
-
-    fn finish(mut self, kmat: &mut [f64]) {
-        self.flush();
-        let n = D * N;
-        for c in 0..n {
-            let column = &self.product[c * n..(c + 1) * n];
-            kmat[c * n + c] += column[c];
-            for r in c + 1..n {
-                kmat[r * n + c] += column[r];
-                kmat[c * n + r] += column[r];
-            }
-        }
-        for k in 0..N {
-            for l in 0..N {
-                let v = self.geometric[k][l];
-                for a in 0..D {
-                    kmat[(k * D + a) * n + l * D + a] += v;
-                }
-            }
-        }
-    }
-}
-
 impl<const D: usize, const N: usize, const V: usize> Law<D, N, V> {
     /// Adds the elastic force Q (length D·N) and, if asked, its tangent ∂Q/∂e
     /// (row-major, (D·N)²) at element coordinates `e` with displacement `u = e − e₀`.
     pub fn add_elastic(&self, e: &[f64], u: &[f64], q: &mut [f64], mut k: Option<&mut [f64]>) {
         if let Some(kmat) = k.as_deref_mut() {
             TANGENT_SCRATCH.with_borrow_mut(|scratch| {
-                let mut tangent = PlainTangent::<D, N, V>::new(scratch);
+                let mut tangent = PlainTangent::<D, N, V>::new(scratch, true);
                 for term in &self.terms {
                     if let Term::Plain { points, law } = term {
                         for (i, p) in points.iter().enumerate() {

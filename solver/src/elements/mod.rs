@@ -15,6 +15,8 @@ pub mod cable2d;
 pub mod continuum;
 pub mod plate;
 pub mod plate_3443;
+mod tangent_batch;
+mod viscous;
 
 pub use beam::{BeamSpec, QuadratureOrder};
 pub use plate::{Layer, Orthotropic, PlateMaterial, PlateQuadrature, PlateSpec};
@@ -222,6 +224,11 @@ pub enum ElementError {
     },
     #[error("{what}: {count} Gauss points; 1 to {} are allowed", MAX_GAUSS_POINTS)]
     GaussPoints { what: &'static str, count: usize },
+    #[error("structural damping needs a linear elastic law with GCM or ECM (this element is {kind} {formulation})")]
+    DampingUnsupported {
+        kind: &'static str,
+        formulation: &'static str,
+    },
 }
 
 /// The most Gauss points an element takes along one direction (the model file allows 20).
@@ -333,6 +340,8 @@ pub struct Element {
     mass_moments: Vec<f64>,
     /// Reference coordinates e₀.
     reference: Vec<f64>,
+    /// Retardation time α of the structural (Kelvin–Voigt) damping σ = D(ε + α ε̇) (s).
+    damping: f64,
 }
 
 /// A point of the mass rule: local coordinates, weight × |J₀| × width (m³), density.
@@ -413,6 +422,7 @@ impl Element {
             mass_moments: vec![mass, mass * c[0], mass * c[1], mass * c[2]],
             mass: m,
             reference: e0.to_vec(),
+            damping: 0.0,
         })
     }
 
@@ -465,6 +475,7 @@ impl Element {
             mass,
             mass_moments,
             reference: e0.to_vec(),
+            damping: 0.0,
         }
     }
 
@@ -484,6 +495,64 @@ impl Element {
     /// Reference coordinates e₀ of this element.
     pub fn reference(&self) -> &[f64] {
         &self.reference
+    }
+
+    /// Sets the structural damping's retardation time `alpha` (s, ≥ 0; [`viscous`]): energy
+    /// terms with linear laws only.
+    pub fn set_structural_damping(&mut self, alpha: f64) -> Result<(), ElementError> {
+        if !(alpha >= 0.0 && alpha.is_finite()) {
+            return Err(ElementError::NonPositive {
+                what: "structural damping",
+                value: alpha,
+            });
+        }
+        let supported = match &self.kernel {
+            Kernel::Planar6(law) => law.supports_structural_damping(),
+            Kernel::Planar8(law) => law.supports_structural_damping(),
+            Kernel::Spatial8(law) => law.supports_structural_damping(),
+            Kernel::Plate16(law) => law.supports_structural_damping(),
+            Kernel::Cable(_) | Kernel::Rigid => false,
+        };
+        if alpha > 0.0 && !supported {
+            return Err(ElementError::DampingUnsupported {
+                kind: self.kind.name(),
+                formulation: self.formulation.name(),
+            });
+        }
+        self.damping = alpha;
+        Ok(())
+    }
+
+    /// Retardation time of the structural damping (s; 0 without).
+    pub fn structural_damping(&self) -> f64 {
+        self.damping
+    }
+
+    /// Adds the structural damping force Q_d(e, ė) and, with `tangent = (c_K, c_D, K)`,
+    /// c_K ∂Q_d/∂e + c_D ∂Q_d/∂ė onto K (row-major ndof²). Nothing without damping.
+    pub fn add_damping(
+        &self,
+        e: &[f64],
+        v: &[f64],
+        q: &mut [f64],
+        tangent: Option<(f64, f64, &mut [f64])>,
+    ) {
+        if self.damping == 0.0 {
+            return;
+        }
+        let mut u = [0.0; 48];
+        let n = self.ndof();
+        for i in 0..n {
+            u[i] = e[i] - self.reference[i];
+        }
+        let (u, a) = (&u[..n], self.damping);
+        match &self.kernel {
+            Kernel::Planar6(law) => law.add_damping(a, u, v, q, tangent),
+            Kernel::Planar8(law) => law.add_damping(a, u, v, q, tangent),
+            Kernel::Spatial8(law) => law.add_damping(a, u, v, q, tangent),
+            Kernel::Plate16(law) => law.add_damping(a, u, v, q, tangent),
+            Kernel::Cable(_) | Kernel::Rigid => {}
+        }
     }
 
     /// Adds the elastic force Q(e) and optionally its tangent ∂Q/∂e (row-major ndof²).

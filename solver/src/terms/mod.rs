@@ -31,6 +31,7 @@ pub mod nodal_dampers;
 pub mod pressure;
 pub mod radial_damping;
 pub mod springs;
+pub mod structural_damping;
 
 /// The compiled pattern of `system` with a block for every group each term couples.
 pub fn compile_pattern(system: &MultibodySystem) -> SystemPattern {
@@ -47,6 +48,7 @@ pub const TERMS: &[&dyn ForceTerm] = &[
     &loads::AncfLoads,
     &pressure::Pressure,
     &elastic::Elastic,
+    &structural_damping::StructuralDamping,
     &bodies::BodyForces,
     &springs::Springs,
     &nodal_dampers::NodalDampers,

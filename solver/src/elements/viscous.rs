@@ -1,0 +1,103 @@
+//! Structural (Kelvin–Voigt) damping of the energy terms: the stress σ = D(ε + α ε̇) of a
+//! linear law, with the retardation time α (s) of Chrono's "structural damping coefficient".
+//!
+//! With ε̇ = ½(ḞᵀF + FᵀḞ) (Voigt, engineering shear) the viscous stress is σ_d = α D ε̇ and
+//! its force the virtual work Q_d = ∫ (∂ε/∂e)ᵀ σ_d dV₀. Its derivatives are
+//! - ∂Q_d/∂ė = ∫ Bᵀ α D B dV₀ (B = ∂ε/∂e = ∂ε̇/∂ė), symmetric;
+//! - ∂Q_d/∂e = ∫ Bᵀ α D B(Ḟ) dV₀ + ∫ δ_ac g_kᵀ S_d g_l dV₀, where B(Ḟ) is the
+//!   strain–displacement matrix written with Ḟ in place of F (∂ε̇/∂e) and S_d the tensor of σ_d.
+//!
+//! The Newton matrix takes c_K ∂Q_d/∂e + c_D ∂Q_d/∂ė = ∫ Bᵀ α D (c_K B(Ḟ) + c_D B) + c_K G(S_d),
+//! one batched product ([`super::tangent_batch`]). The kernel is the project's own.
+
+use super::continuum::{add_force, deformation, green, stress_tensor, Constitutive, Law, Term};
+use super::tangent_batch::{PlainTangent, TANGENT_SCRATCH};
+use nalgebra::{SMatrix, SVector};
+
+/// ε̇ = ½(ḞᵀF + FᵀḞ) in Voigt form with engineering shear.
+fn strain_rate<const D: usize, const V: usize>(
+    f: &SMatrix<f64, D, D>,
+    fdot: &SMatrix<f64, D, D>,
+) -> SVector<f64, V> {
+    let c = f.transpose() * fdot;
+    let mut rate = SVector::<f64, V>::zeros();
+    for (v, &(i, j)) in super::continuum::voigt_pairs::<V>().iter().enumerate() {
+        rate[v] = if i == j {
+            c[(i, i)]
+        } else {
+            c[(i, j)] + c[(j, i)]
+        };
+    }
+    rate
+}
+
+impl<const D: usize, const N: usize, const V: usize> Law<D, N, V> {
+    /// Whether every term is an energy term with a linear law (the damping needs D constant).
+    pub fn supports_structural_damping(&self) -> bool {
+        self.terms.iter().all(|t| {
+            matches!(
+                t,
+                Term::Plain {
+                    law: Constitutive::Linear(_)
+                        | Constitutive::LinearPerPoint(_)
+                        | Constitutive::Isotropic { .. },
+                    ..
+                }
+            )
+        })
+    }
+
+    /// Adds the viscous force Q_d(e, ė) with retardation time `alpha` (s) at displacement
+    /// `u = e − e₀` and rates `v`; with `tangent = (c_K, c_D, K)`, adds
+    /// c_K ∂Q_d/∂e + c_D ∂Q_d/∂ė to K (row-major (D·N)²).
+    pub fn add_damping(
+        &self,
+        alpha: f64,
+        u: &[f64],
+        v: &[f64],
+        q: &mut [f64],
+        tangent: Option<(f64, f64, &mut [f64])>,
+    ) {
+        let point =
+            |p: &super::continuum::Point<D, N>,
+             law: &Constitutive<V>,
+             i: usize,
+             q: &mut [f64],
+             batch: Option<(&mut PlainTangent<'_, D, N, V>, f64, f64)>| {
+                let h = deformation(u, &p.g);
+                let f = SMatrix::<f64, D, D>::identity() + h;
+                let fdot = deformation(v, &p.g);
+                let (_, d) = law.stress_tangent(i, &green(&h, None));
+                let ad = alpha * d;
+                let sigma = ad * strain_rate::<D, V>(&f, &fdot);
+                add_force(q, &f, &p.g, &sigma, p.w);
+                if let Some((batch, c_k, c_d)) = batch {
+                    let stress = c_k * stress_tensor::<D, V>(&sigma);
+                    batch.push_combined(&f, &[(&fdot, c_k), (&f, c_d)], &p.g, &ad, &stress, p.w);
+                }
+            };
+        match tangent {
+            None => {
+                for term in &self.terms {
+                    if let Term::Plain { points, law } = term {
+                        for (i, p) in points.iter().enumerate() {
+                            point(p, law, i, q, None);
+                        }
+                    }
+                }
+            }
+            Some((c_k, c_d, kmat)) => TANGENT_SCRATCH.with_borrow_mut(|scratch| {
+                let mut batch = PlainTangent::<D, N, V>::new(scratch, false);
+                for term in &self.terms {
+                    if let Term::Plain { points, law } = term {
+                        for (i, p) in points.iter().enumerate() {
+                            batch.make_room();
+                            point(p, law, i, q, Some((&mut batch, c_k, c_d)));
+                        }
+                    }
+                }
+                batch.finish(kmat);
+            }),
+        }
+    }
+}

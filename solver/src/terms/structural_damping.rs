@@ -1,0 +1,107 @@
+//! Structural (Kelvin–Voigt) damping of the ANCF elements, σ = D(ε + α ε̇)
+//! ([`crate::elements::Element::add_damping`]): the force −Q_d(e, ė) of every element with
+//! α > 0 and its tangent c_K ∂Q_d/∂e + c_D ∂Q_d/∂ė through one block per element. Elements
+//! are evaluated in parallel and summed in element order (deterministic).
+
+use super::{Block, Context, ForceTerm, State};
+use crate::model::ElementRecord;
+use crate::multibody::system::MultibodySystem;
+use rayon::prelude::*;
+
+fn damped(system: &MultibodySystem) -> impl Iterator<Item = &ElementRecord> {
+    system
+        .structural
+        .elements
+        .iter()
+        .filter(|r| r.element.structural_damping() > 0.0)
+}
+
+/// Q_d of one element and, with `tangent = (c_K, c_D)`, its Newton-matrix block.
+fn element_terms(
+    rec: &ElementRecord,
+    s: &State,
+    tangent: Option<(f64, f64)>,
+) -> (Vec<f64>, Vec<f64>) {
+    let e: Vec<f64> = rec.coordinates.iter().map(|&i| s.q[i]).collect();
+    let v: Vec<f64> = rec.coordinates.iter().map(|&i| s.v[i]).collect();
+    let n = e.len();
+    let mut q = vec![0.0; n];
+    let mut k = if tangent.is_some() {
+        vec![0.0; n * n]
+    } else {
+        Vec::new()
+    };
+    let t = tangent.map(|(c_k, c_d)| (c_k, c_d, k.as_mut_slice()));
+    rec.element.add_damping(&e, &v, &mut q, t);
+    (q, k)
+}
+
+/// Elements of at least this many in a system are evaluated on the thread pool.
+const PARALLEL_ELEMENTS: usize = 16;
+
+fn evaluate(
+    system: &MultibodySystem,
+    s: &State,
+    tangent: Option<(f64, f64)>,
+) -> Vec<(Vec<f64>, Vec<f64>)> {
+    let records: Vec<&ElementRecord> = damped(system).collect();
+    if records.len() >= PARALLEL_ELEMENTS {
+        records
+            .par_iter()
+            .map(|r| element_terms(r, s, tangent))
+            .collect()
+    } else {
+        records
+            .iter()
+            .map(|r| element_terms(r, s, tangent))
+            .collect()
+    }
+}
+
+/// The structurally damped elements.
+#[derive(Debug)]
+pub struct StructuralDamping;
+
+impl ForceTerm for StructuralDamping {
+    fn name(&self) -> &'static str {
+        "structural-damping"
+    }
+
+    fn coupled_groups(&self, system: &MultibodySystem, _q: &[f64], _v: &[f64]) -> Vec<Vec<usize>> {
+        damped(system).map(|r| r.coordinates.clone()).collect()
+    }
+
+    fn add_residual(
+        &self,
+        cx: &Context,
+        s: &State,
+        out: &mut [f64],
+        _stiffness: Option<&mut [f64]>,
+    ) {
+        if damped(cx.system).next().is_none() {
+            return;
+        }
+        for (rec, (q, _)) in damped(cx.system).zip(evaluate(cx.system, s, None)) {
+            for (&c, f) in rec.coordinates.iter().zip(q) {
+                cx.add_force(c, -f, out);
+            }
+        }
+    }
+
+    fn add_tangent(
+        &self,
+        cx: &Context,
+        s: &State,
+        blocks: &[Block],
+        c_k: f64,
+        c_d: f64,
+        values: &mut [f64],
+    ) {
+        if blocks.is_empty() {
+            return;
+        }
+        for (block, (_, k)) in blocks.iter().zip(evaluate(cx.system, s, Some((c_k, c_d)))) {
+            block.add(&k, &k, 1.0, 0.0, values);
+        }
+    }
+}
