@@ -1,7 +1,7 @@
 //! Structural (Kelvin–Voigt) damping of the ANCF elements, σ = D(ε + α ε̇)
 //! ([`crate::elements::Element::add_damping`]): the force −Q_d(e, ė) of every element with
 //! α > 0 and its tangent c_K ∂Q_d/∂e + c_D ∂Q_d/∂ė through one block per element. Elements
-//! are evaluated in parallel and summed in element order (deterministic).
+//! are evaluated in parallel chunks and summed in element order (deterministic).
 
 use super::{Block, Context, ForceTerm, State};
 use crate::model::ElementRecord;
@@ -36,25 +36,30 @@ fn element_terms(
     (q, k)
 }
 
-/// Elements of at least this many in a system are evaluated on the thread pool.
-const PARALLEL_ELEMENTS: usize = 16;
+/// Elements evaluated together on the thread pool (their matrices are held until added).
+const CHUNK: usize = 64;
 
-fn evaluate(
+/// Calls `each(record, Q_d, block matrix)` for every damped element in element order, the
+/// elements evaluated in parallel chunks (small meshes on one thread).
+fn for_each_damped(
     system: &MultibodySystem,
     s: &State,
     tangent: Option<(f64, f64)>,
-) -> Vec<(Vec<f64>, Vec<f64>)> {
+    mut each: impl FnMut(usize, &ElementRecord, Vec<f64>, Vec<f64>),
+) {
     let records: Vec<&ElementRecord> = damped(system).collect();
-    if records.len() >= PARALLEL_ELEMENTS {
-        records
-            .par_iter()
-            .map(|r| element_terms(r, s, tangent))
-            .collect()
-    } else {
-        records
-            .iter()
-            .map(|r| element_terms(r, s, tangent))
-            .collect()
+    for (c, chunk) in records.chunks(CHUNK).enumerate() {
+        let terms: Vec<(Vec<f64>, Vec<f64>)> = if records.len() > CHUNK / 4 {
+            chunk
+                .par_iter()
+                .map(|r| element_terms(r, s, tangent))
+                .collect()
+        } else {
+            chunk.iter().map(|r| element_terms(r, s, tangent)).collect()
+        };
+        for (i, (rec, (q, k))) in chunk.iter().zip(terms).enumerate() {
+            each(c * CHUNK + i, rec, q, k);
+        }
     }
 }
 
@@ -78,14 +83,11 @@ impl ForceTerm for StructuralDamping {
         out: &mut [f64],
         _stiffness: Option<&mut [f64]>,
     ) {
-        if damped(cx.system).next().is_none() {
-            return;
-        }
-        for (rec, (q, _)) in damped(cx.system).zip(evaluate(cx.system, s, None)) {
+        for_each_damped(cx.system, s, None, |_, rec, q, _| {
             for (&c, f) in rec.coordinates.iter().zip(q) {
                 cx.add_force(c, -f, out);
             }
-        }
+        });
     }
 
     fn add_tangent(
@@ -100,8 +102,8 @@ impl ForceTerm for StructuralDamping {
         if blocks.is_empty() {
             return;
         }
-        for (block, (_, k)) in blocks.iter().zip(evaluate(cx.system, s, Some((c_k, c_d)))) {
-            block.add(&k, &k, 1.0, 0.0, values);
-        }
+        for_each_damped(cx.system, s, Some((c_k, c_d)), |i, _, _, k| {
+            blocks[i].add(&k, &k, 1.0, 0.0, values);
+        });
     }
 }
