@@ -27,7 +27,10 @@
 //! the coordinates' resolution (round-off of stiff elastic forces, which a tight tolerance on
 //! small net forces can sit below).
 //! With `step_control` the step size follows a local error estimate instead, halved and
-//! doubled between `min_step` and `max_step` ([`super::step_control`]).
+//! doubled between `min_step` and `max_step` ([`super::step_control`]), and Newton also
+//! stops when the position error its contraction leaves, θ/(1 − θ)·|Δq|_rms, is a tenth of
+//! the local error (DASSL's and IDA's increment test): in a quasi-static phase the residual
+//! test relative to the small inertial forces asks for far more.
 //! A step that fails is halved down to `min_step`; the steps after it are cut to land on
 //! the output times again. A run ends [`RunEnd::Failed`] when no step size down to
 //! `min_step` converges (time, step, the reason Newton stopped, the worst equation and the
@@ -75,6 +78,9 @@ const NEWTON_SOLVE_TOLERANCE: f64 = 1e-4;
 /// Iterations kept in reserve below `max_iterations` when a kept Newton matrix is predicted
 /// to converge.
 const STALE_MARGIN: usize = 6;
+
+/// Share of the local error tolerance the Newton increments must reach with step control.
+const INCREMENT_SHARE: f64 = 0.1;
 
 /// Multiple of the estimated round-off floor ([`StepFactor::floor`]) a residual may sit at.
 const FLOOR_MARGIN: f64 = 10.0;
@@ -475,6 +481,7 @@ pub fn integrate(
         let mut last_inc = f64::INFINITY;
         let mut fresh = false;
         let mut last_inc_fresh = false;
+        let mut increment_converged = false;
         // Fresh Newton matrices after which a large residual did not fall (a diverged iterate).
         let mut fresh_stalls = 0;
         let mut f1 = f0.clone();
@@ -529,7 +536,10 @@ pub fn integrate(
                     break;
                 }
             }
-            if it > 0 && rel <= fixed_tol && phi <= settings.constraint_tolerance {
+            if it > 0
+                && (rel <= fixed_tol || increment_converged)
+                && phi <= settings.constraint_tolerance
+            {
                 converged = true;
                 break;
             }
@@ -640,7 +650,7 @@ pub fn integrate(
                 };
                 break;
             }
-            let mut inc: f64 = 0.0;
+            let (mut inc, mut inc_squares): (f64, f64) = (0.0, 0.0);
             for j in 0..n_q {
                 qdd1[j] -= d[j];
                 let scale_c = system
@@ -649,8 +659,11 @@ pub fn integrate(
                     .get(pat.coordinate_of[j])
                     .copied()
                     .unwrap_or(1.0);
-                inc = inc.max((c_acc * beta * ht * ht * d[j] * scale_c).abs());
+                let dq = c_acc * beta * ht * ht * d[j] * scale_c;
+                inc = inc.max(dq.abs());
+                inc_squares += dq * dq;
             }
+            let inc_rms = (inc_squares / n_q.max(1) as f64).sqrt();
             for k in 0..n_c {
                 l1[k] -= d[n_q + k];
             }
@@ -661,10 +674,22 @@ pub fn integrate(
             // Keep the matrix while it contracts by half and is predicted to reach the
             // tolerance within the iteration budget at its rate θ; refresh it otherwise.
             let theta = inc / last_inc;
-            let remaining = if theta > 0.0 && theta < 1.0 {
-                (fixed_tol / rel).ln() / theta.ln()
-            } else {
-                0.0
+            // Error-controlled steps: Newton has converged when the position error left,
+            // estimated from the contraction as θ/(1 − θ)·|Δq|_rms, is a tenth of the local
+            // error allowed (the increment test of DASSL and IDA); the next residual is
+            // still evaluated at the updated iterate.
+            let increment_target = settings
+                .step_control
+                .as_ref()
+                .map(|c| INCREMENT_SHARE * c.local_error);
+            if let Some(target) = increment_target {
+                increment_converged =
+                    theta > 0.0 && theta < 1.0 && inc_rms * theta / (1.0 - theta) <= target;
+            }
+            let remaining = match increment_target {
+                _ if !(theta > 0.0 && theta < 1.0) => 0.0,
+                Some(target) => (target / inc_rms).ln().min(0.0) / theta.ln(),
+                None => (fixed_tol / rel).ln() / theta.ln(),
             };
             let budget = settings.max_iterations.saturating_sub(STALE_MARGIN) as f64;
             if !fresh && (theta > 0.5 || (it + 1) as f64 + remaining > budget) {
