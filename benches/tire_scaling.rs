@@ -2,7 +2,7 @@
 //! tire profile and layup, 200 kPa ramped over 1 ms, gravity, rim held) against its mesh,
 //! and the runs of issue 17, each as a child `icada run --json` process. Not part of CI:
 //!
-//! `cargo bench --bench tire_scaling [-- [--large] [--steps N] [--out DIR] [--baseline ICADA]]`
+//! `cargo bench --bench tire_scaling [-- [--large] [--settle] [--steps N] [--out DIR] [--baseline ICADA]]`
 //!
 //! Per mesh it prints the unknowns, time per step inside the integrator (the JSON's
 //! `wall_time_s` over its steps), whole-process wall time, peak resident memory (the
@@ -11,7 +11,8 @@
 //! its 90 × 24 tire on this machine kind (issue 17). It writes `tire_scaling.csv` and the
 //! plot `tire_scaling.png` under `--out` (default `target/bench`). `--large` adds 180 × 48;
 //! `--baseline` runs each mesh with another `icada` binary too, paired with this one, and
-//! prints the time and memory ratios (baseline / this).
+//! prints the time and memory ratios (baseline / this). `--settle` adds issue 17's whole
+//! runs: 2 ms of the tire and 0.1 s of the damped tire settling (`hmmwv_tire_settle.toml`).
 
 use plotters::prelude::*;
 use std::path::{Path, PathBuf};
@@ -149,6 +150,29 @@ fn plot(rows: &[Row], path: &Path) -> Result<(), Box<dyn std::error::Error>> {
     Ok(())
 }
 
+/// Issue 17's two whole runs of the 90 × 24 tire: 2 ms of `hmmwv_tire.toml` (fixed 0.1 ms
+/// steps, goal ≤ 0.32 s) and 0.1 s of `hmmwv_tire_settle.toml` (Chrono's structural damping,
+/// error-controlled steps; Chrono: 1,000 steps × 1.5 s), whole-process.
+fn settle_runs(icada: &Path) {
+    let cases = Path::new(env!("CARGO_MANIFEST_DIR")).join("samples/cases");
+    for (file, t_end, chrono_s) in [
+        ("hmmwv_tire.toml", 2e-3, 20.0 * CHRONO_STEP_S),
+        ("hmmwv_tire_settle.toml", 0.1, 1000.0 * CHRONO_STEP_S),
+    ] {
+        let (report, process_s, peak_mb) = run(icada, &cases.join(file), t_end);
+        let crown = report["final_probes"][0]["position"][2]
+            .as_f64()
+            .unwrap_or(f64::NAN);
+        println!(
+            "{file}, {t_end} s: {process_s:.2} s process, {} steps, {} Newton iterations, {} Jacobians, {peak_mb:.0} MB, crown z {crown:.9} m; Chrono {chrono_s:.0} s: {:.1}x less",
+            report["steps"],
+            report["newton_iterations"],
+            report["jacobian_evaluations"],
+            chrono_s / process_s
+        );
+    }
+}
+
 fn main() {
     let args: Vec<String> = std::env::args().collect();
     let value = |flag: &str| {
@@ -232,6 +256,9 @@ fn main() {
             r.step_s,
             CHRONO_STEP_S / r.step_s
         );
+    }
+    if args.iter().any(|a| a == "--settle") {
+        settle_runs(&this);
     }
     let mut csv = String::from("mesh_u,mesh_v,unknowns,steps,step_s,process_s,peak_mb\n");
     for r in &rows {
