@@ -117,6 +117,7 @@ fn brush_tire_tangent_in_the_system_matches_finite_differences() {
     let cx = Context {
         system,
         pattern: &pat,
+        rate_weight: 0.0,
     };
     let mut q = sol.q.clone();
     let mut v = vec![0.0; q.len()];
@@ -143,6 +144,7 @@ fn brush_tire_tangent_in_the_system_matches_finite_differences() {
     let cx = Context {
         system,
         pattern: &pat,
+        rate_weight: 0.0,
     };
     let mut q = sol.q.clone();
     for (j, &c) in pat.coordinate_of.iter().enumerate() {

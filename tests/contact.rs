@@ -67,6 +67,7 @@ fn contact_deviation(system: &MultibodySystem, q: &[f64], v: &[f64], loading: Lo
     let cx = Context {
         system,
         pattern: &pat,
+        rate_weight: 0.0,
     };
     let term = TERMS.iter().find(|t| t.name() == "contacts").unwrap();
     let mut f = vec![0.0; pat.n_q];

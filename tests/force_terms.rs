@@ -30,6 +30,7 @@ fn check_all(system: &MultibodySystem, loading: Loading) -> Vec<&'static str> {
     let cx = Context {
         system,
         pattern: &pat,
+        rate_weight: 0.0,
     };
     let (q, v) = moved_state(system, 1e-3, 0.2);
     let mut checked = Vec::new();
@@ -180,8 +181,8 @@ fn nodal_damper_dissipates_its_discrete_energy_and_has_an_exact_tangent() {
     );
 }
 
-/// The pneumatic tire of Table 4 with structural damping σ = D(ε + α ε̇): the damping's
-/// K = ∂Q_d/∂q and D = ∂Q_d/∂q̇ against central differences at a moving, deformed state;
+/// The pneumatic tire of Table 4 with structural damping σ = D(ε + α ε̇): the elastic
+/// term's K = ∂Q/∂q and D = ∂Q_d/∂q̇ against central differences at a moving, deformed state;
 /// and at the reference configuration, where the stress and its geometric terms vanish, the
 /// damping force is exactly α K₀ ė with K₀ the elastic tangent (to round-off).
 #[test]
@@ -199,8 +200,10 @@ fn structural_damping_tangents_match_finite_differences() {
     }
     .apply(&mut loaded);
     let b = icada_preprocessor::package::Package::compile(&loaded).unwrap();
+    // The damping is part of the elastic term's element pass (its ∂Q_d/∂q̇ through the
+    // element blocks at the rate weight c_D/c_K), so the elastic term's D is checked here.
     let checked = check_all(&b.model.system, Loading::At(1.0));
-    assert!(checked.contains(&"structural-damping"), "{checked:?}");
+    assert_eq!(checked, ["pressure", "elastic"]);
 
     let element = &b.model.system.structural.elements[5].element;
     assert_eq!(element.structural_damping(), 0.01);

@@ -195,6 +195,19 @@ impl Assembler {
         p: &[f64],
         values: Option<&mut [f64]>,
     ) -> Vec<f64> {
+        self.internal_with_rates(model, p, None, values)
+    }
+
+    /// [`Assembler::internal`] with the structural damping of the elements at rates
+    /// `rates = (ṗ, w)`: the force adds Q_d(p, ṗ) and the tangent ∂Q_d/∂p + w ∂Q_d/∂ṗ, w the
+    /// ratio c_D/c_K of the Newton matrix the tangent values are scaled into.
+    pub fn internal_with_rates(
+        &self,
+        model: &StructuralModel,
+        p: &[f64],
+        rates: Option<(&[f64], f64)>,
+        values: Option<&mut [f64]>,
+    ) -> Vec<f64> {
         let want_k = values.is_some();
         let local = |rec: &crate::model::ElementRecord| {
             let n = rec.coordinates.len();
@@ -203,6 +216,11 @@ impl Assembler {
             let mut k = if want_k { vec![0.0; n * n] } else { Vec::new() };
             rec.element
                 .add_elastic(&e, &mut q, want_k.then_some(k.as_mut_slice()));
+            if let Some((v, w)) = rates.filter(|_| rec.element.structural_damping() > 0.0) {
+                let ve: Vec<f64> = rec.coordinates.iter().map(|&i| v[i]).collect();
+                let tangent = want_k.then_some((1.0, w, k.as_mut_slice()));
+                rec.element.add_damping(&e, &ve, &mut q, tangent);
+            }
             (q, k)
         };
         // Small meshes are cheaper on one thread than the pool's hand-off.

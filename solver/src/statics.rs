@@ -171,6 +171,7 @@ pub fn solve_static_with_progress(
     let cx = Context {
         system,
         pattern: &pat,
+        rate_weight: 0.0,
     };
     let (mut q, _) = system.initial_state();
     let s = &system.structural;

@@ -286,6 +286,7 @@ pub fn integrate(
     let cx = Context {
         system,
         pattern: &pat,
+        rate_weight: 0.0,
     };
     let mut prof = RunProfile::default();
     let factor_of = |values: &mut Vec<f64>, h: f64, spare: Option<StepFactor>, time: &mut f64| {
@@ -300,16 +301,18 @@ pub fn integrate(
         *time += since(start);
         f
     };
+    // With `stiffness = (values, c_D/c_K)`, the element-block tangent for that weight.
     let applied_minus_internal =
-        |q: &[f64], v: &[f64], t: f64, stiffness: Option<&mut Vec<f64>>| {
+        |q: &[f64], v: &[f64], t: f64, stiffness: Option<(&mut Vec<f64>, f64)>| {
+            let rate_weight = stiffness.as_ref().map_or(0.0, |s| s.1);
             terms::residual(
-                &cx,
+                &Context { rate_weight, ..cx },
                 &State {
                     q,
                     v,
                     loading: Loading::At(t),
                 },
-                stiffness,
+                stiffness.map(|s| s.0),
             )
         };
     let smass = pat.asm.mass_values(&system.structural);
@@ -502,7 +505,9 @@ pub fn integrate(
                 .as_ref()
                 .is_none_or(|f| (f.h - ht).abs() > 1e-14 * ht);
             let start = Instant::now();
-            f1 = applied_minus_internal(&q1, &v1_full, t1, need_k.then_some(&mut k_values));
+            // c_D/c_K = γh/(βh²) of the Newton matrix below.
+            let stiffness = need_k.then_some((&mut k_values, gamma / (beta * ht)));
+            f1 = applied_minus_internal(&q1, &v1_full, t1, stiffness);
             rows1 = system.constraint_rows(&q1, &v1_full, t1);
             if need_k {
                 prof.tangent_s += since(start);

@@ -1,6 +1,9 @@
 //! Elastic forces of the ANCF elements, Q_e = ∫ (∂ε/∂e)ᵀ σ dV₀, and their tangent
 //! K_e = ∂Q_e/∂e, from the element kernels ([`crate::elements`]) in one pass, assembled over
-//! the velocity transformation by [`crate::assembly::Assembler::internal`].
+//! the velocity transformation by [`crate::assembly::Assembler::internal_with_rates`]; with
+//! the structural damping of damped elements (σ_d = α D ε̇, [`crate::elements::Element::add_damping`])
+//! in the same pass: its ∂Q_d/∂ė enters the element blocks weighted by c_D/c_K
+//! ([`Context::rate_weight`]), as those blocks are scaled by c_K.
 
 use super::{Context, ForceTerm, State};
 
@@ -25,7 +28,11 @@ impl ForceTerm for Elastic {
             return;
         }
         let ns = cx.system.structural_count();
-        let q = cx.pattern.asm.internal(structural, &s.q[..ns], stiffness);
+        let rates = Some((&s.v[..ns], cx.rate_weight));
+        let q = cx
+            .pattern
+            .asm
+            .internal_with_rates(structural, &s.q[..ns], rates, stiffness);
         super::add_scaled(out, &q, -1.0);
     }
 }

@@ -31,7 +31,6 @@ pub mod nodal_dampers;
 pub mod pressure;
 pub mod radial_damping;
 pub mod springs;
-pub mod structural_damping;
 
 /// The compiled pattern of `system` with a block for every group each term couples.
 pub fn compile_pattern(system: &MultibodySystem) -> SystemPattern {
@@ -48,7 +47,6 @@ pub const TERMS: &[&dyn ForceTerm] = &[
     &loads::AncfLoads,
     &pressure::Pressure,
     &elastic::Elastic,
-    &structural_damping::StructuralDamping,
     &bodies::BodyForces,
     &springs::Springs,
     &nodal_dampers::NodalDampers,
@@ -71,6 +69,9 @@ pub struct State<'a> {
 pub struct Context<'a> {
     pub system: &'a MultibodySystem,
     pub pattern: &'a SystemPattern,
+    /// c_D/c_K of the Newton matrix the element-block stiffness is scaled into (0 in
+    /// statics): kernels with a rate-dependent force add ∂Q/∂q + rate_weight·∂Q/∂q̇ there.
+    pub rate_weight: f64,
 }
 
 impl Context<'_> {
@@ -183,12 +184,27 @@ pub fn check_tangent(
             .position(|t| t.name() == term.name())
             .expect("a registered term");
         term.add_tangent(cx, &s, &pat.term_blocks[index], c_k, c_d, &mut values);
-        if c_k != 0.0 {
+        // Element blocks: ∂Q/∂q at rate weight 0; ∂Q/∂q̇ as the change at weight 1.
+        let element_blocks = |weight: f64| {
             let mut k = vec![0.0; pat.asm.value_count()];
             let mut scratch = vec![0.0; n];
-            term.add_residual(cx, &s, &mut scratch, Some(&mut k));
-            for (&(r, c), x) in pat.asm.slots().iter().zip(&k) {
-                values[pat.pairs.iter().position(|&p| p == (r, c)).expect("slot")] += c_k * x;
+            let cw = Context {
+                rate_weight: weight,
+                ..*cx
+            };
+            term.add_residual(&cw, &s, &mut scratch, Some(&mut k));
+            k
+        };
+        let k0 = element_blocks(0.0);
+        let blocks: Vec<f64> = if c_k != 0.0 {
+            k0.iter().map(|x| c_k * x).collect()
+        } else {
+            let k1 = element_blocks(1.0);
+            k1.iter().zip(&k0).map(|(a, b)| c_d * (a - b)).collect()
+        };
+        for (&(r, c), x) in pat.asm.slots().iter().zip(&blocks) {
+            if *x != 0.0 {
+                values[pat.pairs.iter().position(|&p| p == (r, c)).expect("slot")] += x;
             }
         }
         let mut out = vec![0.0; n * n];
