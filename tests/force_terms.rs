@@ -193,13 +193,7 @@ fn structural_damping_tangents_match_finite_differences() {
         "[[tire]]\nstructural_damping = 0.01\n",
         1,
     );
-    let mut loaded = icada_formats::model_file::parse_model(&path, text).unwrap();
-    icada_preprocessor::overrides::Overrides {
-        mesh: Some([6, 4]),
-        ..Default::default()
-    }
-    .apply(&mut loaded);
-    let b = icada_preprocessor::package::Package::compile(&loaded).unwrap();
+    let b = common::build_text_with(&path, &text, &common::mesh(6, 4));
     // The damping is part of the elastic term's element pass (its ∂Q_d/∂q̇ through the
     // element blocks at the rate weight c_D/c_K), so the elastic term's D is checked here.
     let checked = check_all(&b.model.system, Loading::At(1.0));

@@ -138,13 +138,7 @@ fn the_damped_tire_settles_with_few_steps_to_the_fixed_step_growth() {
     let path = common::sample("hmmwv_tire_settle.toml");
     let text = std::fs::read_to_string(&path).unwrap()
         + "\n[[probe]]\nname = \"crown\"\nplate = \"tire\"\nnode = [0, 2]\n";
-    let mut loaded = icada_formats::model_file::parse_model(&path, text).unwrap();
-    icada_preprocessor::overrides::Overrides {
-        mesh: Some([16, 4]),
-        ..Default::default()
-    }
-    .apply(&mut loaded);
-    let package = icada_preprocessor::package::Package::compile(&loaded).unwrap();
+    let package = common::build_text_with(&path, &text, &common::mesh(16, 4));
     let controlled = package.model.dynamics.clone().expect("dynamics");
     assert!(controlled.step_control.is_some());
     let fixed = DynamicSettings {

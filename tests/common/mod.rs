@@ -38,9 +38,23 @@ pub fn build_file(path: &Path, overrides: &Overrides) -> Package {
 
 /// Builds an assembly from its text as if read from `path` (relative paths resolve there).
 pub fn build_text(path: &Path, text: &str) -> Package {
-    let loaded =
+    build_text_with(path, text, &Overrides::default())
+}
+
+/// [`build_text`] with `overrides` (a mesh, element kind, …) applied before compiling.
+pub fn build_text_with(path: &Path, text: &str, overrides: &Overrides) -> Package {
+    let mut loaded =
         icada_formats::model_file::parse_model(path, text.to_string()).expect("a valid assembly");
+    overrides.apply(&mut loaded);
     Package::compile(&loaded).expect("a buildable assembly")
+}
+
+/// An override of the plate and tire meshes only.
+pub fn mesh(around: usize, across: usize) -> Overrides {
+    Overrides {
+        mesh: Some([around, across]),
+        ..Default::default()
+    }
 }
 
 /// A file in its own temporary directory, removed with it when dropped; derefs to its path.

@@ -87,6 +87,16 @@ impl<const V: usize> Constitutive<V> {
         }
     }
 
+    /// D of a linear law at `point` (None for Mooney–Rivlin, whose D depends on ε).
+    pub(super) fn linear_matrix(&self, point: usize) -> Option<SMatrix<f64, V, V>> {
+        match self {
+            Constitutive::Linear(d) => Some(*d),
+            Constitutive::LinearPerPoint(ds) => Some(ds[point]),
+            Constitutive::Isotropic { .. } => Some(self.stress_tangent(point, &SVector::zeros()).1),
+            Constitutive::MooneyRivlin(_) => None,
+        }
+    }
+
     #[inline]
     pub(super) fn stress_tangent(
         &self,

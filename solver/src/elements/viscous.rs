@@ -10,7 +10,7 @@
 //! The Newton matrix takes c_K ∂Q_d/∂e + c_D ∂Q_d/∂ė = ∫ Bᵀ α D (c_K B(Ḟ) + c_D B) + c_K G(S_d),
 //! one batched product ([`super::tangent_batch`]). The kernel is the project's own.
 
-use super::continuum::{add_force, deformation, green, stress_tensor, Constitutive, Law, Term};
+use super::continuum::{add_force, deformation, stress_tensor, Constitutive, Law, Term};
 use super::tangent_batch::{PlainTangent, TANGENT_SCRATCH};
 use nalgebra::{SMatrix, SVector};
 
@@ -67,8 +67,8 @@ impl<const D: usize, const N: usize, const V: usize> Law<D, N, V> {
                 let h = deformation(u, &p.g);
                 let f = SMatrix::<f64, D, D>::identity() + h;
                 let fdot = deformation(v, &p.g);
-                let (_, d) = law.stress_tangent(i, &green(&h, None));
-                let ad = alpha * d;
+                // Linear laws only (checked when the damping is set): D does not depend on ε.
+                let ad = alpha * law.linear_matrix(i).expect("a linear law");
                 let sigma = ad * strain_rate::<D, V>(&f, &fdot);
                 add_force(q, &f, &p.g, &sigma, p.w);
                 if let Some((batch, c_k, c_d)) = batch {

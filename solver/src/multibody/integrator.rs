@@ -450,6 +450,15 @@ pub fn integrate(
     let mut work = 0.0;
     let mut fe0 = free_external(&cx, 0.0, &q, &v_full);
     let fixed_tol = settings.tolerance;
+    // Metres per unit of coordinate unknown j (gradient coordinates: their element's size).
+    let length_scale = |j: usize| {
+        system
+            .structural
+            .coordinate_scale
+            .get(pat.coordinate_of[j])
+            .copied()
+            .unwrap_or(1.0)
+    };
     // Residuals below 1e-6 N per kg of the system count as zero (a model at rest, unloaded).
     let total_mass = system.total_mass();
     let force_floor = (1e-6 * total_mass).max(f64::MIN_POSITIVE);
@@ -658,13 +667,7 @@ pub fn integrate(
             let (mut inc, mut inc_squares): (f64, f64) = (0.0, 0.0);
             for j in 0..n_q {
                 qdd1[j] -= d[j];
-                let scale_c = system
-                    .structural
-                    .coordinate_scale
-                    .get(pat.coordinate_of[j])
-                    .copied()
-                    .unwrap_or(1.0);
-                let dq = c_acc * beta * ht * ht * d[j] * scale_c;
+                let dq = c_acc * beta * ht * ht * d[j] * length_scale(j);
                 inc = inc.max(dq.abs());
                 inc_squares += dq * dq;
             }
@@ -738,16 +741,8 @@ pub fn integrate(
         let a1: Vec<f64> = (0..n_q).map(|j| c_acc * qdd1[j] + a_off[j]).collect();
         let mut grow = false;
         if let Some(control) = &settings.step_control {
-            let scale = |j: usize| {
-                let c = pat.coordinate_of[j];
-                system
-                    .structural
-                    .coordinate_scale
-                    .get(c)
-                    .copied()
-                    .unwrap_or(1.0)
-            };
-            let ratio = step_control::error_ratio(beta, ht, &a, &a1, scale, control.local_error);
+            let ratio =
+                step_control::error_ratio(beta, ht, &a, &a1, length_scale, control.local_error);
             if ratio > 1.0 && 0.5 * ht >= settings.min_step {
                 spare = factor.take().or(spare);
                 h = 0.5 * ht;
