@@ -217,6 +217,31 @@ fn structural_damping_tangents_match_finite_differences() {
             qd[i]
         );
     }
+
+    // The one-pass kernel (σ = D(ε + α ε̇), one product per point) against the elastic and
+    // viscous kernels evaluated apart, at a deformed, moving state.
+    let e: Vec<f64> = e0
+        .iter()
+        .enumerate()
+        .map(|(i, x)| x + 2e-3 * (0.91 * i as f64).cos())
+        .collect();
+    let w = 3.0e3;
+    let (mut q_apart, mut k_apart) = (vec![0.0; n], vec![0.0; n * n]);
+    element.add_elastic(&e, &mut q_apart, Some(&mut k_apart));
+    element.add_damping(&e, &rates, &mut q_apart, Some((1.0, w, &mut k_apart)));
+    let (mut q_one, mut k_one) = (vec![0.0; n], vec![0.0; n * n]);
+    element.add_elastic_damped(&e, &rates, &mut q_one, Some((w, &mut k_one)));
+    let mut q_force_only = vec![0.0; n];
+    element.add_elastic_damped(&e, &rates, &mut q_force_only, None);
+    let max = |v: &[f64]| v.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+    let (q_scale, k_scale) = (max(&q_apart), max(&k_apart));
+    for i in 0..n {
+        assert!((q_one[i] - q_apart[i]).abs() < 1e-12 * q_scale, "Q {i}");
+        assert_eq!(q_force_only[i], q_one[i], "Q {i} without the tangent");
+    }
+    for (i, (a, b)) in k_one.iter().zip(&k_apart).enumerate() {
+        assert!((a - b).abs() < 1e-12 * k_scale, "K {i}: {a} vs {b}");
+    }
 }
 
 /// Structural damping needs a linear law with an energy formulation: SSM is refused with

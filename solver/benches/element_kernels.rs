@@ -196,6 +196,23 @@ fn plate_layered_force_and_tangent(bencher: divan::Bencher) {
     bench_element(bencher, &el, &e, true);
 }
 
+/// The laminate with structural damping σ = D(ε + α ε̇) (the HMMWV tire's α = 0.15 s), at
+/// moving coordinates: force and tangent ∂Q/∂e + w ∂Q/∂ė in one pass (w = γ/(βh), h = 1 ms).
+#[divan::bench]
+fn plate_layered_damped_force_and_tangent(bencher: divan::Bencher) {
+    let (mut el, e) = layered_plate(PLATE_RULES[1]);
+    el.set_structural_damping(0.15).expect("a linear law");
+    let n = e.len();
+    let rates: Vec<f64> = (0..n).map(|i| 1e-2 * (0.37 * i as f64).sin()).collect();
+    let (mut q, mut k) = (vec![0.0; n], vec![0.0; n * n]);
+    bencher.bench_local(|| {
+        q.iter_mut().for_each(|x| *x = 0.0);
+        k.iter_mut().for_each(|x| *x = 0.0);
+        el.add_elastic_damped(divan::black_box(&e), &rates, &mut q, Some((2.0e3, &mut k)));
+        divan::black_box((&q, &k));
+    });
+}
+
 /// The same laminate's force alone.
 #[divan::bench]
 fn plate_layered_force(bencher: divan::Bencher) {

@@ -214,12 +214,15 @@ impl Assembler {
             let e: Vec<f64> = rec.coordinates.iter().map(|&i| p[i]).collect();
             let mut q = vec![0.0; n];
             let mut k = if want_k { vec![0.0; n * n] } else { Vec::new() };
-            rec.element
-                .add_elastic(&e, &mut q, want_k.then_some(k.as_mut_slice()));
-            if let Some((v, w)) = rates.filter(|_| rec.element.structural_damping() > 0.0) {
-                let ve: Vec<f64> = rec.coordinates.iter().map(|&i| v[i]).collect();
-                let tangent = want_k.then_some((1.0, w, k.as_mut_slice()));
-                rec.element.add_damping(&e, &ve, &mut q, tangent);
+            match rates.filter(|_| rec.element.structural_damping() > 0.0) {
+                Some((v, w)) => {
+                    let ve: Vec<f64> = rec.coordinates.iter().map(|&i| v[i]).collect();
+                    let tangent = want_k.then_some((w, k.as_mut_slice()));
+                    rec.element.add_elastic_damped(&e, &ve, &mut q, tangent);
+                }
+                None => rec
+                    .element
+                    .add_elastic(&e, &mut q, want_k.then_some(k.as_mut_slice())),
             }
             (q, k)
         };

@@ -545,12 +545,45 @@ impl Element {
         for i in 0..n {
             u[i] = e[i] - self.reference[i];
         }
-        let (u, a) = (&u[..n], self.damping);
+        self.viscoelastic(&u[..n], v, q, tangent, false);
+    }
+
+    /// The elastic and structural damping forces in one pass, Q_e(e) + Q_d(e, ė), and with
+    /// `tangent = (w, K)` their ∂Q/∂e + w ∂Q/∂ė onto K (row-major ndof²). Without damping
+    /// this is [`Element::add_elastic`].
+    pub fn add_elastic_damped(
+        &self,
+        e: &[f64],
+        v: &[f64],
+        q: &mut [f64],
+        tangent: Option<(f64, &mut [f64])>,
+    ) {
+        if self.damping == 0.0 {
+            return self.add_elastic(e, q, tangent.map(|(_, k)| k));
+        }
+        let mut u = [0.0; 48];
+        let n = self.ndof();
+        for i in 0..n {
+            u[i] = e[i] - self.reference[i];
+        }
+        let tangent = tangent.map(|(w, k)| (1.0, w, k));
+        self.viscoelastic(&u[..n], v, q, tangent, true);
+    }
+
+    fn viscoelastic(
+        &self,
+        u: &[f64],
+        v: &[f64],
+        q: &mut [f64],
+        tangent: Option<(f64, f64, &mut [f64])>,
+        elastic: bool,
+    ) {
+        let a = self.damping;
         match &self.kernel {
-            Kernel::Planar6(law) => law.add_damping(a, u, v, q, tangent),
-            Kernel::Planar8(law) => law.add_damping(a, u, v, q, tangent),
-            Kernel::Spatial8(law) => law.add_damping(a, u, v, q, tangent),
-            Kernel::Plate16(law) => law.add_damping(a, u, v, q, tangent),
+            Kernel::Planar6(law) => law.add_viscoelastic(a, u, v, q, tangent, elastic),
+            Kernel::Planar8(law) => law.add_viscoelastic(a, u, v, q, tangent, elastic),
+            Kernel::Spatial8(law) => law.add_viscoelastic(a, u, v, q, tangent, elastic),
+            Kernel::Plate16(law) => law.add_viscoelastic(a, u, v, q, tangent, elastic),
             Kernel::Cable(_) | Kernel::Rigid => {}
         }
     }

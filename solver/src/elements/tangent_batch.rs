@@ -4,7 +4,7 @@
 //! triangle when B′ = B and K is symmetric), instead of V-long dot products block by block.
 //! The geometric part Σ w g_kᵀ S g_l δ_ac is summed as an N × N matrix and spread at the end.
 
-use super::continuum::voigt_pairs;
+use super::continuum::{stress_tensor, voigt_pairs};
 use nalgebra::{SMatrix, SVector};
 
 /// Points per matrix product of the batched material tangent.
@@ -90,17 +90,18 @@ impl<'a, const D: usize, const N: usize, const V: usize> PlainTangent<'a, D, N, 
         let b = &mut self.b[col0 * n..(col0 + V) * n];
         b.fill(0.0);
         Self::strain_columns(b, f, g, 1.0);
-        let b = &self.b[col0 * n..(col0 + V) * n];
-        Self::multiply(&mut self.db[col0 * n..(col0 + V) * n], d, b, w);
+        Self::weighted_columns(&mut self.db[col0 * n..(col0 + V) * n], f, g, d, w);
         self.add_geometric(g, stress, w);
         self.filled += 1;
     }
 
-    /// One point with B′ = Σ c_i B(F_i) (a non-symmetric tangent; `new(.., false)`).
+    /// One point with B′ = c₀ B + Σ c_i B(F_i) (a non-symmetric tangent; `new(.., false)`).
     #[inline]
+    #[allow(clippy::too_many_arguments)]
     pub(super) fn push_combined(
         &mut self,
         f: &SMatrix<f64, D, D>,
+        own: f64,
         right: &[(&SMatrix<f64, D, D>, f64)],
         g: &[SVector<f64, D>; N],
         d: &SMatrix<f64, V, V>,
@@ -113,31 +114,35 @@ impl<'a, const D: usize, const N: usize, const V: usize> PlainTangent<'a, D, N, 
         let b = &mut self.b[col0 * n..(col0 + V) * n];
         b.fill(0.0);
         Self::strain_columns(b, f, g, 1.0);
-        let mut combined = [0.0; MAX_DOF * MAX_VOIGT];
-        let combined = &mut combined[..V * n];
+        // B is linear in F: c₀ B(F) + Σ c_i B(F_i) = B(c₀ F + Σ c_i F_i).
+        let mut combined = own * f;
         for (fi, ci) in right {
-            Self::strain_columns(combined, fi, g, *ci);
+            combined += *ci * *fi;
         }
-        Self::multiply(&mut self.db[col0 * n..(col0 + V) * n], d, combined, w);
+        Self::weighted_columns(&mut self.db[col0 * n..(col0 + V) * n], &combined, g, d, w);
         self.add_geometric(g, stress, w);
         self.filled += 1;
     }
 
-    /// out = w D·b, column by column (contiguous columns of b scaled by w D_sv).
+    /// The V columns of w D B(F), column v written as (w F T_v) contracted with the g_k:
+    /// B(F)[(k, a), s] = (F P_s)_an g_k,n with P_s the symmetric selector of Voigt pair s, so
+    /// Σ_s D_sv B(F)[·, s] = (F T_v) g_k with T_v = Σ_s D_sv P_s the tensor of D's column v.
     #[inline]
-    fn multiply(out: &mut [f64], d: &SMatrix<f64, V, V>, b: &[f64], w: f64) {
+    fn weighted_columns(
+        out: &mut [f64],
+        f: &SMatrix<f64, D, D>,
+        g: &[SVector<f64, D>; N],
+        d: &SMatrix<f64, V, V>,
+        w: f64,
+    ) {
         let n = D * N;
         for v in 0..V {
+            let t = stress_tensor::<D, V>(&d.column(v).into_owned());
+            let r = w * f * t;
             let column = &mut out[v * n..(v + 1) * n];
-            column.fill(0.0);
-            for s in 0..V {
-                let c = w * d[(s, v)];
-                if c == 0.0 {
-                    continue;
-                }
-                for (x, y) in column.iter_mut().zip(&b[s * n..(s + 1) * n]) {
-                    *x += c * y;
-                }
+            for (k, gk) in g.iter().enumerate() {
+                let rg = r * gk;
+                column[k * D..(k + 1) * D].copy_from_slice(rg.as_slice());
             }
         }
     }

@@ -10,7 +10,7 @@
 //! The Newton matrix takes c_K ∂Q_d/∂e + c_D ∂Q_d/∂ė = ∫ Bᵀ α D (c_K B(Ḟ) + c_D B) + c_K G(S_d),
 //! one batched product ([`super::tangent_batch`]). The kernel is the project's own.
 
-use super::continuum::{add_force, deformation, stress_tensor, Constitutive, Law, Term};
+use super::continuum::{add_force, deformation, green, stress_tensor, Constitutive, Law, Term};
 use super::tangent_batch::{PlainTangent, TANGENT_SCRATCH};
 use nalgebra::{SMatrix, SVector};
 
@@ -48,15 +48,20 @@ impl<const D: usize, const N: usize, const V: usize> Law<D, N, V> {
     }
 
     /// Adds the viscous force Q_d(e, ė) with retardation time `alpha` (s) at displacement
-    /// `u = e − e₀` and rates `v`; with `tangent = (c_K, c_D, K)`, adds
-    /// c_K ∂Q_d/∂e + c_D ∂Q_d/∂ė to K (row-major (D·N)²).
-    pub fn add_damping(
+    /// `u = e − e₀` and rates `v` (with `elastic`, the elastic force Q_e(e) as well, in the
+    /// same pass); with `tangent = (c_K, c_D, K)`, adds c_K ∂Q/∂e + c_D ∂Q/∂ė of that force
+    /// to K (row-major (D·N)²).
+    ///
+    /// Together, σ = D(ε + α ε̇) and the tangent is one product per point,
+    /// ∫ Bᵀ D ((c_K + c_D α) B + c_K α B(Ḟ)) dV₀ + c_K G(S).
+    pub fn add_viscoelastic(
         &self,
         alpha: f64,
         u: &[f64],
         v: &[f64],
         q: &mut [f64],
         tangent: Option<(f64, f64, &mut [f64])>,
+        elastic: bool,
     ) {
         let point =
             |p: &super::continuum::Point<D, N>,
@@ -68,12 +73,17 @@ impl<const D: usize, const N: usize, const V: usize> Law<D, N, V> {
                 let f = SMatrix::<f64, D, D>::identity() + h;
                 let fdot = deformation(v, &p.g);
                 // Linear laws only (checked when the damping is set): D does not depend on ε.
-                let ad = alpha * law.linear_matrix(i).expect("a linear law");
-                let sigma = ad * strain_rate::<D, V>(&f, &fdot);
+                let d = law.linear_matrix(i).expect("a linear law");
+                let mut strain = alpha * strain_rate::<D, V>(&f, &fdot);
+                if elastic {
+                    strain += green::<D, V>(&h, None);
+                }
+                let sigma = d * strain;
                 add_force(q, &f, &p.g, &sigma, p.w);
                 if let Some((batch, c_k, c_d)) = batch {
                     let stress = c_k * stress_tensor::<D, V>(&sigma);
-                    batch.push_combined(&f, &[(&fdot, c_k), (&f, c_d)], &p.g, &ad, &stress, p.w);
+                    let own = c_d * alpha + if elastic { c_k } else { 0.0 };
+                    batch.push_combined(&f, own, &[(&fdot, c_k * alpha)], &p.g, &d, &stress, p.w);
                 }
             };
         match tangent {

@@ -1,9 +1,10 @@
 //! Elastic forces of the ANCF elements, Q_e = ∫ (∂ε/∂e)ᵀ σ dV₀, and their tangent
 //! K_e = ∂Q_e/∂e, from the element kernels ([`crate::elements`]) in one pass, assembled over
 //! the velocity transformation by [`crate::assembly::Assembler::internal_with_rates`]; with
-//! the structural damping of damped elements (σ_d = α D ε̇, [`crate::elements::Element::add_damping`])
-//! in the same pass: its ∂Q_d/∂ė enters the element blocks weighted by c_D/c_K
-//! ([`Context::rate_weight`]), as those blocks are scaled by c_K.
+//! the structural damping of damped elements (σ = D(ε + α ε̇),
+//! [`crate::elements::Element::add_elastic_damped`], one kernel pass per element): its
+//! ∂Q_d/∂ė enters the element blocks weighted by c_D/c_K ([`Context::rate_weight`]), as
+//! those blocks are scaled by c_K.
 
 use super::{Context, ForceTerm, State};
 
