@@ -27,7 +27,8 @@
 //! the coordinates' resolution (round-off of stiff elastic forces, which a tight tolerance on
 //! small net forces can sit below).
 //! With `step_control` the step size follows a local error estimate instead, halved and
-//! doubled between `min_step` and `max_step` ([`super::step_control`]), and Newton also
+//! doubled between `min_step` and `max_step` on the output interval's ladder Δ/2^k
+//! ([`super::step_control`]), and Newton also
 //! stops when the position error its contraction leaves, θ/(1 − θ)·|Δq|_rms, is a tenth of
 //! the local error (DASSL's and IDA's increment test): in a quasi-static phase the residual
 //! test relative to the small inertial forces asks for far more.
@@ -439,7 +440,10 @@ pub fn integrate(
     let (mut max_phi, mut max_phid) = (phi0, phid0);
     let mut next_output = settings.output_interval.unwrap_or(0.0);
     let mut t = 0.0;
-    let mut h = h0;
+    let mut h = match settings.step_control {
+        Some(_) => step_control::ladder_start(h0, settings.output_interval),
+        None => h0,
+    };
     let mut factor: Option<StepFactor> = None;
     // A factor no longer current, whose storage the next factorization reuses.
     let mut spare: Option<StepFactor> = None;
@@ -807,10 +811,16 @@ pub fn integrate(
                     h = (2.0 * h).min(h0);
                 }
             }
-            // Only a full planned step that Newton solved easily grows the next one.
+            // Only a full planned step that Newton solved easily grows the next one, and
+            // only from a time on the doubled step's ladder.
             Some(control) => {
-                if grow && ht >= h * (1.0 - 1e-12) && history.len() <= settings.max_iterations / 2 {
-                    h = (2.0 * h).min(control.max_step);
+                if grow
+                    && ht >= h * (1.0 - 1e-12)
+                    && history.len() <= settings.max_iterations / 2
+                    && 2.0 * h <= control.max_step * (1.0 + 1e-12)
+                    && step_control::on_ladder(t, 2.0 * h)
+                {
+                    h *= 2.0;
                 }
             }
         }

@@ -15,11 +15,35 @@
 //!   double it, the next step doubles, up to `max_step`.
 //! - Steps change by factors of two only, so a Newton matrix stays valid over every run of
 //!   equal steps, and a run is reproducible bit for bit.
+//! - Steps stay on a ladder Δ/2^k, Δ the output interval: the first step is the largest
+//!   rung not above `step`, and a step doubles only from a time that is a whole multiple of
+//!   the doubled step (otherwise one more equal step first). Every step then ends on the
+//!   output times without the short landing steps (each a new Newton matrix, and one more
+//!   after it) that an unaligned sequence of doublings needs. `max_step` caps the ladder.
 //!
 //! The controller is the project's own.
 
 /// ε below which the next step doubles: 0.9·ε^(−1/3) ≥ 2.
 pub(super) const GROW_BELOW: f64 = 0.091_125;
+
+/// The first step: the largest Δ/2^k (k ≥ 0) not above `step`, Δ the output interval; `step`
+/// itself without one.
+pub(super) fn ladder_start(step: f64, output_interval: Option<f64>) -> f64 {
+    let Some(mut h) = output_interval.filter(|&d| d > 0.0 && d.is_finite()) else {
+        return step;
+    };
+    while h > step * (1.0 + 1e-12) {
+        h *= 0.5;
+    }
+    h
+}
+
+/// Whether `t` is a whole multiple of `step` (to round-off): steps of that size from `t`
+/// stay on the ladder.
+pub(super) fn on_ladder(t: f64, step: f64) -> bool {
+    let r = t / step;
+    (r - r.round()).abs() <= 1e-9 * r.max(1.0)
+}
 
 /// ε = ‖e‖_rms / tol of one step: `scale(j)` converts coordinate j to metres.
 pub(super) fn error_ratio(
@@ -49,6 +73,18 @@ pub(super) fn error_ratio(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn steps_start_on_the_ladder_of_the_output_interval() {
+        // 5 ms / 2^6 = 78.125 µs is the largest rung not above 0.1 ms.
+        assert_eq!(ladder_start(1e-4, Some(5e-3)), 5e-3 / 64.0);
+        assert_eq!(ladder_start(0.3, Some(0.25)), 0.25);
+        assert_eq!(ladder_start(1e-4, None), 1e-4);
+        // From t = 3h only h itself stays aligned; from t = 4h, 2h and 4h do as well.
+        let h = 5e-3 / 64.0;
+        assert!(on_ladder(3.0 * h, h) && !on_ladder(3.0 * h, 2.0 * h));
+        assert!(on_ladder(4.0 * h, 2.0 * h) && on_ladder(4.0 * h, 4.0 * h));
+    }
 
     #[test]
     fn the_estimate_is_the_newmark_truncation_term() {
