@@ -48,3 +48,52 @@ fn the_hmmwv_profile_tire_runs_bit_identically_twice() {
     let z1 = first.samples.last().unwrap().probes[0][2];
     assert!(z1 > z0, "crown {z0} -> {z1}");
 }
+
+/// The damped, error-controlled settle (`hmmwv_tire_settle.toml` on a 24 × 6 mesh, 20 ms):
+/// the one-pass viscoelastic kernel in parallel element chunks, the step ladder and the
+/// Newton increment test give the same steps and bit-identical coordinates twice.
+#[test]
+fn the_damped_error_controlled_tire_runs_bit_identically_twice() {
+    let path = common::sample("hmmwv_tire_settle.toml");
+    let text = std::fs::read_to_string(&path).expect("the bundled settle case")
+        + "\n[[probe]]\nname = \"crown\"\nplate = \"tire\"\nnode = [0, 3]\n";
+    let built = common::build_text_with(&path, &text, &common::mesh(24, 6));
+    let settings = DynamicSettings {
+        t_end: 0.02,
+        record_coordinates: true,
+        ..built.model.dynamics.clone().expect("dynamics")
+    };
+    assert!(settings.step_control.is_some());
+    let first = solve_system(&built.model.system, &settings).expect("the tire settles");
+    let second = solve_system(&built.model.system, &settings).expect("the tire settles");
+    assert_eq!(
+        (
+            first.steps,
+            first.newton_iterations,
+            first.jacobian_evaluations
+        ),
+        (
+            second.steps,
+            second.newton_iterations,
+            second.jacobian_evaluations
+        )
+    );
+    assert_eq!(first.q, second.q, "final coordinates differ");
+    for (a, b) in first.samples.iter().zip(&second.samples) {
+        assert_eq!((a.t, &a.coordinates), (b.t, &b.coordinates));
+    }
+    // Steps grew past the first rung (5 ms / 64) and every output time was hit.
+    assert!(
+        first.profile.largest_step_s >= 4.0 * 5e-3 / 64.0,
+        "{:?}",
+        first.profile
+    );
+    let times: Vec<f64> = first.samples.iter().map(|s| s.t).collect();
+    for k in 1..=4 {
+        let out = k as f64 * 5e-3;
+        assert!(
+            times.iter().any(|t| (t - out).abs() < 1e-12),
+            "no sample at {out}: {times:?}"
+        );
+    }
+}
