@@ -82,6 +82,11 @@ const STALE_MARGIN: usize = 6;
 
 /// Share of the local error tolerance the Newton increments must reach with step control.
 const INCREMENT_SHARE: f64 = 0.1;
+/// With step control, a kept Newton matrix contracting slower than this is refreshed; and
+/// one predicted to need more iterations than this (the cost of a new tangent and
+/// factorization in iterations, on the tire meshes about 4) is too.
+const SLOW_RATE: f64 = 0.9;
+const REFRESH_COST: f64 = 4.0;
 
 /// Multiple of the estimated round-off floor ([`StepFactor::floor`]) a residual may sit at.
 const FLOOR_MARGIN: f64 = 10.0;
@@ -704,7 +709,14 @@ pub fn integrate(
                 None => (fixed_tol / rel).ln() / theta.ln(),
             };
             let budget = settings.max_iterations.saturating_sub(STALE_MARGIN) as f64;
-            if !fresh && (theta > 0.5 || (it + 1) as f64 + remaining > budget) {
+            // With the increment test a slowly contracting matrix is kept while the
+            // iterations it still needs cost less than a new one (tangent, factorization and
+            // the iteration after it); fixed steps refresh above θ = ½.
+            let slow = match increment_target {
+                Some(_) => theta > SLOW_RATE || remaining > REFRESH_COST,
+                None => theta > 0.5,
+            };
+            if !fresh && (slow || (it + 1) as f64 + remaining > budget) {
                 spare = factor.take();
             }
             last_inc_fresh = fresh;
