@@ -2,7 +2,8 @@
 //! strain–displacement columns B and the weighted right-hand columns w D B′ are gathered,
 //! and each batch of points is one dense product K += B (w D B′)ᵀ by faer's GEMM (its lower
 //! triangle when B′ = B and K is symmetric), instead of V-long dot products block by block.
-//! The geometric part Σ w g_kᵀ S g_l δ_ac is summed as an N × N matrix and spread at the end.
+//! The geometric part Σ w g_kᵀ S g_l δ_ac is a second product per batch, the N × N lower
+//! triangle of [g_p,i] [w (S g)_p,i]ᵀ over the points p and components i, spread at the end.
 
 use super::continuum::{stress_tensor, voigt_pairs};
 use nalgebra::{SMatrix, SVector};
@@ -13,12 +14,19 @@ const BATCH: usize = 16;
 const MAX_DOF: usize = 48;
 const MAX_VOIGT: usize = 6;
 const BATCH_LEN: usize = MAX_DOF * MAX_VOIGT * BATCH;
+/// Largest number of shape functions (N) and dimension (D) of the geometric batch.
+const MAX_SHAPES: usize = 16;
+const MAX_DIM: usize = 3;
+const GEOMETRIC_LEN: usize = MAX_SHAPES * MAX_DIM * BATCH;
 
 thread_local! {
     /// Per-thread B and D·B columns of one batch and the lower triangle of their products,
     /// allocated once per thread.
     pub(super) static TANGENT_SCRATCH: std::cell::RefCell<Vec<f64>> =
-        std::cell::RefCell::new(vec![0.0; 2 * BATCH_LEN + MAX_DOF * MAX_DOF]);
+        std::cell::RefCell::new(vec![
+            0.0;
+            2 * BATCH_LEN + MAX_DOF * MAX_DOF + 2 * GEOMETRIC_LEN + MAX_SHAPES * MAX_SHAPES
+        ]);
 }
 
 /// K = Σ_p w_p B_pᵀ D_p B′_p + Σ_p w_p g_kᵀ S_p g_l δ_ac, with B_p = ∂ε/∂e at point p and
@@ -31,23 +39,37 @@ pub(super) struct PlainTangent<'a, const D: usize, const N: usize, const V: usiz
     product: &'a mut [f64],
     symmetric: bool,
     filled: usize,
-    geometric: [[f64; N]; N],
+    /// Columns g_p,i (the i-th components of the N gradients) and w (S g)_p,i of a batch.
+    g: &'a mut [f64],
+    sg: &'a mut [f64],
+    /// Σ g (w S g)ᵀ, column-major N × N, lower triangle.
+    geometric: &'a mut [f64],
 }
 
 impl<'a, const D: usize, const N: usize, const V: usize> PlainTangent<'a, D, N, V> {
     pub(super) fn new(scratch: &'a mut [f64], symmetric: bool) -> Self {
-        assert!(D * N <= MAX_DOF && V <= MAX_VOIGT, "element too large");
+        assert!(
+            D * N <= MAX_DOF && V <= MAX_VOIGT && N <= MAX_SHAPES && D <= MAX_DIM,
+            "element too large"
+        );
         let (b, rest) = scratch.split_at_mut(BATCH_LEN);
-        let (db, product) = rest.split_at_mut(BATCH_LEN);
+        let (db, rest) = rest.split_at_mut(BATCH_LEN);
+        let (product, rest) = rest.split_at_mut(MAX_DOF * MAX_DOF);
+        let (g, rest) = rest.split_at_mut(GEOMETRIC_LEN);
+        let (sg, geometric) = rest.split_at_mut(GEOMETRIC_LEN);
         let product = &mut product[..D * N * D * N];
         product.fill(0.0);
+        let geometric = &mut geometric[..N * N];
+        geometric.fill(0.0);
         PlainTangent {
             b,
             db,
             product,
             symmetric,
             filled: 0,
-            geometric: [[0.0; N]; N],
+            g,
+            sg,
+            geometric,
         }
     }
 
@@ -147,17 +169,16 @@ impl<'a, const D: usize, const N: usize, const V: usize> PlainTangent<'a, D, N, 
         }
     }
 
-    /// G_kl += w g_kᵀ S g_l, with g by component so the inner loop runs over l.
+    /// Gathers the point's columns of G_kl = Σ w g_kᵀ S g_l: g_p,i and w (S g_k)_i.
     #[inline]
     fn add_geometric(&mut self, g: &[SVector<f64, D>; N], stress: &SMatrix<f64, D, D>, w: f64) {
-        let by_component: [[f64; N]; D] = std::array::from_fn(|i| std::array::from_fn(|l| g[l][i]));
+        let col0 = self.filled * D;
         let ws = w * stress;
-        for (row, gk) in self.geometric.iter_mut().zip(g) {
+        for (k, gk) in g.iter().enumerate() {
             let sgk = ws * gk;
-            for (c, gi) in sgk.iter().zip(&by_component) {
-                for (x, gli) in row.iter_mut().zip(gi) {
-                    *x += c * gli;
-                }
+            for i in 0..D {
+                self.g[(col0 + i) * N + k] = gk[i];
+                self.sg[(col0 + i) * N + k] = sgk[i];
             }
         }
     }
@@ -182,6 +203,18 @@ impl<'a, const D: usize, const N: usize, const V: usize> PlainTangent<'a, D, N, 
             b,
             BlockStructure::Rectangular,
             db.transpose(),
+            BlockStructure::Rectangular,
+            1.0,
+            faer::Par::Seq,
+        );
+        let m = D * self.filled;
+        matmul(
+            faer::MatMut::from_column_major_slice_mut(self.geometric, N, N),
+            BlockStructure::TriangularLower,
+            faer::Accum::Add,
+            faer::MatRef::from_column_major_slice(&self.g[..N * m], N, m),
+            BlockStructure::Rectangular,
+            faer::MatRef::from_column_major_slice(&self.sg[..N * m], N, m).transpose(),
             BlockStructure::Rectangular,
             1.0,
             faer::Par::Seq,
@@ -213,11 +246,14 @@ impl<'a, const D: usize, const N: usize, const V: usize> PlainTangent<'a, D, N, 
                 kmat[c * n + r] += column[r];
             }
         }
-        for k in 0..N {
-            for l in 0..N {
-                let v = self.geometric[k][l];
+        for l in 0..N {
+            for k in l..N {
+                let v = self.geometric[l * N + k];
                 for a in 0..D {
                     kmat[(k * D + a) * n + l * D + a] += v;
+                    if k != l {
+                        kmat[(l * D + a) * n + k * D + a] += v;
+                    }
                 }
             }
         }
