@@ -6,12 +6,15 @@ clamped (x, y and slope y of the first node), gravity -9.81 m/s^2 along y, from 
 1 s at h = 1e-3 s with generalized-alpha (rho_inf = 0.905, the spectral radius of
 HHT alpha = -0.05). Prints the tip position at t = 1 s.
 
-    python3 solver/benches/exudyn_cable_cantilever.py [N]   # N elements (default 30)
+    python3 solver/benches/exudyn_cable_cantilever.py [N [TOL]]   # N elements (default 30),
+                                                                  # Newton tolerance (1e-6)
     icada run samples/cases/cable_cantilever_gen_alpha.toml --json   # the same scheme in icada
 
 Exudyn's sparse solver (EigenSparse) is used; the script prints the tip position, the
 in-process solve time (SolveDynamic only) and Exudyn's own statistics (Newton iterations).
-For N != 30 change `elements = 30` in the icada sample to compare.
+For N != 30 change `elements = 30` in the icada sample to compare, and for TOL its
+`[dynamics] tolerance` (at N = 300 Exudyn's Newton stalls near t = 0.155 s with 1e-6; 1e-4
+runs).
 """
 import sys
 import time
@@ -43,7 +46,7 @@ s = exu.SimulationSettings()
 s.timeIntegration.endTime = 1.0
 s.timeIntegration.numberOfSteps = 1000
 s.timeIntegration.generalizedAlpha.spectralRadius = 0.905
-s.timeIntegration.newton.relativeTolerance = 1e-6
+s.timeIntegration.newton.relativeTolerance = float(sys.argv[2]) if len(sys.argv) > 2 else 1e-6
 s.timeIntegration.verboseMode = 1
 s.linearSolverType = exu.LinearSolverType.EigenSparse
 s.solutionSettings.writeSolutionToFile = False
