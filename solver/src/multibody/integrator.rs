@@ -17,8 +17,10 @@
 //! (one symbolic analysis per run, the numeric storage reused). Modified Newton keeps the
 //! factorization, across steps, while the increments contract at a rate θ ≤ ½ and the
 //! predicted iterations to the tolerance, ln(tol/r)/ln θ, fit in `max_iterations` less a
-//! reserve; it refreshes it otherwise. Its linear solves are inexact to 1e-4 (the matrix
-//! is an approximation already); the consistent start and the projection solve exactly.
+//! reserve (with step control: θ ≤ 0.9 while at most 4 more iterations, about the cost of
+//! a new matrix, are predicted); it refreshes it otherwise. Its linear solves are inexact
+//! to 1e-4 (1e-3 with step control, where the increment test ends Newton), as the matrix
+//! is an approximation already; the consistent start and the projection solve exactly.
 //! A step converges when the residual, relative to the largest of |F − Q|, |M q̈| and
 //! |Φ_qᵀλ|, is below the tolerance with |Φ| below the constraint tolerance, or when Newton
 //! has reached the arithmetic's floor: the residual no longer falls while it is within 10×
@@ -76,6 +78,10 @@ fn max_abs(v: impl IntoIterator<Item = f64>) -> f64 {
 /// Relative residual of the linear solves inside Newton ([`crate::linear::Factor::solve_within`]):
 /// the matrix of modified Newton is an approximation already.
 const NEWTON_SOLVE_TOLERANCE: f64 = 1e-4;
+/// The same with step control, where the increment test ends Newton: a modified-Newton
+/// iteration contracting at θ ≥ 0.01 gains nothing from solving its matrix to better than
+/// 1e-3 (the inexact-Newton bound on the rate is the forcing term).
+const CONTROLLED_SOLVE_TOLERANCE: f64 = 1e-3;
 /// Iterations kept in reserve below `max_iterations` when a kept Newton matrix is predicted
 /// to converge.
 const STALE_MARGIN: usize = 6;
@@ -660,9 +666,11 @@ pub fn integrate(
             let fct = factor.as_ref().expect("formed above");
             let start = Instant::now();
             // Once a fresh matrix has failed to reduce the residual, no LU for this step.
-            let d = fct
-                .factor
-                .solve_within(r, NEWTON_SOLVE_TOLERANCE, fresh_stalls == 0);
+            let eta = match settings.step_control {
+                Some(_) => CONTROLLED_SOLVE_TOLERANCE,
+                None => NEWTON_SOLVE_TOLERANCE,
+            };
+            let d = fct.factor.solve_within(r, eta, fresh_stalls == 0);
             prof.solve_s += since(start);
             // (f64::max drops a NaN, so a failed solve is caught here, not by `inc`.)
             if d.iter().any(|x| !x.is_finite()) {
