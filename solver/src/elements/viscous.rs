@@ -7,8 +7,11 @@
 //! - ∂Q_d/∂e = ∫ Bᵀ α D B(Ḟ) dV₀ + ∫ δ_ac g_kᵀ S_d g_l dV₀, where B(Ḟ) is the
 //!   strain–displacement matrix written with Ḟ in place of F (∂ε̇/∂e) and S_d the tensor of σ_d.
 //!
-//! The Newton matrix takes c_K ∂Q_d/∂e + c_D ∂Q_d/∂ė = ∫ Bᵀ α D (c_K B(Ḟ) + c_D B) + c_K G(S_d),
-//! one batched product ([`super::tangent_batch`]). The kernel is the project's own.
+//! The Newton matrix takes c_K ∂Q_d/∂e + c_D ∂Q_d/∂ė = ∫ Bᵀ α D (c_K B(Ḟ) + c_D B) + c_K G(S_d).
+//! With the elastic force in the same pass (σ = D(ε + α ε̇), as the element pass of damped
+//! elements evaluates it) the whole tangent is ∫ Bᵀ D B((c_K + c_D α) F + c_K α Ḟ) + c_K G(S),
+//! B being linear in F: one batched product per point ([`super::tangent_batch`]).
+//! The kernel is the project's own.
 
 use super::continuum::{add_force, deformation, green, stress_tensor, Constitutive, Law, Term};
 use super::tangent_batch::{PlainTangent, TANGENT_SCRATCH};
