@@ -381,6 +381,62 @@ impl Factor {
         self.solve_within(b, SOLVE_TOLERANCE, true)
     }
 
+    /// X with A X = B for the `ncols` columns of B (column-major, overwritten by X), for a
+    /// symmetric A (a mass matrix): the LDLᵀ applied to all columns at once, then one step
+    /// of iterative refinement X += S⁻¹(B − A X). A matrix whose LDLᵀ failed is solved
+    /// column by column ([`Factor::solve`]).
+    pub fn solve_symmetric_columns(&self, b: &mut [f64], ncols: usize) {
+        let n = self.scale.len();
+        assert_eq!(b.len(), n * ncols, "n × ncols right-hand sides");
+        let symbolic = self.s.cholesky.get().and_then(Option::as_ref);
+        let Some(symbolic) = symbolic.filter(|_| self.ldlt_ok && ncols > 0) else {
+            for col in b.chunks_exact_mut(n.max(1)) {
+                let x = self.solve(col.to_vec());
+                col.copy_from_slice(&x);
+            }
+            return;
+        };
+        self.s.stats.solves.fetch_add(ncols, Ordering::Relaxed);
+        for col in b.chunks_exact_mut(n) {
+            col.iter_mut().zip(&self.scale).for_each(|(x, d)| *x *= d);
+        }
+        let precond = Preconditioner {
+            ldlt: LdltRef::new(symbolic, &self.ldlt),
+            par: faer::get_global_parallelism(),
+        };
+        let mut mem = MemBuffer::new(precond.apply_scratch(ncols, Par::Seq));
+        let stack = MemStack::new(&mut mem);
+        let mut x = vec![0.0; b.len()];
+        let rhs = MatRef::from_column_major_slice(b, n, ncols);
+        precond.apply(
+            MatMut::from_column_major_slice_mut(&mut x, n, ncols),
+            rhs,
+            Par::Seq,
+            stack,
+        );
+        let mut r = b.to_vec();
+        sparse_dense_matmul(
+            MatMut::from_column_major_slice_mut(&mut r, n, ncols),
+            Accum::Add,
+            self.matrix(),
+            MatRef::from_column_major_slice(&x, n, ncols),
+            -1.0,
+            Par::Seq,
+        );
+        let mut dx = vec![0.0; b.len()];
+        precond.apply(
+            MatMut::from_column_major_slice_mut(&mut dx, n, ncols),
+            MatRef::from_column_major_slice(&r, n, ncols),
+            Par::Seq,
+            stack,
+        );
+        for (k, col) in b.chunks_exact_mut(n).enumerate() {
+            for (i, out) in col.iter_mut().enumerate() {
+                *out = (x[k * n + i] + dx[k * n + i]) * self.scale[i];
+            }
+        }
+    }
+
     /// x with ‖D(b − A x)‖ ≤ η ‖D b‖ (η ≥ 1e-12): the inexact solve of a Newton iteration
     /// whose matrix is itself an approximation (modified Newton). Without `allow_lu` an
     /// inexact solve that the preconditioned iteration cannot reduce is reported as failed

@@ -47,6 +47,7 @@
 //! tolerance (per second), its mass block made definite along the Euler parameters
 //! ([`SystemPattern::augment_normalizations`]; the same Δv).
 
+use super::mass_schur::MassSchur;
 use super::step_control;
 use super::system::{Loading, MultibodySystem};
 use super::tangent::{newton_values, Coefficients};
@@ -343,13 +344,35 @@ pub fn integrate(
     // Consistent initial accelerations and multipliers.
     let rows0 = system.constraint_rows(&q, &v_full, 0.0);
     let mut f0 = applied_minus_internal(&q, &v_full, 0.0, None);
-    let kkt = pat.values(system, &q, &smass, None, &rows0, None, 1.0, 0.0, 1.0);
-    let fct = factor_of(&kkt, 0.0, None, &mut prof.factor_s).ok_or(DynamicError::SingularMass {
-        model: name.clone(),
-    })?;
-    let mut rhs = f0.clone();
-    rhs.extend(rows0.iter().map(|r| r.gamma));
-    let sol = fct.factor.solve(rhs);
+    let first_normalization = system.first_normalization_row().unwrap_or(0);
+    // Saddle-point solves through the constant structural mass, when Φ_q is small enough.
+    let schur = if n_c > 0 {
+        let start = Instant::now();
+        let s = MassSchur::new(&pat, &smass);
+        prof.factor_s += since(start);
+        s
+    } else {
+        None
+    };
+    let gamma0: Vec<f64> = rows0.iter().map(|r| r.gamma).collect();
+    let through_mass = schur.as_ref().and_then(|s| {
+        s.solve(system, &pat, &q, &rows0, first_normalization, &f0, &gamma0)
+            .map(|(x, mu)| [x, mu].concat())
+    });
+    let sol = match through_mass {
+        Some(sol) => sol,
+        None => {
+            let kkt = pat.values(system, &q, &smass, None, &rows0, None, 1.0, 0.0, 1.0);
+            let fct = factor_of(&kkt, 0.0, None, &mut prof.factor_s).ok_or(
+                DynamicError::SingularMass {
+                    model: name.clone(),
+                },
+            )?;
+            let mut rhs = f0.clone();
+            rhs.extend(&gamma0);
+            fct.factor.solve(rhs)
+        }
+    };
     if sol.iter().any(|x| !x.is_finite()) {
         return Err(DynamicError::SingularMass { model: name });
     }
@@ -458,7 +481,6 @@ pub fn integrate(
     // A factor no longer current, whose storage the next factorization reuses.
     let mut spare: Option<StepFactor> = None;
     let mut projection: Option<StepFactor> = None;
-    let first_normalization = system.first_normalization_row().unwrap_or(0);
     let mut k_values = Vec::new();
     let (mut steps, mut iterations, mut jacobians, mut halvings) = (0, 0, 0, 0);
     let mut work = 0.0;
@@ -782,15 +804,29 @@ pub fn integrate(
             // Mass-orthogonal projection onto Φ_q q̇ + Φ_t = 0:
             // [[M, Φ_qᵀ], [Φ_q, 0]][Δv; μ] = [0; −Φ_q v − Φ_t], skipped while the
             // violation is within a tenth of the constraint tolerance (per second).
+            // Through the constant mass (MassSchur) when it applies, else the whole matrix.
             let violation = constraint_rates(&rows1, &v1_full);
             if max_abs(violation.iter().copied()) > 0.1 * settings.constraint_tolerance {
-                let mut kkt = pat.values(system, &q1, &smass, None, &rows1, None, 1.0, 0.0, 1.0);
-                let mut rhs = vec![0.0; n_q];
-                rhs.extend(violation.iter().map(|x| -x));
-                pat.augment_normalizations(system, &q1, first_normalization, &mut kkt, &mut rhs);
-                projection = factor_of(&kkt, 0.0, projection.take(), &mut prof.factor_s);
-                if let Some(f) = &projection {
-                    let dv = f.factor.solve(rhs);
+                let g: Vec<f64> = violation.iter().map(|x| -x).collect();
+                let zero = vec![0.0; n_q];
+                let through_mass = schur.as_ref().and_then(|s| {
+                    s.solve(system, &pat, &q1, &rows1, first_normalization, &zero, &g)
+                });
+                let dv = through_mass.map(|(dv, _)| dv).or_else(|| {
+                    let mut kkt =
+                        pat.values(system, &q1, &smass, None, &rows1, None, 1.0, 0.0, 1.0);
+                    let mut rhs = [zero, g].concat();
+                    pat.augment_normalizations(
+                        system,
+                        &q1,
+                        first_normalization,
+                        &mut kkt,
+                        &mut rhs,
+                    );
+                    projection = factor_of(&kkt, 0.0, projection.take(), &mut prof.factor_s);
+                    projection.as_ref().map(|f| f.factor.solve(rhs))
+                });
+                if let Some(dv) = dv {
                     for j in 0..n_q {
                         v1[j] += dv[j];
                         v1_full[pat.coordinate_of[j]] = v1[j];

@@ -10,6 +10,7 @@ mod ffr_tangent;
 pub mod forces;
 pub mod integrator;
 pub mod joints;
+pub mod mass_schur;
 pub mod pattern;
 pub mod rigid;
 pub mod rotation;

@@ -397,8 +397,7 @@ impl SystemPattern {
         let mut offset = self.asm.slots().len();
         for (b, &(first, n)) in self.blocks.iter().enumerate() {
             let theta = &q[system.body_first(b) + 3..system.body_first(b) + 7];
-            let trace: f64 = (3..7).map(|k| values[offset + k * n + k]).sum();
-            let w = trace / 12.0;
+            let w = super::mass_schur::normalization_weight(&values[offset..offset + n * n], n);
             let c = rhs[self.n_q + first_normalization + b];
             for i in 0..4 {
                 for j in 0..4 {
@@ -415,8 +414,13 @@ impl SystemPattern {
         self.coordinate_of.iter().map(|&i| full[i]).collect()
     }
 
+    /// The distinct unknown columns of constraint row `r`'s Jacobian.
+    pub(crate) fn row_columns(&self, r: usize) -> &[usize] {
+        &self.row_columns[r]
+    }
+
     /// Row `r` of Φ_q B (the Jacobian on the unknowns), on its distinct columns.
-    fn reduced_row(&self, r: usize, row: &Row) -> Vec<f64> {
+    pub(crate) fn reduced_row(&self, r: usize, row: &Row) -> Vec<f64> {
         let mut acc = vec![0.0; self.row_columns[r].len()];
         for &(e, pos, coef) in &self.row_terms[r] {
             acc[pos] += coef * row.jacobian[e].1;
