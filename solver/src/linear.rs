@@ -23,6 +23,14 @@
 //! Both symbolic analyses are done once per pattern; the numeric storage of a factor is
 //! reused by [`SparseSolver::refactor`].
 //!
+//! Mixed precision: on patterns of 8,000 unknowns or more, S is factored in single
+//! precision (f32 L and D: half the memory traffic of the factorization and of every
+//! preconditioner application, which dominate both on the tire meshes), while Ã, the
+//! Krylov iteration and its convergence checks stay in double precision, so a solve meets
+//! the same tolerance. A single-precision factor must make the iteration converge; where it
+//! does not (S too ill-conditioned for f32), the double-precision LDLᵀ of the same S is
+//! formed and solves, and every later factor of that pattern is double precision.
+//!
 //! Why not LU first: faer's LU bounds its fill by the column elimination tree of ÃᵀÃ; on
 //! the tire meshes that is 3–4× the fill of the symmetric ordering (issue 17's measurement).
 
@@ -39,8 +47,12 @@ use faer::sparse::linalg::matmul::sparse_dense_matmul;
 use faer::sparse::linalg::solvers::{Lu, SymbolicLu};
 use faer::sparse::{SparseColMatRef, SymbolicSparseColMat};
 use faer::{Accum, Conj, MatMut, MatRef, Par, Side};
-use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 use std::sync::{Arc, OnceLock};
+
+/// Patterns of at least this many unknowns factor S in single precision first (see the
+/// module doc).
+const SINGLE_PRECISION_MIN: usize = 8_000;
 
 /// Relative residual to which a solve is iterated.
 const SOLVE_TOLERANCE: f64 = 1e-12;
@@ -81,6 +93,9 @@ struct Structure {
     cholesky: OnceLock<Option<SymbolicCholesky<usize>>>,
     lu: OnceLock<SymbolicLu<usize>>,
     stats: SolverStats,
+    /// Set once a single-precision LDLᵀ failed to precondition a solve on this pattern:
+    /// its later factors are double precision.
+    single_failed: AtomicBool,
 }
 
 /// A fixed sparsity pattern and its symbolic analyses.
@@ -96,10 +111,23 @@ pub struct Factor {
     scale: Vec<f64>,
     /// Ã on the compressed columns.
     values: Vec<f64>,
-    /// L and D of S (empty when the pattern has no symbolic LDLᵀ).
+    /// L and D of S (empty when the pattern has no symbolic LDLᵀ, or when S was factored
+    /// in single precision and that factor has served).
     ldlt: Vec<f64>,
     ldlt_ok: bool,
+    /// L and D of S in single precision, with the lower triangle of S they came from, for a
+    /// double-precision factor formed at the first solve the single one cannot precondition.
+    single: Option<SingleLdlt>,
     lu: OnceLock<Option<Lu<usize, f64>>>,
+}
+
+/// A single-precision LDLᵀ of S and S itself (double precision, lower triangle).
+#[derive(Debug)]
+struct SingleLdlt {
+    ldlt: Vec<f32>,
+    lower_values: Vec<f64>,
+    signs: Vec<i8>,
+    double: OnceLock<Option<Vec<f64>>>,
 }
 
 /// The compressed columns of the n × n pattern of `slots` (duplicates merged, rows sorted)
@@ -186,6 +214,7 @@ impl SparseSolver {
                 cholesky: OnceLock::new(),
                 lu: OnceLock::new(),
                 stats: SolverStats::default(),
+                single_failed: AtomicBool::new(false),
             }),
         }
     }
@@ -215,9 +244,9 @@ impl SparseSolver {
     fn factor_with(&self, values: &[f64], spare: Option<Factor>, eager_lu: bool) -> Option<Factor> {
         let s = &self.s;
         s.stats.factorizations.fetch_add(1, Ordering::Relaxed);
-        let (mut csc_values, mut ldlt) = match spare {
-            Some(f) if Arc::ptr_eq(&f.s, s) => (f.values, f.ldlt),
-            _ => (Vec::new(), Vec::new()),
+        let (mut csc_values, mut ldlt, spare_single) = match spare {
+            Some(f) if Arc::ptr_eq(&f.s, s) => (f.values, f.ldlt, f.single),
+            _ => (Vec::new(), Vec::new(), None),
         };
         assert_eq!(values.len(), s.slot_count, "one value per pattern slot");
         let mut diagonal = vec![0.0; s.n];
@@ -249,8 +278,13 @@ impl SparseSolver {
             .ok()
         });
         let mut ldlt_ok = false;
+        let mut single = None;
         if let Some(symbolic) = cholesky {
-            let mut lower_values = vec![0.0; s.lower.row_idx().len()];
+            let (mut single_ldlt, mut lower_values) = spare_single
+                .map(|x| (x.ldlt, x.lower_values))
+                .unwrap_or_default();
+            lower_values.clear();
+            lower_values.resize(s.lower.row_idx().len(), 0.0);
             let mut diagonal_slots = s.diagonal.iter().map(|&(k, _)| k as usize).peekable();
             for (k, (&p, v)) in s.lower_position.iter().zip(values).enumerate() {
                 let weight = if diagonal_slots.next_if_eq(&k).is_some() {
@@ -261,29 +295,26 @@ impl SparseSolver {
                 lower_values[p as usize] += weight * v;
             }
             scale_compressed(&s.lower, &scale, &mut lower_values);
-            ldlt.clear();
-            ldlt.resize(symbolic.len_val(), 0.0);
-            let par = faer::get_global_parallelism();
-            let mut mem = MemBuffer::new(
-                symbolic.factorize_numeric_ldlt_scratch::<f64>(par, Default::default()),
-            );
-            let a = SparseColMatRef::new(s.lower.as_ref(), &lower_values);
-            ldlt_ok = symbolic
-                .factorize_numeric_ldlt(
-                    &mut ldlt,
-                    a,
-                    Side::Lower,
-                    LdltRegularization {
-                        dynamic_regularization_signs: Some(&signs),
-                        dynamic_regularization_delta: PIVOT_REPLACEMENT,
-                        dynamic_regularization_epsilon: PIVOT_THRESHOLD,
-                    },
-                    par,
-                    MemStack::new(&mut mem),
-                    Default::default(),
-                )
-                .is_ok()
-                && ldlt.iter().all(|x| x.is_finite());
+            let lower32: Vec<f32> =
+                if s.n >= SINGLE_PRECISION_MIN && !s.single_failed.load(Ordering::Relaxed) {
+                    lower_values.iter().map(|&x| x as f32).collect()
+                } else {
+                    Vec::new()
+                };
+            if !lower32.is_empty()
+                && numeric_ldlt(symbolic, &s.lower, &lower32, &signs, &mut single_ldlt)
+            {
+                ldlt_ok = true;
+                ldlt.clear();
+                single = Some(SingleLdlt {
+                    ldlt: single_ldlt,
+                    lower_values,
+                    signs: signs.clone(),
+                    double: OnceLock::new(),
+                });
+            } else {
+                ldlt_ok = numeric_ldlt(symbolic, &s.lower, &lower_values, &signs, &mut ldlt);
+            }
         }
         let factor = Factor {
             s: s.clone(),
@@ -291,6 +322,7 @@ impl SparseSolver {
             values: csc_values,
             ldlt,
             ldlt_ok,
+            single,
             lu: OnceLock::new(),
         };
         if !ldlt_ok && eager_lu && factor.lu().is_none() {
@@ -298,6 +330,44 @@ impl SparseSolver {
         }
         Some(factor)
     }
+}
+
+/// The numeric LDLᵀ of the lower triangle `lower` (values on `pattern`) into `out`, with
+/// pivots of the wrong sign or below the threshold replaced; false when it fails or is not
+/// finite.
+fn numeric_ldlt<T>(
+    symbolic: &SymbolicCholesky<usize>,
+    pattern: &SymbolicSparseColMat<usize>,
+    lower: &[T],
+    signs: &[i8],
+    out: &mut Vec<T>,
+) -> bool
+where
+    T: faer::traits::RealField + Copy + num_traits::Float,
+{
+    out.clear();
+    out.resize(symbolic.len_val(), T::zero());
+    let par = faer::get_global_parallelism();
+    let mut mem =
+        MemBuffer::new(symbolic.factorize_numeric_ldlt_scratch::<T>(par, Default::default()));
+    let a = SparseColMatRef::new(pattern.as_ref(), lower);
+    let cast = |x: f64| T::from(x).expect("a representable constant");
+    symbolic
+        .factorize_numeric_ldlt(
+            out,
+            a,
+            Side::Lower,
+            LdltRegularization {
+                dynamic_regularization_signs: Some(signs),
+                dynamic_regularization_delta: cast(PIVOT_REPLACEMENT),
+                dynamic_regularization_epsilon: cast(PIVOT_THRESHOLD),
+            },
+            par,
+            MemStack::new(&mut mem),
+            Default::default(),
+        )
+        .is_ok()
+        && out.iter().all(|x| x.is_finite())
 }
 
 /// Ã as an operator (sequential, so results do not depend on the thread count).
@@ -322,29 +392,47 @@ impl LinOp<f64> for Operator<'_> {
     }
 }
 
-/// S⁻¹ from its LDLᵀ.
+/// S⁻¹ from its LDLᵀ, double or single precision (a single-precision factor solves a
+/// copy of the right-hand side rounded to f32).
 #[derive(Debug)]
-struct Preconditioner<'a> {
-    ldlt: LdltRef<'a, usize, f64>,
-    par: Par,
+enum Preconditioner<'a> {
+    Double(LdltRef<'a, usize, f64>, Par),
+    Single(LdltRef<'a, usize, f32>, Par),
 }
 
 impl LinOp<f64> for Preconditioner<'_> {
     fn apply_scratch(&self, rhs_ncols: usize, _: Par) -> StackReq {
-        self.ldlt
-            .symbolic()
-            .solve_in_place_scratch::<f64>(rhs_ncols, self.par)
+        match self {
+            Preconditioner::Double(l, par) => {
+                l.symbolic().solve_in_place_scratch::<f64>(rhs_ncols, *par)
+            }
+            Preconditioner::Single(l, par) => {
+                l.symbolic().solve_in_place_scratch::<f32>(rhs_ncols, *par)
+            }
+        }
     }
     fn nrows(&self) -> usize {
-        self.ldlt.symbolic().nrows()
+        match self {
+            Preconditioner::Double(l, _) => l.symbolic().nrows(),
+            Preconditioner::Single(l, _) => l.symbolic().nrows(),
+        }
     }
     fn ncols(&self) -> usize {
-        self.ldlt.symbolic().ncols()
+        self.nrows()
     }
     fn apply(&self, mut out: MatMut<'_, f64>, rhs: MatRef<'_, f64>, _: Par, st: &mut MemStack) {
-        out.copy_from(rhs);
-        self.ldlt
-            .solve_in_place_with_conj(Conj::No, out, self.par, st);
+        match self {
+            Preconditioner::Double(l, par) => {
+                out.copy_from(rhs);
+                l.solve_in_place_with_conj(Conj::No, out, *par, st);
+            }
+            Preconditioner::Single(l, par) => {
+                let (n, m) = (rhs.nrows(), rhs.ncols());
+                let mut x = faer::Mat::<f32>::from_fn(n, m, |i, j| rhs[(i, j)] as f32);
+                l.solve_in_place_with_conj(Conj::No, x.as_mut(), *par, st);
+                out.copy_from(faer::Mat::<f64>::from_fn(n, m, |i, j| f64::from(x[(i, j)])));
+            }
+        }
     }
     fn conj_apply(&self, out: MatMut<'_, f64>, rhs: MatRef<'_, f64>, par: Par, st: &mut MemStack) {
         self.apply(out, rhs, par, st);
@@ -389,7 +477,8 @@ impl Factor {
         let n = self.scale.len();
         assert_eq!(b.len(), n * ncols, "n × ncols right-hand sides");
         let symbolic = self.s.cholesky.get().and_then(Option::as_ref);
-        let Some(symbolic) = symbolic.filter(|_| self.ldlt_ok && ncols > 0) else {
+        let double = self.ldlt_ok && self.single.is_none() && ncols > 0;
+        let Some(symbolic) = symbolic.filter(|_| double) else {
             for col in b.chunks_exact_mut(n.max(1)) {
                 let x = self.solve(col.to_vec());
                 col.copy_from_slice(&x);
@@ -400,10 +489,10 @@ impl Factor {
         for col in b.chunks_exact_mut(n) {
             col.iter_mut().zip(&self.scale).for_each(|(x, d)| *x *= d);
         }
-        let precond = Preconditioner {
-            ldlt: LdltRef::new(symbolic, &self.ldlt),
-            par: faer::get_global_parallelism(),
-        };
+        let precond = Preconditioner::Double(
+            LdltRef::new(symbolic, &self.ldlt),
+            faer::get_global_parallelism(),
+        );
         let mut mem = MemBuffer::new(precond.apply_scratch(ncols, Par::Seq));
         let stack = MemStack::new(&mut mem);
         let mut x = vec![0.0; b.len()];
@@ -468,23 +557,57 @@ impl Factor {
         x
     }
 
-    /// ỹ of Ã ỹ = b̃ from the LDLᵀ of S and BiCGStab; None when that does not converge.
+    /// ỹ of Ã ỹ = b̃ from the LDLᵀ of S and BiCGStab; None when that does not converge. A
+    /// single-precision factor must reach the tolerance; where it does not, the double
+    /// precision factor of the same S is formed (once) and solves, and the pattern's later
+    /// factors are double precision.
     fn ldlt_solve(&self, b: &[f64], eta: f64) -> Option<Vec<f64>> {
         if !self.ldlt_ok {
             return None;
         }
-        let n = b.len();
         let symbolic = self.s.cholesky.get()?.as_ref()?;
-        let precond = Preconditioner {
-            ldlt: LdltRef::new(symbolic, &self.ldlt),
-            par: faer::get_global_parallelism(),
+        let par = faer::get_global_parallelism();
+        let Some(single) = &self.single else {
+            let precond = Preconditioner::Double(LdltRef::new(symbolic, &self.ldlt), par);
+            return self.krylov(&precond, b, eta, true);
         };
+        let precond = Preconditioner::Single(LdltRef::new(symbolic, &single.ldlt), par);
+        if let Some(x) = self.krylov(&precond, b, eta, false) {
+            return Some(x);
+        }
+        self.s.single_failed.store(true, Ordering::Relaxed);
+        let double = single.double.get_or_init(|| {
+            let mut ldlt = Vec::new();
+            numeric_ldlt(
+                symbolic,
+                &self.s.lower,
+                &single.lower_values,
+                &single.signs,
+                &mut ldlt,
+            )
+            .then_some(ldlt)
+        });
+        let precond = Preconditioner::Double(LdltRef::new(symbolic, double.as_ref()?), par);
+        self.krylov(&precond, b, eta, true)
+    }
+
+    /// BiCGStab on Ã ỹ = b̃ preconditioned by `precond`, from ỹ₀ = S⁻¹ b̃. With
+    /// `keep_partial`, an inexact solve that did not converge keeps an iterate that reduced
+    /// the residual.
+    fn krylov(
+        &self,
+        precond: &Preconditioner<'_>,
+        b: &[f64],
+        eta: f64,
+        keep_partial: bool,
+    ) -> Option<Vec<f64>> {
+        let n = b.len();
         let a = Operator(self.matrix());
         let mut x = vec![0.0; n];
         let mut mem = MemBuffer::new(StackReq::any_of(&[
             precond.apply_scratch(1, Par::Seq),
             bicgstab_scratch(
-                &precond,
+                precond,
                 faer::matrix_free::IdentityPrecond { dim: n },
                 &a,
                 1,
@@ -516,7 +639,7 @@ impl Factor {
         let info = bicgstab(
             MatMut::from_column_major_slice_mut(&mut x, n, 1),
             faer::matrix_free::IdentityPrecond { dim: n },
-            &precond,
+            precond,
             &a,
             MatRef::from_column_major_slice(b, n, 1),
             BicgParams {
@@ -543,7 +666,7 @@ impl Factor {
         }
         // An inexact (Newton) solve keeps a direction that reduced the residual: Newton's
         // contraction monitor judges it, without the LU's cost.
-        (eta >= INEXACT && residual.is_finite() && residual < b_norm).then_some(x)
+        (keep_partial && eta >= INEXACT && residual.is_finite() && residual < b_norm).then_some(x)
     }
 }
 
@@ -684,5 +807,85 @@ mod tests {
         let values = vec![1.0, 2.0, 2.0, 4.0];
         let solved = solver.factor(&values).map(|f| f.solve(vec![1.0, 0.0]));
         assert!(solved.is_none_or(|x| x.iter().any(|v| !v.is_finite() || v.abs() > 1e12)));
+    }
+
+    type Triplets = (Vec<(usize, usize)>, Vec<f64>, Vec<f64>);
+
+    /// A tridiagonal matrix of n unknowns with diagonal about `diag` and off-diagonals
+    /// −1 ± `skew`: its slots, values and a right-hand side.
+    fn large_tridiagonal(n: usize, diag: f64, skew: f64) -> Triplets {
+        let mut slots = Vec::new();
+        let mut values = Vec::new();
+        for i in 0..n {
+            slots.push((i, i));
+            values.push(diag + 0.01 * (i % 7) as f64);
+            if i + 1 < n {
+                slots.push((i, i + 1));
+                values.push(-1.0 + skew);
+                slots.push((i + 1, i));
+                values.push(-1.0 - skew);
+            }
+        }
+        let b = (0..n).map(|i| (i as f64 * 0.37).sin()).collect();
+        (slots, values, b)
+    }
+
+    /// ‖b − A x‖/‖b‖ of the matrix given by slots and values.
+    fn slot_residual(slots: &[(usize, usize)], values: &[f64], x: &[f64], b: &[f64]) -> f64 {
+        let mut r = b.to_vec();
+        for (&(i, j), v) in slots.iter().zip(values) {
+            r[i] -= v * x[j];
+        }
+        norm2(&r) / norm2(b)
+    }
+
+    #[test]
+    fn a_large_well_conditioned_matrix_is_factored_in_single_precision() {
+        let n = SINGLE_PRECISION_MIN + 10;
+        let (slots, values, b) = large_tridiagonal(n, 4.0, 0.2);
+        let solver = SparseSolver::new(n, slots.clone());
+        let factor = solver.factor(&values).expect("regular");
+        assert!(factor.single.is_some());
+        let x = factor.solve(b.clone());
+        let r = slot_residual(&slots, &values, &x, &b);
+        assert!(r < 1e-11, "{r:e}");
+        assert!(!solver.s.single_failed.load(Ordering::Relaxed));
+        assert_eq!(solver.stats().lu_fallbacks.load(Ordering::Relaxed), 0);
+    }
+
+    /// 2 × 2 blocks [[1, 1 − δ], [1 − δ, 1]] with δ from 1e-10 to 1e-7: single precision
+    /// rounds most of them singular, and the preconditioned eigenvalues of their small modes
+    /// (2δ) spread over decades, so the single-precision factor cannot precondition a solve
+    /// to 1e-12. The solve still meets the double-precision backward error (measured 4e-17)
+    /// and the pattern's next factor is double from the start.
+    #[test]
+    fn an_ill_conditioned_matrix_falls_back_to_double_precision() {
+        let blocks = SINGLE_PRECISION_MIN / 2 + 5;
+        let n = 2 * blocks;
+        let mut slots = Vec::new();
+        let mut values = Vec::new();
+        for k in 0..blocks {
+            let delta = 10f64.powf(-10.0 + 3.0 * k as f64 / blocks as f64);
+            let (i, j) = (2 * k, 2 * k + 1);
+            slots.extend([(i, i), (i, j), (j, i), (j, j)]);
+            values.extend([1.0, 1.0 - delta, 1.0 - delta, 1.0]);
+        }
+        let b: Vec<f64> = (0..n).map(|i| (i as f64 * 0.37).sin()).collect();
+        let solver = SparseSolver::new(n, slots.clone());
+        let factor = solver.factor(&values).expect("regular");
+        assert!(factor.single.is_some());
+        let x = factor.solve(b.clone());
+        // Backward error ‖b − A x‖/(‖A‖‖x‖ + ‖b‖), ‖A‖ ≤ 2: x is ~1e10 in the small modes.
+        let backward = |x: &[f64]| {
+            slot_residual(&slots, &values, x, &b) * norm2(&b) / (2.0 * norm2(x) + norm2(&b))
+        };
+        eprintln!("backward error {:e}, |x| {:e}", backward(&x), norm2(&x));
+        assert!(backward(&x) < 1e-15, "{:e}", backward(&x));
+        // (At this conditioning the double-precision solve itself ends in the LU.)
+        assert!(solver.s.single_failed.load(Ordering::Relaxed));
+        let next = solver.refactor(&values, Some(factor)).expect("regular");
+        assert!(next.single.is_none());
+        let y = next.solve(b.clone());
+        assert!(backward(&y) < 1e-15, "{:e}", backward(&y));
     }
 }
