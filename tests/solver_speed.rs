@@ -97,3 +97,23 @@ fn the_damped_error_controlled_tire_runs_bit_identically_twice() {
         );
     }
 }
+
+/// The four-tire Jackal's saddle-point Newton matrix (rigid chassis and wheels, ANCF tires,
+/// 45 constraint rows): with the Euler parameters' massless directions left out of the
+/// equilibration and the stronger regularization where chains of replaced pivots overflow
+/// L, its LDLᵀ preconditions every solve (before: L overflowed and every solve of the run
+/// went through the sparse LU; 0.01 s took 2.2 s of solves against 0.5 s now).
+#[test]
+fn the_four_tire_jackal_solves_without_the_lu() {
+    let built = common::build_sample("jackal_flexible_tires.toml");
+    let settings = DynamicSettings {
+        t_end: 2e-3,
+        step: 2e-4,
+        output_interval: Some(1e-3),
+        ..DynamicSettings::default()
+    };
+    let solution = solve_system(&built.model.system, &settings).expect("the Jackal settles");
+    let p = &solution.profile;
+    assert_eq!(p.lu_fallbacks, 0, "{p:?}");
+    assert!(p.solves > 0, "{p:?}");
+}

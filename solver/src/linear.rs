@@ -2,8 +2,8 @@
 //!
 //! A matrix is given by its values on a fixed list of `(row, column)` slots (duplicates
 //! summed), the pattern that a system compiles once. It is equilibrated symmetrically,
-//! Ã = D A D with d_i = 1/√|A_ii| (1 where A_ii = 0), and a solve returns x = D ỹ for
-//! Ã ỹ = D b.
+//! Ã = D A D with d_i = 1/√|A_ii| (1 where A_ii is zero or at round-off of the largest
+//! diagonal), and a solve returns x = D ỹ for Ã ỹ = D b.
 //!
 //! Newton matrices of mechanical systems are symmetric up to a small part (follower
 //! pressure, damping and friction, gyroscopic terms), and their pattern is symmetric. So
@@ -13,7 +13,10 @@
 //! (van der Vorst 1992; faer's implementation) to τ = 1e-12. Pivots of the wrong sign or
 //! below 1e-13 (the zero block of constraint multipliers eliminated before their
 //! coordinates) are replaced by ±1e-8 (dynamic regularization), which only the
-//! preconditioner sees: the Krylov iteration solves the true matrix. When the iteration
+//! preconditioner sees: the Krylov iteration solves the true matrix. Where chains of such
+//! pivots overflow L (each grows it by 1e8; the four-tire Jackal's saddle point does), the
+//! LDLᵀ is redone with pivots below 1e-6 replaced by ±1e-3, a weaker preconditioner that the
+//! iteration corrects. When the iteration
 //! does not reach τ, checked on the true residual (an indefinite or strongly unsymmetric
 //! matrix), the solve falls back to faer's sparse LU with partial pivoting (COLAMD
 //! ordering) of Ã, computed once per factor. Inexact solves (Newton's, η ≥ 1e-8,
@@ -65,6 +68,10 @@ const CHECK_TOLERANCE: f64 = 1e-10;
 const MAX_KRYLOV_ITERATIONS: usize = 40;
 /// Dynamic regularization of the LDLᵀ pivots (equilibrated scale, diagonal ≈ ±1).
 const PIVOT_THRESHOLD: f64 = 1e-13;
+/// The regularization of a second LDLᵀ when the first broke down (non-finite L: chains of
+/// pivots replaced by 1e-8 grow the factor by 1e8 each): pivots below 1e-6 become ±1e-3.
+const RETRY_PIVOT_THRESHOLD: f64 = 1e-6;
+const RETRY_PIVOT_REPLACEMENT: f64 = 1e-3;
 const PIVOT_REPLACEMENT: f64 = 1e-8;
 
 /// Counters of the work done on one pattern (all factors and solves).
@@ -332,14 +339,36 @@ impl SparseSolver {
     }
 }
 
-/// The numeric LDLᵀ of the lower triangle `lower` (values on `pattern`) into `out`, with
-/// pivots of the wrong sign or below the threshold replaced; false when it fails or is not
-/// finite.
+/// The numeric LDLᵀ of the lower triangle `lower` (values on `pattern`) into `out`,
+/// regularized as in the module doc, and more strongly where that breaks down; false when
+/// neither gives a finite factor.
 fn numeric_ldlt<T>(
     symbolic: &SymbolicCholesky<usize>,
     pattern: &SymbolicSparseColMat<usize>,
     lower: &[T],
     signs: &[i8],
+    out: &mut Vec<T>,
+) -> bool
+where
+    T: faer::traits::RealField + Copy + num_traits::Float,
+{
+    [
+        (PIVOT_THRESHOLD, PIVOT_REPLACEMENT),
+        (RETRY_PIVOT_THRESHOLD, RETRY_PIVOT_REPLACEMENT),
+    ]
+    .into_iter()
+    .any(|regularization| regularized_ldlt(symbolic, pattern, lower, signs, regularization, out))
+}
+
+/// The numeric LDLᵀ of the lower triangle `lower` (values on `pattern`) into `out`, with
+/// pivots of the wrong sign or below `threshold` replaced by ±`replacement`; false when it
+/// fails or is not finite.
+fn regularized_ldlt<T>(
+    symbolic: &SymbolicCholesky<usize>,
+    pattern: &SymbolicSparseColMat<usize>,
+    lower: &[T],
+    signs: &[i8],
+    (threshold, replacement): (f64, f64),
     out: &mut Vec<T>,
 ) -> bool
 where
@@ -359,8 +388,8 @@ where
             Side::Lower,
             LdltRegularization {
                 dynamic_regularization_signs: Some(signs),
-                dynamic_regularization_delta: cast(PIVOT_REPLACEMENT),
-                dynamic_regularization_epsilon: cast(PIVOT_THRESHOLD),
+                dynamic_regularization_delta: cast(replacement),
+                dynamic_regularization_epsilon: cast(threshold),
             },
             par,
             MemStack::new(&mut mem),
@@ -672,10 +701,15 @@ impl Factor {
 
 /// Symmetric diagonal equilibration d_i = 1/√|A_ii| (1 where A_ii = 0 or is not finite).
 fn equilibration(diagonal: &[f64]) -> Vec<f64> {
+    let largest = diagonal
+        .iter()
+        .filter(|k| k.is_finite())
+        .fold(0.0f64, |m, k| m.max(k.abs()));
+    let zero = f64::EPSILON * largest;
     diagonal
         .iter()
         .map(|&k| {
-            if k.abs() > 0.0 && k.is_finite() {
+            if k.abs() > zero && k.is_finite() {
                 1.0 / k.abs().sqrt()
             } else {
                 1.0
