@@ -44,10 +44,24 @@ pub struct MassSchur {
     z: DMatrix<f64>,
 }
 
-/// The weight w_b = tr(M_θθ)/12 of a body's normalization row, on its row-major n × n
-/// mass block ([`SystemPattern::augment_normalizations`]).
-pub(crate) fn normalization_weight(mass: &[f64], n: usize) -> f64 {
-    (3..7).map(|k| mass[k * n + k]).sum::<f64>() / 12.0
+/// Makes a body's row-major n × n mass block definite along its Euler parameters θ
+/// (coordinates 3..7): M̂ = M + w nᵀn with n = 2θᵀ and w = tr(M_θθ)/12, and adds nᵀ w c to
+/// the block's right-hand side on θ (`rhs_theta`), c the normalization row's right-hand
+/// side ([`SystemPattern::augment_normalizations`] explains why Δv is unchanged).
+pub(crate) fn augment_body(
+    mass: &mut [f64],
+    n: usize,
+    theta: &[f64],
+    c: f64,
+    rhs_theta: &mut [f64],
+) {
+    let w = (3..7).map(|k| mass[k * n + k]).sum::<f64>() / 12.0;
+    for i in 0..4 {
+        for j in 0..4 {
+            mass[(3 + i) * n + 3 + j] += 4.0 * w * theta[i] * theta[j];
+        }
+        rhs_theta[i] += 2.0 * theta[i] * w * c;
+    }
 }
 
 impl MassSchur {
@@ -152,15 +166,9 @@ impl MassSchur {
             let body_first = system.body_first(b);
             let mut mass = system.bodies[b].mass_block(&q[body_first..body_first + n]);
             let theta = &q[body_first + 3..body_first + 7];
-            let weight = normalization_weight(&mass, n);
-            let c = g[first_normalization + b];
             let mut fb = DVector::from_column_slice(&f[first..first + n]);
-            for i in 0..4 {
-                for j in 0..4 {
-                    mass[(3 + i) * n + 3 + j] += 4.0 * weight * theta[i] * theta[j];
-                }
-                fb[3 + i] += 2.0 * theta[i] * weight * c;
-            }
+            let c = g[first_normalization + b];
+            augment_body(&mut mass, n, theta, c, &mut fb.as_mut_slice()[3..7]);
             let chol = DMatrix::from_row_slice(n, n, &mass).cholesky()?;
             y[first..first + n].copy_from_slice(chol.solve(&fb).as_slice());
             let mut gt = DMatrix::<f64>::zeros(n, n_c);

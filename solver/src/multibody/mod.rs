@@ -11,6 +11,7 @@ pub mod forces;
 pub mod integrator;
 pub mod joints;
 pub mod mass_schur;
+mod newton_report;
 pub mod pattern;
 pub mod rigid;
 pub mod rotation;

@@ -397,14 +397,14 @@ impl SystemPattern {
         let mut offset = self.asm.slots().len();
         for (b, &(first, n)) in self.blocks.iter().enumerate() {
             let theta = &q[system.body_first(b) + 3..system.body_first(b) + 7];
-            let w = super::mass_schur::normalization_weight(&values[offset..offset + n * n], n);
             let c = rhs[self.n_q + first_normalization + b];
-            for i in 0..4 {
-                for j in 0..4 {
-                    values[offset + (3 + i) * n + 3 + j] += 4.0 * w * theta[i] * theta[j];
-                }
-                rhs[first + 3 + i] += 2.0 * theta[i] * w * c;
-            }
+            super::mass_schur::augment_body(
+                &mut values[offset..offset + n * n],
+                n,
+                theta,
+                c,
+                &mut rhs[first + 3..first + 7],
+            );
             offset += n * n;
         }
     }
