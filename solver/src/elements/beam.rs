@@ -403,7 +403,7 @@ pub(crate) fn gcm<const D: usize, const N: usize, const V: usize>(
 ) -> Law<D, N, V> {
     Law {
         terms: vec![Term::Plain {
-            points,
+            points: points.into(),
             law: Constitutive::Linear(d),
         }],
     }
@@ -419,11 +419,11 @@ pub(crate) fn ecm<const D: usize, const N: usize, const V: usize>(
     Law {
         terms: vec![
             Term::Plain {
-                points: full,
+                points: full.into(),
                 law: Constitutive::Linear(d0),
             },
             Term::Plain {
-                points: reduced,
+                points: reduced.into(),
                 law: Constitutive::Linear(dnu),
             },
         ],

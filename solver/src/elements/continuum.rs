@@ -24,6 +24,7 @@
 //!
 //! The kernel is the project's own science, written here by hand.
 
+pub use super::point_blocks::PointBlocks;
 use super::tangent_batch::{PlainTangent, TANGENT_SCRATCH};
 use crate::hyperelastic::MooneyRivlinPart;
 use nalgebra::{SMatrix, SVector};
@@ -164,7 +165,7 @@ fn isotropic_stress<const V: usize>(
 pub enum Term<const D: usize, const N: usize, const V: usize> {
     /// Q = ∫ Bᵀ σ(ε) dV₀ (GCM, each half of ECM, layers, Mooney–Rivlin parts).
     Plain {
-        points: Vec<Point<D, N>>,
+        points: PointBlocks<D, N>,
         law: Constitutive<V>,
     },
     /// Strain split σ = E^c ε^c + E^k ε^k; `ec`, `ek` shared (len 1) or per point.
@@ -347,29 +348,22 @@ fn add_geometric<const D: usize, const N: usize>(
     }
 }
 
-/// Force of σ(ε) at one point; with `tangent`, the point's material and geometric tangent
-/// parts are gathered into it.
+/// The material and geometric tangent parts of σ(ε) at one point, gathered into `tangent`
+/// (the force comes from the block pass, [`PointBlocks::add_force`], with or without it).
 #[inline]
-fn plain_point<const D: usize, const N: usize, const V: usize>(
+fn plain_point_tangent<const D: usize, const N: usize, const V: usize>(
     p: &Point<D, N>,
     law: &Constitutive<V>,
     index: usize,
     u: &[f64],
-    q: &mut [f64],
-    tangent: Option<&mut PlainTangent<'_, D, N, V>>,
+    tangent: &mut PlainTangent<'_, D, N, V>,
 ) {
     // F₀ = Σ e₀_k g_kᵀ = J₀J₀⁻¹ = I, so F = I + H with H = Σ u_k g_kᵀ.
     let h = deformation(u, &p.g);
     let f = SMatrix::<f64, D, D>::identity() + h;
     let eps: SVector<f64, V> = green(&h, None);
-    match tangent {
-        Some(tangent) => {
-            let (sigma, d) = law.stress_tangent(index, &eps);
-            add_force(q, &f, &p.g, &sigma, p.w);
-            tangent.push(&f, &p.g, &d, &stress_tensor::<D, V>(&sigma), p.w);
-        }
-        None => add_force(q, &f, &p.g, &law.stress(index, &eps), p.w),
-    }
+    let (sigma, d) = law.stress_tangent(index, &eps);
+    tangent.push(&f, &p.g, &d, &stress_tensor::<D, V>(&sigma), p.w);
 }
 
 impl<const D: usize, const N: usize, const V: usize> Law<D, N, V> {
@@ -383,7 +377,7 @@ impl<const D: usize, const N: usize, const V: usize> Law<D, N, V> {
                     if let Term::Plain { points, law } = term {
                         for (i, p) in points.iter().enumerate() {
                             tangent.make_room();
-                            plain_point(p, law, i, u, q, Some(&mut tangent));
+                            plain_point_tangent(&p, law, i, u, &mut tangent);
                         }
                     }
                 }
@@ -392,13 +386,7 @@ impl<const D: usize, const N: usize, const V: usize> Law<D, N, V> {
         }
         for term in &self.terms {
             match term {
-                Term::Plain { points, law } => {
-                    if k.is_none() {
-                        for (i, p) in points.iter().enumerate() {
-                            plain_point(p, law, i, u, q, None);
-                        }
-                    }
-                }
+                Term::Plain { points, law } => points.add_force(law, u, None, true, q),
                 Term::Split { points, ec, ek } => {
                     for (i, sp) in points.iter().enumerate() {
                         let (ec, ek) = (&ec[i.min(ec.len() - 1)], &ek[i.min(ek.len() - 1)]);
@@ -425,10 +413,7 @@ impl<const D: usize, const N: usize, const V: usize> Law<D, N, V> {
             let Term::Plain { points, law } = term else {
                 return None;
             };
-            for (i, p) in points.iter().enumerate() {
-                let eps: SVector<f64, V> = green(&deformation(u, &p.g), None);
-                total += p.w * law.energy(i, &eps);
-            }
+            total += points.strain_energy(u, |i, eps| law.energy(i, eps));
         }
         Some(total)
     }

@@ -15,6 +15,7 @@ pub mod cable2d;
 pub mod continuum;
 pub mod plate;
 pub mod plate_3443;
+mod point_blocks;
 mod tangent_batch;
 mod viscous;
 

@@ -481,12 +481,12 @@ pub(super) fn build(
         }
         if let PlateMaterial::MooneyRivlin { mu10, mu01, k, .. } = spec.material {
             terms.push(Term::Plain {
-                points: full,
+                points: full.into(),
                 law: Constitutive::MooneyRivlin(MooneyRivlinPart::Deviatoric { mu10, mu01 }),
             });
             let reduced = points(e0, &region.reduced, 1.0, &shape)?;
             terms.push(Term::Plain {
-                points: reduced,
+                points: reduced.into(),
                 law: Constitutive::MooneyRivlin(MooneyRivlinPart::Volumetric { k }),
             });
             continue;
@@ -513,7 +513,7 @@ pub(super) fn build(
             Formulation::Gcm if isotropic_law(&spec.material, ks).is_some() => {
                 let (lambda, mu) = isotropic_law(&spec.material, ks).expect("checked");
                 terms.push(Term::Plain {
-                    points: full,
+                    points: full.into(),
                     law: Constitutive::Isotropic { lambda, mu },
                 });
             }

@@ -13,7 +13,7 @@
 //! B being linear in F: one batched product per point ([`super::tangent_batch`]).
 //! The kernel is the project's own.
 
-use super::continuum::{add_force, deformation, green, stress_tensor, Constitutive, Law, Term};
+use super::continuum::{deformation, green, stress_tensor, Constitutive, Law, Term};
 use super::tangent_batch::{PlainTangent, TANGENT_SCRATCH};
 use nalgebra::{SMatrix, SVector};
 
@@ -66,51 +66,39 @@ impl<const D: usize, const N: usize, const V: usize> Law<D, N, V> {
         tangent: Option<(f64, f64, &mut [f64])>,
         elastic: bool,
     ) {
-        let point =
-            |p: &super::continuum::Point<D, N>,
-             law: &Constitutive<V>,
-             i: usize,
-             q: &mut [f64],
-             batch: Option<(&mut PlainTangent<'_, D, N, V>, f64, f64)>| {
-                let h = deformation(u, &p.g);
-                let f = SMatrix::<f64, D, D>::identity() + h;
-                let fdot = deformation(v, &p.g);
-                // Linear laws only (checked when the damping is set): D does not depend on ε.
-                let d = law.linear_matrix(i).expect("a linear law");
-                let mut strain = alpha * strain_rate::<D, V>(&f, &fdot);
-                if elastic {
-                    strain += green::<D, V>(&h, None);
-                }
-                let sigma = d * strain;
-                add_force(q, &f, &p.g, &sigma, p.w);
-                if let Some((batch, c_k, c_d)) = batch {
-                    let stress = c_k * stress_tensor::<D, V>(&sigma);
-                    let own = c_d * alpha + if elastic { c_k } else { 0.0 };
-                    batch.push_combined(&f, own, &[(&fdot, c_k * alpha)], &p.g, &d, &stress, p.w);
-                }
-            };
-        match tangent {
-            None => {
-                for term in &self.terms {
-                    if let Term::Plain { points, law } = term {
-                        for (i, p) in points.iter().enumerate() {
-                            point(p, law, i, q, None);
-                        }
+        // The force always comes from the block pass, so it is the same with the tangent.
+        for term in &self.terms {
+            if let Term::Plain { points, law } = term {
+                points.add_force(law, u, Some((v, alpha)), elastic, q);
+            }
+        }
+        let Some((c_k, c_d, kmat)) = tangent else {
+            return;
+        };
+        TANGENT_SCRATCH.with_borrow_mut(|scratch| {
+            let mut batch = PlainTangent::<D, N, V>::new(scratch, false);
+            for term in &self.terms {
+                let Term::Plain { points, law } = term else {
+                    continue;
+                };
+                for (i, p) in points.iter().enumerate() {
+                    batch.make_room();
+                    let h = deformation(u, &p.g);
+                    let f = SMatrix::<f64, D, D>::identity() + h;
+                    let fdot = deformation(v, &p.g);
+                    // Linear laws only (checked when the damping is set): D is constant.
+                    let d = law.linear_matrix(i).expect("a linear law");
+                    let mut strain = alpha * strain_rate::<D, V>(&f, &fdot);
+                    if elastic {
+                        strain += green::<D, V>(&h, None);
                     }
+                    let stress = c_k * stress_tensor::<D, V>(&(d * strain));
+                    let own = c_d * alpha + if elastic { c_k } else { 0.0 };
+                    let rate = [(&fdot, c_k * alpha)];
+                    batch.push_combined(&f, own, &rate, &p.g, &d, &stress, p.w);
                 }
             }
-            Some((c_k, c_d, kmat)) => TANGENT_SCRATCH.with_borrow_mut(|scratch| {
-                let mut batch = PlainTangent::<D, N, V>::new(scratch, false);
-                for term in &self.terms {
-                    if let Term::Plain { points, law } = term {
-                        for (i, p) in points.iter().enumerate() {
-                            batch.make_room();
-                            point(p, law, i, q, Some((&mut batch, c_k, c_d)));
-                        }
-                    }
-                }
-                batch.finish(kmat);
-            }),
-        }
+            batch.finish(kmat);
+        });
     }
 }
