@@ -879,4 +879,4 @@ pub enum EnergyStatistic {
 }
 
 mod registry;
-pub use registry::cases;
+pub use registry::{cases, CASE_NAMES};

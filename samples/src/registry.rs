@@ -21,6 +21,42 @@ fn contact_run(
     }
 }
 
+/// The names of [`cases`], in its order, without building them: their reference solutions
+/// (RK4 at h = 1e-5 s) take tens of milliseconds, and the CLI lists the names at every start.
+/// A test keeps the two lists equal.
+pub const CASE_NAMES: &[&str] = &[
+    "rigid-pendulum",
+    "free-body-precession",
+    "double-pendulum-spherical",
+    "contact-rest",
+    "contact-slide",
+    "contact-stick",
+    "wheel-drive",
+    "ancf-pendulum",
+    "ancf-cantilever-3d",
+    "cable-cantilever",
+    "spring-dampers",
+    "slender-cantilever",
+    "thick-cantilever",
+    "curved-cantilever",
+    "beam3d-cantilever",
+    "beam3d-axial",
+    "plate-mass",
+    "plate-rigid-motion",
+    "plate-bending",
+    "composite-layers",
+    "plate-cantilever",
+    "mooney-rivlin-block",
+    "beam3d-gravity",
+    "l-pendulum",
+    "y-pendulum",
+    "t-pendulum",
+    "tire-rim-ring",
+    "cantilever-modes",
+    "ffr-beam-modes",
+    "fsae-frame",
+];
+
 /// All validation cases, in the order `icada validate` runs them.
 pub fn cases() -> Vec<Case> {
     let mut slender = table13();
@@ -544,4 +580,13 @@ pub fn cases() -> Vec<Case> {
                 .collect(),
         },
     ]
+}
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn the_name_list_is_the_cases_names_in_order() {
+        let built: Vec<&str> = super::cases().iter().map(|c| c.name).collect();
+        assert_eq!(built, super::CASE_NAMES);
+    }
 }

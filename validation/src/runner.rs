@@ -70,9 +70,9 @@ impl ValidationReport {
     }
 }
 
-/// Names of all cases.
+/// Names of all cases (without building them).
 pub fn case_names() -> Vec<&'static str> {
-    cases().iter().map(|c| c.name).collect()
+    icada_samples::CASE_NAMES.to_vec()
 }
 
 /// Runs one solve of a case.
