@@ -11,6 +11,37 @@ use rayon::prelude::*;
 /// rayon pool: 16 plates, or 576 two-node cables (below that the hand-off costs more).
 const PARALLEL_WORK: usize = 16 * 48 * 48;
 
+use crate::elements::MAX_COORDINATES as MAX_ELEMENT_COORDINATES;
+
+/// One element of a pass: its record, block map, force slice and tangent block.
+type ElementJob<'a, 'b> = (
+    (
+        (&'a crate::model::ElementRecord, &'a BlockMap),
+        &'a mut &'b mut [f64],
+    ),
+    Option<&'b mut [f64]>,
+);
+
+/// Adds sign · B_eᵀ a_e B_e (a_e row-major n × n) onto the element's m × m block.
+fn scatter_into(map: &BlockMap, local: &[f64], sign: f64, block: &mut [f64]) {
+    let m = map.columns.len();
+    let n = map.rows.len();
+    for (r, row) in map.rows.iter().enumerate() {
+        for (c, col) in map.rows.iter().enumerate() {
+            let k = local[r * n + c];
+            if k == 0.0 {
+                continue;
+            }
+            let k = sign * k;
+            for &(a, ca) in row {
+                for &(b, cb) in col {
+                    block[a * m + b] += ca * cb * k;
+                }
+            }
+        }
+    }
+}
+
 /// Element block in the reduced coordinates: its q columns and the local rows of B.
 #[derive(Debug)]
 struct BlockMap {
@@ -20,6 +51,8 @@ struct BlockMap {
     columns: Vec<usize>,
     /// Per local coordinate: (position in `columns`, coefficient).
     rows: Vec<Vec<(usize, f64)>>,
+    /// Every coordinate free and distinct (B_e = I): the element's block is its own tangent.
+    identity: bool,
 }
 
 /// A sparse matrix by rows (compressed; see [`Assembler::compress`]).
@@ -61,6 +94,11 @@ pub struct Assembler {
     value_count: usize,
     /// Per pressure load: its elements' quadrature, formed at the first evaluation.
     pressure_rules: Vec<std::sync::OnceLock<Vec<crate::pressure::PressureRule>>>,
+    /// Start of each element's force in [`Assembler::element_forces`] (one past the last
+    /// element at the end).
+    force_offsets: Vec<usize>,
+    /// The element forces of one pass, kept between passes (no allocation per pass).
+    element_forces: std::sync::Mutex<Vec<f64>>,
 }
 
 impl Assembler {
@@ -122,14 +160,27 @@ impl Assembler {
                     slots.push((r, c));
                 }
             }
+            let identity = rows.len() == columns.len()
+                && rows
+                    .iter()
+                    .enumerate()
+                    .all(|(r, row)| row.as_slice() == [(r, 1.0)]);
             layout.push(BlockMap {
                 offset,
                 columns,
                 rows,
+                identity,
             });
         }
         let value_count = slots.len();
+        let mut force_offsets = vec![0];
+        for rec in &model.elements {
+            force_offsets.push(force_offsets.last().copied().unwrap_or(0) + rec.coordinates.len());
+        }
+        let force_total = force_offsets.last().copied().unwrap_or(0);
         Assembler {
+            force_offsets,
+            element_forces: std::sync::Mutex::new(vec![0.0; force_total]),
             free_index,
             free,
             expansion,
@@ -163,18 +214,35 @@ impl Assembler {
     fn scatter_block(&self, e: usize, local: &[f64], values: &mut [f64]) {
         let map = &self.layout[e];
         let m = map.columns.len();
-        let n = map.rows.len();
-        let block = &mut values[map.offset..map.offset + m * m];
-        for (r, row) in map.rows.iter().enumerate() {
-            for (c, col) in map.rows.iter().enumerate() {
-                let k = local[r * n + c];
-                if k == 0.0 {
-                    continue;
-                }
-                for &(a, ca) in row {
-                    for &(b, cb) in col {
-                        block[a * m + b] += ca * cb * k;
-                    }
+        scatter_into(map, local, 1.0, &mut values[map.offset..map.offset + m * m]);
+    }
+
+    /// `values` cut into the element blocks (in element order), each `None` when absent.
+    fn element_blocks<'a>(&self, values: Option<&'a mut [f64]>) -> Vec<Option<&'a mut [f64]>> {
+        let Some(mut rest) = values else {
+            return self.layout.iter().map(|_| None).collect();
+        };
+        let mut at = 0;
+        self.layout
+            .iter()
+            .map(|map| {
+                let m = map.columns.len();
+                let (_, tail) = std::mem::take(&mut rest).split_at_mut(map.offset - at);
+                let (block, tail) = tail.split_at_mut(m * m);
+                rest = tail;
+                at = map.offset + m * m;
+                Some(block)
+            })
+            .collect()
+    }
+
+    /// Adds Bᵀ q_e of every element force (flat, at `force_offsets`) onto `force`.
+    fn reduce_element_forces(&self, forces: &[f64], force: &mut [f64]) {
+        for (e, map) in self.layout.iter().enumerate() {
+            let q = &forces[self.force_offsets[e]..self.force_offsets[e + 1]];
+            for (qi, row) in q.iter().zip(&map.rows) {
+                for &(a, c) in row {
+                    force[map.columns[a]] += c * qi;
                 }
             }
         }
@@ -215,23 +283,49 @@ impl Assembler {
         rates: Option<(&[f64], f64)>,
         values: Option<&mut [f64]>,
     ) -> Vec<f64> {
-        let want_k = values.is_some();
-        let local = |rec: &crate::model::ElementRecord| {
+        let mut forces = self
+            .element_forces
+            .lock()
+            .unwrap_or_else(|poisoned| poisoned.into_inner());
+        let mut parts: Vec<&mut [f64]> = Vec::with_capacity(self.layout.len());
+        let mut rest = forces.as_mut_slice();
+        for w in self.force_offsets.windows(2) {
+            let (part, tail) = std::mem::take(&mut rest).split_at_mut(w[1] - w[0]);
+            parts.push(part);
+            rest = tail;
+        }
+        let blocks = self.element_blocks(values);
+        let job = |(((rec, map), q), block): ElementJob<'_, '_>| {
             let n = rec.coordinates.len();
-            let e: Vec<f64> = rec.coordinates.iter().map(|&i| p[i]).collect();
-            let mut q = vec![0.0; n];
-            let mut k = if want_k { vec![0.0; n * n] } else { Vec::new() };
-            match rates.filter(|_| rec.element.structural_damping() > 0.0) {
-                Some((v, w)) => {
-                    let ve: Vec<f64> = rec.coordinates.iter().map(|&i| v[i]).collect();
-                    let tangent = want_k.then_some((w, k.as_mut_slice()));
-                    rec.element.add_elastic_damped(&e, &ve, &mut q, tangent);
-                }
-                None => rec
-                    .element
-                    .add_elastic(&e, &mut q, want_k.then_some(k.as_mut_slice())),
+            let mut e = [0.0; MAX_ELEMENT_COORDINATES];
+            for (x, &i) in e.iter_mut().zip(&rec.coordinates) {
+                *x = p[i];
             }
-            (q, k)
+            let e = &e[..n];
+            q.fill(0.0);
+            let mut run = |k: Option<&mut [f64]>| match rates
+                .filter(|_| rec.element.structural_damping() > 0.0)
+            {
+                Some((v, w)) => {
+                    let mut ve = [0.0; MAX_ELEMENT_COORDINATES];
+                    for (x, &i) in ve.iter_mut().zip(&rec.coordinates) {
+                        *x = v[i];
+                    }
+                    rec.element
+                        .add_elastic_damped(e, &ve[..n], q, k.map(|k| (w, k)));
+                }
+                None => rec.element.add_elastic(e, q, k),
+            };
+            // The tangent goes straight into the element's block when B_e = I, else through
+            // a local block on the stack and B_eᵀ K_e B_e.
+            match block {
+                Some(block) if !map.identity => {
+                    let mut local = [0.0; MAX_ELEMENT_COORDINATES * MAX_ELEMENT_COORDINATES];
+                    run(Some(&mut local[..n * n]));
+                    scatter_into(map, &local[..n * n], 1.0, block);
+                }
+                block => run(block),
+            }
         };
         // Small meshes are cheaper on one thread than the pool's hand-off.
         let work: usize = model
@@ -239,25 +333,26 @@ impl Assembler {
             .iter()
             .map(|r| r.coordinates.len().pow(2))
             .sum();
-        let parallel = work >= PARALLEL_WORK;
-        let locals: Vec<(Vec<f64>, Vec<f64>)> = if parallel {
-            model.elements.par_iter().map(local).collect()
+        if work >= PARALLEL_WORK {
+            model
+                .elements
+                .par_iter()
+                .zip(self.layout.par_iter())
+                .zip(parts.par_iter_mut())
+                .zip(blocks.into_par_iter())
+                .for_each(job);
         } else {
-            model.elements.iter().map(local).collect()
-        };
+            model
+                .elements
+                .iter()
+                .zip(self.layout.iter())
+                .zip(parts.iter_mut())
+                .zip(blocks)
+                .for_each(job);
+        }
+        drop(parts);
         let mut force = vec![0.0; self.free.len()];
-        for (map, (q, _)) in self.layout.iter().zip(&locals) {
-            for (qi, row) in q.iter().zip(&map.rows) {
-                for &(a, c) in row {
-                    force[map.columns[a]] += c * qi;
-                }
-            }
-        }
-        if let Some(values) = values {
-            for (e, (_, k)) in locals.iter().enumerate() {
-                self.scatter_block(e, k, values);
-            }
-        }
+        self.reduce_element_forces(&forces, &mut force);
         force
     }
 
@@ -288,40 +383,52 @@ impl Assembler {
                     .collect()
             });
             let want_k = values.is_some();
-            // Plate elements only (48 coordinates): the force on the stack, the stiffness
-            // allocated only when asked for.
-            let blocks: Vec<(usize, [f64; 48], Vec<f64>)> = load
+            let mut element_blocks = self.element_blocks(values.as_deref_mut());
+            // An element listed twice has its block taken already: its stiffness is returned
+            // and added after the parallel pass.
+            let jobs: Vec<_> = load
                 .elements
-                .par_iter()
+                .iter()
                 .zip(rules)
-                .map(|(&e, rule)| {
+                .map(|(&e, rule)| (e, rule, element_blocks[e].take()))
+                .collect();
+            let results: Vec<(usize, [f64; MAX_ELEMENT_COORDINATES], Option<Vec<f64>>)> = jobs
+                .into_par_iter()
+                .map(|(e, rule, block)| {
                     let rec = &model.elements[e];
                     let n = rec.coordinates.len();
-                    let mut local = [0.0; 48];
+                    let mut local = [0.0; MAX_ELEMENT_COORDINATES];
                     for (x, &i) in local.iter_mut().zip(&rec.coordinates) {
                         *x = p[i];
                     }
-                    let mut q = [0.0; 48];
-                    let mut k = if want_k { vec![0.0; n * n] } else { Vec::new() };
-                    crate::pressure::add_rule_pressure(
-                        rule,
-                        &local[..n],
-                        pressure,
-                        &mut q[..n],
-                        want_k.then_some(k.as_mut_slice()),
-                    );
-                    k.iter_mut().for_each(|v| *v = -*v);
-                    (e, q, k)
+                    let mut q = [0.0; MAX_ELEMENT_COORDINATES];
+                    let x = &local[..n];
+                    if !want_k {
+                        crate::pressure::add_rule_pressure(rule, x, pressure, &mut q[..n], None);
+                        return (e, q, None);
+                    }
+                    let mut k = [0.0; MAX_ELEMENT_COORDINATES * MAX_ELEMENT_COORDINATES];
+                    let k = &mut k[..n * n];
+                    crate::pressure::add_rule_pressure(rule, x, pressure, &mut q[..n], Some(k));
+                    let left = match block {
+                        Some(block) => {
+                            scatter_into(&self.layout[e], k, -1.0, block);
+                            None
+                        }
+                        None => Some(k.iter().map(|v| -v).collect()),
+                    };
+                    (e, q, left)
                 })
                 .collect();
-            for (e, q, k) in blocks {
+            drop(element_blocks);
+            for (e, q, left) in results {
                 let map = &self.layout[e];
                 for (qi, row) in q.iter().zip(&map.rows) {
                     for &(a, c) in row {
                         force[map.columns[a]] += c * qi;
                     }
                 }
-                if let Some(values) = values.as_deref_mut() {
+                if let (Some(values), Some(k)) = (values.as_deref_mut(), left) {
                     self.scatter_block(e, &k, values);
                 }
             }

@@ -129,8 +129,9 @@ impl StructuralModel {
         }
         if gravity.iter().any(|&g| g != 0.0) {
             for rec in &self.elements {
-                let mut q = vec![0.0; rec.coordinates.len()];
-                rec.element.add_body_force(gravity, &mut q);
+                let mut q = [0.0; crate::elements::MAX_COORDINATES];
+                let q = &mut q[..rec.coordinates.len()];
+                rec.element.add_body_force(gravity, q);
                 for (qi, &gi) in q.iter().zip(&rec.coordinates) {
                     f[gi] += qi;
                 }

@@ -78,11 +78,13 @@ impl CableLaw {
             let b = gather(e, &p.dds);
             let da = gather(u, &p.ds);
             let n = a.norm_squared();
-            let eps = (p.a0.dot(&da) + 0.5 * da.norm_squared()) / p.n0;
+            let inv_n0 = 1.0 / p.n0;
+            let eps = (p.a0.dot(&da) + 0.5 * da.norm_squared()) * inv_n0;
             let c = a[0] * b[1] - a[1] * b[0];
-            // n^(−3/2), n^(−5/2), n^(−7/2) without powf.
-            let f = 1.0 / (n * n.sqrt());
-            let f5 = f / n;
+            // n^(−3/2) and n^(−5/2) from one square root and one division.
+            let rs = 1.0 / n.sqrt();
+            let f = rs * rs * rs;
+            let f5 = f * rs * rs;
             let kappa = c * f;
             let dk = kappa - p.kappa0;
             // ∂c/∂a = P b, ∂c/∂b = Pᵀ a; ∂f/∂a = −3 n^(−5/2) a.
@@ -91,12 +93,13 @@ impl CableLaw {
             let dfa = -3.0 * f5 * a;
             let dka = f * dca + c * dfa;
             let dkb = f * dcb;
-            // Generalized gradients per shape function: d/de_k = s'_k ∂/∂a + s''_k ∂/∂b.
+            // d/de_k = s'_k ∂/∂a + s''_k ∂/∂b of w (½EA ε² + ½EI (κ − κ₀)²).
+            let bend = p.w * self.ei * dk;
+            let along_a = (p.w * self.ea * eps * inv_n0) * a + bend * dka;
+            let along_b = bend * dkb;
             for kk in 0..4 {
-                let ge = p.ds[kk] / p.n0 * a;
-                let gk = p.ds[kk] * dka + p.dds[kk] * dkb;
                 for c2 in 0..2 {
-                    q[2 * kk + c2] += p.w * (self.ea * eps * ge[c2] + self.ei * dk * gk[c2]);
+                    q[2 * kk + c2] += p.ds[kk] * along_a[c2] + p.dds[kk] * along_b[c2];
                 }
             }
             if let Some(kmat) = k.as_deref_mut() {
@@ -112,8 +115,8 @@ impl CableLaw {
                         // Second derivative of κ along (r, s) blocks: sr ss Kaa + sr ts Kab + tr ss Kabᵀ.
                         let hk = sr * ss * kaa + sr * ts * kab + tr * ss * kab.transpose();
                         let ea_part = self.ea
-                            * ((sr / p.n0 * a) * (ss / p.n0 * a).transpose()
-                                + eps * sr * ss / p.n0 * Matrix2::identity());
+                            * ((sr * inv_n0 * a) * (ss * inv_n0 * a).transpose()
+                                + eps * sr * ss * inv_n0 * Matrix2::identity());
                         let ei_part = self.ei * (gr * gs.transpose() + dk * hk);
                         let blk = p.w * (ea_part + ei_part);
                         for i in 0..2 {

@@ -20,6 +20,9 @@ mod tangent_batch;
 mod viscous;
 
 pub use beam::{BeamSpec, QuadratureOrder};
+
+/// Most coordinates of one element (the plate-3443: 16 vectors of 3).
+pub const MAX_COORDINATES: usize = 48;
 pub use plate::{Layer, Orthotropic, PlateMaterial, PlateQuadrature, PlateSpec};
 
 use crate::material::LinearElastic;
