@@ -55,12 +55,11 @@ pub struct CableLaw {
 
 const P: Matrix2<f64> = Matrix2::new(0.0, 1.0, -1.0, 0.0);
 
+/// Σ s_k e_k over the four vectors, summed in pairs (a shorter dependency chain).
+#[inline]
 fn gather(e: &[f64], s: &[f64; 4]) -> Vector2<f64> {
-    let mut v = Vector2::zeros();
-    for k in 0..4 {
-        v += s[k] * Vector2::new(e[2 * k], e[2 * k + 1]);
-    }
-    v
+    let term = |k: usize| s[k] * Vector2::new(e[2 * k], e[2 * k + 1]);
+    (term(0) + term(1)) + (term(2) + term(3))
 }
 
 /// κ = (a × b)/|a|³ with a = r_x, b = r_xx.
@@ -73,6 +72,8 @@ impl CableLaw {
     /// Adds Q(e) and optionally ∂Q/∂e (row-major 8 × 8); `u = e − e₀` keeps the axial
     /// strain free of cancellation (a·a − n₀ = 2a₀·Δa + Δa·Δa).
     pub fn add_elastic(&self, e: &[f64], u: &[f64], q: &mut [f64], mut k: Option<&mut [f64]>) {
+        // Q accumulates in registers over the points (no store–load chain between them).
+        let mut force = [0.0; 8];
         for p in &self.points {
             let a = gather(e, &p.ds);
             let b = gather(e, &p.dds);
@@ -99,7 +100,7 @@ impl CableLaw {
             let along_b = bend * dkb;
             for kk in 0..4 {
                 for c2 in 0..2 {
-                    q[2 * kk + c2] += p.ds[kk] * along_a[c2] + p.dds[kk] * along_b[c2];
+                    force[2 * kk + c2] += p.ds[kk] * along_a[c2] + p.dds[kk] * along_b[c2];
                 }
             }
             if let Some(kmat) = k.as_deref_mut() {
@@ -127,6 +128,9 @@ impl CableLaw {
                     }
                 }
             }
+        }
+        for (qi, fi) in q.iter_mut().zip(force) {
+            *qi += fi;
         }
     }
 
