@@ -220,10 +220,12 @@ fn plate_layered_force(bencher: divan::Bencher) {
     bench_element(bencher, &el, &e, false);
 }
 
-/// Follower pressure (Nanson, §2.2.1) on a plate at `points`² points, with its load
-/// stiffness when `stiffness`.
+/// Follower pressure (Nanson, §2.2.1) on a plate at `points`² points on its formed rule,
+/// with its load stiffness when `stiffness`.
 fn bench_plate_pressure(bencher: divan::Bencher, points: usize, stiffness: bool) {
     let (el, e) = plate(Formulation::Gcm, PLATE_RULES[1]);
+    // The solver forms each element's rule once per run and evaluates it at every residual.
+    let rule = icada_solver::pressure::pressure_rule(&el, -0.025, points);
     let mut q = vec![0.0; 48];
     let mut k = vec![0.0; 48 * 48];
     bencher.bench_local(|| {
@@ -231,16 +233,27 @@ fn bench_plate_pressure(bencher: divan::Bencher, points: usize, stiffness: bool)
         if stiffness {
             k.iter_mut().for_each(|x| *x = 0.0);
         }
-        icada_solver::pressure::add_plate_pressure(
-            &el,
+        icada_solver::pressure::add_rule_pressure(
+            &rule,
             divan::black_box(&e),
             2e5,
-            -0.025,
-            points,
             &mut q,
             stiffness.then_some(k.as_mut_slice()),
         );
         divan::black_box((&q, &k));
+    });
+}
+
+/// The rule of [`bench_plate_pressure`] formed from the element (once per element and run).
+#[divan::bench(args = [4, 10])]
+fn plate_pressure_rule(bencher: divan::Bencher, points: usize) {
+    let (el, _) = plate(Formulation::Gcm, PLATE_RULES[1]);
+    bencher.bench_local(|| {
+        divan::black_box(icada_solver::pressure::pressure_rule(
+            &el,
+            divan::black_box(-0.025),
+            points,
+        ))
     });
 }
 

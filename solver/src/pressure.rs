@@ -125,6 +125,16 @@ fn dot16(a: &[f64; 16], b: &[f64; 16]) -> f64 {
     a.iter().zip(b).map(|(x, y)| x * y).sum()
 }
 
+/// q_(3k + a) += force[a][k].
+#[inline]
+fn add_nodal_force(force: &[[f64; 16]; 3], q: &mut [f64]) {
+    for (kk, qk) in q.chunks_exact_mut(3).enumerate() {
+        for (a, x) in qk.iter_mut().enumerate() {
+            *x += force[a][kk];
+        }
+    }
+}
+
 /// [`add_plate_pressure`] on a rule formed beforehand.
 ///
 /// The load stiffness is summed over the points before it is spread into 3 × 3 blocks:
@@ -142,7 +152,21 @@ pub fn add_rule_pressure(
     // Nodal coordinates by component: nodal[a][k] = e[3k + a].
     let nodal: [[f64; 16]; 3] = std::array::from_fn(|a| std::array::from_fn(|k| e[3 * k + a]));
     let mut force = [[0.0; 16]; 3];
-    let stiffness = k.is_some();
+    let Some(k) = k else {
+        // The force alone: no stiffness tensor formed (or zeroed).
+        for p in &rule.points {
+            let rx = Vector3::from_fn(|a, _| dot16(&p.gx, &nodal[a]));
+            let ry = Vector3::from_fn(|a, _| dot16(&p.gy, &nodal[a]));
+            let area = rx.cross(&ry) * (pressure * p.w);
+            for (fa, aa) in force.iter_mut().zip(area.iter()) {
+                for (f, s) in fa.iter_mut().zip(&p.s) {
+                    *f += s * aa;
+                }
+            }
+        }
+        add_nodal_force(&force, q);
+        return;
+    };
     // t[j][k][m]: component j of t_km.
     let mut t = [[[0.0; 16]; 16]; 3];
     for p in &rule.points {
@@ -154,9 +178,6 @@ pub fn add_rule_pressure(
             for (f, s) in fa.iter_mut().zip(&p.s) {
                 *f += s * aa;
             }
-        }
-        if !stiffness {
-            continue;
         }
         let b: [[f64; 16]; 3] =
             std::array::from_fn(|j| std::array::from_fn(|m| p.gy[m] * rx[j] - p.gx[m] * ry[j]));
@@ -172,12 +193,7 @@ pub fn add_rule_pressure(
             }
         }
     }
-    for (kk, qk) in q.chunks_exact_mut(3).enumerate() {
-        for (a, x) in qk.iter_mut().enumerate() {
-            *x += force[a][kk];
-        }
-    }
-    let Some(k) = k else { return };
+    add_nodal_force(&force, q);
     for kk in 0..16 {
         for m in 0..16 {
             let (t1, t2, t3) = (t[0][kk][m], t[1][kk][m], t[2][kk][m]);
