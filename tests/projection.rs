@@ -19,7 +19,7 @@ fn projection(system: &MultibodySystem, augment: bool) -> (Vec<f64>, usize) {
     }
     let rows = system.constraint_rows(&q, &v, 0.0);
     let mass = pat.asm.mass_values(&system.structural);
-    let mut values = pat.values(system, &q, &mass, None, &rows, None, 1.0, 0.0, 1.0);
+    let mut values = pat.mass_constraint_values(system, &q, &mass, &rows);
     let mut rhs = vec![0.0; pat.n_q];
     rhs.extend(
         rows.iter()
@@ -142,7 +142,7 @@ fn the_solve_through_the_constant_mass_matches_the_whole_matrix() {
                     .fold(max_abs(&g), f64::max);
                 (max_abs(&first_row) / scale).max(max_abs(&second_row) / second_scale)
             };
-            let mut values = pat.values(system, &q, &mass, None, &rows, None, 1.0, 0.0, 1.0);
+            let mut values = pat.mass_constraint_values(system, &q, &mass, &rows);
             let mut rhs = [f.clone(), g.clone()].concat();
             if !system.bodies.is_empty() {
                 pat.augment_normalizations(system, &q, first, &mut values, &mut rhs);

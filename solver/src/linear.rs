@@ -51,7 +51,7 @@ use faer::sparse::linalg::solvers::{Lu, SymbolicLu};
 use faer::sparse::{SparseColMatRef, SymbolicSparseColMat};
 use faer::{Accum, Conj, MatMut, MatRef, Par, Side};
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
-use std::sync::{Arc, OnceLock};
+use std::sync::{Arc, Mutex, OnceLock};
 
 /// Patterns of at least this many unknowns factor S in single precision first (see the
 /// module doc).
@@ -103,6 +103,43 @@ struct Structure {
     /// Set once a single-precision LDLᵀ failed to precondition a solve on this pattern:
     /// its later factors are double precision.
     single_failed: AtomicBool,
+    /// Workspace of the numeric LDLᵀ and the single-precision copy of S, kept between
+    /// factorizations: on large meshes they take hundreds of MB, which allocated afresh the
+    /// kernel zeroes page by page at every factorization.
+    scratch: Mutex<LdltScratch>,
+}
+
+/// See [`Structure::scratch`].
+#[derive(Default)]
+struct LdltScratch {
+    workspace: Option<(StackReq, MemBuffer)>,
+    lower32: Vec<f32>,
+}
+
+impl std::fmt::Debug for LdltScratch {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("LdltScratch")
+            .field(
+                "workspace_bytes",
+                &self.workspace.as_ref().map(|w| w.0.size_bytes()),
+            )
+            .field("lower32", &self.lower32.len())
+            .finish()
+    }
+}
+
+impl LdltScratch {
+    /// A workspace of at least `req`, the kept one when it is large enough.
+    fn workspace(&mut self, req: StackReq) -> &mut MemBuffer {
+        let fits = self.workspace.as_ref().is_some_and(|(have, _)| {
+            have.size_bytes() >= req.size_bytes() && have.align_bytes() >= req.align_bytes()
+        });
+        if !fits {
+            self.workspace = None;
+            self.workspace = Some((req, MemBuffer::new(req)));
+        }
+        &mut self.workspace.as_mut().expect("formed above").1
+    }
 }
 
 /// A fixed sparsity pattern and its symbolic analyses.
@@ -222,6 +259,7 @@ impl SparseSolver {
                 lu: OnceLock::new(),
                 stats: SolverStats::default(),
                 single_failed: AtomicBool::new(false),
+                scratch: Mutex::new(LdltScratch::default()),
             }),
         }
     }
@@ -302,15 +340,23 @@ impl SparseSolver {
                 lower_values[p as usize] += weight * v;
             }
             scale_compressed(&s.lower, &scale, &mut lower_values);
-            let lower32: Vec<f32> =
-                if s.n >= SINGLE_PRECISION_MIN && !s.single_failed.load(Ordering::Relaxed) {
-                    lower_values.iter().map(|&x| x as f32).collect()
-                } else {
-                    Vec::new()
-                };
-            if !lower32.is_empty()
-                && numeric_ldlt(symbolic, &s.lower, &lower32, &signs, &mut single_ldlt)
-            {
+            let mut scratch = s.scratch.lock().unwrap_or_else(|p| p.into_inner());
+            let mut lower32 = std::mem::take(&mut scratch.lower32);
+            lower32.clear();
+            if s.n >= SINGLE_PRECISION_MIN && !s.single_failed.load(Ordering::Relaxed) {
+                lower32.extend(lower_values.iter().map(|&x| x as f32));
+            }
+            let single_ok = !lower32.is_empty()
+                && numeric_ldlt(
+                    symbolic,
+                    &s.lower,
+                    &lower32,
+                    &signs,
+                    &mut single_ldlt,
+                    &mut scratch,
+                );
+            scratch.lower32 = lower32;
+            if single_ok {
                 ldlt_ok = true;
                 ldlt.clear();
                 single = Some(SingleLdlt {
@@ -320,7 +366,14 @@ impl SparseSolver {
                     double: OnceLock::new(),
                 });
             } else {
-                ldlt_ok = numeric_ldlt(symbolic, &s.lower, &lower_values, &signs, &mut ldlt);
+                ldlt_ok = numeric_ldlt(
+                    symbolic,
+                    &s.lower,
+                    &lower_values,
+                    &signs,
+                    &mut ldlt,
+                    &mut scratch,
+                );
             }
         }
         let factor = Factor {
@@ -348,6 +401,7 @@ fn numeric_ldlt<T>(
     lower: &[T],
     signs: &[i8],
     out: &mut Vec<T>,
+    scratch: &mut LdltScratch,
 ) -> bool
 where
     T: faer::traits::RealField + Copy + num_traits::Float,
@@ -357,7 +411,17 @@ where
         (RETRY_PIVOT_THRESHOLD, RETRY_PIVOT_REPLACEMENT),
     ]
     .into_iter()
-    .any(|regularization| regularized_ldlt(symbolic, pattern, lower, signs, regularization, out))
+    .any(|regularization| {
+        regularized_ldlt(
+            symbolic,
+            pattern,
+            lower,
+            signs,
+            regularization,
+            out,
+            scratch,
+        )
+    })
 }
 
 /// The numeric LDLᵀ of the lower triangle `lower` (values on `pattern`) into `out`, with
@@ -370,6 +434,7 @@ fn regularized_ldlt<T>(
     signs: &[i8],
     (threshold, replacement): (f64, f64),
     out: &mut Vec<T>,
+    scratch: &mut LdltScratch,
 ) -> bool
 where
     T: faer::traits::RealField + Copy + num_traits::Float,
@@ -377,8 +442,8 @@ where
     out.clear();
     out.resize(symbolic.len_val(), T::zero());
     let par = faer::get_global_parallelism();
-    let mut mem =
-        MemBuffer::new(symbolic.factorize_numeric_ldlt_scratch::<T>(par, Default::default()));
+    let mem =
+        scratch.workspace(symbolic.factorize_numeric_ldlt_scratch::<T>(par, Default::default()));
     let a = SparseColMatRef::new(pattern.as_ref(), lower);
     let cast = |x: f64| T::from(x).expect("a representable constant");
     symbolic
@@ -392,7 +457,7 @@ where
                 dynamic_regularization_epsilon: cast(threshold),
             },
             par,
-            MemStack::new(&mut mem),
+            MemStack::new(mem),
             Default::default(),
         )
         .is_ok()
@@ -607,12 +672,14 @@ impl Factor {
         self.s.single_failed.store(true, Ordering::Relaxed);
         let double = single.double.get_or_init(|| {
             let mut ldlt = Vec::new();
+            let mut scratch = self.s.scratch.lock().unwrap_or_else(|p| p.into_inner());
             numeric_ldlt(
                 symbolic,
                 &self.s.lower,
                 &single.lower_values,
                 &single.signs,
                 &mut ldlt,
+                &mut scratch,
             )
             .then_some(ldlt)
         });

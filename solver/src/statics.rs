@@ -363,6 +363,7 @@ fn newton(
                     c_k: 1.0,
                     c_d: 0.0,
                 },
+                Vec::new(),
             )
         };
         if let Some(relax) = &mut relaxation {

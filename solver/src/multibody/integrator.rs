@@ -233,7 +233,7 @@ pub fn integrate(
     let sol = match through_mass {
         Some(sol) => sol,
         None => {
-            let kkt = pat.values(system, &q, &smass, None, &rows0, None, 1.0, 0.0, 1.0);
+            let kkt = pat.mass_constraint_values(system, &q, &smass, &rows0);
             let fct = factor_of(&kkt, 0.0, None, &mut prof.factor_s).ok_or(
                 DynamicError::SingularMass {
                     model: name.clone(),
@@ -351,6 +351,8 @@ pub fn integrate(
     let mut factor: Option<StepFactor> = None;
     // A factor no longer current, whose storage the next factorization reuses.
     let mut spare: Option<StepFactor> = None;
+    // The Newton matrix values of the last tangent, their storage reused by the next.
+    let mut newton_buffer: Vec<f64> = Vec::new();
     let mut projection: Option<StepFactor> = None;
     let mut k_values = Vec::new();
     let (mut steps, mut iterations, mut jacobians, mut halvings) = (0, 0, 0, 0);
@@ -528,6 +530,7 @@ pub fn integrate(
                         c_k: c_acc * beta * ht * ht,
                         c_d: c_acc * gamma * ht,
                     },
+                    std::mem::take(&mut newton_buffer),
                 );
                 prof.tangent_s += since(start);
                 let mut diagonal = vec![0.0; n_q];
@@ -544,7 +547,11 @@ pub fn integrate(
                         })
                         .collect::<Vec<_>>(),
                 );
-                match factor_of(&vals, ht, spare.take(), &mut prof.factor_s) {
+                // The factor being replaced lends its storage to the new one.
+                let recycled = factor.take().or(spare.take());
+                let formed = factor_of(&vals, ht, recycled, &mut prof.factor_s);
+                newton_buffer = vals;
+                match formed {
                     Some(f) => factor = Some(StepFactor { floor, ..f }),
                     None => {
                         reason = "the Newton matrix is singular".to_string();
@@ -684,8 +691,7 @@ pub fn integrate(
                     s.solve(system, &pat, &q1, &rows1, first_normalization, &zero, &g)
                 });
                 let dv = through_mass.map(|(dv, _)| dv).or_else(|| {
-                    let mut kkt =
-                        pat.values(system, &q1, &smass, None, &rows1, None, 1.0, 0.0, 1.0);
+                    let mut kkt = pat.mass_constraint_values(system, &q1, &smass, &rows1);
                     let mut rhs = [zero, g].concat();
                     pat.augment_normalizations(
                         system,

@@ -337,9 +337,37 @@ impl SystemPattern {
         self.n_q + self.n_c
     }
 
-    /// Values of [[c_M M + c_K K, c_λ Φ_qᵀ], [Φ_q, 0]] in pattern order.
-    pub fn values(
+    /// The saddle-point matrix [[M, Φ_qᵀ], [Φ_q, 0]] of the initial accelerations and the
+    /// velocity projection, in pattern order.
+    pub fn mass_constraint_values(
         &self,
+        system: &MultibodySystem,
+        q: &[f64],
+        structural_mass: &[f64],
+        rows: &[Row],
+    ) -> Vec<f64> {
+        let values = Vec::with_capacity(self.slot_count());
+        self.values_into(
+            values,
+            system,
+            q,
+            structural_mass,
+            None,
+            rows,
+            None,
+            1.0,
+            0.0,
+            1.0,
+        )
+    }
+
+    /// Values of [[c_M M + c_K K, c_λ Φ_qᵀ], [Φ_q, 0]] in pattern order, written into
+    /// `recycled` (its storage reused: on large meshes a fresh vector of this size is a fresh
+    /// set of pages at every tangent).
+    #[allow(clippy::too_many_arguments)]
+    pub fn values_into(
+        &self,
+        recycled: Vec<f64>,
         system: &MultibodySystem,
         q: &[f64],
         structural_mass: &[f64],
@@ -350,7 +378,9 @@ impl SystemPattern {
         c_k: f64,
         c_l: f64,
     ) -> Vec<f64> {
-        let mut values = Vec::with_capacity(self.slot_count());
+        let mut values = recycled;
+        values.clear();
+        values.reserve(self.slot_count());
         for (i, m) in structural_mass.iter().enumerate() {
             values.push(c_m * m + structural_k.map_or(0.0, |k| c_k * k[i]));
         }
@@ -377,7 +407,7 @@ impl SystemPattern {
     }
 
     /// Makes the mass block of a projection matrix [[M, Φ_qᵀ], [Φ_q, 0]] (values from
-    /// [`SystemPattern::values`] with c_m = 1, no stiffness) positive definite without
+    /// [`SystemPattern::mass_constraint_values`]) positive definite without
     /// changing the solution's Δv: each body's M_θθ = 4GᵀJG is singular along θ, so
     /// w_b n_bᵀn_b is added for its normalization row n_b = 2θᵀ with w_b = tr(M_θθ)/12 (the
     /// added eigenvalue 4w_b|θ|² is M_θθ's mean), and n_bᵀ w_b c_b to the right-hand side,

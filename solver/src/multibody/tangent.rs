@@ -37,11 +37,18 @@ pub fn newton_values(
     stiffness: &[f64],
     rows: &[super::joints::Row],
     c: Coefficients,
+    recycled: Vec<f64>,
 ) -> Vec<f64> {
     let (system, pat) = (cx.system, cx.pattern);
     let body = body_tangent(system, pat, s.q, s.v, a, lambda, t, c.c_k);
-    let mut k_total = stiffness.to_vec();
-    add_rigidity_hessian(system, pat, lambda, &mut k_total);
+    // A copy of the element-block stiffness only when the rigidity Hessian adds to it.
+    let k_total: std::borrow::Cow<'_, [f64]> = if system.structural.rigidity.is_empty() {
+        std::borrow::Cow::Borrowed(stiffness)
+    } else {
+        let mut k = stiffness.to_vec();
+        add_rigidity_hessian(system, pat, lambda, &mut k);
+        std::borrow::Cow::Owned(k)
+    };
     let zeros;
     let mass = match structural_mass {
         Some(m) => m,
@@ -50,7 +57,8 @@ pub fn newton_values(
             &zeros
         }
     };
-    let mut values = pat.values(
+    let mut values = pat.values_into(
+        recycled,
         system,
         s.q,
         mass,
