@@ -99,6 +99,9 @@ pub struct Assembler {
     force_offsets: Vec<usize>,
     /// The element forces of one pass, kept between passes (no allocation per pass).
     element_forces: std::sync::Mutex<Vec<f64>>,
+    /// Per axis, Bᵀ of the elements' load under unit gravity along it (formed at first use:
+    /// the load is linear in g and the elements do not change during a solve).
+    unit_gravity: std::sync::OnceLock<Vec<Vec<f64>>>,
 }
 
 impl Assembler {
@@ -181,6 +184,7 @@ impl Assembler {
         Assembler {
             force_offsets,
             element_forces: std::sync::Mutex::new(vec![0.0; force_total]),
+            unit_gravity: std::sync::OnceLock::new(),
             free_index,
             free,
             expansion,
@@ -192,6 +196,38 @@ impl Assembler {
                 .iter()
                 .map(|_| std::sync::OnceLock::new())
                 .collect(),
+        }
+    }
+
+    /// Adds `factor` · Bᵀ ∫ρSᵀg dV₀, the elements' gravity load on q, onto `out`.
+    pub fn add_gravity_load(
+        &self,
+        model: &StructuralModel,
+        gravity: &[f64],
+        factor: f64,
+        out: &mut [f64],
+    ) {
+        if gravity.iter().all(|&g| g == 0.0) {
+            return;
+        }
+        let unit = self.unit_gravity.get_or_init(|| {
+            (0..model.dimension)
+                .map(|axis| {
+                    let mut g = vec![0.0; model.dimension];
+                    g[axis] = 1.0;
+                    let mut f = vec![0.0; model.coordinate_count()];
+                    model.add_gravity_load(&g, &mut f);
+                    self.reduce(&f)
+                })
+                .collect()
+        });
+        for (axis, load) in unit.iter().enumerate() {
+            let scale = factor * gravity[axis];
+            if scale != 0.0 {
+                for (o, x) in out.iter_mut().zip(load) {
+                    *o += scale * x;
+                }
+            }
         }
     }
 

@@ -112,12 +112,10 @@ impl StructuralModel {
         format!("{} {}[{}]", node.name, node.vectors[c.vector], c.component)
     }
 
-    /// External load Σ s_i F_i over the load sets, s_i = `scale` of set i's time function,
-    /// plus gravity ∫ρSᵀg dV₀ of every element (`gravity`: the model's `dimension`
-    /// components; none if zero).
-    pub fn external_load(
+    /// The nodal load sets Σ s_i F_i, s_i = `scale` of set i's time function (full
+    /// coordinates; gravity is [`StructuralModel::add_gravity_load`]).
+    pub fn nodal_load(
         &self,
-        gravity: &[f64],
         scale: impl Fn(&crate::time_function::TimeFunction) -> f64,
     ) -> Vec<f64> {
         let mut f = vec![0.0; self.coordinate_count()];
@@ -127,6 +125,12 @@ impl StructuralModel {
                 f[c] += s * v;
             }
         }
+        f
+    }
+
+    /// Adds the elements' gravity load ∫ρSᵀg dV₀ onto `f` (full coordinates; `gravity`: the
+    /// model's `dimension` components, nothing added if zero).
+    pub fn add_gravity_load(&self, gravity: &[f64], f: &mut [f64]) {
         if gravity.iter().any(|&g| g != 0.0) {
             for rec in &self.elements {
                 let mut q = [0.0; crate::elements::MAX_COORDINATES];
@@ -137,7 +141,6 @@ impl StructuralModel {
                 }
             }
         }
-        f
     }
 
     /// Total mass of the elements (kg).

@@ -1,6 +1,8 @@
 //! Applied loads on the ANCF coordinates: nodal load sets F_i scaled by their time functions
-//! and the system's gravity ∫ρSᵀg dV₀ ([`crate::model::StructuralModel::external_load`]); in statics
-//! every load at its full magnitude times the load factor. They do not depend on q.
+//! ([`crate::model::StructuralModel::nodal_load`]) and the system's gravity ∫ρSᵀg dV₀, linear
+//! in g, from the per-axis unit loads the assembler forms once
+//! ([`crate::assembly::Assembler::add_gravity_load`]); in statics every load at its full
+//! magnitude times the load factor. They do not depend on q.
 
 use super::{Context, ForceTerm, State};
 use crate::multibody::system::Loading;
@@ -28,14 +30,15 @@ impl ForceTerm for AncfLoads {
         let structural = &cx.system.structural;
         let asm = &cx.pattern.asm;
         let gravity = &cx.system.gravity.as_slice()[..structural.dimension];
-        let f = match s.loading {
-            Loading::At(t) => asm.reduce(&structural.external_load(gravity, |f| f.value(t))),
-            Loading::Static(factor) => asm
-                .reduce(&structural.external_load(gravity, |_| 1.0))
-                .into_iter()
-                .map(|x| factor * x)
-                .collect(),
+        // Dynamics: each set at its time function's value; statics: all at the load factor.
+        let (factor, time) = match s.loading {
+            Loading::At(t) => (1.0, Some(t)),
+            Loading::Static(factor) => (factor, None),
         };
-        super::add_scaled(out, &f, 1.0);
+        if !structural.load_sets.is_empty() {
+            let nodal = asm.reduce(&structural.nodal_load(|f| time.map_or(1.0, |t| f.value(t))));
+            super::add_scaled(out, &nodal, factor);
+        }
+        asm.add_gravity_load(structural, gravity, factor, out);
     }
 }
