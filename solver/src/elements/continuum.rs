@@ -24,7 +24,7 @@
 //!
 //! The kernel is the project's own science, written here by hand.
 
-pub use super::point_blocks::PointBlocks;
+pub use super::point_blocks::{PointBlocks, PointState};
 use super::tangent_batch::{PlainTangent, TANGENT_SCRATCH};
 use crate::hyperelastic::MooneyRivlinPart;
 use nalgebra::{SMatrix, SVector};
@@ -348,37 +348,37 @@ fn add_geometric<const D: usize, const N: usize>(
     }
 }
 
-/// The material and geometric tangent parts of σ(ε) at one point, gathered into `tangent`
-/// (the force comes from the block pass, [`PointBlocks::add_force`], with or without it).
+/// The material and geometric tangent parts of σ(ε) at one point of the force pass,
+/// gathered into `tangent`.
 #[inline]
 fn plain_point_tangent<const D: usize, const N: usize, const V: usize>(
-    p: &Point<D, N>,
+    s: &PointState<D, N, V>,
     law: &Constitutive<V>,
-    index: usize,
-    u: &[f64],
     tangent: &mut PlainTangent<'_, D, N, V>,
 ) {
-    // F₀ = Σ e₀_k g_kᵀ = J₀J₀⁻¹ = I, so F = I + H with H = Σ u_k g_kᵀ.
-    let h = deformation(u, &p.g);
-    let f = SMatrix::<f64, D, D>::identity() + h;
-    let eps: SVector<f64, V> = green(&h, None);
-    let (sigma, d) = law.stress_tangent(index, &eps);
-    tangent.push(&f, &p.g, &d, &stress_tensor::<D, V>(&sigma), p.w);
+    let d = law
+        .linear_matrix(s.index)
+        .unwrap_or_else(|| law.stress_tangent(s.index, &s.strain).1);
+    let p = &s.point;
+    tangent.push(&s.f, &p.g, &d, &stress_tensor::<D, V>(&s.sigma), p.w);
 }
 
 impl<const D: usize, const N: usize, const V: usize> Law<D, N, V> {
     /// Adds the elastic force Q (length D·N) and, if asked, its tangent ∂Q/∂e
     /// (row-major, (D·N)²) at element coordinates `e` with displacement `u = e − e₀`.
     pub fn add_elastic(&self, e: &[f64], u: &[f64], q: &mut [f64], mut k: Option<&mut [f64]>) {
+        // With the tangent, the plain terms' force pass hands each point's F and σ to it.
+        let plain_done = k.is_some();
         if let Some(kmat) = k.as_deref_mut() {
             TANGENT_SCRATCH.with_borrow_mut(|scratch| {
                 let mut tangent = PlainTangent::<D, N, V>::new(scratch, true);
                 for term in &self.terms {
                     if let Term::Plain { points, law } = term {
-                        for (i, p) in points.iter().enumerate() {
+                        let mut visit = |s: &PointState<D, N, V>| {
                             tangent.make_room();
-                            plain_point_tangent(&p, law, i, u, &mut tangent);
-                        }
+                            plain_point_tangent(s, law, &mut tangent);
+                        };
+                        points.add_force(law, u, None, true, q, Some(&mut visit));
                     }
                 }
                 tangent.finish(kmat);
@@ -386,7 +386,11 @@ impl<const D: usize, const N: usize, const V: usize> Law<D, N, V> {
         }
         for term in &self.terms {
             match term {
-                Term::Plain { points, law } => points.add_force(law, u, None, true, q),
+                Term::Plain { points, law } => {
+                    if !plain_done {
+                        points.add_force(law, u, None, true, q, None);
+                    }
+                }
                 Term::Split { points, ec, ek } => {
                     for (i, sp) in points.iter().enumerate() {
                         let (ec, ek) = (&ec[i.min(ec.len() - 1)], &ek[i.min(ek.len() - 1)]);

@@ -15,7 +15,7 @@
 //! The kernel is the project's own, written here by hand.
 
 use super::continuum::{voigt_pairs, Constitutive, Point};
-use nalgebra::SVector;
+use nalgebra::{SMatrix, SVector};
 
 /// Points per block (the f64 lanes of a 256-bit register).
 pub const LANES: usize = 4;
@@ -42,6 +42,20 @@ const ZERO: Lane = [0.0; LANES];
 struct Block<const D: usize, const N: usize> {
     g: [[Lane; D]; N],
     w: Lane,
+}
+
+/// One point's state in a force pass ([`PointBlocks::add_force`]).
+#[derive(Debug)]
+pub struct PointState<const D: usize, const N: usize, const V: usize> {
+    /// The point's index in the term.
+    pub index: usize,
+    pub point: Point<D, N>,
+    /// F = I + Σ u_k g_kᵀ and Ḟ = Σ u̇_k g_kᵀ (zero without rates).
+    pub f: SMatrix<f64, D, D>,
+    pub fdot: SMatrix<f64, D, D>,
+    /// The strain σ is evaluated at (ε, ε + α ε̇ or α ε̇, Voigt).
+    pub strain: SVector<f64, V>,
+    pub sigma: SVector<f64, V>,
 }
 
 /// The points of a term in blocks of [`LANES`].
@@ -121,7 +135,8 @@ impl<const D: usize, const N: usize> PointBlocks<D, N> {
 
     /// Adds the term's force Q (length D·N) for displacement `u = e − e₀`: the elastic
     /// force of σ(ε) when `elastic`, and with `rate = (u̇, α)` the viscous force of α D ε̇
-    /// (linear laws only, as the damping requires).
+    /// (linear laws only, as the damping requires). With `visit`, each point's state is
+    /// handed to it in point order (the tangent takes F, Ḟ and σ from this pass).
     pub fn add_force<const V: usize>(
         &self,
         law: &Constitutive<V>,
@@ -129,10 +144,12 @@ impl<const D: usize, const N: usize> PointBlocks<D, N> {
         rate: Option<(&[f64], f64)>,
         elastic: bool,
         q: &mut [f64],
+        mut visit: Option<&mut dyn FnMut(&PointState<D, N, V>)>,
     ) {
         let pairs = voigt_pairs::<V>();
         let mut acc = [[ZERO; D]; N];
         for (bi, b) in self.blocks.iter().enumerate() {
+            let mut fdot = [[ZERO; D]; D];
             let mut f = gradient::<D, N>(u, &b.g);
             let mut strain = if elastic { green(&f) } else { [ZERO; V] };
             for a in 0..D {
@@ -142,7 +159,7 @@ impl<const D: usize, const N: usize> PointBlocks<D, N> {
             }
             if let Some((v_rate, alpha)) = rate {
                 // α ε̇ = α ½(ḞᵀF + FᵀḞ), engineering shear.
-                let fdot = gradient::<D, N>(v_rate, &b.g);
+                fdot = gradient::<D, N>(v_rate, &b.g);
                 for (v, &(i, j)) in pairs.iter().enumerate() {
                     let mut c = ZERO;
                     for a in 0..D {
@@ -159,6 +176,21 @@ impl<const D: usize, const N: usize> PointBlocks<D, N> {
                 }
             }
             let sigma = stress(law, bi * LANES, self.len, &strain);
+            if let Some(visit) = visit.as_deref_mut() {
+                let first = bi * LANES;
+                for l in 0..LANES.min(self.len - first) {
+                    let lane =
+                        |m: &[[Lane; D]; D]| SMatrix::<f64, D, D>::from_fn(|a, i| m[a][i][l]);
+                    visit(&PointState {
+                        index: first + l,
+                        point: self.get(first + l),
+                        f: lane(&f),
+                        fdot: lane(&fdot),
+                        strain: SVector::<f64, V>::from_fn(|v, _| strain[v][l]),
+                        sigma: SVector::<f64, V>::from_fn(|v, _| sigma[v][l]),
+                    });
+                }
+            }
             // P = w F S, S the symmetric tensor of σ.
             let mut s = [[ZERO; D]; D];
             for (v, &(i, j)) in pairs.iter().enumerate() {
@@ -390,7 +422,41 @@ mod tests {
                 for &(rate, elastic) in cases {
                     let expected = reference(&pts, law, &u, rate, elastic);
                     let mut q = vec![0.0; 48];
-                    blocks.add_force(law, &u, rate, elastic, &mut q);
+                    blocks.add_force(law, &u, rate, elastic, &mut q, None);
+                    // The visiting pass: the same force bitwise, each point's F, Ḟ and σ.
+                    let mut visited = Vec::new();
+                    let mut q_visit = vec![0.0; 48];
+                    let mut visit = |s: &PointState<3, 16, 6>| {
+                        visited.push((s.index, s.f, s.fdot, s.sigma, s.point.w))
+                    };
+                    blocks.add_force(law, &u, rate, elastic, &mut q_visit, Some(&mut visit));
+                    assert_eq!(q_visit, q);
+                    assert_eq!(visited.len(), count);
+                    for (i, (index, f, fdot, sigma, w)) in visited.iter().enumerate() {
+                        let p = &pts[i];
+                        assert_eq!((*index, *w), (i, p.w));
+                        let f_ref = SMatrix::<f64, 3, 3>::identity() + deformation(&u, &p.g);
+                        assert!((f - f_ref).amax() <= 1e-14 * f_ref.amax());
+                        let fdot_ref = rate.map_or(SMatrix::zeros(), |(v, _)| deformation(v, &p.g));
+                        assert!((fdot - fdot_ref).amax() <= 1e-14 * fdot_ref.amax().max(1.0));
+                        let mut eps = SVector::<f64, 6>::zeros();
+                        if elastic {
+                            eps += green_voigt::<3, 6>(&deformation(&u, &p.g), None);
+                        }
+                        if let Some((_, alpha)) = rate {
+                            let c = f_ref.transpose() * fdot_ref;
+                            for (n, &(a, b)) in voigt_pairs::<6>().iter().enumerate() {
+                                eps[n] += alpha
+                                    * if a == b {
+                                        c[(a, a)]
+                                    } else {
+                                        c[(a, b)] + c[(b, a)]
+                                    };
+                            }
+                        }
+                        let sigma_ref = law.stress(i, &eps);
+                        assert!((sigma - sigma_ref).amax() <= 1e-12 * sigma_ref.amax());
+                    }
                     let scale = expected.iter().fold(0.0_f64, |m, x| m.max(x.abs()));
                     assert!(scale > 0.0);
                     for (a, b) in q.iter().zip(&expected) {

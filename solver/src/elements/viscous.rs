@@ -10,29 +10,12 @@
 //! The Newton matrix takes c_K ∂Q_d/∂e + c_D ∂Q_d/∂ė = ∫ Bᵀ α D (c_K B(Ḟ) + c_D B) + c_K G(S_d).
 //! With the elastic force in the same pass (σ = D(ε + α ε̇), as the element pass of damped
 //! elements evaluates it) the whole tangent is ∫ Bᵀ D B((c_K + c_D α) F + c_K α Ḟ) + c_K G(S),
-//! B being linear in F: one batched product per point ([`super::tangent_batch`]).
+//! B being linear in F: one batched product per point ([`super::tangent_batch`]), its F, Ḟ
+//! and σ taken from the force pass over the point blocks ([`super::point_blocks`]).
 //! The kernel is the project's own.
 
-use super::continuum::{deformation, green, stress_tensor, Constitutive, Law, Term};
+use super::continuum::{stress_tensor, Constitutive, Law, PointState, Term};
 use super::tangent_batch::{PlainTangent, TANGENT_SCRATCH};
-use nalgebra::{SMatrix, SVector};
-
-/// ε̇ = ½(ḞᵀF + FᵀḞ) in Voigt form with engineering shear.
-fn strain_rate<const D: usize, const V: usize>(
-    f: &SMatrix<f64, D, D>,
-    fdot: &SMatrix<f64, D, D>,
-) -> SVector<f64, V> {
-    let c = f.transpose() * fdot;
-    let mut rate = SVector::<f64, V>::zeros();
-    for (v, &(i, j)) in super::continuum::voigt_pairs::<V>().iter().enumerate() {
-        rate[v] = if i == j {
-            c[(i, i)]
-        } else {
-            c[(i, j)] + c[(j, i)]
-        };
-    }
-    rate
-}
 
 impl<const D: usize, const N: usize, const V: usize> Law<D, N, V> {
     /// Whether every term is an energy term with a linear law (the damping needs D constant).
@@ -66,37 +49,33 @@ impl<const D: usize, const N: usize, const V: usize> Law<D, N, V> {
         tangent: Option<(f64, f64, &mut [f64])>,
         elastic: bool,
     ) {
-        // The force always comes from the block pass, so it is the same with the tangent.
-        for term in &self.terms {
-            if let Term::Plain { points, law } = term {
-                points.add_force(law, u, Some((v, alpha)), elastic, q);
-            }
-        }
+        // The force is the block pass with or without the tangent; with it, the pass hands
+        // each point's F, Ḟ and σ to the tangent.
         let Some((c_k, c_d, kmat)) = tangent else {
+            for term in &self.terms {
+                if let Term::Plain { points, law } = term {
+                    points.add_force(law, u, Some((v, alpha)), elastic, q, None);
+                }
+            }
             return;
         };
         TANGENT_SCRATCH.with_borrow_mut(|scratch| {
             let mut batch = PlainTangent::<D, N, V>::new(scratch, false);
+            let own = c_d * alpha + if elastic { c_k } else { 0.0 };
             for term in &self.terms {
                 let Term::Plain { points, law } = term else {
                     continue;
                 };
-                for (i, p) in points.iter().enumerate() {
+                let mut visit = |s: &PointState<D, N, V>| {
                     batch.make_room();
-                    let h = deformation(u, &p.g);
-                    let f = SMatrix::<f64, D, D>::identity() + h;
-                    let fdot = deformation(v, &p.g);
                     // Linear laws only (checked when the damping is set): D is constant.
-                    let d = law.linear_matrix(i).expect("a linear law");
-                    let mut strain = alpha * strain_rate::<D, V>(&f, &fdot);
-                    if elastic {
-                        strain += green::<D, V>(&h, None);
-                    }
-                    let stress = c_k * stress_tensor::<D, V>(&(d * strain));
-                    let own = c_d * alpha + if elastic { c_k } else { 0.0 };
-                    let rate = [(&fdot, c_k * alpha)];
-                    batch.push_combined(&f, own, &rate, &p.g, &d, &stress, p.w);
-                }
+                    let d = law.linear_matrix(s.index).expect("a linear law");
+                    let stress = c_k * stress_tensor::<D, V>(&s.sigma);
+                    let rate = [(&s.fdot, c_k * alpha)];
+                    let p = &s.point;
+                    batch.push_combined(&s.f, own, &rate, &p.g, &d, &stress, p.w);
+                };
+                points.add_force(law, u, Some((v, alpha)), elastic, q, Some(&mut visit));
             }
             batch.finish(kmat);
         });
