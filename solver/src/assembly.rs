@@ -274,12 +274,18 @@ impl Assembler {
 
     /// Adds Bᵀ q_e of every element force (flat, at `force_offsets`) onto `force`.
     fn reduce_element_forces(&self, forces: &[f64], force: &mut [f64]) {
-        for (e, map) in self.layout.iter().enumerate() {
+        for e in 0..self.layout.len() {
             let q = &forces[self.force_offsets[e]..self.force_offsets[e + 1]];
-            for (qi, row) in q.iter().zip(&map.rows) {
-                for &(a, c) in row {
-                    force[map.columns[a]] += c * qi;
-                }
+            self.add_element_force(e, q, force);
+        }
+    }
+
+    /// Adds B_eᵀ q_e, the force of element `e` on its local coordinates, onto `force` (q).
+    fn add_element_force(&self, e: usize, q: &[f64], force: &mut [f64]) {
+        let map = &self.layout[e];
+        for (qi, row) in q.iter().zip(&map.rows) {
+            for &(a, c) in row {
+                force[map.columns[a]] += c * qi;
             }
         }
     }
@@ -458,12 +464,7 @@ impl Assembler {
                 .collect();
             drop(element_blocks);
             for (e, q, left) in results {
-                let map = &self.layout[e];
-                for (qi, row) in q.iter().zip(&map.rows) {
-                    for &(a, c) in row {
-                        force[map.columns[a]] += c * qi;
-                    }
-                }
+                self.add_element_force(e, &q, &mut force);
                 if let (Some(values), Some(k)) = (values.as_deref_mut(), left) {
                     self.scatter_block(e, &k, values);
                 }
