@@ -63,8 +63,6 @@ pub struct EasPoint<const D: usize, const N: usize, const V: usize> {
 pub enum Constitutive<const V: usize> {
     /// σ = D ε with one D for every point of the term.
     Linear(SMatrix<f64, V, V>),
-    /// σ = D_i ε with one D per point (layers in local frames of curved shells).
-    LinearPerPoint(Vec<SMatrix<f64, V, V>>),
     /// Mooney–Rivlin part (spatial elements only, V = 6).
     MooneyRivlin(MooneyRivlinPart),
     /// Isotropic Saint Venant–Kirchhoff law S = λ tr(ε) I + 2μ ε (spatial, no shear
@@ -74,50 +72,45 @@ pub enum Constitutive<const V: usize> {
 
 impl<const V: usize> Constitutive<V> {
     /// Energy density U(ε) (J/m³).
-    fn energy(&self, point: usize, eps: &SVector<f64, V>) -> f64 {
+    fn energy(&self, eps: &SVector<f64, V>) -> f64 {
         match self {
             Constitutive::Linear(d) => 0.5 * eps.dot(&(d * eps)),
-            Constitutive::LinearPerPoint(ds) => 0.5 * eps.dot(&(ds[point] * eps)),
             Constitutive::MooneyRivlin(part) => {
                 part.energy(&SVector::<f64, 6>::from_column_slice(eps.as_slice()))
             }
             Constitutive::Isotropic { .. } => {
-                let (s, _) = self.stress_tangent(point, eps);
+                let (s, _) = self.stress_tangent(eps);
                 0.5 * eps.dot(&s)
             }
         }
     }
 
-    /// D of a linear law at `point` (None for Mooney–Rivlin, whose D depends on ε).
-    pub(super) fn linear_matrix(&self, point: usize) -> Option<SMatrix<f64, V, V>> {
+    /// D of a linear law (None for Mooney–Rivlin, whose D depends on ε).
+    pub(super) fn linear_matrix(&self) -> Option<SMatrix<f64, V, V>> {
         match self {
             Constitutive::Linear(d) => Some(*d),
-            Constitutive::LinearPerPoint(ds) => Some(ds[point]),
-            Constitutive::Isotropic { .. } => Some(self.stress_tangent(point, &SVector::zeros()).1),
+            Constitutive::Isotropic { .. } => Some(self.stress_tangent(&SVector::zeros()).1),
             Constitutive::MooneyRivlin(_) => None,
         }
     }
 
     /// σ(ε) alone (the force pass): no tangent formed or copied.
     #[inline]
-    pub(super) fn stress(&self, point: usize, eps: &SVector<f64, V>) -> SVector<f64, V> {
+    pub(super) fn stress(&self, eps: &SVector<f64, V>) -> SVector<f64, V> {
         match self {
             Constitutive::Linear(d) => d * eps,
-            Constitutive::LinearPerPoint(ds) => ds[point] * eps,
             Constitutive::Isotropic { lambda, mu } => isotropic_stress(*lambda, *mu, eps),
-            Constitutive::MooneyRivlin(_) => self.stress_tangent(point, eps).0,
+            Constitutive::MooneyRivlin(_) => self.stress_tangent(eps).0,
         }
     }
 
     #[inline]
     pub(super) fn stress_tangent(
         &self,
-        point: usize,
         eps: &SVector<f64, V>,
     ) -> (SVector<f64, V>, SMatrix<f64, V, V>) {
         match self {
             Constitutive::Linear(d) => (d * eps, *d),
-            Constitutive::LinearPerPoint(ds) => (ds[point] * eps, ds[point]),
             Constitutive::Isotropic { lambda, mu } => {
                 let s = isotropic_stress(*lambda, *mu, eps);
                 let mut d = SMatrix::<f64, V, V>::zeros();
@@ -357,8 +350,8 @@ fn plain_point_tangent<const D: usize, const N: usize, const V: usize>(
     tangent: &mut PlainTangent<'_, D, N, V>,
 ) {
     let d = law
-        .linear_matrix(s.index)
-        .unwrap_or_else(|| law.stress_tangent(s.index, &s.strain).1);
+        .linear_matrix()
+        .unwrap_or_else(|| law.stress_tangent(&s.strain).1);
     let p = &s.point;
     tangent.push(&s.f, &p.g, &d, &stress_tensor::<D, V>(&s.sigma), p.w);
 }
@@ -417,7 +410,7 @@ impl<const D: usize, const N: usize, const V: usize> Law<D, N, V> {
             let Term::Plain { points, law } = term else {
                 return None;
             };
-            total += points.strain_energy(u, |i, eps| law.energy(i, eps));
+            total += points.strain_energy(u, |eps| law.energy(eps));
         }
         Some(total)
     }

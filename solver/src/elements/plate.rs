@@ -22,8 +22,7 @@
 //!   centroid, and optionally fewer along x; the lateral subdomain points stay (the thesis
 //!   leaves reduced subdomain integration open).
 
-use super::beam::{ecm, gcm};
-use super::continuum::{Constitutive, Law, Term};
+use super::continuum::{Constitutive, Law, Point, PointBlocks, Term};
 use super::{
     physical_gradients, plate_3443, points, split_points, ElementError, Formulation, MassPoint,
     RulePoint,
@@ -497,18 +496,33 @@ pub(super) fn build(
         };
         let c_local = mat.stiffness(ks).ok_or_else(bad)?;
         let ek_local = mat.uncoupled(ks).ok_or_else(bad)?;
+        // The ply's material axes at each point: the local frame of J₀ turned by the ply
+        // angle. The law is given in them (PointBlocks::in_axes), or rotated (SSM).
+        let frames = |pts: &[RulePoint]| -> Result<Vec<Matrix3<f64>>, ElementError> {
+            pts.iter()
+                .map(|&(x, _)| {
+                    let (_, grad) = shape(x);
+                    let (j0, _) = physical_gradients(e0, &grad, x)?;
+                    Ok(local_frame(&j0) * rotation_about_normal(angle))
+                })
+                .collect()
+        };
         let rotate =
             |pts: &[RulePoint], d: &Matrix6<f64>| -> Result<Vec<Matrix6<f64>>, ElementError> {
-                pts.iter()
-                    .map(|&(x, _)| {
-                        let (_, grad) = shape(x);
-                        let (j0, _) = physical_gradients(e0, &grad, x)?;
-                        let a = local_frame(&j0) * rotation_about_normal(angle);
-                        let tm = solid_strain_transform(&a);
-                        Ok(tm.transpose() * d * tm)
+                Ok(frames(pts)?
+                    .iter()
+                    .map(|a| {
+                        let tm = solid_strain_transform(a);
+                        tm.transpose() * d * tm
                     })
-                    .collect()
+                    .collect())
             };
+        let ply = |points: Vec<Point<3, 16>>, rule: &[RulePoint], d: Matrix6<f64>| {
+            Ok::<_, ElementError>(Term::Plain {
+                points: PointBlocks::in_axes(points, &frames(rule)?),
+                law: Constitutive::Linear(d),
+            })
+        };
         match spec.formulation {
             Formulation::Gcm if isotropic_law(&spec.material, ks).is_some() => {
                 let (lambda, mu) = isotropic_law(&spec.material, ks).expect("checked");
@@ -518,12 +532,7 @@ pub(super) fn build(
                 });
             }
             Formulation::Gcm => {
-                let ds = rotate(&region.points, &c_local)?;
-                let mut law = gcm(full, Matrix6::zeros());
-                if let Some(Term::Plain { law: l, .. }) = law.terms.first_mut() {
-                    *l = Constitutive::LinearPerPoint(ds);
-                }
-                terms.extend(law.terms);
+                terms.push(ply(full, &region.points, c_local)?);
             }
             Formulation::Ecm => {
                 let mid_rule: Vec<RulePoint> = region
@@ -541,16 +550,9 @@ pub(super) fn build(
                     })
                     .collect();
                 let reduced = points(e0, &mid_rule, 1.0, &shape)?;
-                let d0 = rotate(&region.points, &ek_local)?;
-                let dnu: Vec<Matrix6<f64>> = rotate(&mid_rule, &(c_local - ek_local))?;
-                let mut law = ecm(full, reduced, Matrix6::zeros(), Matrix6::zeros());
-                if let [Term::Plain { law: a, .. }, Term::Plain { law: b, .. }] =
-                    law.terms.as_mut_slice()
-                {
-                    *a = Constitutive::LinearPerPoint(d0);
-                    *b = Constitutive::LinearPerPoint(dnu);
-                }
-                terms.extend(law.terms);
+                // D₀ on the full rule, D_ν on the centre line (beam::ecm), each in ply axes.
+                terms.push(ply(full, &region.points, ek_local)?);
+                terms.push(ply(reduced, &mid_rule, c_local - ek_local)?);
             }
             Formulation::Ssm => {
                 let split = split_points(e0, &region.points, 1.0, &shape, mid)?;

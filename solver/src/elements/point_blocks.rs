@@ -12,6 +12,14 @@
 //! The structural damping σ = D(ε + α ε̇) ([`super::viscous`]) runs in the same pass with
 //! Ḟ = Σ u̇_k g_kᵀ and ε̇ = ½(ḞᵀF + FᵀḞ).
 //!
+//! Points in their own axes ([`PointBlocks::in_axes`]: the plies of a layered shell, whose
+//! law is given in the ply's material axes a, orthonormal columns) keep g̃_k = aᵀ g_k and
+//! F₀ = a. Then F̃ = F a = F₀ + Σ u_k g̃_kᵀ, and the same pass gives the ply's strain
+//! ε̃ = aᵀ ε a = ½(F₀ᵀH + HᵀF₀ + HᵀH) and its force Q_k += w F̃ S̃ g̃_k (δε̃ = sym(F̃ᵀ δe_k g̃_kᵀ)),
+//! with the ply's own D for every point: no 6 × 6 rotated law per point (a quarter of the
+//! data a layered element streams per force pass), and the tangent is the plain one written
+//! with F̃, g̃ and S̃ (g̃_kᵀ S̃ g̃_l = g_kᵀ S g_l).
+//!
 //! The kernel is the project's own, written here by hand.
 
 use super::continuum::{voigt_pairs, Constitutive, Point};
@@ -62,6 +70,9 @@ pub struct PointState<const D: usize, const N: usize, const V: usize> {
 #[derive(Debug, Clone)]
 pub struct PointBlocks<const D: usize, const N: usize> {
     blocks: Vec<Block<D, N>>,
+    /// F₀ = a of each block's points (`f0[a][i][l]`) when they are in their own axes;
+    /// empty when F₀ = I.
+    axes: Vec<[[Lane; D]; D]>,
     len: usize,
 }
 
@@ -87,12 +98,52 @@ impl<const D: usize, const N: usize> From<Vec<Point<D, N>>> for PointBlocks<D, N
             .collect();
         Self {
             blocks,
+            axes: Vec::new(),
             len: points.len(),
         }
     }
 }
 
 impl<const D: usize, const N: usize> PointBlocks<D, N> {
+    /// The points with their strain in the axes `axes[i]` (orthonormal columns, one per
+    /// point): stored as g̃_k = aᵀ g_k with F₀ = a (module doc). Their law is given in those
+    /// axes, and [`PointBlocks::get`] returns the g̃_k.
+    pub fn in_axes(points: Vec<Point<D, N>>, axes: &[SMatrix<f64, D, D>]) -> Self {
+        assert_eq!(points.len(), axes.len(), "one frame per point");
+        let rotated: Vec<Point<D, N>> = points
+            .into_iter()
+            .zip(axes)
+            .map(|(p, a)| Point {
+                g: std::array::from_fn(|k| a.transpose() * p.g[k]),
+                w: p.w,
+            })
+            .collect();
+        let mut out = Self::from(rotated);
+        out.axes = axes
+            .chunks(LANES)
+            .map(|chunk| {
+                let mut f0 = [[ZERO; D]; D];
+                for (l, a) in chunk.iter().enumerate() {
+                    for (i, row) in f0.iter_mut().enumerate() {
+                        for (j, x) in row.iter_mut().enumerate() {
+                            x[l] = a[(i, j)];
+                        }
+                    }
+                }
+                f0
+            })
+            .collect();
+        out
+    }
+
+    /// F₀ of point `index` (the identity unless the points are in their own axes).
+    pub fn reference_gradient(&self, index: usize) -> SMatrix<f64, D, D> {
+        match self.axes.get(index / LANES) {
+            Some(f0) => SMatrix::from_fn(|a, i| f0[a][i][index % LANES]),
+            None => SMatrix::identity(),
+        }
+    }
+
     pub fn len(&self) -> usize {
         self.len
     }
@@ -119,15 +170,15 @@ impl<const D: usize, const N: usize> PointBlocks<D, N> {
     pub fn strain_energy<const V: usize>(
         &self,
         u: &[f64],
-        energy: impl Fn(usize, &SVector<f64, V>) -> f64,
+        energy: impl Fn(&SVector<f64, V>) -> f64,
     ) -> f64 {
         let mut total = 0.0;
         for (bi, b) in self.blocks.iter().enumerate() {
-            let strain: [Lane; V] = green(&gradient::<D, N>(u, &b.g));
+            let strain: [Lane; V] = green(&gradient::<D, N>(u, &b.g), self.axes.get(bi));
             let first = bi * LANES;
             for l in 0..LANES.min(self.len - first) {
                 let eps = SVector::<f64, V>::from_fn(|v, _| strain[v][l]);
-                total += b.w[l] * energy(first + l, &eps);
+                total += b.w[l] * energy(&eps);
             }
         }
         total
@@ -151,10 +202,24 @@ impl<const D: usize, const N: usize> PointBlocks<D, N> {
         for (bi, b) in self.blocks.iter().enumerate() {
             let mut fdot = [[ZERO; D]; D];
             let mut f = gradient::<D, N>(u, &b.g);
-            let mut strain = if elastic { green(&f) } else { [ZERO; V] };
-            for a in 0..D {
-                for l in 0..LANES {
-                    f[a][a][l] += 1.0;
+            let f0 = self.axes.get(bi);
+            let mut strain = if elastic { green(&f, f0) } else { [ZERO; V] };
+            match f0 {
+                Some(f0) => {
+                    for a in 0..D {
+                        for i in 0..D {
+                            for l in 0..LANES {
+                                f[a][i][l] += f0[a][i][l];
+                            }
+                        }
+                    }
+                }
+                None => {
+                    for a in 0..D {
+                        for l in 0..LANES {
+                            f[a][a][l] += 1.0;
+                        }
+                    }
                 }
             }
             if let Some((v_rate, alpha)) = rate {
@@ -228,14 +293,30 @@ impl<const D: usize, const N: usize> PointBlocks<D, N> {
     }
 }
 
-/// ε = ½(H + Hᵀ + HᵀH) per lane (F = I + H), Voigt with engineering shear.
+/// ε = ½(F₀ᵀH + HᵀF₀ + HᵀH) per lane (F = F₀ + H; F₀ = I when `f0` is None), Voigt with
+/// engineering shear.
 #[inline(always)]
-fn green<const D: usize, const V: usize>(h: &[[Lane; D]; D]) -> [Lane; V] {
+fn green<const D: usize, const V: usize>(
+    h: &[[Lane; D]; D],
+    f0: Option<&[[Lane; D]; D]>,
+) -> [Lane; V] {
     let mut strain = [ZERO; V];
     for (v, &(i, j)) in voigt_pairs::<V>().iter().enumerate() {
         let mut c = ZERO;
-        for l in 0..LANES {
-            c[l] = h[i][j][l] + h[j][i][l];
+        match f0 {
+            None => {
+                for l in 0..LANES {
+                    c[l] = h[i][j][l] + h[j][i][l];
+                }
+            }
+            Some(f0) => {
+                for a in 0..D {
+                    for l in 0..LANES {
+                        c[l] = madd(f0[a][i][l], h[a][j][l], c[l]);
+                        c[l] = madd(h[a][i][l], f0[a][j][l], c[l]);
+                    }
+                }
+            }
         }
         for a in 0..D {
             for l in 0..LANES {
@@ -300,22 +381,10 @@ fn stress<const V: usize>(
                 }
             }
         }
-        Constitutive::LinearPerPoint(ds) => {
-            for l in 0..LANES.min(len - first) {
-                let d = &ds[first + l];
-                for v in 0..V {
-                    let mut s = 0.0;
-                    for w in 0..V {
-                        s = madd(d[(v, w)], strain[w][l], s);
-                    }
-                    sigma[v][l] = s;
-                }
-            }
-        }
         Constitutive::MooneyRivlin(_) => {
             for l in 0..LANES.min(len - first) {
                 let eps = SVector::<f64, V>::from_fn(|v, _| strain[v][l]);
-                let s = law.stress(first + l, &eps);
+                let s = law.stress(&eps);
                 for v in 0..V {
                     sigma[v][l] = s[v];
                 }
@@ -360,7 +429,7 @@ mod tests {
         elastic: bool,
     ) -> Vec<f64> {
         let mut q = vec![0.0; 48];
-        for (i, p) in pts.iter().enumerate() {
+        for p in pts {
             let h = deformation(u, &p.g);
             let f = SMatrix::<f64, 3, 3>::identity() + h;
             let mut eps = SVector::<f64, 6>::zeros();
@@ -378,7 +447,7 @@ mod tests {
                         };
                 }
             }
-            add_force(&mut q, &f, &p.g, &law.stress(i, &eps), p.w);
+            add_force(&mut q, &f, &p.g, &law.stress(&eps), p.w);
         }
         q
     }
@@ -398,7 +467,6 @@ mod tests {
             assert_eq!(blocks.len(), count);
             let laws = [
                 Constitutive::Linear(d_matrix(1)),
-                Constitutive::LinearPerPoint((0..count).map(|i| d_matrix(10 + i)).collect()),
                 Constitutive::Isotropic {
                     lambda: 3e6,
                     mu: 1e6,
@@ -454,7 +522,7 @@ mod tests {
                                     };
                             }
                         }
-                        let sigma_ref = law.stress(i, &eps);
+                        let sigma_ref = law.stress(&eps);
                         assert!((sigma - sigma_ref).amax() <= 1e-12 * sigma_ref.amax());
                     }
                     let scale = expected.iter().fold(0.0_f64, |m, x| m.max(x.abs()));
@@ -469,16 +537,14 @@ mod tests {
                 }
                 let energy: f64 = pts
                     .iter()
-                    .enumerate()
-                    .map(|(i, p)| {
+                    .map(|p| {
                         let eps = green_voigt::<3, 6>(&deformation(&u, &p.g), None);
-                        p.w * 0.5 * eps.dot(&law.stress(i, &eps))
+                        p.w * 0.5 * eps.dot(&law.stress(&eps))
                     })
                     .sum();
                 if linear {
-                    let got = blocks.strain_energy(&u, |i, eps: &SVector<f64, 6>| {
-                        0.5 * eps.dot(&law.stress(i, eps))
-                    });
+                    let got = blocks
+                        .strain_energy(&u, |eps: &SVector<f64, 6>| 0.5 * eps.dot(&law.stress(eps)));
                     assert!(
                         (got - energy).abs() <= 1e-12 * energy.abs(),
                         "{got} vs {energy}"
@@ -490,6 +556,79 @@ mod tests {
                 assert_eq!(back.w, p.w);
                 assert_eq!(back.g, p.g);
             }
+        }
+    }
+
+    /// Points in their own axes with the law D given in those axes: the force and energy of
+    /// the rotated law Tᵀ D T on the points in global axes, F̃ = F a, ε̃ = aᵀ ε a, and the
+    /// volume ratio unchanged (det a = 1).
+    #[test]
+    fn points_in_axes_give_the_rotated_law() {
+        let u: Vec<f64> = (0..48).map(|i| 1e-2 * wave(300 + i)).collect();
+        let v: Vec<f64> = (0..48).map(|i| 0.3 * wave(400 + i)).collect();
+        let d = d_matrix(5);
+        for count in [1, 6, 32] {
+            let pts = points(count);
+            let axes: Vec<SMatrix<f64, 3, 3>> = (0..count)
+                .map(|i| {
+                    nalgebra::Rotation3::from_euler_angles(wave(3 * i), wave(3 * i + 1), 2.0)
+                        .into_inner()
+                })
+                .collect();
+            let blocks = PointBlocks::in_axes(pts.clone(), &axes);
+            let law = Constitutive::Linear(d);
+            for (rate, elastic) in [(None, true), (Some((v.as_slice(), 0.15)), true)] {
+                // Reference: global axes, σ = Tᵀ D T (ε + α ε̇) point by point.
+                let mut expected = vec![0.0; 48];
+                for (p, a) in pts.iter().zip(&axes) {
+                    let t = crate::elements::plate::solid_strain_transform(a);
+                    let global = Constitutive::Linear(t.transpose() * d * t);
+                    expected = {
+                        let mut q = reference(std::slice::from_ref(p), &global, &u, rate, elastic);
+                        for (x, e) in q.iter_mut().zip(&expected) {
+                            *x += e;
+                        }
+                        q
+                    };
+                }
+                let mut q = vec![0.0; 48];
+                let mut visited = Vec::new();
+                let mut visit = |s: &PointState<3, 16, 6>| visited.push((s.index, s.f, s.strain));
+                blocks.add_force(&law, &u, rate, elastic, &mut q, Some(&mut visit));
+                let scale = expected.iter().fold(0.0_f64, |m, x| m.max(x.abs()));
+                for (a, b) in q.iter().zip(&expected) {
+                    assert!(
+                        (a - b).abs() <= 1e-12 * scale,
+                        "{a} vs {b} ({count} points)"
+                    );
+                }
+                assert_eq!(visited.len(), count);
+                for (i, f, strain) in visited {
+                    let (p, a) = (&pts[i], &axes[i]);
+                    let f_global = SMatrix::<f64, 3, 3>::identity() + deformation(&u, &p.g);
+                    assert!((f - f_global * a).amax() <= 1e-14);
+                    assert_eq!(blocks.reference_gradient(i), *a);
+                    if rate.is_none() {
+                        let t = crate::elements::plate::solid_strain_transform(a);
+                        let eps = green_voigt::<3, 6>(&deformation(&u, &p.g), None);
+                        assert!((strain - t * eps).amax() <= 1e-14);
+                    }
+                }
+            }
+            let energy: f64 = pts
+                .iter()
+                .zip(&axes)
+                .map(|(p, a)| {
+                    let t = crate::elements::plate::solid_strain_transform(a);
+                    let eps = t * green_voigt::<3, 6>(&deformation(&u, &p.g), None);
+                    p.w * 0.5 * eps.dot(&(d * eps))
+                })
+                .sum();
+            let got = blocks.strain_energy(&u, |eps: &SVector<f64, 6>| 0.5 * eps.dot(&(d * eps)));
+            assert!(
+                (got - energy).abs() <= 1e-12 * energy.abs(),
+                "{got} vs {energy}"
+            );
         }
     }
 }

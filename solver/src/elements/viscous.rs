@@ -24,9 +24,7 @@ impl<const D: usize, const N: usize, const V: usize> Law<D, N, V> {
             matches!(
                 t,
                 Term::Plain {
-                    law: Constitutive::Linear(_)
-                        | Constitutive::LinearPerPoint(_)
-                        | Constitutive::Isotropic { .. },
+                    law: Constitutive::Linear(_) | Constitutive::Isotropic { .. },
                     ..
                 }
             )
@@ -69,7 +67,7 @@ impl<const D: usize, const N: usize, const V: usize> Law<D, N, V> {
                 let mut visit = |s: &PointState<D, N, V>| {
                     batch.make_room();
                     // Linear laws only (checked when the damping is set): D is constant.
-                    let d = law.linear_matrix(s.index).expect("a linear law");
+                    let d = law.linear_matrix().expect("a linear law");
                     let stress = c_k * stress_tensor::<D, V>(&s.sigma);
                     let rate = [(&s.fdot, c_k * alpha)];
                     let p = &s.point;
