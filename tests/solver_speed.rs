@@ -117,3 +117,40 @@ fn the_four_tire_jackal_solves_without_the_lu() {
     assert_eq!(p.lu_fallbacks, 0, "{p:?}");
     assert!(p.solves > 0, "{p:?}");
 }
+
+/// Newton ends a fixed step without the residual at the last iterate when the kept matrix's
+/// contraction predicts it below half the tolerance (`integrator.rs`): the 30-element cable
+/// cantilever (0.2 s of its fall, h = 1e-3 s) skips that check on part of its steps, and its
+/// tip stays within 5e-11 m of the same run at a tolerance 100× tighter at every output.
+/// (Checking every last iterate, the two runs' tips differed by up to 2.9e-11 m: the 1e-6
+/// tolerance's position error, ~1e-12 m per step per the sample's note, over 200 steps.)
+#[test]
+fn predicted_newton_convergence_skips_the_last_residual_without_losing_accuracy() {
+    let built = common::build_sample("cable_cantilever.toml");
+    let base = built.model.dynamics.clone().expect("dynamics");
+    let run = |tolerance: f64| {
+        let settings = DynamicSettings {
+            t_end: 0.2,
+            tolerance,
+            output_interval: Some(0.01),
+            ..base.clone()
+        };
+        solve_system(&built.model.system, &settings).expect("the cable falls")
+    };
+    let (loose, tight) = (run(1e-6), run(1e-8));
+    let p = &loose.profile;
+    // Each step that verified its last iterate evaluated one residual more than it solved.
+    let evaluations = p.residuals + p.tangents;
+    assert!(
+        evaluations < p.solves + loose.steps,
+        "no step was accepted on its predicted residual: {p:?}"
+    );
+    for (a, b) in loose.samples.iter().zip(&tight.samples) {
+        for (pa, pb) in a.probes.iter().zip(&b.probes) {
+            let gap = (0..pa.len())
+                .map(|i| (pa[i] - pb[i]).abs())
+                .fold(0.0, f64::max);
+            assert!(gap <= 5e-11, "tip at t = {}: {pa:?} vs {pb:?}", a.t);
+        }
+    }
+}

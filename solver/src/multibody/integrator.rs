@@ -28,6 +28,11 @@
 //! through the Newton matrix's stiffness), or a fresh tangent's position increment is below
 //! the coordinates' resolution (round-off of stiff elastic forces, which a tight tolerance on
 //! small net forces can sit below).
+//! The residual at the last iterate is not evaluated when the step is accepted there
+//! anyway: with step control when the increment test passes, and with fixed steps when the
+//! matrix, kept since the iteration before, contracts the residual and the increments at
+//! ρ < ½ and ρ times the relative residual is below half the tolerance (the residual test
+//! would pass unless the rate jumps); only the constraints are checked at that iterate.
 //! With `step_control` the step size follows a local error estimate instead, halved and
 //! doubled between `min_step` and `max_step` on the output interval's ladder Δ/2^k
 //! ([`super::step_control`]), and Newton also
@@ -407,6 +412,9 @@ pub fn integrate(
         let mut fresh_stalls = 0;
         let mut f1 = f0.clone();
         let mut rows1 = Vec::new();
+        // The last increment is known to meet the test (see `accepted` below): only the
+        // constraints are checked at the updated iterate, not the forces.
+        let mut accepted = false;
         for it in 0..settings.max_iterations {
             for j in 0..n_q {
                 let c = pat.coordinate_of[j];
@@ -419,6 +427,14 @@ pub fn integrate(
                 .structural
                 .reduction
                 .fill_dependent_rates(&mut v1_full);
+            if accepted {
+                rows1 = system.constraint_rows(&q1, &v1_full, t1);
+                if max_abs(rows1.iter().map(|r| r.value)) <= settings.constraint_tolerance {
+                    converged = true;
+                    break;
+                }
+                accepted = false;
+            }
             let need_k = factor
                 .as_ref()
                 .is_none_or(|f| (f.h - ht).abs() > 1e-14 * ht);
@@ -610,6 +626,20 @@ pub fn integrate(
                 increment_converged =
                     theta > 0.0 && theta < 1.0 && inc_rms * theta / (1.0 - theta) <= target;
             }
+            // The residual at the updated iterate is not needed when the step is accepted
+            // there anyway: with step control the increment test accepts it; with fixed
+            // steps a matrix kept since the last iteration, contracting the residual and the
+            // increments at ρ < ½, is predicted to leave ρ·rel, accepted when below half the
+            // tolerance (the residual test then would pass unless the rate jumps).
+            let residual_rate = match history.len() {
+                n if n >= 2 && !fresh => history[n - 1] / history[n - 2],
+                _ => f64::INFINITY,
+            };
+            let rate = residual_rate.max(theta);
+            accepted = match increment_target {
+                Some(_) => increment_converged,
+                None => it > 0 && rate < 0.5 && rate * rel <= 0.5 * fixed_tol,
+            };
             let remaining = match increment_target {
                 _ if !(theta > 0.0 && theta < 1.0) => 0.0,
                 Some(target) => (target / inc_rms).ln().min(0.0) / theta.ln(),
@@ -661,6 +691,8 @@ pub fn integrate(
             *prof.halvings_by_cause.entry(cause).or_insert(0) += 1;
             continue;
         }
+        // Residual evaluations, counting the check an early acceptance made unnecessary.
+        let evaluations = history.len() + usize::from(accepted);
         let a1: Vec<f64> = (0..n_q).map(|j| c_acc * qdd1[j] + a_off[j]).collect();
         let mut grow = false;
         if let Some(control) = &settings.step_control {
@@ -739,7 +771,7 @@ pub fn integrate(
         };
         match &settings.step_control {
             None => {
-                if h < h0 && history.len() <= 4 {
+                if h < h0 && evaluations <= 4 {
                     h = (2.0 * h).min(h0);
                 }
             }
@@ -748,7 +780,7 @@ pub fn integrate(
             Some(control) => {
                 if grow
                     && ht >= h * (1.0 - 1e-12)
-                    && history.len() <= settings.max_iterations / 2
+                    && evaluations <= settings.max_iterations / 2
                     && 2.0 * h <= control.max_step * (1.0 + 1e-12)
                     && step_control::on_ladder(t, 2.0 * h)
                 {
