@@ -15,6 +15,11 @@ in-process solve time (SolveDynamic only) and Exudyn's own statistics (Newton it
 For N != 30 change `elements = 30` in the icada sample to compare, and for TOL its
 `[dynamics] tolerance` (at N = 300 Exudyn's Newton stalls near t = 0.155 s with 1e-6; 1e-4
 runs).
+
+The figures depend on Exudyn's version (issue 17's notes use 1.13.6 from PyPI; 1.11.0 ran
+the 300-element case about 4x slower), and the same tolerance number is not the same
+accuracy: Exudyn's tip moves by ~1e-6 m between its tolerances 1e-4 and 1e-5, icada's by
+~1e-8 m between 1e-4 and 1e-10, so compare the printed tip with icada's converged one.
 """
 import sys
 import time
