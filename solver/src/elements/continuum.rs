@@ -347,10 +347,12 @@ fn add_geometric<const D: usize, const N: usize>(
 fn plain_point_tangent<const D: usize, const N: usize, const V: usize>(
     s: &PointState<D, N, V>,
     law: &Constitutive<V>,
+    linear: Option<&SMatrix<f64, V, V>>,
     tangent: &mut PlainTangent<'_, D, N, V>,
 ) {
-    let d = law
-        .linear_matrix()
+    // D of a linear law is formed once per term (`linear`), else at the point's strain.
+    let d = linear
+        .copied()
         .unwrap_or_else(|| law.stress_tangent(&s.strain).1);
     let p = &s.point;
     tangent.push(&s.f, &p.g, &d, &stress_tensor::<D, V>(&s.sigma), p.w);
@@ -367,9 +369,10 @@ impl<const D: usize, const N: usize, const V: usize> Law<D, N, V> {
                 let mut tangent = PlainTangent::<D, N, V>::new(scratch, true);
                 for term in &self.terms {
                     if let Term::Plain { points, law } = term {
+                        let linear = law.linear_matrix();
                         let mut visit = |s: &PointState<D, N, V>| {
                             tangent.make_room();
-                            plain_point_tangent(s, law, &mut tangent);
+                            plain_point_tangent(s, law, linear.as_ref(), &mut tangent);
                         };
                         points.add_force(law, u, None, true, q, Some(&mut visit));
                     }

@@ -64,10 +64,10 @@ impl<const D: usize, const N: usize, const V: usize> Law<D, N, V> {
                 let Term::Plain { points, law } = term else {
                     continue;
                 };
+                // Linear laws only (checked when the damping is set): D is constant.
+                let d = law.linear_matrix().expect("a linear law");
                 let mut visit = |s: &PointState<D, N, V>| {
                     batch.make_room();
-                    // Linear laws only (checked when the damping is set): D is constant.
-                    let d = law.linear_matrix().expect("a linear law");
                     let stress = c_k * stress_tensor::<D, V>(&s.sigma);
                     let rate = [(&s.fdot, c_k * alpha)];
                     let p = &s.point;
