@@ -365,14 +365,15 @@ fn eas_law<const N: usize>(
             g_inv[i][j] = inv[(i, j)];
         }
     }
-    Ok(Law {
-        terms: vec![Term::Eas {
+    Ok(Law::new(
+        vec![Term::Eas {
             points: pts,
             d,
             n_alpha,
             g_inv,
         }],
-    })
+        N / 2,
+    ))
 }
 
 fn spatial_law(spec: &BeamSpec, e0: &[f64]) -> Result<Law<3, 8, 6>, ElementError> {
@@ -401,12 +402,13 @@ pub(crate) fn gcm<const D: usize, const N: usize, const V: usize>(
     points: Vec<super::Point<D, N>>,
     d: nalgebra::SMatrix<f64, V, V>,
 ) -> Law<D, N, V> {
-    Law {
-        terms: vec![Term::Plain {
+    Law::new(
+        vec![Term::Plain {
             points: points.into(),
             law: Constitutive::Linear(d),
         }],
-    }
+        N / 2,
+    )
 }
 
 /// ECM: D₀ on the full rule plus D_ν on the reduced (centre) rule.
@@ -416,8 +418,8 @@ pub(crate) fn ecm<const D: usize, const N: usize, const V: usize>(
     d0: nalgebra::SMatrix<f64, V, V>,
     dnu: nalgebra::SMatrix<f64, V, V>,
 ) -> Law<D, N, V> {
-    Law {
-        terms: vec![
+    Law::new(
+        vec![
             Term::Plain {
                 points: full.into(),
                 law: Constitutive::Linear(d0),
@@ -427,7 +429,8 @@ pub(crate) fn ecm<const D: usize, const N: usize, const V: usize>(
                 law: Constitutive::Linear(dnu),
             },
         ],
-    }
+        N / 2,
+    )
 }
 
 /// SSM: one split term with shared E^c, E^k.
@@ -436,13 +439,14 @@ pub(crate) fn ssm<const D: usize, const N: usize, const V: usize>(
     ec: nalgebra::SMatrix<f64, V, V>,
     ek: nalgebra::SMatrix<f64, V, V>,
 ) -> Law<D, N, V> {
-    Law {
-        terms: vec![Term::Split {
+    Law::new(
+        vec![Term::Split {
             points,
             ec: vec![ec],
             ek: vec![ek],
         }],
-    }
+        N / 2,
+    )
 }
 
 #[cfg(test)]

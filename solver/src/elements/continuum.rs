@@ -24,6 +24,7 @@
 //!
 //! The kernel is the project's own science, written here by hand.
 
+use super::pair_tensor::{covered, PairCache, PairTensor};
 pub use super::point_blocks::{PointBlocks, PointState};
 use super::tangent_batch::{PlainTangent, TANGENT_SCRATCH};
 use crate::hyperelastic::MooneyRivlinPart;
@@ -181,6 +182,11 @@ pub enum Term<const D: usize, const N: usize, const V: usize> {
 #[derive(Debug, Clone)]
 pub struct Law<const D: usize, const N: usize, const V: usize> {
     pub terms: Vec<Term<D, N, V>>,
+    /// Vectors per node (the first of each is a position), for the pair tensor.
+    vectors_per_node: usize,
+    /// The pair tensor of the linear plain terms, formed on the first tangent
+    /// ([`super::pair_tensor`]).
+    pairs: PairCache,
 }
 
 const PAIRS_2D: [(usize, usize); 3] = [(0, 0), (1, 1), (0, 1)];
@@ -359,16 +365,59 @@ fn plain_point_tangent<const D: usize, const N: usize, const V: usize>(
 }
 
 impl<const D: usize, const N: usize, const V: usize> Law<D, N, V> {
+    /// A law of `terms` for an element with `vectors_per_node` nodal vectors per node.
+    pub fn new(terms: Vec<Term<D, N, V>>, vectors_per_node: usize) -> Self {
+        Law {
+            terms,
+            vectors_per_node,
+            pairs: PairCache::default(),
+        }
+    }
+
+    /// The same law with the pointwise tangent only (tests compare the two).
+    #[cfg(test)]
+    pub(super) fn pointwise(&self) -> Self {
+        Law {
+            pairs: PairCache::pointwise(),
+            ..self.clone()
+        }
+    }
+
+    /// The pair tensor of the linear plain terms, when it is the cheaper tangent.
+    pub(super) fn pair_tensor(&self) -> Option<&PairTensor> {
+        self.pairs.get(&self.terms, self.vectors_per_node)
+    }
+
     /// Adds the elastic force Q (length D·N) and, if asked, its tangent ∂Q/∂e
     /// (row-major, (D·N)²) at element coordinates `e` with displacement `u = e − e₀`.
     pub fn add_elastic(&self, e: &[f64], u: &[f64], q: &mut [f64], mut k: Option<&mut [f64]>) {
-        // With the tangent, the plain terms' force pass hands each point's F and σ to it.
+        // With the tangent, the plain terms' force pass hands each point's F and σ to it,
+        // except for the terms the pair tensor covers.
         let plain_done = k.is_some();
         if let Some(kmat) = k.as_deref_mut() {
+            let pairs = self.pair_tensor();
+            let pointwise = self.terms.iter().any(|term| match term {
+                Term::Plain { law, .. } => pairs.is_none() || !covered(law),
+                _ => false,
+            });
+            if !pointwise {
+                for term in &self.terms {
+                    if let Term::Plain { points, law } = term {
+                        points.add_force(law, u, None, true, q, None);
+                    }
+                }
+            }
             TANGENT_SCRATCH.with_borrow_mut(|scratch| {
+                if !pointwise {
+                    return;
+                }
                 let mut tangent = PlainTangent::<D, N, V>::new(scratch, true);
                 for term in &self.terms {
                     if let Term::Plain { points, law } = term {
+                        if pairs.is_some() && covered(law) {
+                            points.add_force(law, u, None, true, q, None);
+                            continue;
+                        }
                         let linear = law.linear_matrix();
                         let mut visit = |s: &PointState<D, N, V>| {
                             tangent.make_room();
@@ -379,6 +428,9 @@ impl<const D: usize, const N: usize, const V: usize> Law<D, N, V> {
                 }
                 tangent.finish(kmat);
             });
+            if let Some(pairs) = pairs {
+                pairs.add_tangent::<D, N>(e, u, None, true, 1.0, 1.0, kmat);
+            }
         }
         for term in &self.terms {
             match term {

@@ -13,6 +13,7 @@ pub mod beam2d_ho;
 pub mod beam3d_3333;
 pub mod cable2d;
 pub mod continuum;
+mod pair_tensor;
 pub mod plate;
 pub mod plate_3443;
 mod point_blocks;
@@ -549,7 +550,7 @@ impl Element {
         for i in 0..n {
             u[i] = e[i] - self.reference[i];
         }
-        self.viscoelastic(&u[..n], v, q, tangent, false);
+        self.viscoelastic(e, &u[..n], v, q, tangent, false);
     }
 
     /// The elastic and structural damping forces in one pass, Q_e(e) + Q_d(e, ė), and with
@@ -571,11 +572,12 @@ impl Element {
             u[i] = e[i] - self.reference[i];
         }
         let tangent = tangent.map(|(w, k)| (1.0, w, k));
-        self.viscoelastic(&u[..n], v, q, tangent, true);
+        self.viscoelastic(e, &u[..n], v, q, tangent, true);
     }
 
     fn viscoelastic(
         &self,
+        e: &[f64],
         u: &[f64],
         v: &[f64],
         q: &mut [f64],
@@ -584,10 +586,10 @@ impl Element {
     ) {
         let a = self.damping;
         match &self.kernel {
-            Kernel::Planar6(law) => law.add_viscoelastic(a, u, v, q, tangent, elastic),
-            Kernel::Planar8(law) => law.add_viscoelastic(a, u, v, q, tangent, elastic),
-            Kernel::Spatial8(law) => law.add_viscoelastic(a, u, v, q, tangent, elastic),
-            Kernel::Plate16(law) => law.add_viscoelastic(a, u, v, q, tangent, elastic),
+            Kernel::Planar6(law) => law.add_viscoelastic(a, e, u, v, q, tangent, elastic),
+            Kernel::Planar8(law) => law.add_viscoelastic(a, e, u, v, q, tangent, elastic),
+            Kernel::Spatial8(law) => law.add_viscoelastic(a, e, u, v, q, tangent, elastic),
+            Kernel::Plate16(law) => law.add_viscoelastic(a, e, u, v, q, tangent, elastic),
             Kernel::Cable(_) | Kernel::Rigid => {}
         }
     }

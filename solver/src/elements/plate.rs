@@ -571,7 +571,7 @@ pub(super) fn build(
             }
         }
     }
-    Ok((Law { terms }, mass_rule))
+    Ok((Law::new(terms, 4), mass_rule))
 }
 
 #[cfg(test)]

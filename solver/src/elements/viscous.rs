@@ -38,9 +38,11 @@ impl<const D: usize, const N: usize, const V: usize> Law<D, N, V> {
     ///
     /// Together, σ = D(ε + α ε̇) and the tangent is one product per point,
     /// ∫ Bᵀ D ((c_K + c_D α) B + c_K α B(Ḟ)) dV₀ + c_K G(S).
+    #[allow(clippy::too_many_arguments)]
     pub fn add_viscoelastic(
         &self,
         alpha: f64,
+        e: &[f64],
         u: &[f64],
         v: &[f64],
         q: &mut [f64],
@@ -57,9 +59,19 @@ impl<const D: usize, const N: usize, const V: usize> Law<D, N, V> {
             }
             return;
         };
+        let own = c_d * alpha + if elastic { c_k } else { 0.0 };
+        // Every term is linear here, so the pair tensor (when formed) covers them all.
+        if let Some(pairs) = self.pair_tensor() {
+            for term in &self.terms {
+                if let Term::Plain { points, law } = term {
+                    points.add_force(law, u, Some((v, alpha)), elastic, q, None);
+                }
+            }
+            pairs.add_tangent::<D, N>(e, u, Some((v, alpha)), elastic, c_k, own, kmat);
+            return;
+        }
         TANGENT_SCRATCH.with_borrow_mut(|scratch| {
             let mut batch = PlainTangent::<D, N, V>::new(scratch, false);
-            let own = c_d * alpha + if elastic { c_k } else { 0.0 };
             for term in &self.terms {
                 let Term::Plain { points, law } = term else {
                     continue;

@@ -1,0 +1,505 @@
+//! The tangent of an element's linear energy terms through its pair tensor (the
+//! precomputed "invariant" form of Saint Venant–Kirchhoff ANCF elements; cf. Garcia-Vallejo
+//! et al. 2004, Nonlinear Dyn. 35, for the cable and beam version).
+//!
+//! With nodal vectors e_k and F = Σ e_k g_kᵀ, the Green strain at a point is linear in the
+//! N(N+1)/2 pair products s_u = e_k·e_b (u = (k, b), k ≤ b):
+//!   ε = ½(FᵀF − F₀ᵀF₀) = Σ_u Δs_u γ_u,
+//! γ_u the Voigt vector (engineering shear) of ½ m_u sym(g_k g_bᵀ), m_u = 1 for k = b and 2
+//! otherwise. A linear law σ = D ε makes the energy of all linear terms and points
+//!   U = ½ Σ_p w_p εᵀ D ε = ½ Δsᵀ T Δs,  T = Σ_p w_p Γ_pᵀ D Γ_p  (P × P, P = N(N+1)/2),
+//! and T is formed once per element. With σ = T Δs and Π_kb = c_kb σ_(kb) (c = 2 for k = b,
+//! 1 otherwise) the force is f_k = Σ_b Π_kb e_b, and its tangent
+//!   ∂f_k/∂e_l = Π_kl I + Σ_b Σ_d c_kb c_ld T_(kb)(ld) e_b e_dᵀ.
+//! The structural damping σ = D(ε + α ε̇) ([`super::viscous`]) is the same with Δs + α ṡ,
+//! ṡ_u = ė_k·e_b + e_k·ė_b, and the Newton matrix c_K ∂f/∂e + c_D ∂f/∂ė replaces e_dᵀ by
+//! ((c_K + c_D α) e_d + c_K α ė_d)ᵀ and Π by c_K Π.
+//!
+//! Per tangent this costs P·N²·D + N³·D² multiply–adds, independent of the number of points,
+//! against (D N)² V / 2 per point of the pointwise product ([`super::tangent_batch`]); the
+//! layered tire plate (3–4 plies × 32 points, P = 136) does about 7× fewer, and its tangent
+//! takes 43 µs instead of 175 µs (4-ply laminate, divan). Forming T, a rank-V·n_points
+//! update of P × P, costs about four pointwise tangents of such an element; it is formed on
+//! the element's first tangent and kept, so every tangent of every run takes the same path
+//! (a count-based switch would make a second run on the same model differ at round-off).
+//! The force itself stays the pointwise pass: T streams more memory than the points do.
+//!
+//! Round-off: position vectors enter the pair products relative to the element's first
+//! position vector (ê_k = e_k − e_c), which the strain does not see (Σ g_k = 0 over the
+//! position functions), so the products do not grow with the distance from the origin; and
+//! Δs_u = ê_k·û_b + û_k·ê_b − û_k·û_b from the displacement û carries no cancellation.
+//!
+//! The kernel is the project's own, written here by hand.
+
+use super::continuum::{voigt_pairs, Constitutive, Term};
+use super::point_blocks::madd;
+use std::cell::RefCell;
+use std::sync::OnceLock;
+
+/// T of an element's linear energy terms.
+#[derive(Clone)]
+pub(crate) struct PairTensor {
+    /// Lower triangle of T, column by column (P(P+1)/2 values).
+    packed: Vec<f64>,
+    /// Shape functions whose vectors are positions, the first one the origin of the others;
+    /// empty when the shape functions are not a partition of unity over them.
+    positions: Vec<usize>,
+}
+
+/// An element's pair tensor, formed on its first tangent (None when the pointwise product
+/// is cheaper or the law has no linear energy term).
+#[derive(Clone, Default)]
+pub struct PairCache {
+    tensor: OnceLock<Option<PairTensor>>,
+}
+
+impl std::fmt::Debug for PairCache {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self.tensor.get() {
+            None => write!(f, "PairCache(not formed)"),
+            Some(None) => write!(f, "PairCache(pointwise)"),
+            Some(Some(t)) => write!(f, "PairCache({} values)", t.packed.len()),
+        }
+    }
+}
+
+thread_local! {
+    /// Full T, the products X and their transpose of one tangent, per thread.
+    static PAIR_SCRATCH: RefCell<Vec<f64>> = const { RefCell::new(Vec::new()) };
+}
+
+const fn pair_count(n: usize) -> usize {
+    n * (n + 1) / 2
+}
+
+/// Index of the pair (k, b) (either order) in the order (0,0), (0,1) … (0,N−1), (1,1) …
+#[inline]
+fn pair_index(n: usize, k: usize, b: usize) -> usize {
+    let (k, b) = if k <= b { (k, b) } else { (b, k) };
+    k * n - k * k.saturating_sub(1) / 2 + (b - k)
+}
+
+/// Start of column v of a packed lower triangle of size p.
+#[inline]
+fn column_start(p: usize, v: usize) -> usize {
+    v * p - v * v.saturating_sub(1) / 2
+}
+
+/// The terms the pair tensor covers: plain terms with a constant D.
+pub(super) fn covered<const V: usize>(law: &Constitutive<V>) -> bool {
+    law.linear_matrix().is_some()
+}
+
+impl PairCache {
+    /// The tensor of `terms`, formed on the first call. `vectors_per_node` tells which shape
+    /// functions are positions (the first of each node's vectors).
+    pub(super) fn get<const D: usize, const N: usize, const V: usize>(
+        &self,
+        terms: &[Term<D, N, V>],
+        vectors_per_node: usize,
+    ) -> Option<&PairTensor> {
+        self.tensor
+            .get_or_init(|| PairTensor::build(terms, vectors_per_node))
+            .as_ref()
+    }
+}
+
+impl PairTensor {
+    fn build<const D: usize, const N: usize, const V: usize>(
+        terms: &[Term<D, N, V>],
+        vectors_per_node: usize,
+    ) -> Option<Self> {
+        let linear: Vec<_> = terms
+            .iter()
+            .filter_map(|t| match t {
+                Term::Plain { points, law } => law.linear_matrix().map(|d| (points, d)),
+                _ => None,
+            })
+            .collect();
+        let n_points: usize = linear.iter().map(|(points, _)| points.len()).sum();
+        let p = pair_count(N);
+        // Multiply–adds of one tangent either way (module doc); the pair form also unpacks T.
+        let pointwise = n_points * (D * N) * (D * N) * V / 2;
+        let paired = p * N * N * D + N * N * N * D * D + 2 * p * p;
+        // (The fused products below are written for spatial elements.)
+        if D != 3 || n_points == 0 || paired > pointwise {
+            return None;
+        }
+        let pairs = voigt_pairs::<V>();
+        // T's lower triangle from batches of points: T += A Wᵀ, the columns of A the rows of
+        // Γ_p and those of W the rows of w D Γ_p.
+        const BATCH: usize = 64;
+        let mut full = vec![0.0; p * p];
+        let mut a = vec![0.0; p * V * BATCH];
+        let mut w_cols = vec![0.0; p * V * BATCH];
+        let mut gamma = vec![0.0; V * p];
+        for (points, d) in &linear {
+            let mut filled = 0;
+            let count = points.len();
+            for (index, point) in points.iter().enumerate() {
+                let g = &point.g;
+                for k in 0..N {
+                    for b in k..N {
+                        let u = pair_index(N, k, b);
+                        let m = if k == b { 0.5 } else { 1.0 };
+                        for (v, &(i, j)) in pairs.iter().enumerate() {
+                            gamma[v * p + u] = if i == j {
+                                m * g[k][i] * g[b][i]
+                            } else {
+                                m * (g[k][i] * g[b][j] + g[k][j] * g[b][i])
+                            };
+                        }
+                    }
+                }
+                for v in 0..V {
+                    let col = filled * V + v;
+                    a[col * p..(col + 1) * p].copy_from_slice(&gamma[v * p..(v + 1) * p]);
+                    let out = &mut w_cols[col * p..(col + 1) * p];
+                    out.fill(0.0);
+                    for s in 0..V {
+                        let c = point.w * d[(v, s)];
+                        if c != 0.0 {
+                            for (o, x) in out.iter_mut().zip(&gamma[s * p..(s + 1) * p]) {
+                                *o += c * x;
+                            }
+                        }
+                    }
+                }
+                filled += 1;
+                if filled == BATCH || index + 1 == count {
+                    accumulate_lower(&mut full, &a, &w_cols, p, filled * V);
+                    filled = 0;
+                }
+            }
+        }
+        let mut packed = Vec::with_capacity(p * (p + 1) / 2);
+        for v in 0..p {
+            packed.extend_from_slice(&full[v * p + v..(v + 1) * p]);
+        }
+        Some(PairTensor {
+            packed,
+            positions: positions::<D, N, V>(terms, vectors_per_node),
+        })
+    }
+
+    /// Adds to `kmat` (row-major (D·N)²) the tangent of the covered terms' force:
+    /// c_K Π ⊗ I + Σ c c T e_b ẽ_dᵀ with ẽ_d = own e_d + c_K α ė_d (module doc). `u = e − e₀`;
+    /// with `rate = (ė, α)` the stress is that of Δs (when `elastic`) + α ṡ.
+    ///
+    /// In matrix form K = R_eᵀ T R + c_K Π ⊗ I, where row u = (a, b) of R (P × D·N) holds
+    /// c_u ẽ_b in the columns of vector a and c_u ẽ_a in those of b (R_e the same with ê).
+    /// T = L + L_sᵀ (L its stored lower triangle, L_s without the diagonal), so
+    /// K = R_eᵀ (L R) + (Rᵀ (L_s R_e))ᵀ, and without rates (R = R_e) the second product is
+    /// the transpose of the first less its diagonal part: every product runs down the stored
+    /// columns.
+    #[allow(clippy::too_many_arguments)]
+    pub(super) fn add_tangent<const D: usize, const N: usize>(
+        &self,
+        e: &[f64],
+        u: &[f64],
+        rate: Option<(&[f64], f64)>,
+        elastic: bool,
+        c_k: f64,
+        own: f64,
+        kmat: &mut [f64],
+    ) {
+        let p = pair_count(N);
+        let nd = N * D;
+        // ê, û and ê̇ with positions relative to the first one.
+        let relative = |x: &[f64]| -> [[f64; D]; N] {
+            let mut out = [[0.0; D]; N];
+            for k in 0..N {
+                for i in 0..D {
+                    out[k][i] = x[k * D + i];
+                }
+            }
+            if let Some((&c, rest)) = self.positions.split_first() {
+                let origin = out[c];
+                for &k in rest.iter().chain(std::iter::once(&c)) {
+                    for i in 0..D {
+                        out[k][i] -= origin[i];
+                    }
+                }
+            }
+            out
+        };
+        let eh = relative(e);
+        let uh = relative(u);
+        let vh = rate.map(|(v, _)| relative(v));
+        let alpha = rate.map_or(0.0, |(_, a)| a);
+        let dot = |a: &[f64; D], b: &[f64; D]| (0..D).map(|i| a[i] * b[i]).sum::<f64>();
+        // ẽ_d = own ê_d + c_K α ê̇_d.
+        let mut right = eh;
+        for d in 0..N {
+            for i in 0..D {
+                let rate = vh.as_ref().map_or(0.0, |vh| c_k * alpha * vh[d][i]);
+                right[d][i] = own * eh[d][i] + rate;
+            }
+        }
+        let symmetric = vh.is_none() && own == 1.0;
+        let pairs = pair_list(N);
+        PAIR_SCRATCH.with_borrow_mut(|scratch| {
+            scratch.resize(2 * p * nd + nd * nd + 2 * p, 0.0);
+            let (x, rest) = scratch.split_at_mut(p * nd);
+            let (xt, rest) = rest.split_at_mut(p * nd);
+            let (z, rest) = rest.split_at_mut(nd * nd);
+            let (strain, sigma) = rest.split_at_mut(p);
+            // The strain-like pair values and σ = T (Δs + α ṡ) = L x + L_sᵀ x.
+            for (v, &(k, b)) in pairs.iter().enumerate() {
+                let mut s = 0.0;
+                if elastic {
+                    s += dot(&eh[k], &uh[b]) + dot(&uh[k], &eh[b]) - dot(&uh[k], &uh[b]);
+                }
+                if let Some(vh) = &vh {
+                    s += alpha * (dot(&vh[k], &eh[b]) + dot(&eh[k], &vh[b]));
+                }
+                strain[v] = s;
+            }
+            sigma.fill(0.0);
+            for v in 0..p {
+                let column = self.column(p, v);
+                let tail = dot_lanes(&column[1..], &strain[v + 1..]);
+                axpy(&mut sigma[v..], strain[v], column);
+                sigma[v] += tail;
+            }
+            // z holds rows (k, i) of R_eᵀ X contiguously: z[(k·D + i)·nd + (l·D + j)].
+            self.contract(&pairs, &eh, &right, true, x, xt, z);
+            for (out, zv) in kmat.iter_mut().zip(z.iter()) {
+                *out += zv;
+            }
+            if symmetric {
+                // Rᵀ (L_s R) = Z − Rᵀ diag(T) R.
+                for r in 0..nd {
+                    for c in 0..nd {
+                        kmat[r * nd + c] += z[c * nd + r];
+                    }
+                }
+                for (v, &(a, b)) in pairs.iter().enumerate() {
+                    let t = self.column(p, v)[0];
+                    let c = if a == b { 2.0 } else { 1.0 };
+                    let mut row = [0.0; 48];
+                    for i in 0..D {
+                        row[a * D + i] += c * eh[b][i];
+                        if a != b {
+                            row[b * D + i] += c * eh[a][i];
+                        }
+                    }
+                    let blocks: &[(usize, usize)] = if a == b {
+                        &[(a, a)]
+                    } else {
+                        &[(a, a), (a, b), (b, a), (b, b)]
+                    };
+                    for &(k, l) in blocks {
+                        for i in 0..D {
+                            for j in 0..D {
+                                kmat[(k * D + i) * nd + l * D + j] -=
+                                    t * row[k * D + i] * row[l * D + j];
+                            }
+                        }
+                    }
+                }
+            } else {
+                self.contract(&pairs, &right, &eh, false, x, xt, z);
+                for r in 0..nd {
+                    for c in 0..nd {
+                        kmat[r * nd + c] += z[c * nd + r];
+                    }
+                }
+            }
+            // c_K Π_kl on the diagonal of block (k, l).
+            for (v, &(k, l)) in pairs.iter().enumerate() {
+                let pi = c_k * sigma[v] * if k == l { 2.0 } else { 1.0 };
+                for i in 0..D {
+                    kmat[(k * D + i) * nd + l * D + i] += pi;
+                    if k != l {
+                        kmat[(l * D + i) * nd + k * D + i] += pi;
+                    }
+                }
+            }
+        });
+    }
+
+    /// z = R_leftᵀ (L R_right) (rows (k, i) contiguous; with `diagonal`, else L_s), through
+    /// x = L R_right (column-major p × nd) and its transpose xt.
+    #[allow(clippy::too_many_arguments)]
+    fn contract<const D: usize, const N: usize>(
+        &self,
+        pairs: &[(usize, usize)],
+        left: &[[f64; D]; N],
+        right: &[[f64; D]; N],
+        diagonal: bool,
+        x: &mut [f64],
+        xt: &mut [f64],
+        z: &mut [f64],
+    ) {
+        let (p, nd) = (pairs.len(), N * D);
+        x.fill(0.0);
+        let skip = usize::from(!diagonal);
+        for (v, &(a, b)) in pairs.iter().enumerate() {
+            let column = &self.column(p, v)[skip..];
+            if a == b {
+                axpy3(x, p, a * D, v + skip, scaled::<D>(2.0, &right[a]), column);
+            } else {
+                axpy3(x, p, a * D, v + skip, scaled::<D>(1.0, &right[b]), column);
+                axpy3(x, p, b * D, v + skip, scaled::<D>(1.0, &right[a]), column);
+            }
+        }
+        transpose(x, p, nd, xt);
+        z.fill(0.0);
+        for (v, &(a, b)) in pairs.iter().enumerate() {
+            let row = &xt[v * nd..(v + 1) * nd];
+            let c = if a == b { 2.0 } else { 1.0 };
+            for i in 0..D {
+                axpy(&mut z[(a * D + i) * nd..][..nd], c * left[b][i], row);
+                if a != b {
+                    axpy(&mut z[(b * D + i) * nd..][..nd], c * left[a][i], row);
+                }
+            }
+        }
+    }
+
+    /// Column v of the stored lower triangle (rows v..p).
+    #[inline]
+    fn column(&self, p: usize, v: usize) -> &[f64] {
+        let start = column_start(p, v);
+        &self.packed[start..start + p - v]
+    }
+}
+
+/// The pairs (k, b), k ≤ b, in index order.
+fn pair_list(n: usize) -> Vec<(usize, usize)> {
+    (0..n).flat_map(|k| (k..n).map(move |b| (k, b))).collect()
+}
+
+#[inline]
+fn scaled<const D: usize>(c: f64, v: &[f64; D]) -> [f64; 3] {
+    let mut out = [0.0; 3];
+    for i in 0..D.min(3) {
+        out[i] = c * v[i];
+    }
+    out
+}
+
+/// Rows `row + i` (i < D ≤ 3, each p long) of x, from index `from` on, += c_i · column.
+#[inline(always)]
+fn axpy3(x: &mut [f64], p: usize, row: usize, from: usize, c: [f64; 3], column: &[f64]) {
+    let (r0, rest) = x[row * p..].split_at_mut(p);
+    let (r1, rest) = rest.split_at_mut(p);
+    let r2 = &mut rest[..p];
+    let len = column.len();
+    let (r0, r1, r2) = (
+        &mut r0[from..from + len],
+        &mut r1[from..from + len],
+        &mut r2[from..],
+    );
+    for (((o0, o1), o2), &t) in r0
+        .iter_mut()
+        .zip(r1.iter_mut())
+        .zip(r2.iter_mut())
+        .zip(column)
+    {
+        *o0 = madd(c[0], t, *o0);
+        *o1 = madd(c[1], t, *o1);
+        *o2 = madd(c[2], t, *o2);
+    }
+}
+
+/// y += a x, fused where the target has FMA.
+#[inline(always)]
+fn axpy(y: &mut [f64], a: f64, x: &[f64]) {
+    for (o, &xv) in y.iter_mut().zip(x) {
+        *o = madd(a, xv, *o);
+    }
+}
+
+/// Σ a_i b_i in four lanes (so that it vectorizes), summed at the end.
+#[inline]
+fn dot_lanes(a: &[f64], b: &[f64]) -> f64 {
+    let mut lanes = [0.0; 4];
+    let (ca, cb) = (a.chunks_exact(4), b.chunks_exact(4));
+    let tail: f64 = ca
+        .remainder()
+        .iter()
+        .zip(cb.remainder())
+        .map(|(x, y)| x * y)
+        .sum();
+    for (x, y) in ca.zip(cb) {
+        for l in 0..4 {
+            lanes[l] = madd(x[l], y[l], lanes[l]);
+        }
+    }
+    (lanes[0] + lanes[1]) + (lanes[2] + lanes[3]) + tail
+}
+
+/// Tiles of the blocked transposes.
+const TILE: usize = 8;
+
+/// out (rows × cols, column-major) = inᵀ for `input` cols × rows column-major, by tiles.
+fn transpose(input: &[f64], rows: usize, cols: usize, out: &mut [f64]) {
+    for c0 in (0..cols).step_by(TILE) {
+        for r0 in (0..rows).step_by(TILE) {
+            for c in c0..(c0 + TILE).min(cols) {
+                for r in r0..(r0 + TILE).min(rows) {
+                    out[r * cols + c] = input[c * rows + r];
+                }
+            }
+        }
+    }
+}
+
+/// T += A Wᵀ (lower triangle), A and W p × m column-major.
+fn accumulate_lower(full: &mut [f64], a: &[f64], w: &[f64], p: usize, m: usize) {
+    use faer::linalg::matmul::triangular::{matmul, BlockStructure};
+    matmul(
+        faer::MatMut::from_column_major_slice_mut(full, p, p),
+        BlockStructure::TriangularLower,
+        faer::Accum::Add,
+        faer::MatRef::from_column_major_slice(&a[..p * m], p, m),
+        BlockStructure::Rectangular,
+        faer::MatRef::from_column_major_slice(&w[..p * m], p, m).transpose(),
+        BlockStructure::Rectangular,
+        1.0,
+        faer::Par::Seq,
+    );
+}
+
+/// The first vector of each node when the shape functions of those vectors sum to one
+/// (their gradients to zero at every point of the covered terms), else none.
+fn positions<const D: usize, const N: usize, const V: usize>(
+    terms: &[Term<D, N, V>],
+    vectors_per_node: usize,
+) -> Vec<usize> {
+    if vectors_per_node == 0 || !N.is_multiple_of(vectors_per_node) {
+        return Vec::new();
+    }
+    let candidates: Vec<usize> = (0..N).step_by(vectors_per_node).collect();
+    let unity = terms.iter().all(|t| match t {
+        Term::Plain { points, law } if covered(law) => points.iter().all(|point| {
+            (0..D).all(|i| {
+                let sum: f64 = candidates.iter().map(|&k| point.g[k][i]).sum();
+                let size: f64 = candidates.iter().map(|&k| point.g[k][i].abs()).sum();
+                sum.abs() <= 1e-10 * size.max(f64::MIN_POSITIVE)
+            })
+        }),
+        _ => true,
+    });
+    if unity {
+        candidates
+    } else {
+        Vec::new()
+    }
+}
+
+#[cfg(test)]
+impl PairCache {
+    /// A cache that never forms the tensor (the pointwise tangent), for comparisons.
+    pub(super) fn pointwise() -> Self {
+        let tensor = OnceLock::new();
+        let _ = tensor.set(None);
+        PairCache { tensor }
+    }
+}
+
+#[cfg(test)]
+#[path = "pair_tensor_tests.rs"]
+mod tests;
