@@ -96,6 +96,14 @@ pub struct StructuralModel {
 }
 
 impl StructuralModel {
+    /// A run (dynamics, statics, modes) begins: element tangents take the same path in every
+    /// run ([`crate::elements::Element::restart_tangent_count`]).
+    pub fn restart_tangent_counts(&self) {
+        for rec in &self.elements {
+            rec.element.restart_tangent_count();
+        }
+    }
+
     pub fn coordinate_count(&self) -> usize {
         self.reference.len()
     }

@@ -53,6 +53,7 @@ pub const DENSE_LIMIT: usize = 6000;
 /// The `count` lowest modes of `model`.
 pub fn modes(model: &StructuralModel, count: usize) -> Result<Vec<Mode>, ModesError> {
     let name = || model.name.clone();
+    model.restart_tangent_counts();
     let asm = Assembler::new(model);
     let n = asm.free_count();
     if n == 0 {

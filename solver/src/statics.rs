@@ -152,6 +152,7 @@ pub fn solve_static_with_progress(
     progress: &mut dyn FnMut(f64),
 ) -> Result<StaticSolution, StaticError> {
     let model = system.structural.name.clone();
+    system.structural.restart_tangent_counts();
     if is_structure(system) {
         let rigid = unconstrained_rigid_modes(&system.structural);
         if !rigid.is_empty() {

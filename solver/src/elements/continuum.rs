@@ -383,7 +383,13 @@ impl<const D: usize, const N: usize, const V: usize> Law<D, N, V> {
         }
     }
 
-    /// The pair tensor of the linear plain terms, when it is the cheaper tangent.
+    /// A run begins ([`super::pair_tensor::PairCache::restart`]).
+    pub(super) fn restart_tangent_count(&self) {
+        self.pairs.restart();
+    }
+
+    /// The pair tensor of the linear plain terms for this tangent, when it is the cheaper
+    /// one and the run has taken enough tangents.
     pub(super) fn pair_tensor(&self) -> Option<&PairTensor> {
         self.pairs.get(&self.terms, self.vectors_per_node)
     }

@@ -612,6 +612,17 @@ impl Element {
         }
     }
 
+    /// A run begins: its first tangents are pointwise again ([`pair_tensor`]).
+    pub fn restart_tangent_count(&self) {
+        match &self.kernel {
+            Kernel::Planar6(law) => law.restart_tangent_count(),
+            Kernel::Planar8(law) => law.restart_tangent_count(),
+            Kernel::Spatial8(law) => law.restart_tangent_count(),
+            Kernel::Plate16(law) => law.restart_tangent_count(),
+            Kernel::Cable(_) | Kernel::Rigid => {}
+        }
+    }
+
     /// Strain energy (J) at element coordinates `e`, when the formulation has one.
     pub fn strain_energy(&self, e: &[f64]) -> Option<f64> {
         let n = self.ndof();

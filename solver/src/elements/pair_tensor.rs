@@ -19,9 +19,13 @@
 //! against (D N)² V / 2 per point of the pointwise product ([`super::tangent_batch`]); the
 //! layered tire plate (3–4 plies × 32 points, P = 136) does about 7× fewer, and its tangent
 //! takes 43 µs instead of 175 µs (4-ply laminate, divan). Forming T, a rank-V·n_points
-//! update of P × P, costs about four pointwise tangents of such an element; it is formed on
-//! the element's first tangent and kept, so every tangent of every run takes the same path
-//! (a count-based switch would make a second run on the same model differ at round-off).
+//! update of P × P, costs about four pointwise tangents of such an element, so an element
+//! takes the first [`PAIR_AFTER`] − 1 tangents of a run pointwise and forms T at the next
+//! one (a run that stops earlier would not earn the cost back: the four-tire Jackal keeps
+//! its one matrix for 50 steps), then keeps it. The count restarts with every run
+//! ([`crate::model::StructuralModel::restart_tangent_counts`]), so the path a tangent takes
+//! depends only on its place in the run: two runs of one model are bit-identical (runs of
+//! one model object must not overlap in time).
 //! The force itself stays the pointwise pass: T streams more memory than the points do.
 //!
 //! Round-off: position vectors enter the pair products relative to the element's first
@@ -34,6 +38,7 @@
 use super::continuum::{voigt_pairs, Constitutive, Term};
 use super::point_blocks::madd;
 use std::cell::RefCell;
+use std::sync::atomic::{AtomicU32, Ordering};
 use std::sync::OnceLock;
 
 /// T of an element's linear energy terms.
@@ -46,11 +51,26 @@ pub(crate) struct PairTensor {
     positions: Vec<usize>,
 }
 
-/// An element's pair tensor, formed on its first tangent (None when the pointwise product
-/// is cheaper or the law has no linear energy term).
-#[derive(Clone, Default)]
+/// Tangents of a run an element takes pointwise before it takes them from its pair tensor
+/// (module doc).
+pub(super) const PAIR_AFTER: u32 = 4;
+
+/// An element's pair tensor, formed at its [`PAIR_AFTER`]-th tangent of a run (None when
+/// the pointwise product is cheaper or the law has no linear energy term) and kept.
+#[derive(Default)]
 pub struct PairCache {
     tensor: OnceLock<Option<PairTensor>>,
+    /// Tangents asked for since the run began ([`PairCache::restart`]).
+    requests: AtomicU32,
+}
+
+impl Clone for PairCache {
+    fn clone(&self) -> Self {
+        PairCache {
+            tensor: self.tensor.clone(),
+            requests: AtomicU32::new(self.requests.load(Ordering::Relaxed)),
+        }
+    }
 }
 
 impl std::fmt::Debug for PairCache {
@@ -91,16 +111,28 @@ pub(super) fn covered<const V: usize>(law: &Constitutive<V>) -> bool {
 }
 
 impl PairCache {
-    /// The tensor of `terms`, formed on the first call. `vectors_per_node` tells which shape
+    /// The tensor of `terms` for this tangent: None for the run's first [`PAIR_AFTER`] − 1
+    /// tangents, then the tensor (formed once). `vectors_per_node` tells which shape
     /// functions are positions (the first of each node's vectors).
     pub(super) fn get<const D: usize, const N: usize, const V: usize>(
         &self,
         terms: &[Term<D, N, V>],
         vectors_per_node: usize,
     ) -> Option<&PairTensor> {
+        if self.requests.fetch_add(1, Ordering::Relaxed) + 1 < PAIR_AFTER {
+            return None;
+        }
         self.tensor
             .get_or_init(|| PairTensor::build(terms, vectors_per_node))
             .as_ref()
+    }
+}
+
+impl PairCache {
+    /// A run begins: its first tangents are pointwise again, whether or not an earlier run
+    /// formed the tensor, so that every run takes the same path.
+    pub(super) fn restart(&self) {
+        self.requests.store(0, Ordering::Relaxed);
     }
 }
 
@@ -496,7 +528,10 @@ impl PairCache {
     pub(super) fn pointwise() -> Self {
         let tensor = OnceLock::new();
         let _ = tensor.set(None);
-        PairCache { tensor }
+        PairCache {
+            tensor,
+            requests: AtomicU32::new(0),
+        }
     }
 }
 

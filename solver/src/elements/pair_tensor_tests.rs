@@ -123,6 +123,16 @@ fn assert_same(pair: (Vec<f64>, Vec<f64>), point: (Vec<f64>, Vec<f64>), what: &s
     assert!(gap <= 1e-11, "{what}: tangent gap {gap:.2e}");
 }
 
+/// Takes the pointwise tangents a run takes before the tensor's.
+fn form(law: &Law<3, 16, 6>) {
+    for _ in 1..super::PAIR_AFTER {
+        assert!(
+            law.pair_tensor().is_none(),
+            "formed before the PAIR_AFTER-th tangent"
+        );
+    }
+}
+
 fn elastic(law: &Law<3, 16, 6>, e: &[f64], u: &[f64]) -> (Vec<f64>, Vec<f64>) {
     let (mut q, mut k) = (vec![0.0; 48], vec![0.0; 48 * 48]);
     law.add_elastic(e, u, &mut q, Some(&mut k));
@@ -138,6 +148,7 @@ fn layered_and_isotropic_plates_take_the_pair_tangent_equal_to_the_pointwise_one
     ] {
         let (law, e, u) = plate_law(formulation, material);
         let pointwise = law.pointwise();
+        form(&law);
         let (q_pair, k_pair) = elastic(&law, &e, &u);
         assert!(
             law.pair_tensor().is_some(),
@@ -153,6 +164,7 @@ fn layered_and_isotropic_plates_take_the_pair_tangent_equal_to_the_pointwise_one
 fn damped_pair_tangent_equals_the_pointwise_one() {
     let (law, e, u) = plate_law(Formulation::Gcm, layered());
     let pointwise = law.pointwise();
+    form(&law);
     let v: Vec<f64> = (0..48).map(|i| 0.3 * ((i * 5 % 7) as f64 - 3.0)).collect();
     let (alpha, c_k, c_d) = (0.02, 0.7, 35.0);
     for elastic in [true, false] {
@@ -170,6 +182,7 @@ fn damped_pair_tangent_equals_the_pointwise_one() {
 #[test]
 fn pair_tangent_does_not_see_where_the_element_is() {
     let (law, e, u) = plate_law(Formulation::Gcm, layered());
+    form(&law);
     let (_, k_here) = elastic(&law, &e, &u);
     assert!(law.pair_tensor().is_some());
     // e and u move together: the same strain, 1.3 km further out.
@@ -189,4 +202,15 @@ fn pair_tangent_does_not_see_where_the_element_is() {
         gap <= 1e-11,
         "tangent moved by {gap:.2e} with the translation"
     );
+}
+
+/// A restarted run takes its first tangents pointwise again though the tensor is formed.
+#[test]
+fn a_restarted_run_takes_the_same_path() {
+    let (law, ..) = plate_law(Formulation::Gcm, layered());
+    form(&law);
+    assert!(law.pair_tensor().is_some());
+    law.restart_tangent_count();
+    form(&law);
+    assert!(law.pair_tensor().is_some());
 }

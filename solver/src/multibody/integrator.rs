@@ -168,6 +168,7 @@ pub fn integrate(
     control: &mut dyn FnMut(f64) -> bool,
 ) -> Result<DynamicSolution, DynamicError> {
     let name = system.structural.name.clone();
+    system.structural.restart_tangent_counts();
     let pat = terms::compile_pattern(system);
     if pat.n_q == 0 {
         return Err(DynamicError::NothingToSolve { model: name });
