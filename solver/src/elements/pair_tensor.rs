@@ -19,10 +19,13 @@
 //! against (D N)² V / 2 per point of the pointwise product ([`super::tangent_batch`]); the
 //! layered tire plate (3–4 plies × 32 points, P = 136) does about 7× fewer, and its tangent
 //! takes 43 µs instead of 175 µs (4-ply laminate, divan). Forming T, a rank-V·n_points
-//! update of P × P, costs about four pointwise tangents of such an element, so an element
-//! takes the first [`PAIR_AFTER`] − 1 tangents of a run pointwise and forms T at the next
-//! one (a run that stops earlier would not earn the cost back: the four-tire Jackal keeps
-//! its one matrix for 50 steps), then keeps it. The count restarts with every run
+//! update of P × P, costs about four to five pointwise tangents of such an element (0.64 ms
+//! against 0.145 ms in the tire run), so an element takes the first [`PAIR_AFTER`] − 1
+//! tangents of a run pointwise and forms T at the next one, once the pointwise tangents
+//! have cost as much as forming it (the rent-or-buy rule: never more than twice the better
+//! choice in hindsight); a run that stops earlier would not earn the cost back (the
+//! four-tire Jackal keeps its one matrix for 50 steps, a 5-step check of the 90 × 24 tire
+//! takes five). It keeps T. The count restarts with every run
 //! ([`crate::model::StructuralModel::restart_tangent_counts`]), so the path a tangent takes
 //! depends only on its place in the run: two runs of one model are bit-identical (runs of
 //! one model object must not overlap in time).
@@ -53,7 +56,7 @@ pub(crate) struct PairTensor {
 
 /// Tangents of a run an element takes pointwise before it takes them from its pair tensor
 /// (module doc).
-pub(super) const PAIR_AFTER: u32 = 4;
+pub(super) const PAIR_AFTER: u32 = 6;
 
 /// An element's pair tensor, formed at its [`PAIR_AFTER`]-th tangent of a run (None when
 /// the pointwise product is cheaper or the law has no linear energy term) and kept.
