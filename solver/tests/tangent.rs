@@ -200,6 +200,13 @@ fn check_element(el: &Element, e0: &[f64], label: &str, curved: bool) {
         }
         let mut q = vec![0.0; n];
         let mut k = vec![0.0; n * n];
+        if state == 1 {
+            // Five more tangents: from here on the plates and spatial beams take theirs from
+            // the pair tensor (after a run's fifth), so both paths meet the differences.
+            for _ in 0..5 {
+                el.add_elastic(&e, &mut vec![0.0; n], Some(&mut vec![0.0; n * n]));
+            }
+        }
         el.add_elastic(&e, &mut q, Some(&mut k));
         let k_scale = k.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
         for j in 0..n {
