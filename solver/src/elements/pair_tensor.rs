@@ -87,7 +87,8 @@ impl std::fmt::Debug for PairCache {
 }
 
 thread_local! {
-    /// Full T, the products X and their transpose of one tangent, per thread.
+    /// The products X = L R, their transpose, Z and the pair strains and stresses of one
+    /// tangent, per thread.
     static PAIR_SCRATCH: RefCell<Vec<f64>> = const { RefCell::new(Vec::new()) };
 }
 
@@ -129,9 +130,7 @@ impl PairCache {
             .get_or_init(|| PairTensor::build(terms, vectors_per_node))
             .as_ref()
     }
-}
 
-impl PairCache {
     /// A run begins: its first tangents are pointwise again, whether or not an earlier run
     /// formed the tensor, so that every run takes the same path.
     pub(super) fn restart(&self) {
@@ -153,7 +152,8 @@ impl PairTensor {
             .collect();
         let n_points: usize = linear.iter().map(|(points, _)| points.len()).sum();
         let p = pair_count(N);
-        // Multiply–adds of one tangent either way (module doc); the pair form also unpacks T.
+        // Multiply–adds of one tangent either way (module doc); the pair form also forms
+        // σ = T x from the packed triangle (2·p² counted for it).
         let pointwise = n_points * (D * N) * (D * N) * V / 2;
         let paired = p * N * N * D + N * N * N * D * D + 2 * p * p;
         // (The fused products below are written for spatial elements.)
