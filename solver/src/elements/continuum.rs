@@ -406,15 +406,14 @@ impl<const D: usize, const N: usize, const V: usize> Law<D, N, V> {
                 Term::Plain { law, .. } => pairs.is_none() || !covered(law),
                 _ => false,
             });
-            if !pointwise {
-                for term in &self.terms {
-                    if let Term::Plain { points, law } = term {
-                        points.add_force(law, u, None, true, q, None);
-                    }
-                }
-            }
             TANGENT_SCRATCH.with_borrow_mut(|scratch| {
                 if !pointwise {
+                    // The pair tensor covers every plain term: their forces alone.
+                    for term in &self.terms {
+                        if let Term::Plain { points, law } = term {
+                            points.add_force(law, u, None, true, q, None);
+                        }
+                    }
                     return;
                 }
                 let mut tangent = PlainTangent::<D, N, V>::new(scratch, true);
