@@ -5,8 +5,8 @@
 //! 4 Yakoub–Shabana GCM, 5 Yakoub–Shabana SSM.
 
 use icada_solver::elements::{
-    BeamSpec, Element, ElementKind, Formulation, Layer, Orthotropic, PlateMaterial,
-    PlateQuadrature, PlateSpec, QuadratureOrder,
+    BeamSpec, Element, ElementKind, Formulation, PlateMaterial, PlateQuadrature, PlateSpec,
+    QuadratureOrder,
 };
 use icada_solver::material::{LinearElastic, Plane};
 
@@ -88,29 +88,8 @@ fn plate(formulation: Formulation, quadrature: PlateQuadrature) -> (Element, Vec
 /// A tread-like laminate: rubber, two ±20° steel-cord plies, rubber (the tire's law:
 /// orthotropic layers, one constitutive matrix per point).
 fn layered_plate(quadrature: PlateQuadrature) -> (Element, Vec<f64>) {
-    let rubber = Orthotropic::isotropic(&LinearElastic {
-        youngs_modulus: 2.0e7,
-        poisson_ratio: 0.45,
-        density: 1100.0,
-    });
-    let cord = Orthotropic {
-        youngs_moduli: [1.0e10, 2.0e7, 2.0e7],
-        poisson_ratios: [0.3, 0.3, 0.45],
-        shear_moduli: [5.0e6, 5.0e6, 5.0e6],
-        density: 2500.0,
-    };
-    let layer = |thickness: f64, material: Orthotropic, angle_deg: f64| Layer {
-        thickness,
-        material,
-        angle_deg,
-    };
-    let layers = vec![
-        layer(0.02, rubber, 0.0),
-        layer(0.005, cord, 20.0),
-        layer(0.005, cord, -20.0),
-        layer(0.02, rubber, 0.0),
-    ];
-    plate_of(Formulation::Gcm, quadrature, PlateMaterial::Layered(layers))
+    let material = PlateMaterial::tread_laminate_sample(0.02, 0.005);
+    plate_of(Formulation::Gcm, quadrature, material)
 }
 
 fn plate_of(

@@ -1,7 +1,7 @@
 //! The pair-tensor tangent against the pointwise one it replaces.
 
 use super::super::continuum::Law;
-use super::super::plate::{self, Layer, Orthotropic, PlateMaterial, PlateQuadrature, PlateSpec};
+use super::super::plate::{self, PlateMaterial, PlateQuadrature, PlateSpec};
 use super::super::Formulation;
 use crate::material::LinearElastic;
 
@@ -74,28 +74,7 @@ fn plate_law(
 }
 
 fn layered() -> PlateMaterial {
-    let rubber = Orthotropic::isotropic(&LinearElastic {
-        youngs_modulus: 2.0e7,
-        poisson_ratio: 0.45,
-        density: 1100.0,
-    });
-    let cord = Orthotropic {
-        youngs_moduli: [1.0e10, 2.0e7, 2.0e7],
-        poisson_ratios: [0.3, 0.3, 0.45],
-        shear_moduli: [5.0e6, 5.0e6, 5.0e6],
-        density: 2500.0,
-    };
-    let layer = |thickness: f64, material: Orthotropic, angle_deg: f64| Layer {
-        thickness,
-        material,
-        angle_deg,
-    };
-    PlateMaterial::Layered(vec![
-        layer(0.008, rubber, 0.0),
-        layer(0.002, cord, 20.0),
-        layer(0.002, cord, -20.0),
-        layer(0.008, rubber, 0.0),
-    ])
+    PlateMaterial::tread_laminate_sample(0.008, 0.002)
 }
 
 fn isotropic() -> PlateMaterial {

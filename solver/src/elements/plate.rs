@@ -356,6 +356,36 @@ fn isotropic_law(material: &PlateMaterial, ks: f64) -> Option<(f64, f64)> {
     }
 }
 
+impl PlateMaterial {
+    /// A tread-like laminate for kernel benchmarks and tests: rubber, two ±20° steel-cord
+    /// plies, rubber (the tire's kind of law), with the given rubber and cord thicknesses (m).
+    #[doc(hidden)]
+    pub fn tread_laminate_sample(rubber: f64, cord: f64) -> Self {
+        let rubber_ply = Orthotropic::isotropic(&LinearElastic {
+            youngs_modulus: 2.0e7,
+            poisson_ratio: 0.45,
+            density: 1100.0,
+        });
+        let cord_ply = Orthotropic {
+            youngs_moduli: [1.0e10, 2.0e7, 2.0e7],
+            poisson_ratios: [0.3, 0.3, 0.45],
+            shear_moduli: [5.0e6, 5.0e6, 5.0e6],
+            density: 2500.0,
+        };
+        let layer = |thickness: f64, material: Orthotropic, angle_deg: f64| Layer {
+            thickness,
+            material,
+            angle_deg,
+        };
+        PlateMaterial::Layered(vec![
+            layer(rubber, rubber_ply, 0.0),
+            layer(cord, cord_ply, 20.0),
+            layer(cord, cord_ply, -20.0),
+            layer(rubber, rubber_ply, 0.0),
+        ])
+    }
+}
+
 /// Builds the law and mass rule of a plate element.
 pub(super) fn build(
     spec: &PlateSpec,
