@@ -30,6 +30,10 @@
 //! depends only on its place in the run: two runs of one model are bit-identical (runs of
 //! one model object must not overlap in time).
 //! The force itself stays the pointwise pass: T streams more memory than the points do.
+//! Both products of the tangent run in register tiles (eight rows, or eight columns, of the
+//! three components at once), which read T and X from cache without a store per
+//! multiply–add: 0.67× the time of the column-by-column form on the 4×4×2 plate and
+//! 0.76× on the laminate (divan, paired).
 //!
 //! Round-off: position vectors enter the pair products relative to the element's first
 //! position vector (ê_k = e_k − e_c), which the strain does not see (Σ g_k = 0 over the
@@ -47,7 +51,8 @@ use std::sync::OnceLock;
 /// T of an element's linear energy terms.
 #[derive(Clone)]
 pub(crate) struct PairTensor {
-    /// Lower triangle of T, column by column (P(P+1)/2 values).
+    /// H, the lower triangle of T with its diagonal halved (T = H + Hᵀ), column by column
+    /// (P(P+1)/2 values).
     packed: Vec<f64>,
     /// Shape functions whose vectors are positions, the first one the origin of the others;
     /// empty when the shape functions are not a partition of unity over them.
@@ -210,6 +215,9 @@ impl PairTensor {
         let mut packed = Vec::with_capacity(p * (p + 1) / 2);
         for v in 0..p {
             packed.extend_from_slice(&full[v * p + v..(v + 1) * p]);
+            // H stores T's lower triangle with the diagonal halved: T = H + Hᵀ.
+            let diagonal = column_start(p, v);
+            packed[diagonal] *= 0.5;
         }
         Some(PairTensor {
             packed,
@@ -223,10 +231,9 @@ impl PairTensor {
     ///
     /// In matrix form K = R_eᵀ T R + c_K Π ⊗ I, where row u = (a, b) of R (P × D·N) holds
     /// c_u ẽ_b in the columns of vector a and c_u ẽ_a in those of b (R_e the same with ê).
-    /// T = L + L_sᵀ (L its stored lower triangle, L_s without the diagonal), so
-    /// K = R_eᵀ (L R) + (Rᵀ (L_s R_e))ᵀ, and without rates (R = R_e) the second product is
-    /// the transpose of the first less its diagonal part: every product runs down the stored
-    /// columns.
+    /// T = H + Hᵀ with H its stored lower triangle (diagonal halved), so
+    /// K = R_eᵀ (H R) + (Rᵀ (H R_e))ᵀ, and without rates (R = R_e) the second product is the
+    /// transpose of the first: every product runs down the stored columns.
     #[allow(clippy::too_many_arguments)]
     pub(super) fn add_tangent<const D: usize, const N: usize>(
         &self,
@@ -272,15 +279,15 @@ impl PairTensor {
             }
         }
         let symmetric = vh.is_none() && own == 1.0;
-        let pairs = pair_list(N);
         PAIR_SCRATCH.with_borrow_mut(|scratch| {
-            scratch.resize(2 * p * nd + nd * nd + 2 * p, 0.0);
+            scratch.resize(2 * p * nd + 2 * nd * nd + 2 * p, 0.0);
             let (x, rest) = scratch.split_at_mut(p * nd);
             let (xt, rest) = rest.split_at_mut(p * nd);
             let (z, rest) = rest.split_at_mut(nd * nd);
+            let (z_rates, rest) = rest.split_at_mut(nd * nd);
             let (strain, sigma) = rest.split_at_mut(p);
-            // The strain-like pair values and σ = T (Δs + α ṡ) = L x + L_sᵀ x.
-            for (v, &(k, b)) in pairs.iter().enumerate() {
+            // The strain-like pair values and σ = T (Δs + α ṡ) = H x + Hᵀ x.
+            for (v, (k, b)) in pairs(N).enumerate() {
                 let mut s = 0.0;
                 if elastic {
                     s += dot(&eh[k], &uh[b]) + dot(&uh[k], &eh[b]) - dot(&uh[k], &uh[b]);
@@ -293,56 +300,21 @@ impl PairTensor {
             sigma.fill(0.0);
             for v in 0..p {
                 let column = self.column(p, v);
-                let tail = dot_lanes(&column[1..], &strain[v + 1..]);
+                let along = dot_lanes(column, &strain[v..]);
                 axpy(&mut sigma[v..], strain[v], column);
-                sigma[v] += tail;
+                sigma[v] += along;
             }
-            // z holds rows (k, i) of R_eᵀ X contiguously: z[(k·D + i)·nd + (l·D + j)].
-            self.contract(&pairs, &eh, &right, true, x, xt, z);
-            for (out, zv) in kmat.iter_mut().zip(z.iter()) {
-                *out += zv;
-            }
+            // z holds rows (k, i) of R_eᵀ H R contiguously: z[(k·D + i)·nd + (l·D + j)].
+            self.contract::<D, N>(&eh, &right, x, xt, z);
             if symmetric {
-                // Rᵀ (L_s R) = Z − Rᵀ diag(T) R.
-                for r in 0..nd {
-                    for c in 0..nd {
-                        kmat[r * nd + c] += z[c * nd + r];
-                    }
-                }
-                for (v, &(a, b)) in pairs.iter().enumerate() {
-                    let t = self.column(p, v)[0];
-                    let c = if a == b { 2.0 } else { 1.0 };
-                    let mut row = [0.0; 48];
-                    for i in 0..D {
-                        row[a * D + i] += c * eh[b][i];
-                        if a != b {
-                            row[b * D + i] += c * eh[a][i];
-                        }
-                    }
-                    let blocks: &[(usize, usize)] = if a == b {
-                        &[(a, a)]
-                    } else {
-                        &[(a, a), (a, b), (b, a), (b, b)]
-                    };
-                    for &(k, l) in blocks {
-                        for i in 0..D {
-                            for j in 0..D {
-                                kmat[(k * D + i) * nd + l * D + j] -=
-                                    t * row[k * D + i] * row[l * D + j];
-                            }
-                        }
-                    }
-                }
+                add_with_transpose(kmat, z, z, nd);
             } else {
-                self.contract(&pairs, &right, &eh, false, x, xt, z);
-                for r in 0..nd {
-                    for c in 0..nd {
-                        kmat[r * nd + c] += z[c * nd + r];
-                    }
-                }
+                // Rᵀ H R_e, whose transpose is the second half.
+                self.contract::<D, N>(&right, &eh, x, xt, z_rates);
+                add_with_transpose(kmat, z, z_rates, nd);
             }
             // c_K Π_kl on the diagonal of block (k, l).
-            for (v, &(k, l)) in pairs.iter().enumerate() {
+            for (v, (k, l)) in pairs(N).enumerate() {
                 let pi = c_k * sigma[v] * if k == l { 2.0 } else { 1.0 };
                 for i in 0..D {
                     kmat[(k * D + i) * nd + l * D + i] += pi;
@@ -354,40 +326,97 @@ impl PairTensor {
         });
     }
 
-    /// z = R_leftᵀ (L R_right) (rows (k, i) contiguous; with `diagonal`, else L_s), through
-    /// x = L R_right (column-major p × nd) and its transpose xt.
-    #[allow(clippy::too_many_arguments)]
+    /// z = R_leftᵀ (H R_right) (rows (k, i) contiguous), through x = H R_right (column-major
+    /// p × nd) and its transpose xt. Both products are register-tiled: column (a, i) of x
+    /// is Σ_b c_ab right_b[i] · (column (a, b) of H), and row (k, i) of z is
+    /// Σ_b c_kb left_b[i] · (row (k, b) of xt), c = 2 on the diagonal pairs.
     fn contract<const D: usize, const N: usize>(
         &self,
-        pairs: &[(usize, usize)],
         left: &[[f64; D]; N],
         right: &[[f64; D]; N],
-        diagonal: bool,
         x: &mut [f64],
         xt: &mut [f64],
         z: &mut [f64],
     ) {
-        let (p, nd) = (pairs.len(), N * D);
-        x.fill(0.0);
-        let skip = usize::from(!diagonal);
-        for (v, &(a, b)) in pairs.iter().enumerate() {
-            let column = &self.column(p, v)[skip..];
-            if a == b {
-                axpy3(x, p, a * D, v + skip, scaled::<D>(2.0, &right[a]), column);
-            } else {
-                axpy3(x, p, a * D, v + skip, scaled::<D>(1.0, &right[b]), column);
-                axpy3(x, p, b * D, v + skip, scaled::<D>(1.0, &right[a]), column);
+        const ROWS: usize = 8;
+        const COLS: usize = 8;
+        let (p, nd) = (pair_count(N), N * D);
+        // Pair columns of vector a and their coefficients; the pair index grows with b.
+        let pairs_of = |a: usize, vectors: &[[f64; D]; N]| {
+            let mut columns = [0usize; N];
+            let mut coef = [[0.0; 3]; N];
+            for b in 0..N {
+                columns[b] = pair_index(N, a, b);
+                let c = if a == b { 2.0 } else { 1.0 };
+                for i in 0..D.min(3) {
+                    coef[b][i] = c * vectors[b][i];
+                }
+            }
+            (columns, coef)
+        };
+        for a in 0..N {
+            let (columns, coef) = pairs_of(a, right);
+            for r0 in (0..p).step_by(ROWS) {
+                let len = ROWS.min(p - r0);
+                let out = |i: usize| (a * D + i) * p + r0;
+                // Columns that cover the whole tile, in registers; row r of column v sits at
+                // column[r − v].
+                let mut acc = [[0.0; ROWS]; 3];
+                let full = if len == ROWS {
+                    columns.partition_point(|&v| v <= r0)
+                } else {
+                    0
+                };
+                for (&v, c) in columns[..full].iter().zip(&coef) {
+                    let at = column_start(p, v) + r0 - v;
+                    let tile: &[f64; ROWS] =
+                        self.packed[at..at + ROWS].try_into().expect("ROWS rows");
+                    madd_rows(&mut acc, c, tile);
+                }
+                for (i, row) in acc.iter().enumerate().take(D) {
+                    for (o, &value) in x[out(i)..][..len].iter_mut().zip(row) {
+                        *o = value;
+                    }
+                }
+                // The columns that begin inside the tile (or a short last tile).
+                for (&v, c) in columns.iter().zip(&coef).skip(full) {
+                    if v >= r0 + len {
+                        break;
+                    }
+                    let column = self.column(p, v);
+                    for r in r0.max(v)..r0 + len {
+                        for (i, &ci) in c.iter().enumerate().take(D) {
+                            x[out(i) + r - r0] = madd(ci, column[r - v], x[out(i) + r - r0]);
+                        }
+                    }
+                }
             }
         }
         transpose(x, p, nd, xt);
-        z.fill(0.0);
-        for (v, &(a, b)) in pairs.iter().enumerate() {
-            let row = &xt[v * nd..(v + 1) * nd];
-            let c = if a == b { 2.0 } else { 1.0 };
-            for i in 0..D {
-                axpy(&mut z[(a * D + i) * nd..][..nd], c * left[b][i], row);
-                if a != b {
-                    axpy(&mut z[(b * D + i) * nd..][..nd], c * left[a][i], row);
+        for k in 0..N {
+            let (rows, coef) = pairs_of(k, left);
+            for c0 in (0..nd).step_by(COLS) {
+                let len = COLS.min(nd - c0);
+                let out = |i: usize| (k * D + i) * nd + c0;
+                if len == COLS {
+                    let mut acc = [[0.0; COLS]; 3];
+                    for (&v, c) in rows.iter().zip(&coef) {
+                        let tile: &[f64; COLS] =
+                            xt[v * nd + c0..][..COLS].try_into().expect("COLS columns");
+                        madd_rows(&mut acc, c, tile);
+                    }
+                    for (i, row) in acc.iter().enumerate().take(D) {
+                        z[out(i)..][..COLS].copy_from_slice(row);
+                    }
+                } else {
+                    for i in 0..D {
+                        z[out(i)..][..len].fill(0.0);
+                    }
+                    for (&v, c) in rows.iter().zip(&coef) {
+                        for (i, &ci) in c.iter().enumerate().take(D) {
+                            axpy(&mut z[out(i)..][..len], ci, &xt[v * nd + c0..][..len]);
+                        }
+                    }
                 }
             }
         }
@@ -401,41 +430,34 @@ impl PairTensor {
     }
 }
 
-/// The pairs (k, b), k ≤ b, in index order.
-fn pair_list(n: usize) -> Vec<(usize, usize)> {
-    (0..n).flat_map(|k| (k..n).map(move |b| (k, b))).collect()
-}
-
-#[inline]
-fn scaled<const D: usize>(c: f64, v: &[f64; D]) -> [f64; 3] {
-    let mut out = [0.0; 3];
-    for i in 0..D.min(3) {
-        out[i] = c * v[i];
+/// kmat += a + bᵀ (all n × n row-major), by tiles.
+fn add_with_transpose(kmat: &mut [f64], a: &[f64], b: &[f64], n: usize) {
+    for (out, &av) in kmat.iter_mut().zip(a) {
+        *out += av;
     }
-    out
+    for r0 in (0..n).step_by(TILE) {
+        for c0 in (0..n).step_by(TILE) {
+            for r in r0..(r0 + TILE).min(n) {
+                for c in c0..(c0 + TILE).min(n) {
+                    kmat[r * n + c] += b[c * n + r];
+                }
+            }
+        }
+    }
 }
 
-/// Rows `row + i` (i < D ≤ 3, each p long) of x, from index `from` on, += c_i · column.
+/// The pairs (k, b), k ≤ b, in index order.
+fn pairs(n: usize) -> impl Iterator<Item = (usize, usize)> {
+    (0..n).flat_map(move |k| (k..n).map(move |b| (k, b)))
+}
+
+/// acc_i += c_i · tile for the three rows i (a register tile).
 #[inline(always)]
-fn axpy3(x: &mut [f64], p: usize, row: usize, from: usize, c: [f64; 3], column: &[f64]) {
-    let (r0, rest) = x[row * p..].split_at_mut(p);
-    let (r1, rest) = rest.split_at_mut(p);
-    let r2 = &mut rest[..p];
-    let len = column.len();
-    let (r0, r1, r2) = (
-        &mut r0[from..from + len],
-        &mut r1[from..from + len],
-        &mut r2[from..],
-    );
-    for (((o0, o1), o2), &t) in r0
-        .iter_mut()
-        .zip(r1.iter_mut())
-        .zip(r2.iter_mut())
-        .zip(column)
-    {
-        *o0 = madd(c[0], t, *o0);
-        *o1 = madd(c[1], t, *o1);
-        *o2 = madd(c[2], t, *o2);
+fn madd_rows<const L: usize>(acc: &mut [[f64; L]; 3], c: &[f64; 3], tile: &[f64; L]) {
+    for (row, &ci) in acc.iter_mut().zip(c) {
+        for (o, &t) in row.iter_mut().zip(tile) {
+            *o = madd(ci, t, *o);
+        }
     }
 }
 

@@ -193,3 +193,73 @@ fn a_restarted_run_takes_the_same_path() {
     form(&law);
     assert!(law.pair_tensor().is_some());
 }
+
+/// An element of 12 shape functions (P = 78 pairs, D·N = 36): neither size is a multiple
+/// of the tangent's register tiles, so the short tiles of both products are taken.
+#[test]
+fn short_tiles_give_the_pointwise_tangent() {
+    use super::super::continuum::{Constitutive, Point, Term};
+    use nalgebra::SVector;
+    let wave = |i: usize| ((i * 37 % 23) as f64 - 11.0) / 11.0;
+    // The reference: vectors 9, 10, 11 are the unit axes, and their gradients make the
+    // reference gradient Σ e₀_k g_kᵀ the identity at every point (as the kernels assume).
+    let e0: Vec<f64> = (0..36)
+        .map(|i| match i {
+            27.. if (i - 27) % 4 == 0 => 1.0,
+            27.. => 0.0,
+            _ => 0.5 * wave(i),
+        })
+        .collect();
+    let points: Vec<Point<3, 12>> = (0..27)
+        .map(|p| {
+            let mut g: [SVector<f64, 3>; 12] = std::array::from_fn(|k| {
+                SVector::<f64, 3>::new(wave(p * 36 + k), wave(p * 36 + k + 12), wave(p + k))
+            });
+            for i in 0..3 {
+                let mut row = SVector::<f64, 3>::zeros();
+                row[i] = 1.0;
+                for k in 0..9 {
+                    row -= e0[3 * k + i] * g[k];
+                }
+                g[9 + i] = row;
+            }
+            Point {
+                g,
+                w: 1e-3 * (1.0 + 0.1 * wave(p)),
+            }
+        })
+        .collect();
+    let term = Term::Plain {
+        points: points.into(),
+        law: Constitutive::Isotropic {
+            lambda: 1.2e9,
+            mu: 0.8e9,
+        },
+    };
+    let law = Law::<3, 12, 6>::new(vec![term], 4);
+    let pointwise = law.pointwise();
+    let u: Vec<f64> = (0..36).map(|i| 0.01 * wave(i + 5)).collect();
+    let e: Vec<f64> = (0..36).map(|i| e0[i] + u[i]).collect();
+    let v: Vec<f64> = (0..36).map(|i| 0.3 * wave(i + 9)).collect();
+    for _ in 1..super::PAIR_AFTER {
+        assert!(law.pair_tensor().is_none());
+    }
+    let elastic = |law: &Law<3, 12, 6>| {
+        let (mut q, mut k) = (vec![0.0; 36], vec![0.0; 36 * 36]);
+        law.add_elastic(&e, &u, &mut q, Some(&mut k));
+        (q, k)
+    };
+    let pair = elastic(&law);
+    assert!(law.pair_tensor().is_some(), "the pair tensor is formed");
+    assert_same(pair, elastic(&pointwise), "12 shape functions");
+    let damped = |law: &Law<3, 12, 6>| {
+        let (mut q, mut k) = (vec![0.0; 36], vec![0.0; 36 * 36]);
+        law.add_viscoelastic(0.02, &e, &u, &v, &mut q, Some((0.7, 35.0, &mut k)), true);
+        (q, k)
+    };
+    assert_same(
+        damped(&law),
+        damped(&pointwise),
+        "12 shape functions, damped",
+    );
+}
