@@ -16,8 +16,21 @@
 //! Positive p pushes along +r_x × r_y (the meshers' outward r_z), i.e. the pressurized
 //! cavity is on the −z side. This module is the project's own; a unit test checks Q_p against
 //! the thesis' Nanson form and the stiffness against finite differences.
+//!
+//! With r_x = Σ_m g_x,m e_m and r_y = Σ_n g_y,n e_n the area vector is bilinear in the nodal
+//! vectors, r_x × r_y = Σ_(m<n) (g_x,m g_y,n − g_x,n g_y,m)(e_m × e_n), so the whole rule
+//! folds into the pair form A_k,mn = Σ_points w s_k (g_x,m g_y,n − g_x,n g_y,m) (16 × 120
+//! values per element, formed once):
+//!
+//!   Q_k = p Σ_(m<n) A_k,mn (e_m × e_n),   ∂Q_k/∂e_j = −[u_kj]×,  u_kj = p Σ_n Ã_kjn e_n
+//!
+//! (Ã the antisymmetric extension, Ã_knm = −Ã_kmn). Its cost does not grow with the points:
+//! a rule with more than [`PAIR_FORM_POINTS`] points takes it (the thesis' 10 × 10 costs 100
+//! points' sums pointwise against 120 pairs). Position vectors enter relative to the element's
+//! first one (the gradients of the position functions sum to zero, so r_x, r_y and A e do not
+//! change), which keeps the pair products free of the distance from the origin.
 
-use crate::elements::{plate_3443, Element, ElementKind};
+use crate::elements::{madd, plate_3443, Element, ElementKind};
 use crate::quadrature::gauss_legendre;
 use crate::time_function::TimeFunction;
 use nalgebra::Vector3;
@@ -70,11 +83,130 @@ pub struct PressureLoad {
 }
 
 /// A plate's pressure quadrature on the surface at z: per Gauss point its weight and the
-/// shape functions with their in-plane derivatives, formed once per element and load.
+/// shape functions with their in-plane derivatives, formed once per element and load, or
+/// the rule folded into its pair form (module doc).
 #[derive(Debug, Clone)]
 pub struct PressureRule {
     points: Vec<RulePoint>,
+    pairs: Option<PairForm>,
 }
+
+/// Rules with more points than this take the pair form: 120 pairs of cross products and
+/// three 16-wide sums each, against ~150 multiply–adds per point.
+pub const PAIR_FORM_POINTS: usize = 48;
+
+/// The nodal vectors of a plate-3443 element: 4 nodes × [r, r_x, r_y, r_z].
+const VECTORS: usize = 16;
+const PAIRS: usize = VECTORS * (VECTORS - 1) / 2;
+
+/// A_k,mn for the pairs m < n in order (0,1), (0,2) … (14,15), each as its 16 values over k.
+#[derive(Debug, Clone)]
+struct PairForm {
+    a: Vec<[f64; VECTORS]>,
+    /// The position vectors (whose gradients sum to zero), the first one the origin.
+    positions: Vec<usize>,
+}
+
+fn vector_pairs() -> impl Iterator<Item = (usize, usize)> {
+    (0..VECTORS).flat_map(|m| (m + 1..VECTORS).map(move |n| (m, n)))
+}
+
+impl PairForm {
+    fn new(points: &[RulePoint]) -> Self {
+        let mut a = vec![[0.0; VECTORS]; PAIRS];
+        for p in points {
+            for (column, (m, n)) in a.iter_mut().zip(vector_pairs()) {
+                let c = p.w * (p.gx[m] * p.gy[n] - p.gx[n] * p.gy[m]);
+                for (x, s) in column.iter_mut().zip(&p.s) {
+                    *x += c * s;
+                }
+            }
+        }
+        let candidates: Vec<usize> = (0..VECTORS).step_by(4).collect();
+        let unity = points.iter().all(|p| {
+            [&p.gx, &p.gy].iter().all(|g| {
+                let sum: f64 = candidates.iter().map(|&k| g[k]).sum();
+                let size: f64 = candidates.iter().map(|&k| g[k].abs()).sum();
+                sum.abs() <= 1e-10 * size.max(f64::MIN_POSITIVE)
+            })
+        });
+        PairForm {
+            a,
+            positions: if unity { candidates } else { Vec::new() },
+        }
+    }
+
+    /// The nodal vectors with the positions relative to the first.
+    fn relative(&self, e: &[f64]) -> [[f64; 3]; VECTORS] {
+        let mut out: [[f64; 3]; VECTORS] =
+            std::array::from_fn(|k| [e[3 * k], e[3 * k + 1], e[3 * k + 2]]);
+        if let Some((&c, rest)) = self.positions.split_first() {
+            let origin = out[c];
+            for &k in rest.iter().chain(std::iter::once(&c)) {
+                for i in 0..3 {
+                    out[k][i] -= origin[i];
+                }
+            }
+        }
+        out
+    }
+
+    /// force[a][k] += p Σ_(m<n) A_k,mn (e_m × e_n)_a, and with `t`, t[a][k][j] = −p Σ_n Ã_kjn e_n,a
+    /// (the t_kj of the pointwise form).
+    fn add(
+        &self,
+        e: &[f64],
+        pressure: f64,
+        force: &mut [[f64; VECTORS]; 3],
+        t: Option<&mut Tensor>,
+    ) {
+        let eh = self.relative(e);
+        let mut acc = [[0.0; VECTORS]; 3];
+        for (column, (m, n)) in self.a.iter().zip(vector_pairs()) {
+            let (x, y) = (&eh[m], &eh[n]);
+            let cross = [
+                x[1] * y[2] - x[2] * y[1],
+                x[2] * y[0] - x[0] * y[2],
+                x[0] * y[1] - x[1] * y[0],
+            ];
+            for (row, c) in acc.iter_mut().zip(cross) {
+                for (o, &v) in row.iter_mut().zip(column) {
+                    *o = madd(c, v, *o);
+                }
+            }
+        }
+        for (f, row) in force.iter_mut().zip(&acc) {
+            for (x, v) in f.iter_mut().zip(row) {
+                *x += pressure * v;
+            }
+        }
+        let Some(t) = t else { return };
+        // u_km = p Σ_n Ã_kmn e_n: pair (m, n) adds A e_n to u_km and −A e_m to u_kn.
+        let mut u = [[[0.0; VECTORS]; VECTORS]; 3];
+        for (column, (m, n)) in self.a.iter().zip(vector_pairs()) {
+            for (a, ua) in u.iter_mut().enumerate() {
+                let (to_m, to_n) = (eh[n][a], -eh[m][a]);
+                for (o, &v) in ua[m].iter_mut().zip(column) {
+                    *o = madd(to_m, v, *o);
+                }
+                for (o, &v) in ua[n].iter_mut().zip(column) {
+                    *o = madd(to_n, v, *o);
+                }
+            }
+        }
+        // u is stored [a][m][k]; t is [a][k][m].
+        for (ta, ua) in t.iter_mut().zip(&u) {
+            for (kk, tk) in ta.iter_mut().enumerate() {
+                for (m, x) in tk.iter_mut().enumerate() {
+                    *x = -pressure * ua[m][kk];
+                }
+            }
+        }
+    }
+}
+
+/// t[j][k][m]: component j of the (k, m) block's axial vector.
+type Tensor = [[[f64; VECTORS]; VECTORS]; 3];
 
 /// Shape functions and derivatives stored per function (16 contiguous values each), so the
 /// per-point sums over the element's 16 nodal vectors vectorize.
@@ -104,7 +236,11 @@ pub fn pressure_rule(element: &Element, z: f64, points: usize) -> PressureRule {
             });
         }
     }
-    PressureRule { points: rule }
+    let pairs = (rule.len() > PAIR_FORM_POINTS).then(|| PairForm::new(&rule));
+    PressureRule {
+        points: rule,
+        pairs,
+    }
 }
 
 /// Adds the generalized pressure force of `pressure` (Pa) on the surface at `z` of a plate
@@ -149,9 +285,21 @@ pub fn add_rule_pressure(
 ) {
     let n = e.len();
     debug_assert_eq!(n, 48);
+    let mut force = [[0.0; 16]; 3];
+    if let Some(pairs) = &rule.pairs {
+        let Some(k) = k else {
+            pairs.add(e, pressure, &mut force, None);
+            add_nodal_force(&force, q);
+            return;
+        };
+        let mut t = [[[0.0; 16]; 16]; 3];
+        pairs.add(e, pressure, &mut force, Some(&mut t));
+        add_nodal_force(&force, q);
+        add_skew_blocks(&t, k);
+        return;
+    }
     // Nodal coordinates by component: nodal[a][k] = e[3k + a].
     let nodal: [[f64; 16]; 3] = std::array::from_fn(|a| std::array::from_fn(|k| e[3 * k + a]));
-    let mut force = [[0.0; 16]; 3];
     let Some(k) = k else {
         // The force alone: no stiffness tensor formed (or zeroed).
         for p in &rule.points {
@@ -168,7 +316,7 @@ pub fn add_rule_pressure(
         return;
     };
     // t[j][k][m]: component j of t_km.
-    let mut t = [[[0.0; 16]; 16]; 3];
+    let mut t: Tensor = [[[0.0; 16]; 16]; 3];
     for p in &rule.points {
         let rx = Vector3::from_fn(|a, _| dot16(&p.gx, &nodal[a]));
         let ry = Vector3::from_fn(|a, _| dot16(&p.gy, &nodal[a]));
@@ -194,6 +342,12 @@ pub fn add_rule_pressure(
         }
     }
     add_nodal_force(&force, q);
+    add_skew_blocks(&t, k);
+}
+
+/// Block (k, m) of the 48 × 48 row-major `k` += [t_km]×.
+fn add_skew_blocks(t: &Tensor, k: &mut [f64]) {
+    let n = 48;
     for kk in 0..16 {
         for m in 0..16 {
             let (t1, t2, t3) = (t[0][kk][m], t[1][kk][m], t[2][kk][m]);
@@ -308,6 +462,69 @@ mod tests {
         for (a, b) in q.iter().zip(&nanson) {
             assert!((a - b).abs() < 1e-9 * scale, "{a} vs {b}");
         }
+    }
+
+    /// The thesis' 10 × 10 rule takes the pair form; it gives the pointwise rule's force and
+    /// stiffness to round-off, also 1 km from the origin.
+    #[test]
+    fn the_pair_form_gives_the_pointwise_rule() {
+        let (el, e, t) = curved_plate();
+        let z = -0.5 * t;
+        let paired = pressure_rule(&el, z, 10);
+        assert!(paired.pairs.is_some(), "10 x 10 points take the pair form");
+        assert!(pressure_rule(&el, z, 4).pairs.is_none());
+        let pointwise = PressureRule {
+            pairs: None,
+            ..paired.clone()
+        };
+        let run = |rule: &PressureRule, e: &[f64]| {
+            let (mut q, mut k) = (vec![0.0; 48], vec![0.0; 48 * 48]);
+            add_rule_pressure(rule, e, 2e5, &mut q, Some(&mut k));
+            let mut q_alone = vec![0.0; 48];
+            add_rule_pressure(rule, e, 2e5, &mut q_alone, None);
+            assert_eq!(
+                q, q_alone,
+                "the force does not depend on the stiffness being asked"
+            );
+            (q, k)
+        };
+        let gap = |a: &[f64], b: &[f64]| {
+            let scale = b.iter().map(|v| v.abs()).fold(0.0, f64::max);
+            a.iter()
+                .zip(b)
+                .map(|(x, y)| (x - y).abs())
+                .fold(0.0, f64::max)
+                / scale
+        };
+        let (q_pair, k_pair) = run(&paired, &e);
+        let (q_point, k_point) = run(&pointwise, &e);
+        assert!(
+            gap(&q_pair, &q_point) < 1e-13,
+            "force {:.1e}",
+            gap(&q_pair, &q_point)
+        );
+        assert!(
+            gap(&k_pair, &k_point) < 1e-13,
+            "stiffness {:.1e}",
+            gap(&k_pair, &k_point)
+        );
+        // Positions 1 km away (vectors 0, 4, 8, 12 are the nodes' r).
+        let far: Vec<f64> = e
+            .iter()
+            .enumerate()
+            .map(|(i, v)| if (i / 3) % 4 == 0 { v + 1000.0 } else { *v })
+            .collect();
+        let (q_far, k_far) = run(&paired, &far);
+        assert!(
+            gap(&q_far, &q_point) < 1e-12,
+            "far force {:.1e}",
+            gap(&q_far, &q_point)
+        );
+        assert!(
+            gap(&k_far, &k_point) < 1e-12,
+            "far stiffness {:.1e}",
+            gap(&k_far, &k_point)
+        );
     }
 
     #[test]

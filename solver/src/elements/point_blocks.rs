@@ -32,7 +32,7 @@ type Lane = [f64; LANES];
 
 /// a·b + c, fused where the target has FMA (one rounding, one instruction).
 #[inline(always)]
-pub(super) fn madd(a: f64, b: f64, c: f64) -> f64 {
+pub(crate) fn madd(a: f64, b: f64, c: f64) -> f64 {
     #[cfg(target_feature = "fma")]
     {
         a.mul_add(b, c)
