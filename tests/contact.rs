@@ -181,6 +181,7 @@ fn plate_contact_tangent_matches_finite_differences() {
         ground: 0,
         law: law(0.5, 1e-3),
         points,
+        derived: Default::default(),
     });
     let (q, v0) = system.initial_state();
     for (friction, slip, speed) in [(0.5, 1e-3, 0.3), (0.5, 0.5, 0.02), (0.0, 1.0, 0.3)] {

@@ -91,6 +91,9 @@ pub struct ContactSet {
     pub ground: usize,
     pub law: ContactLaw,
     pub points: Vec<ContactPoint>,
+    /// What the contact term derives from the points on first use; not stored.
+    #[serde(skip)]
+    pub derived: crate::terms::contact::Derived,
 }
 
 /// What a contact set carries at one instant.

@@ -30,7 +30,7 @@
 //! first one (the gradients of the position functions sum to zero, so r_x, r_y and A e do not
 //! change), which keeps the pair products free of the distance from the origin.
 
-use crate::elements::{madd, plate_3443, Element, ElementKind};
+use crate::elements::{madd, plate_3443, relative_vectors, Element, ElementKind};
 use crate::quadrature::gauss_legendre;
 use crate::time_function::TimeFunction;
 use nalgebra::Vector3;
@@ -138,17 +138,7 @@ impl PairForm {
 
     /// The nodal vectors with the positions relative to the first.
     fn relative(&self, e: &[f64]) -> [[f64; 3]; VECTORS] {
-        let mut out: [[f64; 3]; VECTORS] =
-            std::array::from_fn(|k| [e[3 * k], e[3 * k + 1], e[3 * k + 2]]);
-        if let Some((&c, rest)) = self.positions.split_first() {
-            let origin = out[c];
-            for &k in rest.iter().chain(std::iter::once(&c)) {
-                for i in 0..3 {
-                    out[k][i] -= origin[i];
-                }
-            }
-        }
-        out
+        relative_vectors::<3, VECTORS>(e, &self.positions)
     }
 
     /// force[a][k] += p Σ_(m<n) A_k,mn (e_m × e_n)_a, and with `t`, t[a][k][j] = −p Σ_n Ã_kjn e_n,a
@@ -496,35 +486,19 @@ mod tests {
                 .fold(0.0, f64::max)
                 / scale
         };
-        let (q_pair, k_pair) = run(&paired, &e);
-        let (q_point, k_point) = run(&pointwise, &e);
-        assert!(
-            gap(&q_pair, &q_point) < 1e-13,
-            "force {:.1e}",
-            gap(&q_pair, &q_point)
-        );
-        assert!(
-            gap(&k_pair, &k_point) < 1e-13,
-            "stiffness {:.1e}",
-            gap(&k_pair, &k_point)
-        );
         // Positions 1 km away (vectors 0, 4, 8, 12 are the nodes' r).
         let far: Vec<f64> = e
             .iter()
             .enumerate()
             .map(|(i, v)| if (i / 3) % 4 == 0 { v + 1000.0 } else { *v })
             .collect();
-        let (q_far, k_far) = run(&paired, &far);
-        assert!(
-            gap(&q_far, &q_point) < 1e-12,
-            "far force {:.1e}",
-            gap(&q_far, &q_point)
-        );
-        assert!(
-            gap(&k_far, &k_point) < 1e-12,
-            "far stiffness {:.1e}",
-            gap(&k_far, &k_point)
-        );
+        let point = run(&pointwise, &e);
+        for (what, at, tolerance) in [("here", &e, 1e-13), ("1 km away", &far, 1e-12)] {
+            let pair = run(&paired, at);
+            let (force, stiffness) = (gap(&pair.0, &point.0), gap(&pair.1, &point.1));
+            assert!(force < tolerance, "{what}: force {force:.1e}");
+            assert!(stiffness < tolerance, "{what}: stiffness {stiffness:.1e}");
+        }
     }
 
     #[test]

@@ -365,6 +365,7 @@ pub(super) fn add_contacts(
                 damping_ramp,
             },
             points,
+            derived: Default::default(),
         });
     }
     Ok(grounds.into_iter().map(String::from).collect())

@@ -17,6 +17,7 @@ mod pair_tensor;
 pub mod plate;
 pub mod plate_3443;
 mod point_blocks;
+pub(crate) use pair_tensor::relative_vectors;
 pub(crate) use point_blocks::madd;
 mod tangent_batch;
 mod viscous;

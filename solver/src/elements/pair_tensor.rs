@@ -248,23 +248,7 @@ impl PairTensor {
         let p = pair_count(N);
         let nd = N * D;
         // ê, û and ê̇ with positions relative to the first one.
-        let relative = |x: &[f64]| -> [[f64; D]; N] {
-            let mut out = [[0.0; D]; N];
-            for k in 0..N {
-                for i in 0..D {
-                    out[k][i] = x[k * D + i];
-                }
-            }
-            if let Some((&c, rest)) = self.positions.split_first() {
-                let origin = out[c];
-                for &k in rest.iter().chain(std::iter::once(&c)) {
-                    for i in 0..D {
-                        out[k][i] -= origin[i];
-                    }
-                }
-            }
-            out
-        };
+        let relative = |x: &[f64]| relative_vectors::<D, N>(x, &self.positions);
         let eh = relative(e);
         let uh = relative(u);
         let vh = rate.map(|(v, _)| relative(v));
@@ -518,6 +502,24 @@ fn accumulate_lower(full: &mut [f64], a: &[f64], w: &[f64], p: usize, m: usize) 
         1.0,
         faer::Par::Seq,
     );
+}
+
+/// The N vectors of length D in `x`, those listed in `positions` taken relative to the
+/// first of them (which becomes zero).
+pub(crate) fn relative_vectors<const D: usize, const N: usize>(
+    x: &[f64],
+    positions: &[usize],
+) -> [[f64; D]; N] {
+    let mut out: [[f64; D]; N] = std::array::from_fn(|k| std::array::from_fn(|i| x[k * D + i]));
+    if let Some((&c, rest)) = positions.split_first() {
+        let origin = out[c];
+        for &k in rest.iter().chain(std::iter::once(&c)) {
+            for i in 0..D {
+                out[k][i] -= origin[i];
+            }
+        }
+    }
+    out
 }
 
 /// The first vector of each node when the shape functions of those vectors sum to one

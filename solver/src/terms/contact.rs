@@ -18,6 +18,7 @@ use crate::multibody::rotation::{bilinear, point_jacobian};
 use crate::multibody::system::Loading;
 use crate::multibody::system::MultibodySystem;
 use nalgebra::{DMatrix, Vector3, Vector4};
+use std::sync::OnceLock;
 
 /// What carries a group of contact points.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
@@ -33,22 +34,72 @@ fn carrier(p: &ContactPoint) -> Carrier {
     }
 }
 
-/// The groups of every set: (set, carrier, point indices), in first-appearance order. Linear
-/// in the number of points (a tire set has thousands of carriers).
-fn groups(system: &MultibodySystem) -> Vec<(usize, Carrier, Vec<usize>)> {
-    let mut out: Vec<(usize, Carrier, Vec<usize>)> = Vec::new();
-    for (s, set) in system.contacts.iter().enumerate() {
+/// What the contact term derives from a set's points on first use: the groups by carrier
+/// (point indices in first-appearance order) and the element points' shape values S(x).
+/// The points of a compiled system do not change, so it is formed once per set; equal
+/// sets derive equal data, so it takes no part in comparisons, and it is not stored.
+#[derive(Default, Clone)]
+pub struct Derived(OnceLock<SetGroups>);
+
+#[derive(Clone)]
+struct SetGroups {
+    groups: Vec<(Carrier, Vec<usize>)>,
+    /// Per point: the first `count` shape values for element points, none for body points.
+    shapes: Vec<([f64; 16], usize)>,
+}
+
+impl PartialEq for Derived {
+    fn eq(&self, _: &Self) -> bool {
+        true
+    }
+}
+
+impl std::fmt::Debug for Derived {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self.0.get() {
+            None => write!(f, "Derived(not formed)"),
+            Some(d) => write!(f, "Derived({} groups)", d.groups.len()),
+        }
+    }
+}
+
+/// The groups and shape values of set `s`, formed on first use. Linear in the number of
+/// points (a tire set has thousands of carriers).
+fn derived(system: &MultibodySystem, s: usize) -> &SetGroups {
+    let set = &system.contacts[s];
+    set.derived.0.get_or_init(|| {
+        let mut groups: Vec<(Carrier, Vec<usize>)> = Vec::new();
         let mut slot: std::collections::HashMap<Carrier, usize> = std::collections::HashMap::new();
         for (i, p) in set.points.iter().enumerate() {
             let c = carrier(p);
             let k = *slot.entry(c).or_insert_with(|| {
-                out.push((s, c, Vec::new()));
-                out.len() - 1
+                groups.push((c, Vec::new()));
+                groups.len() - 1
             });
-            out[k].2.push(i);
+            groups[k].1.push(i);
         }
-    }
-    out
+        let shapes = set
+            .points
+            .iter()
+            .map(|p| match p {
+                ContactPoint::Element { element, local } => system.structural.elements[*element]
+                    .element
+                    .shape_values_at(*local),
+                ContactPoint::Body { .. } => ([0.0; 16], 0),
+            })
+            .collect();
+        SetGroups { groups, shapes }
+    })
+}
+
+/// The groups of every set: (set, carrier, point indices), set by set.
+fn groups(system: &MultibodySystem) -> impl Iterator<Item = (usize, Carrier, &[usize])> {
+    (0..system.contacts.len()).flat_map(move |s| {
+        derived(system, s)
+            .groups
+            .iter()
+            .map(move |(c, points)| (s, *c, points.as_slice()))
+    })
 }
 
 /// Broad phase: a box holding every point of a carrier's group at coordinates q, or None to
@@ -131,30 +182,46 @@ struct PointKinematics {
     body: Option<(Vector3<f64>, Vector4<f64>)>,
 }
 
+/// The position and velocity of an element point from its shape values.
+fn element_motion(
+    system: &MultibodySystem,
+    element: usize,
+    shape: &([f64; 16], usize),
+    q: &[f64],
+    v: &[f64],
+) -> (Vector3<f64>, Vector3<f64>) {
+    let coordinates = &system.structural.elements[element].coordinates;
+    let (mut p, mut pv) = (Vector3::zeros(), Vector3::zeros());
+    for (k, sk) in shape.0[..shape.1].iter().enumerate() {
+        for a in 0..3 {
+            let c = coordinates[3 * k + a];
+            p[a] += sk * q[c];
+            pv[a] += sk * v[c];
+        }
+    }
+    (p, pv)
+}
+
 fn kinematics(
     system: &MultibodySystem,
     point: &ContactPoint,
+    shape: &([f64; 16], usize),
     q: &[f64],
     v: &[f64],
 ) -> PointKinematics {
     match point {
-        ContactPoint::Element { element, local } => {
-            let rec = &system.structural.elements[*element];
-            let (s, count) = rec.element.shape_values_at(*local);
-            let n = rec.coordinates.len();
+        ContactPoint::Element { element, .. } => {
+            let n = system.structural.elements[*element].coordinates.len();
             let mut jacobian = DMatrix::zeros(3, n);
-            let (mut p, mut pv) = (Vector3::zeros(), Vector3::zeros());
-            for (k, sk) in s[..count].iter().enumerate() {
+            for (k, sk) in shape.0[..shape.1].iter().enumerate() {
                 for a in 0..3 {
-                    let c = rec.coordinates[3 * k + a];
-                    p[a] += sk * q[c];
-                    pv[a] += sk * v[c];
                     jacobian[(a, 3 * k + a)] = *sk;
                 }
             }
+            let (p, v) = element_motion(system, *element, shape, q, v);
             PointKinematics {
                 p,
-                v: pv,
+                v,
                 jacobian,
                 body: None,
             }
@@ -189,37 +256,58 @@ enum Regime<'a> {
     Static { start: &'a [f64] },
 }
 
-/// The contact of one point now.
+/// The contact of point `i` of set `set` at position p and velocity ṗ.
 fn contact_at(
     system: &MultibodySystem,
     set: usize,
-    point: &ContactPoint,
-    k: &PointKinematics,
+    i: usize,
+    (p, v): (&Vector3<f64>, &Vector3<f64>),
     regime: Regime,
 ) -> Option<PointContact> {
     let contact_set = &system.contacts[set];
     let ground = &system.grounds[contact_set.ground];
     match regime {
-        Regime::Dynamic => point_contact(&contact_set.law, ground, &k.p, &k.v),
+        Regime::Dynamic => point_contact(&contact_set.law, ground, p, v),
         Regime::Static { start } => {
-            let p0 = kinematics(system, point, start, start).p;
-            point_contact_static(&contact_set.law, ground, &k.p, &p0)
+            let (p0, _) = motion(system, set, i, start, start);
+            point_contact_static(&contact_set.law, ground, p, &p0)
         }
     }
 }
 
-/// The points of set `set` among `points` that touch the ground at (q, q̇), with their
-/// kinematics and contact.
+/// Position and velocity of point `i` of set `set` (no Jacobian).
+fn motion(
+    system: &MultibodySystem,
+    set: usize,
+    i: usize,
+    q: &[f64],
+    v: &[f64],
+) -> (Vector3<f64>, Vector3<f64>) {
+    match &system.contacts[set].points[i] {
+        ContactPoint::Element { element, .. } => {
+            element_motion(system, *element, &derived(system, set).shapes[i], q, v)
+        }
+        body => {
+            let k = kinematics(system, body, &([0.0; 16], 0), q, v);
+            (k.p, k.v)
+        }
+    }
+}
+
+/// The points of set `set` among `points` (indices) that touch the ground at (q, q̇), with
+/// their kinematics and contact.
 fn touching<'a>(
     system: &'a MultibodySystem,
     set: usize,
-    points: impl IntoIterator<Item = &'a ContactPoint> + 'a,
+    points: impl IntoIterator<Item = usize> + 'a,
     s: &'a State<'a>,
     regime: Regime<'a>,
 ) -> impl Iterator<Item = (PointKinematics, PointContact)> + 'a {
-    points.into_iter().filter_map(move |p| {
-        let k = kinematics(system, p, s.q, s.v);
-        contact_at(system, set, p, &k, regime).map(|c| (k, c))
+    let shapes = &derived(system, set).shapes;
+    points.into_iter().filter_map(move |i| {
+        let point = &system.contacts[set].points[i];
+        let k = kinematics(system, point, &shapes[i], s.q, s.v);
+        contact_at(system, set, i, (&k.p, &k.v), regime).map(|c| (k, c))
     })
 }
 
@@ -231,19 +319,10 @@ pub fn touching_points(
     q: &[f64],
     v: &[f64],
 ) -> Vec<(usize, f64)> {
-    let s = State {
-        q,
-        v,
-        loading: Loading::At(0.0),
-    };
-    system.contacts[set]
-        .points
-        .iter()
-        .enumerate()
-        .filter_map(|(i, p)| {
-            touching(system, set, std::iter::once(p), &s, Regime::Dynamic)
-                .next()
-                .map(|(_, c)| (i, c.normal_force))
+    (0..system.contacts[set].points.len())
+        .filter_map(|i| {
+            let (p, pv) = motion(system, set, i, q, v);
+            contact_at(system, set, i, (&p, &pv), Regime::Dynamic).map(|c| (i, c.normal_force))
         })
         .collect()
 }
@@ -267,12 +346,10 @@ pub fn set_contacts(
     q: &[f64],
     v: &[f64],
 ) -> Vec<Option<PointContact>> {
-    let set = &system.contacts[s];
-    set.points
-        .iter()
-        .map(|p| {
-            let k = kinematics(system, p, q, v);
-            contact_at(system, s, p, &k, Regime::Dynamic)
+    (0..system.contacts[s].points.len())
+        .map(|i| {
+            let (p, pv) = motion(system, s, i, q, v);
+            contact_at(system, s, i, (&p, &pv), Regime::Dynamic)
         })
         .collect()
 }
@@ -300,12 +377,11 @@ pub fn broad_phase(system: &MultibodySystem, q: &[f64], v: &[f64]) -> BroadPhase
     };
     for (set, c, points) in groups(system) {
         out.groups += 1;
-        if may_touch(system, set, c, &points, q) {
+        if may_touch(system, set, c, points, q) {
             continue;
         }
         out.skipped += 1;
-        let selected = points.iter().map(|&i| &system.contacts[set].points[i]);
-        out.missed += touching(system, set, selected, &s, Regime::Dynamic).count();
+        out.missed += touching(system, set, points.iter().copied(), &s, Regime::Dynamic).count();
     }
     out
 }
@@ -344,7 +420,7 @@ pub fn summaries_under(
             };
             let (mut total, mut friction, mut centre) =
                 (Vector3::zeros(), Vector3::zeros(), Vector3::zeros());
-            for (k, c) in touching(system, index, &set.points, &s, regime(&start)) {
+            for (k, c) in touching(system, index, 0..set.points.len(), &s, regime(&start)) {
                 let n = ground.closest(&k.p).normal;
                 out.points_in_contact += 1;
                 out.normal_force += c.normal_force;
@@ -378,7 +454,6 @@ impl ForceTerm for Contacts {
 
     fn coupled_groups(&self, system: &MultibodySystem, _q: &[f64], _v: &[f64]) -> Vec<Vec<usize>> {
         groups(system)
-            .into_iter()
             .map(|(_, c, _)| coordinates(system, c))
             .collect()
     }
@@ -393,15 +468,37 @@ impl ForceTerm for Contacts {
         let system = cx.system;
         let start = static_start(system, s);
         for (set, c, points) in groups(system) {
-            if !may_touch(system, set, c, &points, s.q) {
+            if !may_touch(system, set, c, points, s.q) {
                 continue;
             }
-            let coords = coordinates(system, c);
-            let selected = points.iter().map(|&i| &system.contacts[set].points[i]);
-            for (k, contact) in touching(system, set, selected, s, regime(&start)) {
-                let f = nalgebra::DVector::from_column_slice(contact.force.as_slice());
-                for (&coord, x) in coords.iter().zip(k.jacobian.tr_mul(&f).iter()) {
-                    cx.add_force(coord, *x, out);
+            match c {
+                // Sᵀ f, straight from the shape values.
+                Carrier::Element(e) => {
+                    let coords = &system.structural.elements[e].coordinates;
+                    let shapes = &derived(system, set).shapes;
+                    for &i in points {
+                        let (p, v) = motion(system, set, i, s.q, s.v);
+                        let Some(contact) = contact_at(system, set, i, (&p, &v), regime(&start))
+                        else {
+                            continue;
+                        };
+                        let (values, count) = &shapes[i];
+                        for (k, sk) in values[..*count].iter().enumerate() {
+                            for a in 0..3 {
+                                cx.add_force(coords[3 * k + a], sk * contact.force[a], out);
+                            }
+                        }
+                    }
+                }
+                Carrier::Body(_) => {
+                    let coords = coordinates(system, c);
+                    let selected = points.iter().copied();
+                    for (k, contact) in touching(system, set, selected, s, regime(&start)) {
+                        let f = nalgebra::DVector::from_column_slice(contact.force.as_slice());
+                        for (&coord, x) in coords.iter().zip(k.jacobian.tr_mul(&f).iter()) {
+                            cx.add_force(coord, *x, out);
+                        }
+                    }
                 }
             }
         }
@@ -418,13 +515,13 @@ impl ForceTerm for Contacts {
     ) {
         let system = cx.system;
         let start = static_start(system, s);
-        for ((set, c, points), block) in groups(system).into_iter().zip(blocks) {
-            if !may_touch(system, set, c, &points, s.q) {
+        for ((set, c, points), block) in groups(system).zip(blocks) {
+            if !may_touch(system, set, c, points, s.q) {
                 continue;
             }
             let n = block.coordinates.len();
             let (mut k_mat, mut d_mat) = (DMatrix::<f64>::zeros(n, n), DMatrix::<f64>::zeros(n, n));
-            let selected = points.iter().map(|&i| &system.contacts[set].points[i]);
+            let selected = points.iter().copied();
             for (k, contact) in touching(system, set, selected, s, regime(&start)) {
                 let dp = nalgebra::DMatrix::from_column_slice(3, 3, contact.d_position.as_slice());
                 let dv = nalgebra::DMatrix::from_column_slice(3, 3, contact.d_velocity.as_slice());
