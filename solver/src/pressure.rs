@@ -208,8 +208,22 @@ struct RulePoint {
     gy: [f64; 16],
 }
 
-/// The `points` × `points` Gauss rule of a plate element on its surface at `z`.
+/// The `points` × `points` Gauss rule of a plate element on its surface at `z`: its points,
+/// or above [`PAIR_FORM_POINTS`] its pair form alone.
 pub fn pressure_rule(element: &Element, z: f64, points: usize) -> PressureRule {
+    let rule = pointwise_rule(element, z, points);
+    if rule.points.len() > PAIR_FORM_POINTS {
+        PressureRule {
+            pairs: Some(PairForm::new(&rule.points)),
+            points: Vec::new(),
+        }
+    } else {
+        rule
+    }
+}
+
+/// The rule's points, without the pair form.
+fn pointwise_rule(element: &Element, z: f64, points: usize) -> PressureRule {
     debug_assert_eq!(element.kind(), ElementKind::Plate3443);
     let (l, w) = element.extents();
     let xs = gauss_legendre(points, 0.0, l);
@@ -226,10 +240,9 @@ pub fn pressure_rule(element: &Element, z: f64, points: usize) -> PressureRule {
             });
         }
     }
-    let pairs = (rule.len() > PAIR_FORM_POINTS).then(|| PairForm::new(&rule));
     PressureRule {
         points: rule,
-        pairs,
+        pairs: None,
     }
 }
 
@@ -463,10 +476,8 @@ mod tests {
         let paired = pressure_rule(&el, z, 10);
         assert!(paired.pairs.is_some(), "10 x 10 points take the pair form");
         assert!(pressure_rule(&el, z, 4).pairs.is_none());
-        let pointwise = PressureRule {
-            pairs: None,
-            ..paired.clone()
-        };
+        assert!(paired.points.is_empty(), "the pair form keeps no points");
+        let pointwise = pointwise_rule(&el, z, 10);
         let run = |rule: &PressureRule, e: &[f64]| {
             let (mut q, mut k) = (vec![0.0; 48], vec![0.0; 48 * 48]);
             add_rule_pressure(rule, e, 2e5, &mut q, Some(&mut k));
