@@ -14,6 +14,7 @@
 //! faer 0.24 has no GMRES, so it is written here (the algorithm is textbook; no code was
 //! taken from elsewhere).
 
+use crate::vectors::{dot, norm2};
 /// What a GMRES run did.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub(crate) struct GmresInfo {
@@ -122,14 +123,6 @@ pub(crate) fn gmres(
         residual,
         converged: residual <= target,
     }
-}
-
-fn dot(a: &[f64], b: &[f64]) -> f64 {
-    a.iter().zip(b).map(|(x, y)| x * y).sum()
-}
-
-fn norm2(v: &[f64]) -> f64 {
-    dot(v, v).sqrt()
 }
 
 #[cfg(test)]

@@ -9,6 +9,7 @@
 //! (Parlett, The Symmetric Eigenvalue Problem, ch. 13; Ericsson & Ruhe 1980; written here
 //! by hand.)
 
+use crate::vectors::dot;
 use faer::linalg::solvers::SolveCore;
 use faer::sparse::linalg::solvers::{Llt, SymbolicLlt};
 use faer::sparse::{SparseColMat, Triplet};
@@ -51,10 +52,6 @@ fn multiply(a: &SparseColMat<usize, f64>, x: &[f64]) -> Vec<f64> {
         }
     }
     y
-}
-
-fn dot(a: &[f64], b: &[f64]) -> f64 {
-    a.iter().zip(b).map(|(x, y)| x * y).sum()
 }
 
 /// The `count` lowest eigenpairs of K φ = λ M φ, given as (row, column, value) entries of

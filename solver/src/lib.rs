@@ -28,3 +28,4 @@ pub mod reduction;
 pub mod statics;
 pub mod terms;
 pub mod time_function;
+mod vectors;

@@ -43,6 +43,7 @@
 //! the tire meshes that is 3–4× the fill of the symmetric ordering (issue 17's measurement).
 
 use crate::gmres::gmres;
+use crate::vectors::norm2;
 use faer::dyn_stack::{MemBuffer, MemStack, StackReq};
 use faer::linalg::cholesky::ldlt::factor::LdltRegularization;
 use faer::linalg::solvers::SolveCore;
@@ -518,10 +519,6 @@ impl LinOp<f64> for Preconditioner<'_> {
     fn conj_apply(&self, out: MatMut<'_, f64>, rhs: MatRef<'_, f64>, par: Par, st: &mut MemStack) {
         self.apply(out, rhs, par, st);
     }
-}
-
-fn norm2(v: &[f64]) -> f64 {
-    v.iter().map(|x| x * x).sum::<f64>().sqrt()
 }
 
 impl Factor {

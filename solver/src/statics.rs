@@ -33,6 +33,7 @@ use crate::model::StructuralModel;
 use crate::multibody::system::{Loading, MultibodySystem};
 use crate::multibody::tangent::{newton_values, Coefficients};
 use crate::terms::{self, Context, State};
+use crate::vectors::norm2;
 use nalgebra::{DMatrix, SymmetricEigen};
 use serde::{Deserialize, Serialize};
 
@@ -273,10 +274,6 @@ impl Attempt {
             }
         }
     }
-}
-
-fn norm2(v: &[f64]) -> f64 {
-    v.iter().map(|x| x * x).sum::<f64>().sqrt()
 }
 
 /// Full Newton at load factor `load` from (q, λ); updates them in place.

@@ -60,15 +60,12 @@ use super::tangent::{newton_values, Coefficients};
 use crate::dynamics::{DynamicError, DynamicSettings, DynamicSolution, RunEnd, RunProfile, Sample};
 use crate::linear::Factor;
 use crate::terms::{self, Context, State};
+use crate::vectors::norm2;
 use std::time::Instant;
 
 /// Seconds since `start`.
 fn since(start: Instant) -> f64 {
     start.elapsed().as_secs_f64()
-}
-
-fn norm2(v: &[f64]) -> f64 {
-    v.iter().map(|x| x * x).sum::<f64>().sqrt()
 }
 
 /// Φ_q q̇ + Φ_t of each constraint row.
