@@ -8,14 +8,19 @@ mod common;
 use icada_solver::dynamics::DynamicSettings;
 use icada_solver::multibody::integrator::solve_system;
 
-#[test]
-fn the_hmmwv_profile_tire_runs_bit_identically_twice() {
+/// `hmmwv_tire.toml` on a u × v mesh, its crown probe at node (0, v/2).
+fn hmmwv_tire_at(u: usize, v: usize) -> icada_preprocessor::package::Package {
     let path = common::sample("hmmwv_tire.toml");
     let text = std::fs::read_to_string(&path)
         .expect("the bundled tire")
-        .replace("mesh = [90, 24]", "mesh = [24, 6]")
-        .replace("node = [0, 12]", "node = [0, 3]");
-    let built = common::build_text(&path, &text);
+        .replace("mesh = [90, 24]", &format!("mesh = [{u}, {v}]"))
+        .replace("node = [0, 12]", &format!("node = [0, {}]", v / 2));
+    common::build_text(&path, &text)
+}
+
+#[test]
+fn the_hmmwv_profile_tire_runs_bit_identically_twice() {
+    let built = hmmwv_tire_at(24, 6);
     let settings = DynamicSettings {
         t_end: 6e-4,
         step: 1e-4,
@@ -151,6 +156,43 @@ fn predicted_newton_convergence_skips_the_last_residual_without_losing_accuracy(
                 .map(|i| (pa[i] - pb[i]).abs())
                 .fold(0.0, f64::max);
             assert!(gap <= 5e-11, "tip at t = {}: {pa:?} vs {pb:?}", a.t);
+        }
+    }
+}
+
+/// Anderson acceleration of modified Newton (`anderson_depth`, the integrator's module doc):
+/// on 2 ms of the HMMWV-profile tire at 45 × 12 elements (the 200 kPa ramp, kept Newton
+/// matrices) it takes fewer Newton iterations than the plain updates (measured: 123
+/// against 146), and at every output both runs' crowns lie within 1e-11 m of a run at a
+/// 100× tighter tolerance, 2e-8 of the crown's 0.5 mm motion (measured: up to 1.1e-12 m
+/// accelerated, 3.3e-13 m plain).
+#[test]
+fn anderson_acceleration_saves_newton_iterations_at_the_same_accuracy() {
+    let built = hmmwv_tire_at(45, 12);
+    let base = built.model.dynamics.clone().expect("dynamics");
+    let run = |depth: usize, tolerance: f64| {
+        let settings = DynamicSettings {
+            tolerance,
+            anderson_depth: depth,
+            ..base.clone()
+        };
+        solve_system(&built.model.system, &settings).expect("the tire inflates")
+    };
+    let (plain, accelerated) = (run(0, base.tolerance), run(5, base.tolerance));
+    let tight = run(0, 1e-2 * base.tolerance);
+    assert!(
+        accelerated.newton_iterations < plain.newton_iterations,
+        "accelerated {} against plain {} Newton iterations",
+        accelerated.newton_iterations,
+        plain.newton_iterations
+    );
+    assert_eq!(accelerated.samples.len(), tight.samples.len());
+    for (run, name) in [(&plain, "plain"), (&accelerated, "accelerated")] {
+        for (a, b) in run.samples.iter().zip(&tight.samples) {
+            let gap = (0..3)
+                .map(|i| (a.probes[0][i] - b.probes[0][i]).abs())
+                .fold(0.0, f64::max);
+            assert!(gap <= 1e-11, "{name} crown at t = {}: {gap:e} m off", a.t);
         }
     }
 }

@@ -30,6 +30,9 @@ pub struct DynamicSettings {
     pub record_coordinates: bool,
     /// Error-controlled step size ([`crate::multibody::integrator`]); fixed steps when `None`.
     pub step_control: Option<StepControl>,
+    /// Iterates mixed by the Anderson acceleration of modified Newton
+    /// ([`crate::multibody::integrator`]); 0 takes the plain updates.
+    pub anderson_depth: usize,
 }
 
 /// The step follows a local error estimate: halved when the estimate exceeds the
@@ -57,6 +60,7 @@ impl Default for DynamicSettings {
             project_velocities: true,
             record_coordinates: false,
             step_control: None,
+            anderson_depth: 5,
         }
     }
 }

@@ -695,6 +695,10 @@ pub struct DynamicsInput {
     /// Largest step with `local_error` (s; default the output interval, or t_end/100).
     #[serde(default)]
     pub max_step: Option<f64>,
+    /// Iterates the Anderson acceleration of modified Newton mixes (default 5; 0 for the
+    /// plain modified-Newton updates).
+    #[serde(default)]
+    pub anderson_depth: Option<i64>,
 }
 
 fn hht() -> String {

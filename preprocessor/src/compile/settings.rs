@@ -4,6 +4,9 @@ use super::*;
 use icada_formats::model_file::{DynamicsInput, TimeFunctionInput};
 use icada_solver::time_function::TimeFunction;
 
+/// Largest `anderson_depth`: beyond it the differences are nearly dependent anyway.
+const MAX_ANDERSON_DEPTH: i64 = 20;
+
 /// The `[static]` settings, checked, and the `[dynamics]` settings if given.
 pub(super) fn read_settings(
     loaded: &LoadedModel,
@@ -197,6 +200,16 @@ pub(super) fn checked_common(d: &DynamicsInput) -> Result<DynamicSettings, (&'st
             ))
         }
     };
+    let anderson_depth = match d.anderson_depth {
+        None => defaults.anderson_depth,
+        Some(m) if (0..=MAX_ANDERSON_DEPTH).contains(&m) => m as usize,
+        Some(m) => {
+            return Err((
+                "anderson_depth",
+                format!("must be an integer from 0 to {MAX_ANDERSON_DEPTH}, got {m}"),
+            ))
+        }
+    };
     Ok(DynamicSettings {
         t_end: d.t_end,
         step: d.step,
@@ -205,6 +218,7 @@ pub(super) fn checked_common(d: &DynamicsInput) -> Result<DynamicSettings, (&'st
         constraint_tolerance,
         project_velocities: d.project_velocities,
         step_control: step_control(d)?,
+        anderson_depth,
         ..defaults
     })
 }

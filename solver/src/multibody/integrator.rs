@@ -18,9 +18,15 @@
 //! factorization, across steps, while the increments contract at a rate θ ≤ ½ and the
 //! predicted iterations to the tolerance, ln(tol/r)/ln θ, fit in `max_iterations` less a
 //! reserve (with step control: θ ≤ 0.9 while at most 4 more iterations, about the cost of
-//! a new matrix, are predicted); it refreshes it otherwise. Its linear solves are inexact
-//! to 1e-4 (1e-3 with step control, where the increment test ends Newton), as the matrix
-//! is an approximation already; the consistent start and the projection solve exactly.
+//! a new matrix, are predicted); it refreshes it otherwise. While a matrix is kept, its
+//! updates are Anderson-accelerated ([`super::anderson`]: GMRES-like mixing of the last
+//! `anderson_depth` iterates, which the kept matrix preconditions); a new matrix, a new step and an
+//! iterate accepted on the plain update's prediction take the plain update. An iterate
+//! whose last increment grew at a residual of the forces' size is diverging: a matrix the
+//! LDLᵀ cannot solve there halves the step instead of paying for an LU. The linear solves
+//! are inexact to 1e-4 (1e-3 with step control, where the increment test ends Newton), as
+//! the matrix is an approximation already; the consistent start and the projection solve
+//! exactly.
 //! A step converges when the residual, relative to the largest of |F − Q|, |M q̈| and
 //! |Φ_qᵀλ|, is below the tolerance with |Φ| below the constraint tolerance, or when Newton
 //! has reached the arithmetic's floor: the residual no longer falls while it is within 10×
@@ -52,6 +58,7 @@
 //! tolerance (per second), its mass block made definite along the Euler parameters
 //! ([`SystemPattern::augment_normalizations`]; the same Δv).
 
+use super::anderson::Anderson;
 use super::mass_schur::MassSchur;
 use super::newton_report::{describe_worst, worst_equation, worst_owner, Worst};
 use super::step_control;
@@ -408,11 +415,18 @@ pub fn integrate(
         let mut increment_converged = false;
         // Fresh Newton matrices after which a large residual did not fall (a diverged iterate).
         let mut fresh_stalls = 0;
+        // The last increment grew at a residual of the forces' size: a diverging iterate.
+        let mut diverging = false;
         let mut f1 = f0.clone();
         let mut rows1 = Vec::new();
         // The last increment is known to meet the test (see `accepted` below): only the
         // constraints are checked at the updated iterate, not the forces.
         let mut accepted = false;
+        let mut anderson = Anderson::new(settings.anderson_depth);
+        // Metres per unit of acceleration unknown: the Newton increments' scale.
+        let weights: Vec<f64> = (0..n_q)
+            .map(|j| c_acc * beta * ht * ht * length_scale(j))
+            .collect();
         for it in 0..settings.max_iterations {
             for j in 0..n_q {
                 let c = pat.coordinate_of[j];
@@ -583,11 +597,14 @@ pub fn integrate(
                 Some(_) => CONTROLLED_SOLVE_TOLERANCE,
                 None => NEWTON_SOLVE_TOLERANCE,
             };
-            let d = fct.factor.solve_within(r, eta, fresh_stalls == 0);
+            // A diverging iterate's matrix is not worth an LU: the step is halved instead.
+            let d = fct
+                .factor
+                .solve_within(r, eta, fresh_stalls == 0 && !diverging);
             prof.solve_s += since(start);
             // (f64::max drops a NaN, so a failed solve is caught here, not by `inc`.)
             if d.iter().any(|x| !x.is_finite()) {
-                reason = if fresh_stalls > 0 {
+                reason = if fresh_stalls > 0 || diverging {
                     "the Newton matrix of a diverging iterate could not be solved".to_string()
                 } else {
                     "the Newton increment is not finite".to_string()
@@ -596,15 +613,11 @@ pub fn integrate(
             }
             let (mut inc, mut inc_squares): (f64, f64) = (0.0, 0.0);
             for j in 0..n_q {
-                qdd1[j] -= d[j];
                 let dq = c_acc * beta * ht * ht * d[j] * length_scale(j);
                 inc = inc.max(dq.abs());
                 inc_squares += dq * dq;
             }
             let inc_rms = (inc_squares / n_q.max(1) as f64).sqrt();
-            for k in 0..n_c {
-                l1[k] -= d[n_q + k];
-            }
             if !inc.is_finite() {
                 reason = "the Newton increment is not finite".to_string();
                 break;
@@ -654,6 +667,21 @@ pub fn integrate(
             if !fresh && (slow || (it + 1) as f64 + remaining > budget) {
                 spare = factor.take();
             }
+            // The update: Anderson-accelerated while the matrix is kept, plain with a new
+            // matrix and at an iterate accepted on the plain update's prediction.
+            if fresh || accepted {
+                anderson.reset();
+            }
+            let x: Vec<f64> = qdd1.iter().chain(&l1).copied().collect();
+            let minus_d: Vec<f64> = d.iter().map(|x| -x).collect();
+            let update = match accepted {
+                true => minus_d,
+                false => anderson.update(&x, &minus_d, &weights),
+            };
+            for (x, u) in qdd1.iter_mut().chain(l1.iter_mut()).zip(&update) {
+                *x += u;
+            }
+            diverging = theta > 1.0 && rel > 1e-2;
             last_inc_fresh = fresh;
             fresh = false;
             last_inc = inc;

@@ -1,6 +1,7 @@
 //! Multibody systems: rigid and FFR bodies (position + Euler parameters), ANCF meshes, joints, and
 //! the index-3 implicit integrator of eq. 55.
 
+mod anderson;
 pub mod body;
 pub mod bushing;
 pub mod drives;
