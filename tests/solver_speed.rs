@@ -196,3 +196,27 @@ fn anderson_acceleration_saves_newton_iterations_at_the_same_accuracy() {
         }
     }
 }
+
+/// `anderson_depth` is checked on input: an integer from 0 to 20, named with its file.
+#[test]
+fn anderson_depth_is_checked_on_input() {
+    let base = "name = \"flight\"\n[[body]]\nname = \"b\"\nmass = 1.0\ninertia = [1.0, 1.0, 1.0, 0.0, 0.0, 0.0]\nposition = [0.0, 0.0, 0.0]\n[dynamics]\nt_end = 1.0\nstep = 1.0e-2\n";
+    for depth in ["-1", "21"] {
+        let file = common::temp_file("m.toml", &format!("{base}anderson_depth = {depth}\n"));
+        let loaded = icada_formats::model_file::read_model(&file).expect("parses");
+        let Err(err) = icada_preprocessor::package::Package::compile(&loaded) else {
+            panic!("anderson_depth = {depth} was accepted");
+        };
+        let err = err.to_string();
+        assert!(
+            err.contains("anderson_depth")
+                && err.contains("from 0 to 20")
+                && err.contains("m.toml"),
+            "{err}"
+        );
+    }
+    let file = common::temp_file("m.toml", &format!("{base}anderson_depth = 0\n"));
+    let loaded = icada_formats::model_file::read_model(&file).expect("parses");
+    let package = icada_preprocessor::package::Package::compile(&loaded).expect("depth 0 is valid");
+    assert_eq!(package.model.dynamics.expect("dynamics").anderson_depth, 0);
+}

@@ -612,8 +612,8 @@ pub fn integrate(
                 break;
             }
             let (mut inc, mut inc_squares): (f64, f64) = (0.0, 0.0);
-            for j in 0..n_q {
-                let dq = c_acc * beta * ht * ht * d[j] * length_scale(j);
+            for (j, w) in weights.iter().enumerate() {
+                let dq = w * d[j];
                 inc = inc.max(dq.abs());
                 inc_squares += dq * dq;
             }
