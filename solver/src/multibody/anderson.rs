@@ -17,8 +17,10 @@
 //! G = (WΔF)ᵀ(WΔF) kept up to date column by column (2m dot products per iteration, not a
 //! QR of an n × m matrix). Its LDLᵀ runs from the newest difference to the oldest; where a
 //! pivot falls below [`DEPENDENT`] times its diagonal entry (that difference lies within
-//! 1e-6 of the span of the newer ones) it and all older differences are dropped. The
-//! history is cleared with every new matrix and every new step.
+//! 1e-6 of the span of the newer ones) it and all older differences are dropped. That
+//! test needs every pivot, so this LDLᵀ of at most 20 × 20 is written here rather than
+//! taken from nalgebra (whose Cholesky only reports failure). The history is cleared with
+//! every new matrix and every new step.
 
 use crate::vectors::dot;
 use std::collections::VecDeque;
@@ -106,13 +108,18 @@ impl Anderson {
         out
     }
 
+    /// Forgets the oldest difference and its row and column of G.
+    fn drop_oldest(&mut self) {
+        self.differences.pop_front();
+        self.gram.pop_front();
+        for row in &mut self.gram {
+            row.pop_front();
+        }
+    }
+
     fn push(&mut self, difference: Difference) {
         if self.differences.len() == self.depth {
-            self.differences.pop_front();
-            self.gram.pop_front();
-            self.gram.iter_mut().for_each(|row| {
-                row.pop_front();
-            });
+            self.drop_oldest();
         }
         let row: VecDeque<f64> = self
             .differences
@@ -159,11 +166,7 @@ impl Anderson {
             kept = k + 1;
         }
         for _ in kept..m {
-            self.differences.pop_front();
-            self.gram.pop_front();
-            self.gram.iter_mut().for_each(|row| {
-                row.pop_front();
-            });
+            self.drop_oldest();
         }
         // L D Lᵀ y = b over the kept, newest first.
         let mut y = vec![0.0; m];
